@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(ofnsim VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release unless asked otherwise: anything timed is Release.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(OFN_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(OFN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(OFN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(OFN_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(OFN_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
+
+if(OFN_SANITIZE)
+  add_compile_options(-fsanitize=${OFN_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${OFN_SANITIZE})
+endif()
+
+include(cmake/OfnHelpers.cmake)
+include(cmake/OfnDependencies.cmake)
+
+# Modules, in dependency order (a DAG: core <- scenes <- sensors; core <- vehicle;
+# core <- guidance; everything <- sim (kernel, render, app)).
+add_subdirectory(sim/core)
+add_subdirectory(scenes)
+add_subdirectory(vehicle)
+add_subdirectory(sensors)
+add_subdirectory(guidance)
+add_subdirectory(sim)
+
+if(OFN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(OFN_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

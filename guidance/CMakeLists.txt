@@ -1,0 +1,28 @@
+# ofn::guidance: the plug-in interface (include/ofnsim/guidance_plugin.h), the plug-in host and
+# loader, and the waypoint follower. INTOPTOA lives in intoptoa/ as its own libraries:
+#   ofn::perception     obstacle grid, cuboid database, global path (intoptoa/perception)
+#   ofn::intoptoa_ipopt the Ipopt adapter, the only code that sees Ipopt (intoptoa/ipopt)
+#   ofn::intoptoa       B-splines, horizon problem, climb-limit detector, waypoints, the plug-in
+file(GLOB guidance_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+ofn_library(guidance SOURCES ${guidance_sources} DEPS ofn::core ${CMAKE_DL_LIBS})
+target_include_directories(ofn_guidance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+install(FILES include/ofnsim/guidance_plugin.h DESTINATION include/ofnsim)
+
+file(GLOB perception_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/perception/*.cpp)
+if(perception_sources)
+  ofn_library(perception SOURCES ${perception_sources} DEPS ofn::core ofn::guidance)
+endif()
+file(GLOB ipopt_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/ipopt/*.cpp)
+if(ipopt_sources)
+  ofn_library(intoptoa_ipopt SOURCES ${ipopt_sources} DEPS ofn::core PRIVATE_DEPS PkgConfig::IPOPT)
+endif()
+file(GLOB intoptoa_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/*.cpp)
+if(intoptoa_sources)
+  set(intoptoa_deps ofn::core ofn::guidance)
+  foreach(t perception intoptoa_ipopt)
+    if(TARGET ofn_${t})
+      list(APPEND intoptoa_deps ofn::${t})
+    endif()
+  endforeach()
+  ofn_library(intoptoa SOURCES ${intoptoa_sources} DEPS ${intoptoa_deps})
+endif()
