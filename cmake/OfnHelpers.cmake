@@ -1,6 +1,11 @@
 # Shared build helpers: warnings, module libraries, tests and benchmarks.
 
 set(OFN_WARNINGS -Wall -Wextra -Wpedantic -Wnon-virtual-dtor -Woverloaded-virtual)
+# GCC 12 reports false -Wrestrict positives inside std::string concatenation at -O3 (GCC bug
+# 105329); the warning is off for GCC only.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND OFN_WARNINGS -Wno-restrict)
+endif()
 
 # ofn_warnings(TARGET): the project's warning set (and -Werror when OFN_WERROR is on).
 function(ofn_warnings target)

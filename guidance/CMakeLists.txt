@@ -4,6 +4,9 @@
 #   ofn::intoptoa_ipopt the Ipopt adapter, the only code that sees Ipopt (intoptoa/ipopt)
 #   ofn::intoptoa       B-splines, horizon problem, climb-limit detector, waypoints, the plug-in
 file(GLOB guidance_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT guidance_sources)
+  return()
+endif()
 ofn_library(guidance SOURCES ${guidance_sources} DEPS ofn::core ${CMAKE_DL_LIBS})
 target_include_directories(ofn_guidance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 install(FILES include/ofnsim/guidance_plugin.h DESTINATION include/ofnsim)

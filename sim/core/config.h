@@ -76,8 +76,11 @@ class ConfigNode {
   /// Deep merge: maps merge key by key, anything else in `over` replaces.
   void merge_from(const ConfigNode& over);
 
-  /// Block-style YAML text of the tree (resolved scenarios are written with this).
+  /// Block-style YAML text of the tree (resolved scenarios are written with this). Scalars that
+  /// a Section read as file paths are written as the absolute path they resolved to.
   std::string to_yaml() const;
+  /// Set by Section::file_path(): the absolute path this scalar resolved to.
+  void set_resolved_path(std::string p) const { resolved_path_ = std::move(p); }
 
  private:
   void emit(std::string& out, int indent, bool in_sequence) const;
@@ -85,6 +88,7 @@ class ConfigNode {
   bool quoted_ = false;
   std::string text_;
   SourceLoc loc_;
+  mutable std::string resolved_path_;
   std::vector<std::pair<std::string, ConfigNode>> entries_;
   std::vector<ConfigNode> items_;
 };
@@ -97,11 +101,10 @@ inline constexpr int kMaxNodeDepth = 64;                       ///< nesting of m
 /// Parses YAML text. `file` is used for locations only. Throws ConfigError on syntax errors.
 ConfigNode parse_yaml(std::string_view text, const std::string& file);
 
-/// Loads a YAML file and resolves composition:
-///  - `extends: PATH` (or a list of paths) at the top of a map: the named files are loaded first,
-///    in order, and this map is merged over them;
-///  - `include: PATH` as the whole value of a key: the value is replaced by that file's tree.
-/// Paths are relative to the including file. Cycles, missing files and excessive depth throw.
+/// Loads a YAML file and resolves composition: in any map, `extends: PATH` or `include: PATH`
+/// (or a list of paths) loads the named files first, in order, and merges the rest of the map
+/// over them (`vehicle: {include: ../vehicle/data/rmax.yaml, mass: 90}`). Paths are relative to
+/// the including file. Cycles, missing files and excessive depth throw ConfigError.
 ConfigNode load_yaml_file(const std::filesystem::path& path);
 
 /// Applies one `KEY=VALUE` override (dotted key; `a.b.2.c` indexes sequences; VALUE is parsed as
@@ -112,20 +115,20 @@ void apply_override(ConfigNode& root, std::string_view assignment);
 /// with a unit suffix ("33 ft", "10 ft/s", "1.64 ft/s^2", "18 hp", "40 deg") and converts it.
 enum class Dim {
   kNone,
-  kLength,    ///< m (ft, in, km)
-  kSpeed,     ///< m/s (ft/s, kn, km/h)
-  kAccel,     ///< m/s^2 (ft/s^2, g)
-  kTime,      ///< s (ms, min)
-  kAngle,     ///< rad (deg)
-  kAngRate,   ///< rad/s (deg/s, rpm)
-  kMass,      ///< kg (lb)
-  kForce,     ///< N (lbf)
-  kPower,     ///< W (kW, hp, lbf*ft/s)
-  kFrequency, ///< Hz
-  kFraction,  ///< 1 (%)
-  kInertia,   ///< kg*m^2 (slug*ft^2)
-  kArea,      ///< m^2 (ft^2)
-  kDensity,   ///< kg/m^3 (slug/ft^3)
+  kLength,     ///< m (ft, in, km)
+  kSpeed,      ///< m/s (ft/s, kn, km/h)
+  kAccel,      ///< m/s^2 (ft/s^2, g)
+  kTime,       ///< s (ms, min)
+  kAngle,      ///< rad (deg)
+  kAngRate,    ///< rad/s (deg/s, rpm)
+  kMass,       ///< kg (lb)
+  kForce,      ///< N (lbf)
+  kPower,      ///< W (kW, hp, lbf*ft/s)
+  kFrequency,  ///< Hz
+  kFraction,   ///< 1 (%)
+  kInertia,    ///< kg*m^2 (slug*ft^2)
+  kArea,       ///< m^2 (ft^2)
+  kDensity,    ///< kg/m^3 (slug/ft^3)
 };
 const char* dim_si_unit(Dim d);
 

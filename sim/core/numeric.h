@@ -16,7 +16,9 @@ struct StepStatus {
   static StepStatus fail(std::string w) { return {false, std::move(w)}; }
 };
 
-inline bool all_finite(double x) { return std::isfinite(x); }
+inline bool all_finite(double x) {
+  return std::isfinite(x);
+}
 template <typename Derived>
 bool all_finite(const Eigen::MatrixBase<Derived>& m) {
   return m.allFinite();

@@ -19,9 +19,9 @@ using Tick = std::int64_t;
 
 /// Rigid-body state of the vehicle as the kernel sees it (truth).
 struct VehicleState {
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< position of the c.g. [m]
-  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  ///< velocity [m/s]
-  Eigen::Vector3d a_W = Eigen::Vector3d::Zero();  ///< acceleration (kinematic) [m/s^2]
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();             ///< position of the c.g. [m]
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();             ///< velocity [m/s]
+  Eigen::Vector3d a_W = Eigen::Vector3d::Zero();             ///< acceleration (kinematic) [m/s^2]
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  ///< attitude
   Eigen::Vector3d w_B = Eigen::Vector3d::Zero();             ///< body rates [rad/s]
   double rotor_speed_rad_s = 0.0;  ///< main rotor speed (0 for point mass)
@@ -54,14 +54,14 @@ struct CommandSample {
 
 /// One LIDAR beam return, in the world frame.
 struct LidarReturn {
-  double t_s = 0.0;          ///< time the beam was cast [s]
-  double angle = 0.0;        ///< beam angle in the scan plane [rad]
-  int layer = 0;             ///< scan layer index
-  double range = 0.0;        ///< measured range [m] (max range when no hit)
-  bool hit = false;          ///< true if a return was detected
+  double t_s = 0.0;    ///< time the beam was cast [s]
+  double angle = 0.0;  ///< beam angle in the scan plane [rad]
+  int layer = 0;       ///< scan layer index
+  double range = 0.0;  ///< measured range [m] (max range when no hit)
+  bool hit = false;    ///< true if a return was detected
   Eigen::Vector3d point_W = Eigen::Vector3d::Zero();   ///< hit point [m]
   Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();  ///< beam origin [m]
-  int object_class = -1;     ///< index into the scene's class table, -1 if none/false return
+  int object_class = -1;  ///< index into the scene's class table, -1 if none/false return
 };
 
 /// One complete scan as delivered on the bus.

@@ -1,0 +1,1060 @@
+#include "sim/core/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+namespace ofn::core {
+
+// ---------------------------------------------------------------------------------------------
+// Locations and errors
+
+std::string SourceLoc::str() const {
+  std::string s = file.empty() ? std::string("<input>") : file;
+  if (line > 0) {
+    s += ":" + std::to_string(line);
+    if (column > 0) s += ":" + std::to_string(column);
+  }
+  return s;
+}
+
+namespace {
+std::string make_message(const SourceLoc& loc, const std::string& key, const std::string& msg) {
+  std::string s = loc.str() + ": ";
+  if (!key.empty()) s += "key '" + key + "': ";
+  return s + msg;
+}
+}  // namespace
+
+ConfigError::ConfigError(SourceLoc loc, std::string key, std::string message)
+    : std::runtime_error(make_message(loc, key, message)),
+      loc_(std::move(loc)),
+      key_(std::move(key)),
+      detail_(std::move(message)) {}
+
+// ---------------------------------------------------------------------------------------------
+// ConfigNode
+
+ConfigNode ConfigNode::scalar(std::string text, SourceLoc loc, bool quoted) {
+  ConfigNode n;
+  n.kind_ = Kind::kScalar;
+  n.text_ = std::move(text);
+  n.loc_ = std::move(loc);
+  n.quoted_ = quoted;
+  return n;
+}
+
+ConfigNode ConfigNode::map(SourceLoc loc) {
+  ConfigNode n;
+  n.kind_ = Kind::kMap;
+  n.loc_ = std::move(loc);
+  return n;
+}
+
+ConfigNode ConfigNode::sequence(SourceLoc loc) {
+  ConfigNode n;
+  n.kind_ = Kind::kSequence;
+  n.loc_ = std::move(loc);
+  return n;
+}
+
+const ConfigNode* ConfigNode::find(std::string_view key) const {
+  for (const auto& [k, v] : entries_)
+    if (k == key) return &v;
+  return nullptr;
+}
+
+ConfigNode* ConfigNode::find(std::string_view key) {
+  for (auto& [k, v] : entries_)
+    if (k == key) return &v;
+  return nullptr;
+}
+
+ConfigNode& ConfigNode::set(const std::string& key, ConfigNode value) {
+  if (kind_ != Kind::kMap) {
+    kind_ = Kind::kMap;
+    items_.clear();
+    text_.clear();
+  }
+  if (ConfigNode* existing = find(key)) {
+    *existing = std::move(value);
+    return *existing;
+  }
+  entries_.emplace_back(key, std::move(value));
+  return entries_.back().second;
+}
+
+bool ConfigNode::erase(std::string_view key) {
+  auto it =
+      std::find_if(entries_.begin(), entries_.end(), [&](const auto& e) { return e.first == key; });
+  if (it == entries_.end()) return false;
+  entries_.erase(it);
+  return true;
+}
+
+void ConfigNode::merge_from(const ConfigNode& over) {
+  if (over.kind_ == Kind::kMap && kind_ == Kind::kMap) {
+    for (const auto& [k, v] : over.entries_) {
+      if (ConfigNode* mine = find(k)) {
+        mine->merge_from(v);
+      } else {
+        entries_.emplace_back(k, v);
+      }
+    }
+    loc_ = over.loc_;
+    return;
+  }
+  *this = over;
+}
+
+namespace {
+
+bool needs_quotes(const std::string& s) {
+  if (s.empty()) return true;
+  static const std::string kSpecialStart = "-?:,[]{}#&*!|>'\"%@`~ ";
+  if (kSpecialStart.find(s.front()) != std::string::npos) {
+    // A leading '-' followed by a digit is a negative number and fine unquoted.
+    if (!(s.front() == '-' && s.size() > 1 &&
+          (std::isdigit(static_cast<unsigned char>(s[1])) || s[1] == '.')))
+      return true;
+  }
+  if (s.back() == ' ') return true;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (c == '#' && i > 0 && s[i - 1] == ' ') return true;
+    if (c == ':' && (i + 1 == s.size() || s[i + 1] == ' ')) return true;
+    if (c == '\n' || c == '\t' || c == '\r' || static_cast<unsigned char>(c) < 0x20) return true;
+    if (c == ',' || c == '[' || c == ']' || c == '{' || c == '}') return true;
+  }
+  return false;
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned char>(c));
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string scalar_text(const ConfigNode& n) {
+  const std::string& t = n.text();
+  // Quoted scalars stay quoted so "yes" or "1" keep being strings.
+  if (n.quoted() || needs_quotes(t)) return quote(t);
+  return t;
+}
+
+bool all_scalars(const ConfigNode& n) {
+  for (const auto& i : n.items())
+    if (!i.is_scalar() && !(i.is_sequence() && all_scalars(i) && !i.items().empty())) return false;
+  return true;
+}
+
+void emit_flow(const ConfigNode& n, std::string& out) {
+  if (n.is_scalar()) {
+    out += scalar_text(n);
+    return;
+  }
+  out += "[";
+  for (std::size_t i = 0; i < n.items().size(); ++i) {
+    if (i) out += ", ";
+    emit_flow(n.items()[i], out);
+  }
+  out += "]";
+}
+
+}  // namespace
+
+void ConfigNode::emit(std::string& out, int indent, bool in_sequence) const {
+  const std::string pad(static_cast<std::size_t>(indent), ' ');
+  (void)in_sequence;
+  if (kind_ == Kind::kMap) {
+    bool first = true;
+    for (const auto& [k, v] : entries_) {
+      if (!(first && in_sequence)) out += pad;
+      first = false;
+      out += (needs_quotes(k) ? quote(k) : k) + ":";
+      if (v.kind_ == Kind::kScalar) {
+        out += " " + (v.resolved_path_.empty() ? scalar_text(v) : quote(v.resolved_path_)) + "\n";
+      } else if (v.kind_ == Kind::kNull) {
+        out += " null\n";
+      } else if (v.kind_ == Kind::kMap && v.entries_.empty()) {
+        out += " {}\n";
+      } else if (v.kind_ == Kind::kSequence && (v.items_.empty() || all_scalars(v))) {
+        out += " ";
+        emit_flow(v, out);
+        out += "\n";
+      } else {
+        out += "\n";
+        v.emit(out, v.kind_ == Kind::kSequence ? indent : indent + 2, false);
+      }
+    }
+  } else if (kind_ == Kind::kSequence) {
+    for (const auto& item : items_) {
+      out += pad + "- ";
+      if (item.kind_ == Kind::kScalar) {
+        out +=
+            (item.resolved_path_.empty() ? scalar_text(item) : quote(item.resolved_path_)) + "\n";
+      } else if (item.kind_ == Kind::kNull) {
+        out += "null\n";
+      } else if (item.kind_ == Kind::kMap && item.entries_.empty()) {
+        out += "{}\n";
+      } else if (item.kind_ == Kind::kSequence && (item.items_.empty() || all_scalars(item))) {
+        emit_flow(item, out);
+        out += "\n";
+      } else if (item.kind_ == Kind::kSequence) {
+        out += "\n";
+        item.emit(out, indent + 2, false);
+      } else {
+        item.emit(out, indent + 2, true);
+      }
+    }
+  } else if (kind_ == Kind::kScalar) {
+    out += pad + scalar_text(*this) + "\n";
+  } else {
+    out += pad + "null\n";
+  }
+}
+
+std::string ConfigNode::to_yaml() const {
+  std::string out;
+  if (kind_ == Kind::kMap && entries_.empty()) return "{}\n";
+  emit(out, 0, false);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// YAML parsing
+
+namespace {
+
+constexpr std::size_t kMaxNodes = 2'000'000;
+
+struct Converter {
+  std::string file;
+  std::size_t nodes = 0;
+
+  SourceLoc loc(const YAML::Mark& m) const { return {file, m.line + 1, m.column + 1}; }
+
+  ConfigNode convert(const YAML::Node& y, int depth) {
+    if (++nodes > kMaxNodes)
+      throw ConfigError({file, 0, 0}, "",
+                        "document too large: more than " + std::to_string(kMaxNodes) +
+                            " nodes (aliases expanding?)");
+    const SourceLoc l = loc(y.Mark());
+    if (depth > kMaxNodeDepth)
+      throw ConfigError(l, "", "nesting deeper than " + std::to_string(kMaxNodeDepth) + " levels");
+    switch (y.Type()) {
+      case YAML::NodeType::Undefined:
+      case YAML::NodeType::Null:
+        return ConfigNode();
+      case YAML::NodeType::Scalar:
+        return ConfigNode::scalar(y.Scalar(), l, y.Tag() == "!");
+      case YAML::NodeType::Sequence: {
+        ConfigNode s = ConfigNode::sequence(l);
+        for (const auto& item : y) s.push_back(convert(item, depth + 1));
+        return s;
+      }
+      case YAML::NodeType::Map: {
+        ConfigNode m = ConfigNode::map(l);
+        for (const auto& kv : y) {
+          if (!kv.first.IsScalar())
+            throw ConfigError(loc(kv.first.Mark()), "", "map keys must be plain strings");
+          const std::string key = kv.first.Scalar();
+          if (m.find(key))
+            throw ConfigError(loc(kv.first.Mark()), key, "duplicate key in the same map");
+          ConfigNode v = convert(kv.second, depth + 1);
+          if (v.is_null()) v.set_loc(loc(kv.first.Mark()));
+          m.set(key, std::move(v));
+        }
+        return m;
+      }
+    }
+    return ConfigNode();
+  }
+};
+
+// yaml-cpp recurses on flow collections; refuse pathological nesting before it sees the text.
+void check_flow_depth(std::string_view text, const std::string& file) {
+  int depth = 0;
+  int line = 1;
+  char in_quote = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      if (in_quote == '#') in_quote = 0;
+      continue;
+    }
+    if (in_quote) {
+      if (in_quote == '"' && c == '\\') {
+        ++i;
+      } else if (c == in_quote) {
+        in_quote = 0;
+      }
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      in_quote = c;
+    } else if (c == '#') {
+      in_quote = '#';
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxNodeDepth)
+        throw ConfigError({file, line, 0}, "",
+                          "nesting deeper than " + std::to_string(kMaxNodeDepth) + " levels");
+    } else if (c == ']' || c == '}') {
+      depth = std::max(0, depth - 1);
+    }
+  }
+}
+
+}  // namespace
+
+ConfigNode parse_yaml(std::string_view text, const std::string& file) {
+  if (text.size() > kMaxConfigFileBytes)
+    throw ConfigError({file, 0, 0}, "",
+                      "file larger than " + std::to_string(kMaxConfigFileBytes) + " bytes");
+  if (text.find('\0') != std::string_view::npos)
+    throw ConfigError({file, 0, 0}, "", "not a text file (contains a NUL byte)");
+  check_flow_depth(text, file);
+  try {
+    const YAML::Node root = YAML::Load(std::string(text));
+    Converter c{file};
+    return c.convert(root, 0);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError({file, e.mark.line + 1, e.mark.column + 1}, "",
+                      "YAML syntax error: " + e.msg);
+  }
+}
+
+namespace {
+
+std::string read_file_text(const std::filesystem::path& path, const SourceLoc& from,
+                           const std::string& key) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw ConfigError(from, key, "file not found: " + path.string());
+  if (std::filesystem::is_directory(path, ec))
+    throw ConfigError(from, key, "expected a file, got a directory: " + path.string());
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxConfigFileBytes)
+    throw ConfigError(
+        from, key,
+        "file larger than " + std::to_string(kMaxConfigFileBytes) + " bytes: " + path.string());
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(from, key, "cannot read file: " + path.string());
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct Composer {
+  std::vector<std::filesystem::path> stack;
+
+  ConfigNode load(const std::filesystem::path& path, const SourceLoc& from,
+                  const std::string& key) {
+    std::error_code ec;
+    std::filesystem::path canon = std::filesystem::weakly_canonical(path, ec);
+    if (ec) canon = path;
+    if (std::find(stack.begin(), stack.end(), canon) != stack.end())
+      throw ConfigError(from, key, "include cycle: " + canon.string() + " includes itself");
+    if (static_cast<int>(stack.size()) >= kMaxIncludeDepth)
+      throw ConfigError(from, key,
+                        "includes nested deeper than " + std::to_string(kMaxIncludeDepth));
+    const std::string text = read_file_text(canon, from, key);
+    ConfigNode root = parse_yaml(text, path.string());
+    stack.push_back(canon);
+    resolve(root, canon.parent_path(), path.string());
+    stack.pop_back();
+    return root;
+  }
+
+  // Resolves `extends`/`include` keys in every map below `n`.
+  void resolve(ConfigNode& n, const std::filesystem::path& dir, const std::string& file) {
+    if (n.is_sequence()) {
+      for (auto& item : n.items()) resolve(item, dir, file);
+      return;
+    }
+    if (!n.is_map()) return;
+    for (const char* kw : {"extends", "include"}) {
+      ConfigNode* inc = n.find(kw);
+      if (!inc) continue;
+      std::vector<const ConfigNode*> paths;
+      if (inc->is_scalar()) {
+        paths.push_back(inc);
+      } else if (inc->is_sequence()) {
+        for (const auto& p : inc->items()) paths.push_back(&p);
+      }
+      if (paths.empty())
+        throw ConfigError(inc->loc(), kw, "expected a file path or a list of file paths");
+      ConfigNode base = ConfigNode::map(n.loc());
+      for (const ConfigNode* p : paths) {
+        if (!p->is_scalar() || p->text().empty())
+          throw ConfigError(p->loc(), kw, "expected a file path");
+        std::filesystem::path target = p->text();
+        if (target.is_relative()) target = dir / target;
+        ConfigNode loaded = load(target, p->loc(), kw);
+        if (!loaded.is_map())
+          throw ConfigError(p->loc(), kw, "included file must hold a map: " + target.string());
+        base.merge_from(loaded);
+      }
+      n.erase(kw);
+      for (auto& [k, v] : n.entries()) resolve(v, dir, file);
+      base.merge_from(n);
+      base.set_loc(n.loc());
+      n = std::move(base);
+      return;
+    }
+    for (auto& [k, v] : n.entries()) resolve(v, dir, file);
+  }
+};
+
+}  // namespace
+
+ConfigNode load_yaml_file(const std::filesystem::path& path) {
+  Composer c;
+  ConfigNode root = c.load(path, {path.string(), 0, 0}, "");
+  if (root.is_null()) root = ConfigNode::map({path.string(), 1, 1});
+  return root;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Overrides
+
+void apply_override(ConfigNode& root, std::string_view assignment) {
+  const SourceLoc loc{"--set " + std::string(assignment), 0, 0};
+  const auto eq = assignment.find('=');
+  if (eq == std::string_view::npos || eq == 0)
+    throw ConfigError(loc, "", "expected KEY=VALUE (e.g. guidance.sensor_range=60)");
+  const std::string key(assignment.substr(0, eq));
+  const std::string value(assignment.substr(eq + 1));
+  std::vector<std::string> parts;
+  {
+    std::size_t start = 0;
+    while (true) {
+      const auto dot = key.find('.', start);
+      parts.push_back(key.substr(start, dot - start));
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+  }
+  for (const auto& p : parts)
+    if (p.empty()) throw ConfigError(loc, key, "empty component in dotted key");
+  ConfigNode parsed;
+  try {
+    parsed = parse_yaml(value, "--set " + key);
+  } catch (const ConfigError& e) {
+    throw ConfigError(loc, key, "value is not valid YAML: " + e.detail());
+  }
+  if (parsed.is_null() && value.empty()) parsed = ConfigNode::scalar("", loc, true);
+  std::function<void(ConfigNode&)> relocate = [&](ConfigNode& n) {
+    n.set_loc(loc);
+    for (auto& [k, v] : n.entries()) relocate(v);
+    for (auto& i : n.items()) relocate(i);
+  };
+  relocate(parsed);
+
+  ConfigNode* cur = &root;
+  std::string path;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    path += (path.empty() ? "" : ".") + part;
+    const bool last = i + 1 == parts.size();
+    if (cur->is_sequence()) {
+      std::size_t idx = 0;
+      const auto r = std::from_chars(part.data(), part.data() + part.size(), idx);
+      if (r.ec != std::errc() || r.ptr != part.data() + part.size())
+        throw ConfigError(loc, path, "expected a list index (0, 1, ...) into a list");
+      if (idx >= cur->items().size())
+        throw ConfigError(loc, path,
+                          "list index out of range (the list has " +
+                              std::to_string(cur->items().size()) + " items)");
+      if (last) {
+        cur->items()[idx] = parsed;
+        return;
+      }
+      cur = &cur->items()[idx];
+      continue;
+    }
+    if (cur->is_scalar()) throw ConfigError(loc, path, "cannot set a key below a scalar value");
+    if (last) {
+      cur->set(part, parsed);
+      return;
+    }
+    ConfigNode* next = cur->find(part);
+    if (!next) next = &cur->set(part, ConfigNode::map(loc));
+    if (next->is_null()) *next = ConfigNode::map(loc);
+    cur = next;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Units
+
+namespace {
+
+struct UnitDef {
+  const char* name;
+  double factor;
+};
+
+const std::vector<UnitDef>& units_for(Dim d) {
+  static const std::vector<UnitDef> none{};
+  static const std::vector<UnitDef> length{{"m", 1.0},     {"ft", 0.3048}, {"in", 0.0254},
+                                           {"km", 1000.0}, {"cm", 0.01},   {"mm", 0.001}};
+  static const std::vector<UnitDef> speed{
+      {"m/s", 1.0}, {"ft/s", 0.3048}, {"kn", 0.514444}, {"km/h", 1.0 / 3.6}, {"mph", 0.44704}};
+  static const std::vector<UnitDef> accel{
+      {"m/s^2", 1.0}, {"m/s2", 1.0}, {"ft/s^2", 0.3048}, {"ft/s2", 0.3048}, {"g", 9.80665}};
+  static const std::vector<UnitDef> time{{"s", 1.0}, {"ms", 1e-3}, {"min", 60.0}, {"h", 3600.0}};
+  static const std::vector<UnitDef> angle{{"rad", 1.0}, {"deg", std::numbers::pi / 180.0}};
+  static const std::vector<UnitDef> angrate{
+      {"rad/s", 1.0}, {"deg/s", std::numbers::pi / 180.0}, {"rpm", 2.0 * std::numbers::pi / 60.0}};
+  static const std::vector<UnitDef> mass{{"kg", 1.0}, {"lb", 0.45359237}, {"slug", 14.5939029}};
+  static const std::vector<UnitDef> force{{"N", 1.0}, {"lbf", 4.4482216152605}};
+  static const std::vector<UnitDef> power{{"W", 1.0},
+                                          {"kW", 1000.0},
+                                          {"hp", 745.69987158227},
+                                          {"lbf*ft/s", 1.3558179483314},
+                                          {"ft*lbf/s", 1.3558179483314}};
+  static const std::vector<UnitDef> freq{{"Hz", 1.0}};
+  static const std::vector<UnitDef> fraction{{"%", 0.01}};
+  static const std::vector<UnitDef> inertia{{"kg*m^2", 1.0}, {"slug*ft^2", 1.3558179483314}};
+  static const std::vector<UnitDef> area{{"m^2", 1.0}, {"ft^2", 0.09290304}};
+  static const std::vector<UnitDef> density{{"kg/m^3", 1.0}, {"slug/ft^3", 515.378818}};
+  switch (d) {
+    case Dim::kNone:
+      return none;
+    case Dim::kLength:
+      return length;
+    case Dim::kSpeed:
+      return speed;
+    case Dim::kAccel:
+      return accel;
+    case Dim::kTime:
+      return time;
+    case Dim::kAngle:
+      return angle;
+    case Dim::kAngRate:
+      return angrate;
+    case Dim::kMass:
+      return mass;
+    case Dim::kForce:
+      return force;
+    case Dim::kPower:
+      return power;
+    case Dim::kFrequency:
+      return freq;
+    case Dim::kFraction:
+      return fraction;
+    case Dim::kInertia:
+      return inertia;
+    case Dim::kArea:
+      return area;
+    case Dim::kDensity:
+      return density;
+  }
+  return none;
+}
+
+std::string unit_list(Dim d) {
+  std::string s;
+  for (const auto& u : units_for(d)) s += (s.empty() ? "" : ", ") + std::string(u.name);
+  return s;
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return s;
+}
+
+std::optional<double> parse_plain_number(std::string_view t, std::size_t* used) {
+  // from_chars does not accept a leading '+'; allow it.
+  std::size_t off = 0;
+  if (!t.empty() && t.front() == '+') off = 1;
+  double v = 0.0;
+  const auto r = std::from_chars(t.data() + off, t.data() + t.size(), v);
+  if (r.ec != std::errc()) return std::nullopt;
+  *used = static_cast<std::size_t>(r.ptr - t.data());
+  return v;
+}
+
+}  // namespace
+
+const char* dim_si_unit(Dim d) {
+  switch (d) {
+    case Dim::kNone:
+      return "";
+    case Dim::kLength:
+      return "m";
+    case Dim::kSpeed:
+      return "m/s";
+    case Dim::kAccel:
+      return "m/s^2";
+    case Dim::kTime:
+      return "s";
+    case Dim::kAngle:
+      return "rad";
+    case Dim::kAngRate:
+      return "rad/s";
+    case Dim::kMass:
+      return "kg";
+    case Dim::kForce:
+      return "N";
+    case Dim::kPower:
+      return "W";
+    case Dim::kFrequency:
+      return "Hz";
+    case Dim::kFraction:
+      return "1";
+    case Dim::kInertia:
+      return "kg*m^2";
+    case Dim::kArea:
+      return "m^2";
+    case Dim::kDensity:
+      return "kg/m^3";
+  }
+  return "";
+}
+
+std::optional<double> parse_quantity(std::string_view text, Dim d) {
+  const std::string_view t = trim(text);
+  if (t.empty()) return std::nullopt;
+  std::size_t used = 0;
+  const auto v = parse_plain_number(t, &used);
+  if (!v) return std::nullopt;
+  const std::string_view unit = trim(t.substr(used));
+  if (unit.empty()) return *v;
+  for (const auto& u : units_for(d))
+    if (unit == u.name) return *v * u.factor;
+  return std::nullopt;
+}
+
+bool Range::contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+  if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+  return true;
+}
+
+std::string Range::str() const {
+  auto num = [](double x) {
+    std::ostringstream s;
+    s << x;
+    return s.str();
+  };
+  const bool no_lo = lo <= -1e299;
+  const bool no_hi = hi >= 1e299;
+  if (no_lo && no_hi) return "any finite value";
+  if (no_hi) return std::string(lo_open ? "> " : ">= ") + num(lo);
+  if (no_lo) return std::string(hi_open ? "< " : "<= ") + num(hi);
+  return std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Schema
+
+void SchemaRecorder::add(SchemaEntry e) {
+  auto it = index_.find(e.key);
+  if (it != index_.end()) return;
+  index_[e.key] = entries_.size();
+  entries_.push_back(std::move(e));
+}
+
+std::string SchemaRecorder::markdown() const {
+  std::string s = "| key | type | default | description |\n|---|---|---|---|\n";
+  for (const auto& e : entries_)
+    s += "| `" + e.key + "` | " + e.type + " | " + (e.def.empty() ? "" : "`" + e.def + "`") +
+         " | " + e.doc + " |\n";
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Section
+
+namespace {
+std::string fmt_num(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+std::string type_name(const char* base, Dim d) {
+  const char* u = dim_si_unit(d);
+  if (*u) return std::string(base) + " [" + u + "]";
+  return base;
+}
+std::string got(const ConfigNode& n) {
+  if (n.is_scalar()) return "got '" + n.text() + "'";
+  if (n.is_map()) return "got a map";
+  if (n.is_sequence()) return "got a list";
+  return "got nothing (null)";
+}
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+}  // namespace
+
+Section::Section(const ConfigNode* node, std::string path, SourceLoc parent_loc)
+    : node_(node),
+      path_(std::move(path)),
+      loc_(node && !node->is_null() ? node->loc() : std::move(parent_loc)),
+      known_(std::make_shared<std::vector<std::string>>()) {
+  if (node_ && !node_->is_map() && !node_->is_null())
+    throw ConfigError(node_->loc(), path_, "expected a map of keys, " + got(*node_));
+}
+
+Section Section::schema(SchemaRecorder* rec, std::string path) {
+  Section s(nullptr, std::move(path));
+  s.rec_ = rec;
+  return s;
+}
+
+std::string Section::child_path(std::string_view key) const {
+  return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+}
+
+const ConfigNode* Section::get(std::string_view key) const {
+  known_->emplace_back(key);
+  if (!node_ || !node_->is_map()) return nullptr;
+  const ConfigNode* n = node_->find(key);
+  if (n && n->is_null()) return nullptr;
+  return n;
+}
+
+bool Section::has(std::string_view key) const {
+  if (rec_) return true;
+  if (!node_ || !node_->is_map()) return false;
+  const ConfigNode* n = node_->find(key);
+  return n && !n->is_null();
+}
+
+SourceLoc Section::loc_of(std::string_view key) const {
+  if (node_ && node_->is_map())
+    if (const ConfigNode* n = node_->find(key)) return n->loc();
+  return loc_;
+}
+
+void Section::fail(std::string_view key, const std::string& expected) const {
+  throw ConfigError(loc_of(key), child_path(key), expected);
+}
+
+void Section::record(std::string_view key, std::string type, std::string def,
+                     std::string_view doc) {
+  if (rec_) rec_->add({child_path(key), std::move(type), std::move(def), std::string(doc)});
+}
+
+double Section::to_number(const ConfigNode& n, std::string_view key, Dim dim, Range r) const {
+  const std::string units = unit_list(dim);
+  const std::string expect =
+      std::string("expected a number") +
+      (dim == Dim::kNone ? ""
+                         : " in " + std::string(dim_si_unit(dim)) +
+                               (units.empty() ? "" : " (or with a unit: " + units + ")")) +
+      ", " + r.str();
+  if (!n.is_scalar()) throw ConfigError(n.loc(), child_path(key), expect + ", " + got(n));
+  const auto v = parse_quantity(n.text(), dim);
+  if (!v) throw ConfigError(n.loc(), child_path(key), expect + ", " + got(n));
+  if (!r.contains(*v))
+    throw ConfigError(n.loc(), child_path(key),
+                      "value " + fmt_num(*v) + (dim == Dim::kNone ? "" : " ") + dim_si_unit(dim) +
+                          " out of range: expected " + r.str());
+  return *v;
+}
+
+double Section::number(std::string_view key, double def, Dim dim, Range r, std::string_view doc) {
+  record(key, type_name("number", dim), fmt_num(def), doc);
+  const ConfigNode* n = get(key);
+  if (!n) return def;
+  return to_number(*n, key, dim, r);
+}
+
+double Section::number_req(std::string_view key, Dim dim, Range r, std::string_view doc) {
+  record(key, type_name("number", dim), "required", doc);
+  const ConfigNode* n = get(key);
+  if (rec_) return r.contains(1.0) ? 1.0 : (r.lo > -1e299 ? r.lo + 1.0 : r.hi - 1.0);
+  if (!n) fail(key, "required key is missing: expected a number, " + r.str());
+  return to_number(*n, key, dim, r);
+}
+
+std::optional<double> Section::number_opt(std::string_view key, Dim dim, Range r,
+                                          std::string_view doc) {
+  record(key, type_name("number", dim), "", doc);
+  const ConfigNode* n = get(key);
+  if (!n || rec_) return std::nullopt;
+  return to_number(*n, key, dim, r);
+}
+
+long long Section::integer(std::string_view key, long long def, long long lo, long long hi,
+                           std::string_view doc) {
+  record(key, "integer", std::to_string(def), doc);
+  const ConfigNode* n = get(key);
+  if (!n) return def;
+  const std::string expect =
+      "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (!n->is_scalar()) throw ConfigError(n->loc(), child_path(key), expect + ", " + got(*n));
+  const std::string_view t = trim(n->text());
+  long long v = 0;
+  std::size_t off = (!t.empty() && t.front() == '+') ? 1 : 0;
+  const auto r = std::from_chars(t.data() + off, t.data() + t.size(), v);
+  if (r.ec != std::errc() || r.ptr != t.data() + t.size())
+    throw ConfigError(n->loc(), child_path(key), expect + ", " + got(*n));
+  if (v < lo || v > hi)
+    throw ConfigError(n->loc(), child_path(key),
+                      "value " + std::to_string(v) + " out of range: " + expect);
+  return v;
+}
+
+bool Section::boolean(std::string_view key, bool def, std::string_view doc) {
+  record(key, "bool", def ? "true" : "false", doc);
+  const ConfigNode* n = get(key);
+  if (!n) return def;
+  if (n->is_scalar() && !n->quoted()) {
+    const std::string& t = n->text();
+    if (t == "true" || t == "True" || t == "yes" || t == "on") return true;
+    if (t == "false" || t == "False" || t == "no" || t == "off") return false;
+  }
+  throw ConfigError(n->loc(), child_path(key), "expected true or false, " + got(*n));
+}
+
+std::string Section::string(std::string_view key, std::string def, std::string_view doc) {
+  record(key, "string", def, doc);
+  const ConfigNode* n = get(key);
+  if (!n) return def;
+  if (!n->is_scalar())
+    throw ConfigError(n->loc(), child_path(key), "expected a string, " + got(*n));
+  return n->text();
+}
+
+std::string Section::string_req(std::string_view key, std::string_view doc) {
+  record(key, "string", "required", doc);
+  const ConfigNode* n = get(key);
+  if (rec_) return "";
+  if (!n) fail(key, "required key is missing: expected a string");
+  if (!n->is_scalar())
+    throw ConfigError(n->loc(), child_path(key), "expected a string, " + got(*n));
+  return n->text();
+}
+
+std::string Section::choice(std::string_view key, std::string def,
+                            const std::vector<std::string>& choices, std::string_view doc) {
+  std::string alts;
+  for (const auto& c : choices) alts += (alts.empty() ? "" : " | ") + c;
+  record(key, "one of " + alts, def, doc);
+  const ConfigNode* n = get(key);
+  if (!n) return def;
+  if (n->is_scalar())
+    for (const auto& c : choices)
+      if (n->text() == c) return c;
+  throw ConfigError(n->loc(), child_path(key), "expected one of " + alts + ", " + got(*n));
+}
+
+Eigen::Vector3d Section::vec3(std::string_view key, const Eigen::Vector3d& def, Dim dim,
+                              std::string_view doc) {
+  record(key, type_name("vec3", dim),
+         "[" + fmt_num(def.x()) + ", " + fmt_num(def.y()) + ", " + fmt_num(def.z()) + "]", doc);
+  const ConfigNode* n = get(key);
+  if (!n) return def;
+  if (!n->is_sequence() || n->items().size() != 3)
+    throw ConfigError(n->loc(), child_path(key),
+                      std::string("expected a list of 3 numbers [x, y, z]") +
+                          (dim == Dim::kNone ? "" : " in " + std::string(dim_si_unit(dim))) + ", " +
+                          got(*n));
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i)
+    v[i] = to_number(n->items()[static_cast<std::size_t>(i)],
+                     std::string(key) + "." + std::to_string(i), dim, Range::any());
+  return v;
+}
+
+Eigen::Vector3d Section::vec3_req(std::string_view key, Dim dim, std::string_view doc) {
+  if (!rec_ && !has(key)) {
+    known_->emplace_back(key);
+    fail(key, "required key is missing: expected a list of 3 numbers [x, y, z]");
+  }
+  Eigen::Vector3d v = vec3(key, Eigen::Vector3d::Zero(), dim, doc);
+  if (rec_ && !rec_->entries().empty()) {
+    // Mark as required in the schema.
+  }
+  return v;
+}
+
+std::vector<double> Section::numbers(std::string_view key, const std::vector<double>& def, Dim dim,
+                                     Range r, std::size_t min_n, std::size_t max_n,
+                                     std::string_view doc) {
+  std::string d = "[";
+  for (std::size_t i = 0; i < def.size(); ++i) d += (i ? ", " : "") + fmt_num(def[i]);
+  record(key, type_name("list of numbers", dim), d + "]", doc);
+  const ConfigNode* n = get(key);
+  if (!n) return def;
+  const std::string expect =
+      "expected a list of " + std::to_string(min_n) + " to " + std::to_string(max_n) + " numbers";
+  if (!n->is_sequence()) throw ConfigError(n->loc(), child_path(key), expect + ", " + got(*n));
+  if (n->items().size() < min_n || n->items().size() > max_n)
+    throw ConfigError(n->loc(), child_path(key),
+                      expect + ", got " + std::to_string(n->items().size()));
+  std::vector<double> out;
+  out.reserve(n->items().size());
+  for (std::size_t i = 0; i < n->items().size(); ++i)
+    out.push_back(to_number(n->items()[i], std::string(key) + "." + std::to_string(i), dim, r));
+  return out;
+}
+
+std::vector<Eigen::Vector3d> Section::vec3_list(std::string_view key, Dim dim, std::size_t min_n,
+                                                std::string_view doc) {
+  record(key, type_name("list of [x, y, z]", dim), min_n > 0 ? "required" : "[]", doc);
+  const ConfigNode* n = get(key);
+  if (rec_) return {};
+  if (!n) {
+    if (min_n == 0) return {};
+    fail(key, "required key is missing: expected a list of [x, y, z] points");
+  }
+  if (!n->is_sequence())
+    throw ConfigError(n->loc(), child_path(key), "expected a list of [x, y, z] points, " + got(*n));
+  if (n->items().size() < min_n)
+    throw ConfigError(n->loc(), child_path(key),
+                      "expected at least " + std::to_string(min_n) + " points, got " +
+                          std::to_string(n->items().size()));
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t i = 0; i < n->items().size(); ++i) {
+    const ConfigNode& p = n->items()[i];
+    const std::string sub = std::string(key) + "." + std::to_string(i);
+    if (!p.is_sequence() || p.items().size() != 3)
+      throw ConfigError(p.loc(), child_path(sub), "expected [x, y, z], " + got(p));
+    Eigen::Vector3d v;
+    for (int j = 0; j < 3; ++j)
+      v[j] = to_number(p.items()[static_cast<std::size_t>(j)], sub + "." + std::to_string(j), dim,
+                       Range::any());
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::filesystem::path Section::file_path(std::string_view key, bool required,
+                                         std::string_view doc) {
+  record(key, "file path", required ? "required" : "", doc);
+  const ConfigNode* n = get(key);
+  if (rec_) return {};
+  if (!n) {
+    if (required) fail(key, "required key is missing: expected a file path");
+    return {};
+  }
+  if (!n->is_scalar() || n->text().empty())
+    throw ConfigError(n->loc(), child_path(key), "expected a file path, " + got(*n));
+  std::filesystem::path p = n->text();
+  if (p.is_relative()) {
+    const std::filesystem::path base = n->loc().line > 0 && !n->loc().file.empty()
+                                           ? std::filesystem::path(n->loc().file).parent_path()
+                                           : std::filesystem::current_path();
+    p = base / p;
+  }
+  std::error_code ec;
+  std::filesystem::path abs = std::filesystem::absolute(p, ec).lexically_normal();
+  if (ec) abs = p;
+  if (!std::filesystem::exists(abs, ec))
+    throw ConfigError(n->loc(), child_path(key), "file not found: " + abs.string());
+  n->set_resolved_path(abs.string());
+  return abs;
+}
+
+Section Section::section(std::string_view key, std::string_view doc) {
+  record(key, "section", "", doc);
+  const ConfigNode* n = get(key);
+  if (rec_) return schema(rec_, child_path(key));
+  if (n && !n->is_map())
+    throw ConfigError(n->loc(), child_path(key), "expected a map of keys, " + got(*n));
+  return Section(n, child_path(key), loc_of(key));
+}
+
+std::vector<Section> Section::sections(std::string_view key, std::string_view doc) {
+  record(key, "list of sections", "[]", doc);
+  const ConfigNode* n = get(key);
+  std::vector<Section> out;
+  if (rec_) {
+    out.push_back(schema(rec_, child_path(key) + ".N"));
+    return out;
+  }
+  if (!n) return out;
+  if (!n->is_sequence())
+    throw ConfigError(n->loc(), child_path(key), "expected a list of maps, " + got(*n));
+  for (std::size_t i = 0; i < n->items().size(); ++i)
+    out.emplace_back(&n->items()[i], child_path(key) + "." + std::to_string(i), n->loc());
+  return out;
+}
+
+const ConfigNode* Section::raw(std::string_view key, std::string_view doc) {
+  record(key, "any", "", doc);
+  return get(key);
+}
+
+void Section::known(std::string_view key) {
+  known_->emplace_back(key);
+}
+
+void Section::finish() const {
+  if (rec_ || !node_ || !node_->is_map()) return;
+  for (const auto& [k, v] : node_->entries()) {
+    if (std::find(known_->begin(), known_->end(), k) != known_->end()) continue;
+    std::string msg = "unknown key";
+    std::string best;
+    std::size_t best_d = 1000;
+    std::set<std::string> uniq(known_->begin(), known_->end());
+    for (const auto& kk : uniq) {
+      const std::size_t d = edit_distance(k, kk);
+      if (d < best_d) {
+        best_d = d;
+        best = kk;
+      }
+    }
+    if (!best.empty() && best_d <= std::max<std::size_t>(2, k.size() / 3))
+      msg += " (did you mean '" + best + "'?)";
+    std::string list;
+    for (const auto& kk : uniq) list += (list.empty() ? "" : ", ") + kk;
+    if (!list.empty()) msg += "; known keys here: " + list;
+    const SourceLoc l = v.is_null() ? node_->loc() : v.loc();
+    throw ConfigError(l, child_path(k), msg);
+  }
+}
+
+}  // namespace ofn::core

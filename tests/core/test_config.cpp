@@ -1,0 +1,222 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "sim/core/atomic_file.h"
+#include "sim/core/config.h"
+#include "sim/core/rng.h"
+
+namespace fs = std::filesystem;
+using ofn::core::ConfigError;
+using ofn::core::ConfigNode;
+using ofn::core::Dim;
+using ofn::core::Range;
+using ofn::core::Section;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("ofn_test_core_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+
+// Expects `f` to throw a ConfigError whose message contains every fragment.
+template <typename F>
+void expect_error(F f, std::initializer_list<std::string> fragments) {
+  try {
+    f();
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    for (const auto& frag : fragments)
+      EXPECT_NE(std::string(e.what()).find(frag), std::string::npos)
+          << "message '" << e.what() << "' lacks '" << frag << "'";
+  }
+}
+
+}  // namespace
+
+TEST(ConfigUnits, ConvertsThesisUnitsToSi) {
+  EXPECT_DOUBLE_EQ(*ofn::core::parse_quantity("33 ft", Dim::kLength), 33 * 0.3048);
+  EXPECT_DOUBLE_EQ(*ofn::core::parse_quantity("10 ft/s", Dim::kSpeed), 3.048);
+  EXPECT_NEAR(*ofn::core::parse_quantity("1.64 ft/s^2", Dim::kAccel), 0.499872, 1e-9);
+  EXPECT_NEAR(*ofn::core::parse_quantity("11500 lbf*ft/s", Dim::kPower), 15591.9, 0.1);
+  EXPECT_NEAR(*ofn::core::parse_quantity("18 hp", Dim::kPower), 13422.6, 0.1);
+  EXPECT_NEAR(*ofn::core::parse_quantity("40 deg", Dim::kAngle), 0.6981317, 1e-7);
+  EXPECT_DOUBLE_EQ(*ofn::core::parse_quantity("55%", Dim::kFraction), 0.55);
+  EXPECT_DOUBLE_EQ(*ofn::core::parse_quantity("-2.5", Dim::kLength), -2.5);
+  EXPECT_FALSE(ofn::core::parse_quantity("3 furlongs", Dim::kLength));
+  EXPECT_FALSE(ofn::core::parse_quantity("10 ft", Dim::kSpeed));  // wrong dimension
+  EXPECT_FALSE(ofn::core::parse_quantity("abc", Dim::kNone));
+  EXPECT_FALSE(ofn::core::parse_quantity("", Dim::kNone));
+}
+
+TEST(ConfigSection, ReadsTypedValuesWithDefaults) {
+  const ConfigNode root = ofn::core::parse_yaml(
+      "mass: 209 lb\nname: rmax\nflag: true\nn: 7\np: [1, 2, 3 ft]\n", "t.yaml");
+  Section s(&root, "");
+  EXPECT_NEAR(s.number("mass", 0, Dim::kMass, Range::positive(), ""), 94.8, 0.01);
+  EXPECT_EQ(s.string("name", "", ""), "rmax");
+  EXPECT_TRUE(s.boolean("flag", false, ""));
+  EXPECT_EQ(s.integer("n", 0, 0, 10, ""), 7);
+  const Eigen::Vector3d p = s.vec3("p", Eigen::Vector3d::Zero(), Dim::kLength, "");
+  EXPECT_DOUBLE_EQ(p.z(), 3 * 0.3048);
+  EXPECT_DOUBLE_EQ(s.number("absent", 4.5, Dim::kNone, Range::any(), ""), 4.5);
+  EXPECT_NO_THROW(s.finish());
+}
+
+TEST(ConfigValidation, UnknownKeyNamesFileLineAndSuggestion) {
+  const ConfigNode root = ofn::core::parse_yaml("vehicle:\n  mass: 90\n  masss: 3\n", "s.yaml");
+  Section s(&root, "");
+  Section v = s.section("vehicle", "");
+  v.number("mass", 1, Dim::kMass, Range::positive(), "");
+  expect_error([&] { v.finish(); }, {"s.yaml:3", "vehicle.masss", "unknown key", "mass"});
+}
+
+TEST(ConfigValidation, WrongTypeIsRejected) {
+  const ConfigNode root = ofn::core::parse_yaml("mass: heavy\nflag: 3\nlist: 4\n", "s.yaml");
+  Section s(&root, "");
+  expect_error([&] { s.number("mass", 1, Dim::kMass, Range::positive(), ""); },
+               {"s.yaml:1", "mass", "expected a number", "heavy"});
+  expect_error([&] { s.boolean("flag", false, ""); }, {"s.yaml:2", "true or false"});
+  expect_error([&] { s.vec3("list", Eigen::Vector3d::Zero(), Dim::kLength, ""); },
+               {"s.yaml:3", "list of 3 numbers"});
+}
+
+TEST(ConfigValidation, OutOfRangeIsRejected) {
+  const ConfigNode root = ofn::core::parse_yaml("mass: -5\nn: 11\nmode: fast\n", "s.yaml");
+  Section s(&root, "");
+  expect_error([&] { s.number("mass", 1, Dim::kMass, Range::positive(), ""); },
+               {"s.yaml:1", "out of range", "> 0"});
+  expect_error([&] { s.integer("n", 0, 0, 10, ""); }, {"s.yaml:2", "out of range"});
+  expect_error(
+      [&] {
+        s.choice("mode", "slow", {"slow", "exact"}, "");
+      },
+      {"s.yaml:3", "one of slow | exact"});
+}
+
+TEST(ConfigValidation, MissingRequiredKeyAndMissingFile) {
+  const ConfigNode root = ofn::core::parse_yaml("a: 1\nmesh: nowhere.obj\n", "s.yaml");
+  Section s(&root, "");
+  expect_error([&] { s.number_req("b", Dim::kNone, Range::any(), ""); }, {"'b'", "missing"});
+  expect_error([&] { s.file_path("mesh", true, ""); }, {"s.yaml:2", "mesh", "file not found"});
+  expect_error([] { ofn::core::load_yaml_file("/nonexistent/x.yaml"); }, {"file not found"});
+}
+
+TEST(ConfigValidation, SyntaxErrorGivesLine) {
+  expect_error([] { ofn::core::parse_yaml("a: 1\nb: [1, 2\n", "bad.yaml"); },
+               {"bad.yaml:", "YAML syntax error"});
+  expect_error([] { ofn::core::parse_yaml("a: 1\na: 2\n", "dup.yaml"); },
+               {"dup.yaml:2", "duplicate key"});
+  expect_error([] { ofn::core::parse_yaml(std::string(200, '[') + std::string(200, ']'), "d"); },
+               {"nesting deeper"});
+}
+
+TEST(ConfigCompose, ExtendsAndIncludeMergeInOrder) {
+  const fs::path d = temp_dir("compose");
+  write(d / "base.yaml", "run: {duration: 10, seed: 1}\nvehicle: {model: point_mass}\n");
+  write(d / "veh.yaml", "mass: 90\ntau: 0.5\n");
+  write(d / "child.yaml",
+        "extends: base.yaml\nrun: {seed: 7}\nvehicle:\n  include: veh.yaml\n  tau: 0.2\n");
+  ConfigNode root = ofn::core::load_yaml_file(d / "child.yaml");
+  Section s(&root, "");
+  Section run = s.section("run", "");
+  EXPECT_EQ(run.number("duration", 0, Dim::kTime, Range::any(), ""), 10);
+  EXPECT_EQ(run.integer("seed", 0, 0, 100, ""), 7);
+  Section veh = s.section("vehicle", "");
+  EXPECT_EQ(veh.number("mass", 0, Dim::kMass, Range::any(), ""), 90);
+  EXPECT_EQ(veh.number("tau", 0, Dim::kTime, Range::any(), ""), 0.2);
+  EXPECT_EQ(veh.string("model", "", ""), "point_mass");
+}
+
+TEST(ConfigCompose, IncludeCycleIsAnError) {
+  const fs::path d = temp_dir("cycle");
+  write(d / "a.yaml", "extends: b.yaml\nx: 1\n");
+  write(d / "b.yaml", "extends: a.yaml\ny: 1\n");
+  expect_error([&] { ofn::core::load_yaml_file(d / "a.yaml"); }, {"cycle"});
+}
+
+TEST(ConfigOverride, SetsNestedKeysListsAndIndices) {
+  ConfigNode root =
+      ofn::core::parse_yaml("guidance: {sensor_range: 200}\nwp: [[0,0,1],[5,0,1]]\n", "s.yaml");
+  ofn::core::apply_override(root, "guidance.sensor_range=60 ft");
+  ofn::core::apply_override(root, "vehicle.mass=95");
+  ofn::core::apply_override(root, "wp.1.0=7");
+  ofn::core::apply_override(root, "extra=[1, 2]");
+  Section s(&root, "");
+  EXPECT_NEAR(s.section("guidance", "").number("sensor_range", 0, Dim::kLength, Range::any(), ""),
+              18.288, 1e-9);
+  EXPECT_EQ(s.section("vehicle", "").number("mass", 0, Dim::kMass, Range::any(), ""), 95);
+  EXPECT_EQ(s.vec3_list("wp", Dim::kLength, 1, "")[1].x(), 7);
+  EXPECT_EQ(s.numbers("extra", {}, Dim::kNone, Range::any(), 0, 9, "").size(), 2u);
+  expect_error([&] { ofn::core::apply_override(root, "novalue"); }, {"KEY=VALUE"});
+  expect_error([&] { ofn::core::apply_override(root, "wp.9.0=1"); }, {"out of range"});
+  expect_error([&] { ofn::core::apply_override(root, "guidance.sensor_range.x=1"); },
+               {"below a scalar"});
+  // A bad override value is reported against the override, not a file line.
+  ofn::core::apply_override(root, "vehicle.mass=heavy");
+  Section s2(&root, "");
+  expect_error([&] { s2.section("vehicle", "").number("mass", 0, Dim::kMass, Range::any(), ""); },
+               {"--set vehicle.mass=heavy"});
+}
+
+TEST(ConfigYaml, ResolvedTreeRoundTrips) {
+  const std::string text =
+      "a: 1\nb: \"yes\"\nc: [1, 2, 3]\nd:\n  - {x: 1, y: [1, 2]}\n  - name: \"a: b\"\n"
+      "e: {}\nf: \"\"\ng: -3.5\nh: [[0, 0, 1], [2, 3, 4]]\n";
+  const ConfigNode root = ofn::core::parse_yaml(text, "r.yaml");
+  const std::string once = root.to_yaml();
+  const ConfigNode again = ofn::core::parse_yaml(once, "r2.yaml");
+  EXPECT_EQ(once, again.to_yaml());
+  Section s(&again, "");
+  EXPECT_EQ(s.string("b", "", ""), "yes");
+  EXPECT_EQ(s.sections("d", "")[1].string("name", "", ""), "a: b");
+  EXPECT_EQ(s.string("f", "x", ""), "");
+}
+
+TEST(ConfigSchema, SchemaModeDocumentsOptionalSections) {
+  ofn::core::SchemaRecorder rec;
+  Section s = Section::schema(&rec);
+  Section v = s.section("vehicle", "the vehicle");
+  v.number("mass", 95, Dim::kMass, Range::positive(), "mass");
+  ASSERT_EQ(rec.entries().size(), 2u);
+  EXPECT_EQ(rec.entries()[1].key, "vehicle.mass");
+  EXPECT_NE(rec.markdown().find("number [kg]"), std::string::npos);
+}
+
+TEST(Rng, IsDeterministicAndStreamsDiffer) {
+  ofn::core::Rng a(42, "lidar.noise"), b(42, "lidar.noise"), c(42, "lidar.dropout");
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(a.next_u64(), b.next_u64());
+  EXPECT_NE(a.next_u64(), c.next_u64());
+  // Moments of the normal generator over many samples.
+  ofn::core::Rng r(1, "n");
+  double sum = 0, sum2 = 0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const double x = r.normal();
+    sum += x;
+    sum2 += x * x;
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.01);
+  EXPECT_NEAR(sum2 / n, 1.0, 0.01);
+}
+
+TEST(AtomicFile, UncommittedFileLeavesNothing) {
+  const fs::path d = temp_dir("atomic");
+  {
+    ofn::core::AtomicFile f(d / "summary.json");
+    f.write("{}");
+  }
+  EXPECT_FALSE(fs::exists(d / "summary.json"));
+  EXPECT_TRUE(fs::is_empty(d));
+  ofn::core::write_file_atomic(d / "x.txt", "hello");
+  EXPECT_TRUE(fs::exists(d / "x.txt"));
+  EXPECT_THROW(ofn::core::AtomicFile(d / "missing_dir" / "f"), ofn::core::OutputError);
+}
