@@ -1,0 +1,138 @@
+#include "vehicle/point_mass.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace ofn::vehicle {
+
+using core::Dim;
+using core::Range;
+
+PointMassParams parse_point_mass(core::Section& s) {
+  PointMassParams p;
+  p.tau = s.vec3("tau", p.tau, Dim::kTime, "acceleration lag time constant per axis (Eq. 71)");
+  for (int i = 0; i < 3; ++i)
+    if (!(p.tau[i] > 0.0)) s.fail("tau", "expected three positive time constants");
+  p.max_speed_horizontal = s.number("max_speed_horizontal", p.max_speed_horizontal, Dim::kSpeed,
+                                    Range::positive(), "horizontal speed limit");
+  p.max_climb_rate =
+      s.number("max_climb_rate", p.max_climb_rate, Dim::kSpeed, Range::positive(), "climb limit");
+  p.max_descent_rate = s.number("max_descent_rate", p.max_descent_rate, Dim::kSpeed,
+                                Range::positive(), "descent limit (positive)");
+  p.max_accel = s.number("max_accel", p.max_accel, Dim::kAccel, Range::positive(),
+                         "limit on the norm of the commanded acceleration");
+  p.max_yaw_rate = s.number("max_yaw_rate", p.max_yaw_rate, Dim::kAngRate, Range::positive(),
+                            "heading rate limit");
+  p.kp = s.number("kp", p.kp, Dim::kNone, Range::non_negative(),
+                  "position error gain of the tracking law [1/s^2]");
+  p.kd = s.number("kd", p.kd, Dim::kNone, Range::non_negative(),
+                  "velocity error gain of the tracking law [1/s]");
+  p.radius = s.number("radius", p.radius, Dim::kLength, Range::positive(),
+                      "radius of the sphere used for collision checks");
+  return p;
+}
+
+void point_mass_propagate(const Eigen::Vector3d& tau, const Eigen::Vector3d& a_c, double h,
+                          Eigen::Vector3d& p, Eigen::Vector3d& v, Eigen::Vector3d& a) {
+  for (int i = 0; i < 3; ++i) {
+    const double T = tau[i];
+    const double e = std::exp(-h / T);
+    const double d = a[i] - a_c[i];  // decaying part of the acceleration
+    p[i] += v[i] * h + 0.5 * a_c[i] * h * h + d * T * (h - T * (1.0 - e));
+    v[i] += a_c[i] * h + d * T * (1.0 - e);
+    a[i] = a_c[i] + d * e;
+  }
+}
+
+core::StepStatus PointMassVehicle::reset(const InitialCondition& ic) {
+  state_ = core::VehicleState{};
+  state_.p_W = ic.p_W;
+  state_.v_W = ic.v_W;
+  state_.on_ground = ic.on_ground;
+  yaw_ = yaw_cmd_ = ic.yaw;
+  state_.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()));
+  a_cmd_.setZero();
+  return core::StepStatus::good();
+}
+
+core::StepStatus PointMassVehicle::control(double, const core::CommandSample& cmd,
+                                           const core::NavState& nav) {
+  if (!cmd.valid) {
+    // No command yet: hold position.
+    a_cmd_ = -params_.kd * nav.v_W;
+  } else {
+    a_cmd_ = cmd.a_W + params_.kp * (cmd.p_W - nav.p_W) + params_.kd * (cmd.v_W - nav.v_W);
+    yaw_cmd_ = cmd.yaw;
+  }
+  // Speed limits act on the speed the lag will settle to, v + tau a: the command along the
+  // velocity is capped at (v_lim - (v + tau a)) / tau, a critically damped approach to the limit.
+  const Eigen::Vector3d& tau = params_.tau;
+  const Eigen::Vector2d vh = nav.v_W.head<2>();
+  const double sh = vh.norm();
+  if (sh > 1e-9) {
+    const Eigen::Vector2d u = vh / sh;
+    const double tau_h = 0.5 * (tau.x() + tau.y());
+    const double s_pred = sh + tau_h * u.dot(nav.a_W.head<2>());
+    const double cap =
+        std::max((params_.max_speed_horizontal - s_pred) / tau_h, -params_.max_accel);
+    const double along = u.dot(a_cmd_.head<2>());
+    if (along > cap) a_cmd_.head<2>() += (cap - along) * u;
+  }
+  const double vz_pred = nav.v_W.z() + tau.z() * nav.a_W.z();
+  const double up_cap = std::max((params_.max_climb_rate - vz_pred) / tau.z(), -params_.max_accel);
+  const double down_cap =
+      std::min((-params_.max_descent_rate - vz_pred) / tau.z(), params_.max_accel);
+  a_cmd_.z() = std::clamp(a_cmd_.z(), std::min(down_cap, up_cap), up_cap);
+  // Acceleration limit on the norm.
+  const double n = a_cmd_.norm();
+  if (n > params_.max_accel) a_cmd_ *= params_.max_accel / n;
+  if (!a_cmd_.allFinite()) return core::StepStatus::fail("non-finite acceleration command");
+  return core::StepStatus::good();
+}
+
+core::StepStatus PointMassVehicle::integrate(double h) {
+  point_mass_propagate(params_.tau, a_cmd_, h, state_.p_W, state_.v_W, state_.a_W);
+
+  // Heading follows its command at a limited rate.
+  double dyaw = std::remainder(yaw_cmd_ - yaw_, 2.0 * std::numbers::pi);
+  const double max_step = params_.max_yaw_rate * h;
+  dyaw = std::clamp(dyaw, -max_step, max_step);
+  yaw_ = std::remainder(yaw_ + dyaw, 2.0 * std::numbers::pi);
+  state_.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()));
+  state_.w_B = Eigen::Vector3d(0.0, 0.0, dyaw / h);
+  if (!state_.p_W.allFinite() || !state_.v_W.allFinite() || !state_.a_W.allFinite())
+    return core::StepStatus::fail("non-finite point-mass state");
+  return core::StepStatus::good();
+}
+
+std::vector<std::string> PointMassVehicle::runtime_keys() const {
+  return {"max_speed_horizontal", "max_climb_rate", "max_descent_rate", "max_accel"};
+}
+
+bool PointMassVehicle::set_runtime(const std::string& key, double value) {
+  if (key == "max_speed_horizontal") {
+    params_.max_speed_horizontal = value;
+  } else if (key == "max_climb_rate") {
+    params_.max_climb_rate = value;
+  } else if (key == "max_descent_rate") {
+    params_.max_descent_rate = value;
+  } else if (key == "max_accel") {
+    params_.max_accel = value;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::vector<std::string> PointMassVehicle::log_columns() const {
+  return {"acmd_x_mps2", "acmd_y_mps2", "acmd_z_mps2"};
+}
+
+void PointMassVehicle::log_values(std::vector<double>& out) const {
+  out.push_back(a_cmd_.x());
+  out.push_back(a_cmd_.y());
+  out.push_back(a_cmd_.z());
+}
+
+}  // namespace ofn::vehicle
