@@ -1,0 +1,638 @@
+#include "guidance/intoptoa/horizon_problem.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <utility>
+
+namespace ofn::intoptoa {
+namespace {
+
+constexpr double kInf = 2e19;  // Ipopt treats |bound| >= 1e19 as infinite
+
+// Derivative orders (bit r = order r) and axes (bit d) a row depends on, and whether on t_f.
+struct RowDeps {
+  unsigned orders;
+  unsigned axes;
+  bool uses_t;
+};
+
+RowDeps deps_of(RowKind kind, int axis) {
+  const unsigned one = axis >= 0 ? (1u << axis) : 0u;
+  switch (kind) {
+    case RowKind::kClearance:
+      return {1u, 7u, false};
+    case RowKind::kVelocity:
+      return {2u, one, true};
+    case RowKind::kSpeedSq:
+      return {2u, 7u, true};
+    case RowKind::kAccelEllipsoid:
+      return {4u, 7u, true};
+    case RowKind::kCommandAccelEllipsoid:
+      return {12u, 7u, true};
+    case RowKind::kInitialPosition:
+      return {1u, one, false};
+    case RowKind::kInitialVelocity:
+      return {2u, one, true};
+    case RowKind::kInitialAccel:
+      return {4u, one, true};
+    case RowKind::kFinalX:
+      return {1u, 1u, false};
+    case RowKind::kFinalW:
+      return {2u, 4u, true};
+    case RowKind::kFinalAccel:
+      return {4u, one, true};
+  }
+  return {0u, 0u, false};
+}
+
+}  // namespace
+
+HorizonProblem::HorizonProblem(const HorizonParams& params)
+    : params_(params), spline_(params.spline) {
+  const HorizonParams& P = params_;
+  if (P.spline.order < 4 || P.spline.order > kMaxK) {
+    throw std::invalid_argument("horizon spline order must be in [4, 12]");
+  }
+  if (P.collocation_points < 3) throw std::invalid_argument("collocation_points must be >= 3");
+  if (!(P.u_min <= P.u_max && P.v_min <= P.v_max && P.w_min <= P.w_max && 0.0 <= P.speed_min &&
+        P.speed_min <= P.speed_max)) {
+    throw std::invalid_argument("horizon speed bounds must satisfy lower <= upper");
+  }
+  if (!(P.accel_max.minCoeff() > 0.0 && P.cost_scale.minCoeff() > 0.0 &&
+        P.lag_tau.minCoeff() >= 0.0)) {
+    throw std::invalid_argument("accel_max and cost_scale must be > 0, lag_tau >= 0");
+  }
+  if (!(P.t_f_min > 0.0 && P.t_f_min < P.t_f_max && P.height_hessian_step > 0.0)) {
+    throw std::invalid_argument("need 0 < t_f_min < t_f_max and height_hessian_step > 0");
+  }
+  p_ = spline_.num_coefficients();
+  k_ = spline_.order();
+  n_nodes_ = P.collocation_points;
+  const int N = n_nodes_, k = k_, L = 3 * k + 1;
+
+  // Nodes, trapezoidal weights on [0, 1], basis tables.
+  tau_.resize(N);
+  mu_.resize(N);
+  first_.resize(N);
+  basis_.assign(static_cast<std::size_t>(N) * 4 * k, 0.0);
+  for (int j = 0; j < N; ++j) {
+    tau_[j] = static_cast<double>(j) / (N - 1);
+    mu_[j] = (j == 0 || j == N - 1 ? 0.5 : 1.0) / (N - 1);
+    first_[j] = spline_.eval_basis(tau_[j], 3, &basis_[static_cast<std::size_t>(j) * 4 * k]);
+  }
+
+  // Rows.
+  auto add = [&](RowKind kind, int node, int axis) {
+    row_data_.push_back({kind, node, axis, 0.0, 0.0, 0, 0});
+    rows_.push_back({kind, node, axis});
+  };
+  for (int d = 0; d < 3; ++d) add(RowKind::kInitialPosition, 0, d);
+  for (int d = 0; d < 3; ++d) add(RowKind::kInitialVelocity, 0, d);
+  for (int d = 0; d < 3; ++d) add(RowKind::kInitialAccel, 0, d);
+  for (int j = 1; j < N; ++j) {
+    add(RowKind::kClearance, j, -1);
+    for (int d = 0; d < 3; ++d) add(RowKind::kVelocity, j, d);
+    add(RowKind::kSpeedSq, j, -1);
+    add(RowKind::kAccelEllipsoid, j, -1);
+    if (P.limit_command_accel) add(RowKind::kCommandAccelEllipsoid, j, -1);
+  }
+  add(RowKind::kFinalX, N - 1, 0);
+  add(RowKind::kFinalW, N - 1, 2);
+  if (P.terminal_accel_zero) {
+    for (int d = 0; d < 3; ++d) add(RowKind::kFinalAccel, N - 1, d);
+  }
+  node_rows_.assign(N, {});
+  for (std::size_t r = 0; r < row_data_.size(); ++r) {
+    node_rows_[row_data_[r].node].push_back(static_cast<int>(r));
+  }
+
+  // Jacobian: only the coefficients whose basis derivative (of the orders the row uses) is
+  // non-zero at the node, plus t_f where the row depends on it.
+  for (std::size_t r = 0; r < row_data_.size(); ++r) {
+    Row& row = row_data_[r];
+    const RowDeps dep = deps_of(row.kind, row.axis);
+    const double* B = &basis_[static_cast<std::size_t>(row.node) * 4 * k];
+    row.jac_begin = static_cast<int>(jac_cols_.size());
+    for (int d = 0; d < 3; ++d) {
+      if (!(dep.axes & (1u << d))) continue;
+      for (int i = 0; i < k; ++i) {
+        bool nz = false;
+        for (int o = 0; o < 4; ++o) {
+          if ((dep.orders & (1u << o)) && B[o * k + i] != 0.0) nz = true;
+        }
+        if (!nz) continue;
+        jac_rows_.push_back(static_cast<int>(r));
+        jac_cols_.push_back(d * p_ + first_[row.node] + i);
+        jac_local_.push_back(d * k + i);
+      }
+    }
+    if (dep.uses_t) {
+      jac_rows_.push_back(static_cast<int>(r));
+      jac_cols_.push_back(3 * p_);
+      jac_local_.push_back(3 * k);
+    }
+    row.jac_end = static_cast<int>(jac_cols_.size());
+  }
+
+  // Hessian (lower triangle): per node, pairs within one axis, x-y pairs (the height surface
+  // couples them) and every pair with t_f. No x-z or y-z coupling exists in any term.
+  auto global = [&](int j, int a) {
+    return a == 3 * k ? 3 * p_ : (a / k) * p_ + first_[j] + a % k;
+  };
+  auto allowed = [&](int a, int b) {
+    if (a == 3 * k || b == 3 * k) return true;
+    const int da = a / k, db = b / k;
+    return da == db || (da < 2 && db < 2);
+  };
+  std::map<std::pair<int, int>, int> index;
+  for (int j = 0; j < N; ++j) {
+    for (int a = 0; a < L; ++a) {
+      for (int b = 0; b <= a; ++b) {
+        if (!allowed(a, b)) continue;
+        index.emplace(std::make_pair(global(j, a), global(j, b)), 0);
+      }
+    }
+  }
+  int pos = 0;
+  for (auto& [key, v] : index) {
+    v = pos++;
+    hess_rows_.push_back(key.first);
+    hess_cols_.push_back(key.second);
+  }
+  hess_pos_.assign(static_cast<std::size_t>(N) * L * L, -1);
+  for (int j = 0; j < N; ++j) {
+    for (int a = 0; a < L; ++a) {
+      for (int b = 0; b <= a; ++b) {
+        if (!allowed(a, b)) continue;
+        hess_pos_[(static_cast<std::size_t>(j) * L + a) * L + b] =
+            index.at({global(j, a), global(j, b)});
+      }
+    }
+  }
+}
+
+void HorizonProblem::set_input(const HorizonInput& in) {
+  in_ = in;
+}
+
+double HorizonProblem::effective_w_max() const {
+  return in_.w_max >= 0.0 ? in_.w_max : params_.w_max;
+}
+
+void HorizonProblem::variable_bounds(double* lo, double* hi) const {
+  for (int i = 0; i < 3 * p_; ++i) {
+    lo[i] = -kInf;
+    hi[i] = kInf;
+  }
+  lo[3 * p_] = params_.t_f_min;
+  hi[3 * p_] = params_.t_f_max;
+}
+
+void HorizonProblem::constraint_bounds(double* lo, double* hi) const {
+  const HorizonParams& P = params_;
+  const double vlo[3] = {P.u_min, P.v_min, P.w_min};
+  const double vhi[3] = {P.u_max, P.v_max, effective_w_max()};
+  for (std::size_t r = 0; r < row_data_.size(); ++r) {
+    const Row& row = row_data_[r];
+    double l = 0.0, h = 0.0;
+    switch (row.kind) {
+      case RowKind::kClearance:
+        l = in_.map ? P.clearance : -kInf;
+        h = kInf;
+        break;
+      case RowKind::kVelocity:
+        l = vlo[row.axis];
+        h = std::max(vhi[row.axis], l);
+        break;
+      case RowKind::kSpeedSq:
+        l = P.speed_min * P.speed_min;
+        h = P.speed_max * P.speed_max;
+        break;
+      case RowKind::kAccelEllipsoid:
+      case RowKind::kCommandAccelEllipsoid:
+        l = -kInf;
+        h = 1.0;
+        break;
+      case RowKind::kInitialPosition:
+        l = h = in_.p0_G[row.axis];
+        break;
+      case RowKind::kInitialVelocity:
+        l = h = in_.v0_G[row.axis];
+        break;
+      case RowKind::kInitialAccel:
+        l = h = in_.a0_G[row.axis];
+        break;
+      case RowKind::kFinalX:
+        l = h = in_.x_final_G;
+        break;
+      case RowKind::kFinalW:
+      case RowKind::kFinalAccel:
+        l = h = 0.0;
+        break;
+    }
+    lo[r] = l;
+    hi[r] = h;
+  }
+}
+
+void HorizonProblem::jacobian_structure(int* rows, int* cols) const {
+  std::copy(jac_rows_.begin(), jac_rows_.end(), rows);
+  std::copy(jac_cols_.begin(), jac_cols_.end(), cols);
+}
+
+void HorizonProblem::hessian_structure(int* rows, int* cols) const {
+  std::copy(hess_rows_.begin(), hess_rows_.end(), rows);
+  std::copy(hess_cols_.begin(), hess_cols_.end(), cols);
+}
+
+void HorizonProblem::node_quantities(const double* x, int j, double* q) const {
+  const int k = k_;
+  const double* B = &basis_[static_cast<std::size_t>(j) * 4 * k];
+  const double T = x[3 * p_];
+  const double inv[4] = {1.0, 1.0 / T, 1.0 / (T * T), 1.0 / (T * T * T)};
+  for (int d = 0; d < 3; ++d) {
+    const double* c = x + d * p_ + first_[j];
+    for (int r = 0; r < 4; ++r) {
+      double s = 0.0;
+      for (int i = 0; i < k; ++i) s += B[r * k + i] * c[i];
+      q[r * 3 + d] = s * inv[r];
+    }
+  }
+  q[12] = T;
+}
+
+void HorizonProblem::height_guidance(double x_G, double y_G, double* h, double* gx, double* gy,
+                                     double hess[3]) const {
+  const GuidanceFrame& F = in_.frame;
+  const double c = std::cos(F.heading), s = std::sin(F.heading);
+  const Eigen::Vector3d pw = F.to_world({x_G, y_G, 0.0});
+  const HeightSample hs = in_.map->sample(pw.x(), pw.y());
+  *h = hs.h;
+  *gx = c * hs.dh_dx + s * hs.dh_dy;
+  *gy = -s * hs.dh_dx + c * hs.dh_dy;
+  if (hess == nullptr) return;
+  // World Hessian by central differences of the analytic gradient, then H_G = R^T H_W R.
+  const double e = params_.height_hessian_step;
+  const HeightSample xp = in_.map->sample(pw.x() + e, pw.y());
+  const HeightSample xm = in_.map->sample(pw.x() - e, pw.y());
+  const HeightSample yp = in_.map->sample(pw.x(), pw.y() + e);
+  const HeightSample ym = in_.map->sample(pw.x(), pw.y() - e);
+  const double hxx = (xp.dh_dx - xm.dh_dx) / (2 * e);
+  const double hyy = (yp.dh_dy - ym.dh_dy) / (2 * e);
+  const double hxy = 0.5 * ((xp.dh_dy - xm.dh_dy) + (yp.dh_dx - ym.dh_dx)) / (2 * e);
+  // R = [c -s; s c] maps G to W.
+  hess[0] = c * c * hxx + 2 * c * s * hxy + s * s * hyy;
+  hess[1] = -c * s * hxx + (c * c - s * s) * hxy + c * s * hyy;
+  hess[2] = s * s * hxx - 2 * c * s * hxy + c * c * hyy;
+}
+
+double HorizonProblem::row_value(const Row& r, const double* q, double* gq) const {
+  std::fill(gq, gq + kQ, 0.0);
+  const Eigen::Vector3d& m = params_.accel_max;
+  switch (r.kind) {
+    case RowKind::kClearance: {
+      if (in_.map == nullptr) {
+        gq[2] = 1.0;
+        return q[2];
+      }
+      double h, hx, hy;
+      height_guidance(q[0], q[1], &h, &hx, &hy, nullptr);
+      gq[0] = -hx;
+      gq[1] = -hy;
+      gq[2] = 1.0;
+      return q[2] - h;
+    }
+    case RowKind::kVelocity:
+    case RowKind::kInitialVelocity:
+    case RowKind::kFinalW:
+      gq[3 + r.axis] = 1.0;
+      return q[3 + r.axis];
+    case RowKind::kSpeedSq: {
+      double s = 0.0;
+      for (int d = 0; d < 3; ++d) {
+        gq[3 + d] = 2.0 * q[3 + d];
+        s += q[3 + d] * q[3 + d];
+      }
+      return s;
+    }
+    case RowKind::kAccelEllipsoid: {
+      double s = 0.0;
+      for (int d = 0; d < 3; ++d) {
+        const double w = 1.0 / (m[d] * m[d]);
+        gq[6 + d] = 2.0 * q[6 + d] * w;
+        s += q[6 + d] * q[6 + d] * w;
+      }
+      return s;
+    }
+    case RowKind::kCommandAccelEllipsoid: {
+      double s = 0.0;
+      for (int d = 0; d < 3; ++d) {
+        const double w = 1.0 / (m[d] * m[d]);
+        const double tau = params_.lag_tau[d];
+        const double ac = q[6 + d] + tau * q[9 + d];
+        gq[6 + d] = 2.0 * ac * w;
+        gq[9 + d] = 2.0 * tau * ac * w;
+        s += ac * ac * w;
+      }
+      return s;
+    }
+    case RowKind::kInitialPosition:
+    case RowKind::kFinalX:
+      gq[r.axis] = 1.0;
+      return q[r.axis];
+    case RowKind::kInitialAccel:
+    case RowKind::kFinalAccel:
+      gq[6 + r.axis] = 1.0;
+      return q[6 + r.axis];
+  }
+  return 0.0;
+}
+
+void HorizonProblem::add_row_hessian(const Row& r, const double* q, double weight,
+                                     double* G) const {
+  const Eigen::Vector3d& m = params_.accel_max;
+  switch (r.kind) {
+    case RowKind::kClearance: {
+      if (in_.map == nullptr) return;
+      double h, hx, hy, H[3];
+      height_guidance(q[0], q[1], &h, &hx, &hy, H);
+      G[0 * kQ + 0] -= weight * H[0];
+      G[0 * kQ + 1] -= weight * H[1];
+      G[1 * kQ + 0] -= weight * H[1];
+      G[1 * kQ + 1] -= weight * H[2];
+      return;
+    }
+    case RowKind::kSpeedSq:
+      for (int d = 0; d < 3; ++d) G[(3 + d) * kQ + 3 + d] += 2.0 * weight;
+      return;
+    case RowKind::kAccelEllipsoid:
+      for (int d = 0; d < 3; ++d) G[(6 + d) * kQ + 6 + d] += 2.0 * weight / (m[d] * m[d]);
+      return;
+    case RowKind::kCommandAccelEllipsoid:
+      for (int d = 0; d < 3; ++d) {
+        const double w = 2.0 * weight / (m[d] * m[d]);
+        const double tau = params_.lag_tau[d];
+        G[(6 + d) * kQ + 6 + d] += w;
+        G[(6 + d) * kQ + 9 + d] += w * tau;
+        G[(9 + d) * kQ + 6 + d] += w * tau;
+        G[(9 + d) * kQ + 9 + d] += w * tau * tau;
+      }
+      return;
+    default:
+      return;  // linear in q
+  }
+}
+
+double HorizonProblem::node_cost(int j, const double* q, double* gq, double* G) const {
+  if (gq) std::fill(gq, gq + kQ, 0.0);
+  if (params_.cost != CostKind::kTracking) return 0.0;
+  const double mu = mu_[j], tau = tau_[j], T = q[12];
+  double L = 0.0, dL = 0.0, ddL = 0.0;
+  double e[3], w[3];
+  for (int d = 0; d < 3; ++d) {
+    const double R = params_.cost_scale[d];
+    w[d] = 1.0 / (R * R);
+    const double vt = in_.target_velocity_G[d] * tau;  // d(target)/dT
+    e[d] = q[d] - (in_.target_G[d] + vt * T);
+    L += e[d] * e[d] * w[d];
+    dL += -2.0 * e[d] * vt * w[d];
+    ddL += 2.0 * vt * vt * w[d];
+  }
+  if (gq) {
+    for (int d = 0; d < 3; ++d) gq[d] = 2.0 * mu * T * e[d] * w[d];
+    gq[12] = mu * L + mu * T * dL;
+  }
+  if (G) {
+    for (int d = 0; d < 3; ++d) {
+      const double vt = in_.target_velocity_G[d] * tau;
+      G[d * kQ + d] += 2.0 * mu * T * w[d];
+      const double c = 2.0 * mu * w[d] * (e[d] - T * vt);
+      G[d * kQ + 12] += c;
+      G[12 * kQ + d] += c;
+    }
+    G[12 * kQ + 12] += 2.0 * mu * dL + mu * T * ddL;
+  }
+  return mu * T * L;
+}
+
+void HorizonProblem::chain_gradient(int j, const double* q, const double* gq, double* gy) const {
+  const int k = k_;
+  const double* B = &basis_[static_cast<std::size_t>(j) * 4 * k];
+  const double T = q[12];
+  const double inv[4] = {1.0, 1.0 / T, 1.0 / (T * T), 1.0 / (T * T * T)};
+  double gT = gq[12];
+  for (int d = 0; d < 3; ++d) {
+    double gphi[4];
+    for (int r = 0; r < 4; ++r) {
+      gphi[r] = gq[r * 3 + d] * inv[r];
+      gT -= r * gq[r * 3 + d] * q[r * 3 + d] / T;
+    }
+    for (int i = 0; i < k; ++i) {
+      double s = 0.0;
+      for (int r = 0; r < 4; ++r) s += B[r * k + i] * gphi[r];
+      gy[d * k + i] = s;
+    }
+  }
+  gy[3 * k] = gT;
+}
+
+bool HorizonProblem::eval_f(const double* x, double* f) const {
+  if (params_.cost == CostKind::kTime) {
+    *f = x[3 * p_];
+    return std::isfinite(*f);
+  }
+  double q[kQ], sum = 0.0;
+  for (int j = 0; j < n_nodes_; ++j) {
+    node_quantities(x, j, q);
+    sum += node_cost(j, q, nullptr, nullptr);
+  }
+  *f = sum;
+  return std::isfinite(sum);
+}
+
+bool HorizonProblem::eval_grad_f(const double* x, double* grad) const {
+  const int n = num_variables();
+  std::fill(grad, grad + n, 0.0);
+  if (params_.cost == CostKind::kTime) {
+    grad[3 * p_] = 1.0;
+    return true;
+  }
+  double q[kQ], gq[kQ], gy[3 * kMaxK + 1];
+  const int k = k_;
+  for (int j = 0; j < n_nodes_; ++j) {
+    node_quantities(x, j, q);
+    node_cost(j, q, gq, nullptr);
+    chain_gradient(j, q, gq, gy);
+    for (int d = 0; d < 3; ++d) {
+      for (int i = 0; i < k; ++i) grad[d * p_ + first_[j] + i] += gy[d * k + i];
+    }
+    grad[3 * p_] += gy[3 * k];
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(grad[i])) return false;
+  }
+  return true;
+}
+
+bool HorizonProblem::eval_g(const double* x, double* g) const {
+  double q[kQ], gq[kQ];
+  for (int j = 0; j < n_nodes_; ++j) {
+    node_quantities(x, j, q);
+    for (int r : node_rows_[j]) {
+      g[r] = row_value(row_data_[r], q, gq);
+      if (!std::isfinite(g[r])) return false;
+    }
+  }
+  return true;
+}
+
+bool HorizonProblem::eval_jac_g(const double* x, double* values) const {
+  double q[kQ], gq[kQ], gy[3 * kMaxK + 1];
+  for (int j = 0; j < n_nodes_; ++j) {
+    node_quantities(x, j, q);
+    for (int r : node_rows_[j]) {
+      const Row& row = row_data_[r];
+      row_value(row, q, gq);
+      chain_gradient(j, q, gq, gy);
+      for (int e = row.jac_begin; e < row.jac_end; ++e) {
+        values[e] = gy[jac_local_[e]];
+        if (!std::isfinite(values[e])) return false;
+      }
+    }
+  }
+  return true;
+}
+
+bool HorizonProblem::eval_h(const double* x, double obj_factor, const double* lambda,
+                            double* values) const {
+  const int nnz = hessian_nnz();
+  std::fill(values, values + nnz, 0.0);
+  const int k = k_, L = 3 * k + 1;
+  double q[kQ], gq[kQ], gacc[kQ], G[kQ * kQ], Hphi[kQ * kQ], J[kQ * kQ], tmp[kQ * kQ];
+  double AH[(3 * kMaxK + 1) * kQ];
+  for (int j = 0; j < n_nodes_; ++j) {
+    node_quantities(x, j, q);
+    std::fill(G, G + kQ * kQ, 0.0);
+    std::fill(gacc, gacc + kQ, 0.0);
+    // Weighted q-space gradient and Hessian of the cost and the rows at this node.
+    if (params_.cost == CostKind::kTracking && obj_factor != 0.0) {
+      double Gc[kQ * kQ] = {};
+      node_cost(j, q, gq, Gc);
+      for (int a = 0; a < kQ; ++a) gacc[a] += obj_factor * gq[a];
+      for (int a = 0; a < kQ * kQ; ++a) G[a] += obj_factor * Gc[a];
+    }
+    for (int r : node_rows_[j]) {
+      const Row& row = row_data_[r];
+      if (lambda[r] == 0.0) continue;
+      row_value(row, q, gq);
+      for (int a = 0; a < kQ; ++a) gacc[a] += lambda[r] * gq[a];
+      add_row_hessian(row, q, lambda[r], G);
+    }
+    // Chain to phi = (D_{r,d}, T): q_{r,d} = D_{r,d} T^-r.
+    const double T = q[12];
+    std::fill(J, J + kQ * kQ, 0.0);
+    for (int r = 0; r < 4; ++r) {
+      for (int d = 0; d < 3; ++d) {
+        const int a = r * 3 + d;
+        J[a * kQ + a] = std::pow(T, -r);
+        J[a * kQ + 12] = -r * q[a] / T;
+      }
+    }
+    J[12 * kQ + 12] = 1.0;
+    // Hphi = J^T G J
+    for (int a = 0; a < kQ; ++a) {
+      for (int b = 0; b < kQ; ++b) {
+        double s = 0.0;
+        for (int c = 0; c < kQ; ++c) s += G[a * kQ + c] * J[c * kQ + b];
+        tmp[a * kQ + b] = s;
+      }
+    }
+    for (int a = 0; a < kQ; ++a) {
+      for (int b = 0; b < kQ; ++b) {
+        double s = 0.0;
+        for (int c = 0; c < kQ; ++c) s += J[c * kQ + a] * tmp[c * kQ + b];
+        Hphi[a * kQ + b] = s;
+      }
+    }
+    // + sum_i g_i d2 q_i / dphi2: q = D T^-r has d2/dDdT = -r T^(-r-1), d2/dT2 = r(r+1) q / T^2.
+    for (int r = 1; r < 4; ++r) {
+      for (int d = 0; d < 3; ++d) {
+        const int a = r * 3 + d;
+        const double cross = -r * std::pow(T, -r - 1) * gacc[a];
+        Hphi[a * kQ + 12] += cross;
+        Hphi[12 * kQ + a] += cross;
+        Hphi[12 * kQ + 12] += r * (r + 1) * q[a] / (T * T) * gacc[a];
+      }
+    }
+    // Local Hessian H_y = A^T Hphi A with A[(r,d), (d,i)] = B_r,i and A[T, T] = 1.
+    const double* B = &basis_[static_cast<std::size_t>(j) * 4 * k];
+    auto a_row = [&](int y, int phi) -> double {  // A[phi, y]
+      if (y == 3 * k) return phi == 12 ? 1.0 : 0.0;
+      if (phi == 12) return 0.0;
+      const int d = y / k, i = y % k, r = phi / 3, dd = phi % 3;
+      return dd == d ? B[r * k + i] : 0.0;
+    };
+    for (int y = 0; y < L; ++y) {
+      for (int b = 0; b < kQ; ++b) {
+        double s = 0.0;
+        for (int phi = 0; phi < kQ; ++phi) {
+          const double av = a_row(y, phi);
+          if (av != 0.0) s += av * Hphi[phi * kQ + b];
+        }
+        AH[y * kQ + b] = s;
+      }
+    }
+    const int* posj = &hess_pos_[static_cast<std::size_t>(j) * L * L];
+    for (int ya = 0; ya < L; ++ya) {
+      for (int yb = 0; yb <= ya; ++yb) {
+        const int pos = posj[ya * L + yb];
+        if (pos < 0) continue;
+        double s = 0.0;
+        for (int phi = 0; phi < kQ; ++phi) {
+          const double av = a_row(yb, phi);
+          if (av != 0.0) s += AH[ya * kQ + phi] * av;
+        }
+        values[pos] += s;
+      }
+    }
+  }
+  for (int i = 0; i < nnz; ++i) {
+    if (!std::isfinite(values[i])) return false;
+  }
+  return true;
+}
+
+std::vector<double> HorizonProblem::straight_guess() const {
+  const double cruise = std::max(1.0, std::min(params_.u_max, params_.speed_max));
+  const double dist = std::abs(in_.x_final_G - in_.p0_G.x());
+  const double T = std::clamp(dist / cruise, params_.t_f_min, params_.t_f_max);
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> p;
+  const Eigen::Vector3d end(in_.x_final_G, in_.p0_G.y(), in_.p0_G.z());
+  for (int j = 0; j <= 4 * p_; ++j) {
+    const double s = static_cast<double>(j) / (4 * p_);
+    t.push_back(s * T);
+    p.push_back(in_.p0_G + s * (end - in_.p0_G));
+  }
+  return guess_from_samples(t, p);
+}
+
+std::vector<double> HorizonProblem::guess_from_samples(
+    const std::vector<double>& t, const std::vector<Eigen::Vector3d>& p_G) const {
+  std::vector<double> x(num_variables(), 0.0);
+  const double T =
+      std::clamp(t.empty() ? params_.t_f_min : t.back(), params_.t_f_min, params_.t_f_max);
+  std::vector<double> s(t.size()), y(t.size());
+  for (std::size_t j = 0; j < t.size(); ++j) s[j] = std::clamp(t[j] / T, 0.0, 1.0);
+  for (int d = 0; d < 3; ++d) {
+    for (std::size_t j = 0; j < t.size(); ++j) y[j] = p_G[j][d];
+    const std::vector<double> c = fit_bspline(spline_, s, y, 1e-9);
+    std::copy(c.begin(), c.end(), x.begin() + d * p_);
+  }
+  x[3 * p_] = T;
+  return x;
+}
+
+}  // namespace ofn::intoptoa

@@ -1,0 +1,188 @@
+// The receding-horizon trajectory problem of INTOPTOA (thesis §5.2, Eq. 84–87, with the planning
+// model Eq. 69–71), transcribed as in NTG (§2.2, Eq. 61–66): the flat outputs x, y, z (guidance
+// frame, metres) are B-splines over normalised time tau in [0, 1]; t = tau * t_f with free t_f.
+//
+// Variables: [c_x (p), c_y (p), c_z (p), t_f], p = B-spline coefficients per output.
+// Collocation: N uniform nodes tau_j = j / (N - 1), j = 0..N-1 (both ends included).
+// Cost ("tracking", Eq. 84): t_f * sum_j mu_j sum_d ((p_d(t_j) - p_T,d(t_j)) / R_d)^2 with
+//   trapezoidal weights mu_j (sum 1) and a target p_T(t) = p_T0 + v_T t (may move).
+// Cost ("time", Eq. 68): t_f.
+// Path constraints at nodes 1..N-1 (node 0 is the fixed current state):
+//   clearance   z - h(x_W, y_W) >= clearance        (Eq. 85 on the height surface)
+//   velocity    u in [u_min, u_max], v in [v_min, v_max], w in [w_min, w_max]    (Eq. 86)
+//   speed       u^2 + v^2 + w^2 in [V_min^2, V_max^2]                              (Eq. 86)
+//   ellipsoid   sum_d (a_d / a_max,d)^2 <= 1                                        (Eq. 75/86)
+//   optionally  the same ellipsoid on the commanded acceleration a_c = a + tau_lag * da/dt (Eq. 71)
+// Initial conditions at node 0: p, v, a equal to the current state (9 equalities).
+// Terminal conditions at node N-1 (Eq. 87): x = x_f, w = 0, and a = 0 if selected.
+//
+// Derivatives are analytic; the height map's second derivatives (for the exact Hessian) are
+// central differences of its analytic gradient with step `height_hessian_step`.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "guidance/intoptoa/bspline.h"
+#include "guidance/intoptoa/guidance_frame.h"
+#include "guidance/intoptoa/height_map.h"
+#include "guidance/intoptoa/nlp.h"
+
+namespace ofn::core {
+class Section;
+}
+
+namespace ofn::intoptoa {
+
+/// Which cost the horizon problem minimises.
+enum class CostKind {
+  kTracking,  ///< Eq. 84: integrated weighted squared distance to the target
+  kTime,      ///< Eq. 68: the final time
+};
+
+/// Constant parameters of the horizon problem (SI units, guidance frame).
+struct HorizonParams {
+  BSplineSpec spline{6, 4, 5};  ///< thesis: k = 6, s = 4, l = 5 -> 14 coefficients
+  int collocation_points = 30;  ///< N (>= 3)
+  CostKind cost = CostKind::kTracking;
+  Eigen::Vector3d cost_scale{30.0, 10.0, 10.0};  ///< R_x, R_y, R_z of Eq. 84 [m]
+  double clearance = 6.0;                        ///< R_s above the height surface [m]
+  double u_min = 0.0, u_max = 10.0;              ///< longitudinal speed bounds [m/s]
+  double v_min = -5.0, v_max = 5.0;              ///< lateral speed bounds [m/s]
+  double w_min = -2.0, w_max = 3.0;              ///< vertical speed bounds (up +) [m/s]
+  double speed_min = 0.0, speed_max = 12.0;      ///< total speed bounds [m/s]
+  Eigen::Vector3d accel_max{2.0, 2.0, 1.5};      ///< semi-axes of the ellipsoid [m/s^2]
+  Eigen::Vector3d lag_tau{0.3, 0.3, 0.3};        ///< first-order lag tau_x,y,z of Eq. 71 [s]
+  bool limit_command_accel = false;       ///< also bound a_c = a + tau da/dt by the ellipsoid
+  bool terminal_accel_zero = false;       ///< Eq. 87: a(t_f) = 0 (true) or free (false)
+  double t_f_min = 0.5, t_f_max = 120.0;  ///< bounds on the final time [s]
+  double height_hessian_step = 0.1;       ///< step of the height map's 2nd differences [m]
+};
+
+/// Reads HorizonParams from a section (keys documented in docs/intoptoa.md); `finish()` is left
+/// to the caller. Throws core::ConfigError on bad values.
+HorizonParams parse_horizon_params(core::Section& s);
+
+/// The per-solve inputs: everything that changes from one receding-horizon step to the next.
+struct HorizonInput {
+  GuidanceFrame frame;                                 ///< guidance frame of the current leg
+  Eigen::Vector3d p0_G = Eigen::Vector3d::Zero();      ///< current position [m]
+  Eigen::Vector3d v0_G = Eigen::Vector3d::Zero();      ///< current velocity [m/s]
+  Eigen::Vector3d a0_G = Eigen::Vector3d::Zero();      ///< current acceleration [m/s^2]
+  Eigen::Vector3d target_G = Eigen::Vector3d::Zero();  ///< target at t = 0 [m]
+  Eigen::Vector3d target_velocity_G = Eigen::Vector3d::Zero();  ///< target velocity [m/s]
+  double x_final_G = 100.0;        ///< terminal longitudinal position (Eq. 87) [m]
+  double w_max = -1.0;             ///< climb-rate limit for this solve [m/s]; < 0: params' w_max
+  const HeightMap* map = nullptr;  ///< obstacle surface; nullptr: no clearance constraint
+};
+
+/// What a constraint row expresses (for diagnostics and tests).
+enum class RowKind {
+  kClearance,
+  kVelocity,  ///< axis = component
+  kSpeedSq,
+  kAccelEllipsoid,
+  kCommandAccelEllipsoid,
+  kInitialPosition,  ///< axis = component
+  kInitialVelocity,
+  kInitialAccel,
+  kFinalX,
+  kFinalW,
+  kFinalAccel,
+};
+
+/// Diagnostic description of one constraint row.
+struct RowInfo {
+  RowKind kind;
+  int node;  ///< collocation node index
+  int axis;  ///< 0, 1, 2 or -1
+};
+
+/// The horizon NLP. Construction builds the collocation tables and the sparsity once;
+/// `set_input` changes the per-solve data without allocating. Evaluations do not allocate.
+class HorizonProblem final : public SparseNlp {
+ public:
+  /// Throws std::invalid_argument if the params are inconsistent (load time).
+  explicit HorizonProblem(const HorizonParams& params);
+
+  void set_input(const HorizonInput& in);
+  const HorizonInput& input() const { return in_; }
+  const HorizonParams& params() const { return params_; }
+  const BSpline& spline() const { return spline_; }
+  int num_coefficients() const { return p_; }
+  int num_nodes() const { return n_nodes_; }
+  /// Normalised time of node j.
+  double node_tau(int j) const { return tau_[j]; }
+  /// Index of t_f in the variable vector.
+  int tf_index() const { return 3 * p_; }
+  const std::vector<RowInfo>& rows() const { return rows_; }
+  /// The climb-rate bound in force (input's w_max if >= 0, else the params').
+  double effective_w_max() const;
+
+  /// A straight, level initial guess: from p0 to (x_final, y0, z0) at the cruise speed
+  /// min(u_max, speed_max) (at least 1 m/s).
+  std::vector<double> straight_guess() const;
+  /// An initial guess fitted to samples of a path: times t_j >= 0 from now [s] (increasing,
+  /// last = the guessed t_f) and positions in the guidance frame.
+  std::vector<double> guess_from_samples(const std::vector<double>& t,
+                                         const std::vector<Eigen::Vector3d>& p_G) const;
+
+  // SparseNlp
+  int num_variables() const override { return 3 * p_ + 1; }
+  int num_constraints() const override { return static_cast<int>(rows_.size()); }
+  int jacobian_nnz() const override { return static_cast<int>(jac_cols_.size()); }
+  int hessian_nnz() const override { return static_cast<int>(hess_rows_.size()); }
+  void variable_bounds(double* lo, double* hi) const override;
+  void constraint_bounds(double* lo, double* hi) const override;
+  void jacobian_structure(int* rows, int* cols) const override;
+  void hessian_structure(int* rows, int* cols) const override;
+  bool eval_f(const double* x, double* f) const override;
+  bool eval_grad_f(const double* x, double* grad) const override;
+  bool eval_g(const double* x, double* g) const override;
+  bool eval_jac_g(const double* x, double* values) const override;
+  bool eval_h(const double* x, double obj_factor, const double* lambda,
+              double* values) const override;
+
+ private:
+  static constexpr int kMaxK = 12;
+  static constexpr int kQ = 13;  // q = p(3), v(3), a(3), j(3), T
+  struct Row {
+    RowKind kind;
+    int node;
+    int axis;
+    double lo, hi;
+    int jac_begin, jac_end;  // range in jac_cols_
+  };
+  struct NodeQ {  // physical quantities at a node
+    double q[kQ];
+  };
+  void node_quantities(const double* x, int j, double* q) const;
+  /// Value and q-gradient of one row.
+  double row_value(const Row& r, const double* q, double* gq) const;
+  /// Adds weight * q-Hessian of a row into Gqq (13 x 13, row-major).
+  void add_row_hessian(const Row& r, const double* q, double weight, double* Gqq) const;
+  /// Cost contribution of node j: value, q-gradient, q-Hessian (if non-null).
+  double node_cost(int j, const double* q, double* gq, double* Gqq) const;
+  /// Chains a q-gradient to the node's local variables: out[d * k + i] and out[3k] (T).
+  void chain_gradient(int j, const double* q, const double* gq, double* gy) const;
+  void height_guidance(double x_G, double y_G, double* h, double* gx, double* gy,
+                       double hess[3]) const;
+
+  HorizonParams params_;
+  BSpline spline_;
+  int p_ = 0, k_ = 0, n_nodes_ = 0;
+  HorizonInput in_;
+  std::vector<double> tau_, mu_;
+  std::vector<int> first_;     // first active coefficient per node
+  std::vector<double> basis_;  // per node: 4 x k values (derivatives 0..3 in tau)
+  std::vector<Row> row_data_;
+  std::vector<RowInfo> rows_;
+  std::vector<int> jac_rows_, jac_cols_;
+  std::vector<int> jac_local_;  // local index (d * k + i or 3k) per Jacobian entry
+  std::vector<int> hess_rows_, hess_cols_;
+  std::vector<int> hess_pos_;  // per node (3k+1)^2 positions into the values (-1: none)
+  std::vector<std::vector<int>> node_rows_;  // rows attached to each node
+};
+
+}  // namespace ofn::intoptoa

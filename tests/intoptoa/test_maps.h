@@ -1,0 +1,36 @@
+// Analytic height maps for the intoptoa tests.
+#pragma once
+
+#include <cmath>
+
+#include "guidance/intoptoa/height_map.h"
+
+namespace ofn::intoptoa::testing {
+
+/// h = height * exp(-((x - xc)^2 / (2 sx^2) + (y - yc)^2 / (2 sy^2))): a smooth bump (a
+/// "wall" when sy is large), world frame.
+class BumpMap final : public HeightMap {
+ public:
+  BumpMap(double height, double xc, double yc, double sx, double sy)
+      : height_(height), xc_(xc), yc_(yc), sx_(sx), sy_(sy) {}
+  HeightSample sample(double x, double y) const override {
+    const double dx = x - xc_, dy = y - yc_;
+    const double h = height_ * std::exp(-(dx * dx / (2 * sx_ * sx_) + dy * dy / (2 * sy_ * sy_)));
+    return {h, -h * dx / (sx_ * sx_), -h * dy / (sy_ * sy_)};
+  }
+
+ private:
+  double height_, xc_, yc_, sx_, sy_;
+};
+
+/// h = const.
+class FlatMap final : public HeightMap {
+ public:
+  explicit FlatMap(double h) : h_(h) {}
+  HeightSample sample(double, double) const override { return {h_, 0.0, 0.0}; }
+
+ private:
+  double h_;
+};
+
+}  // namespace ofn::intoptoa::testing
