@@ -1,0 +1,158 @@
+#include "sim/render/camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace ofn::render {
+
+Eigen::Matrix4d Camera::view() const {
+  Eigen::Vector3d f = (target - eye);
+  if (f.norm() < 1e-9) f = -Eigen::Vector3d::UnitZ();
+  f.normalize();
+  Eigen::Vector3d u = up.normalized();
+  if (std::abs(f.dot(u)) > 0.999)
+    u = std::abs(f.z()) > 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d s = f.cross(u).normalized();
+  const Eigen::Vector3d t = s.cross(f);
+  Eigen::Matrix4d v = Eigen::Matrix4d::Identity();
+  v.block<1, 3>(0, 0) = s.transpose();
+  v.block<1, 3>(1, 0) = t.transpose();
+  v.block<1, 3>(2, 0) = -f.transpose();
+  v(0, 3) = -s.dot(eye);
+  v(1, 3) = -t.dot(eye);
+  v(2, 3) = f.dot(eye);
+  return v;
+}
+
+Eigen::Matrix4d Camera::projection(double aspect) const {
+  Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
+  const double n = near_m, f = far_m;
+  if (orthographic) {
+    const double h = ortho_half_height, w = h * aspect;
+    p(0, 0) = 1.0 / w;
+    p(1, 1) = 1.0 / h;
+    p(2, 2) = -2.0 / (f - n);
+    p(2, 3) = -(f + n) / (f - n);
+    p(3, 3) = 1.0;
+  } else {
+    const double t = 1.0 / std::tan(0.5 * fov_y_deg * std::numbers::pi / 180.0);
+    p(0, 0) = t / aspect;
+    p(1, 1) = t;
+    p(2, 2) = -(f + n) / (f - n);
+    p(2, 3) = -2.0 * f * n / (f - n);
+    p(3, 2) = -1.0;
+  }
+  return p;
+}
+
+std::optional<Eigen::Vector2d> Camera::project(const Eigen::Vector3d& p_W, int width,
+                                               int height) const {
+  const Eigen::Vector4d c = projection(double(width) / double(height)) * view() *
+                            Eigen::Vector4d(p_W.x(), p_W.y(), p_W.z(), 1.0);
+  if (c.w() <= 0.0) return std::nullopt;
+  const Eigen::Vector3d ndc = c.head<3>() / c.w();
+  if (ndc.z() < -1.0 || ndc.z() > 1.0) return std::nullopt;
+  return Eigen::Vector2d((ndc.x() + 1.0) * 0.5 * width, (1.0 - ndc.y()) * 0.5 * height);
+}
+
+std::optional<View> parse_view(std::string_view name) {
+  if (name == "iso") return View::kIso;
+  if (name == "top") return View::kTop;
+  if (name == "side") return View::kSide;
+  if (name == "chase") return View::kChase;
+  if (name == "follow") return View::kFollow;
+  return std::nullopt;
+}
+
+const char* view_name(View v) {
+  switch (v) {
+    case View::kIso:
+      return "iso";
+    case View::kTop:
+      return "top";
+    case View::kSide:
+      return "side";
+    case View::kChase:
+      return "chase";
+    case View::kFollow:
+      return "follow";
+  }
+  return "?";
+}
+
+Camera fit_camera(View view, const Bounds& bounds_in, double aspect, const VehicleView& vehicle) {
+  Bounds b = bounds_in;
+  if (!b.valid()) {
+    b.extend(vehicle.p_W - Eigen::Vector3d::Constant(10.0));
+    b.extend(vehicle.p_W + Eigen::Vector3d::Constant(10.0));
+  }
+  const Eigen::Vector3d c = b.center();
+  const Eigen::Vector3d size = b.size().cwiseMax(Eigen::Vector3d::Constant(1.0));
+  const double radius = 0.5 * size.norm();
+  aspect = std::max(aspect, 1e-3);
+  Camera cam;
+  switch (view) {
+    case View::kIso: {
+      // Perspective from the south-west, 30 deg above the horizon; distance so that the bounding
+      // sphere fits the narrower field of view, with 8 % margin.
+      const double el = 30.0 * std::numbers::pi / 180.0;
+      const Eigen::Vector3d dir(-std::cos(el) * std::sqrt(0.5), -std::cos(el) * std::sqrt(0.5),
+                                std::sin(el));
+      cam.fov_y_deg = 40.0;
+      const double half_v = 0.5 * cam.fov_y_deg * std::numbers::pi / 180.0;
+      const double half_h = std::atan(std::tan(half_v) * aspect);
+      const double dist = 1.08 * radius / std::sin(std::min(half_v, half_h));
+      cam.target = c;
+      cam.eye = c + dir * dist;
+      cam.near_m = std::max(0.1, dist - 1.5 * radius);
+      cam.far_m = dist + 1.5 * radius;
+      break;
+    }
+    case View::kTop: {
+      cam.orthographic = true;
+      cam.target = c;
+      cam.eye = Eigen::Vector3d(c.x(), c.y(), b.hi.z() + size.z() + 10.0);
+      cam.up = Eigen::Vector3d::UnitY();
+      cam.ortho_half_height = 0.54 * std::max(size.y(), size.x() / aspect);
+      cam.near_m = 1.0;
+      cam.far_m = (cam.eye.z() - b.lo.z()) + 10.0;
+      break;
+    }
+    case View::kSide: {
+      cam.orthographic = true;
+      cam.target = c;
+      cam.eye = Eigen::Vector3d(c.x(), b.lo.y() - size.y() - 10.0, c.z());
+      cam.up = Eigen::Vector3d::UnitZ();
+      cam.ortho_half_height = 0.54 * std::max(size.z(), size.x() / aspect);
+      cam.near_m = 1.0;
+      cam.far_m = (b.hi.y() - cam.eye.y()) + 10.0;
+      break;
+    }
+    case View::kChase: {
+      Eigen::Vector3d fwd(vehicle.v_W.x(), vehicle.v_W.y(), 0.0);
+      if (fwd.norm() < 0.5) fwd = vehicle.q_WB * Eigen::Vector3d::UnitX();
+      fwd.z() = 0.0;
+      if (fwd.norm() < 1e-6) fwd = Eigen::Vector3d::UnitX();
+      fwd.normalize();
+      cam.fov_y_deg = 55.0;
+      cam.eye = vehicle.p_W - 22.0 * fwd + Eigen::Vector3d(0.0, 0.0, 7.0);
+      cam.target = vehicle.p_W + 15.0 * fwd;
+      cam.near_m = 0.5;
+      cam.far_m = std::max(500.0, (cam.eye - c).norm() + 2.0 * radius);
+      break;
+    }
+    case View::kFollow: {
+      const Eigen::Vector3d dir = Eigen::Vector3d(-1.0, -1.0, 0.9).normalized();
+      cam.fov_y_deg = 45.0;
+      cam.eye = vehicle.p_W + 60.0 * dir;
+      cam.target = vehicle.p_W;
+      cam.near_m = 0.5;
+      cam.far_m = std::max(500.0, (cam.eye - c).norm() + 2.0 * radius);
+      break;
+    }
+  }
+  return cam;
+}
+
+}  // namespace ofn::render

@@ -1,0 +1,60 @@
+// An 8-bit RGB image in memory (rows top to bottom) and its PNG file input/output.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace ofn::render {
+
+/// 8-bit sRGB colour with alpha (alpha is used for blending only; images are stored as RGB).
+struct Rgba {
+  std::uint8_t r = 0, g = 0, b = 0, a = 255;
+};
+
+/// An RGB image, row-major, first row at the top, 3 bytes a pixel.
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;  ///< size width * height * 3
+
+  Image() = default;
+  Image(int w, int h, Rgba fill = {0, 0, 0, 255});
+  bool empty() const { return width <= 0 || height <= 0; }
+  /// Pixel at column x (from the left), row y (from the top); no bounds check.
+  Rgba at(int x, int y) const {
+    const std::size_t i = (static_cast<std::size_t>(y) * width + x) * 3;
+    return {rgb[i], rgb[i + 1], rgb[i + 2], 255};
+  }
+  void set(int x, int y, Rgba c) {
+    const std::size_t i = (static_cast<std::size_t>(y) * width + x) * 3;
+    rgb[i] = c.r;
+    rgb[i + 1] = c.g;
+    rgb[i + 2] = c.b;
+  }
+  /// Alpha-blends `c` (using c.a) over the pixel; ignores pixels outside the image.
+  void blend(int x, int y, Rgba c);
+};
+
+/// Writes `img` as an 8-bit RGB PNG, atomically (to `path`.tmp, then rename). `zlib_level` 0..9
+/// trades size for speed (1 is about 3x faster than 6 on replay frames). Returns false and sets
+/// `error` on failure (the temporary file is removed).
+bool write_png(const std::filesystem::path& path, const Image& img, std::string* error,
+               int zlib_level = 3);
+
+/// Reads an 8-bit (or 16-bit, grey or palette, with or without alpha) PNG as RGB. Returns an
+/// empty image and sets `error` on failure.
+Image read_png(const std::filesystem::path& path, std::string* error);
+
+/// Differences between two images of equal size: mean absolute channel difference [0..255] and
+/// the fraction of pixels whose largest channel difference exceeds `pixel_tolerance`.
+struct ImageDiff {
+  bool same_size = false;
+  double mean_abs = 0.0;
+  double fraction_over = 0.0;
+  int max_abs = 0;
+};
+ImageDiff compare_images(const Image& a, const Image& b, int pixel_tolerance);
+
+}  // namespace ofn::render

@@ -1,0 +1,699 @@
+#include "sim/render/renderer.h"
+
+#include <GL/gl.h>
+#include <GL/glext.h>
+#include <GL/osmesa.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "sim/render/text_overlay.h"
+
+namespace ofn::render {
+namespace {
+
+// Meshes: directional sun plus hemisphere ambient; optional vertex colours; optional metric grid
+// lines drawn in the fragment shader (for the ground plane).
+constexpr const char* kMeshVs = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_nrm;
+layout(location = 2) in vec4 a_col;
+uniform mat4 u_vp;
+uniform mat4 u_model;
+uniform mat3 u_nrm_mat;
+out vec3 v_nrm;
+out vec3 v_world;
+out vec4 v_col;
+void main() {
+  vec4 w = u_model * vec4(a_pos, 1.0);
+  v_world = w.xyz;
+  v_nrm = u_nrm_mat * a_nrm;
+  v_col = a_col;
+  gl_Position = u_vp * w;
+}
+)";
+
+constexpr const char* kMeshFs = R"(#version 330 core
+in vec3 v_nrm;
+in vec3 v_world;
+in vec4 v_col;
+uniform vec4 u_color;
+uniform int u_use_vcol;
+uniform vec3 u_light;
+uniform float u_grid;
+out vec4 o_color;
+void main() {
+  vec3 n = normalize(v_nrm);
+  if (!gl_FrontFacing) n = -n;
+  vec4 base = (u_use_vcol != 0) ? v_col : u_color;
+  float diff = max(dot(n, u_light), 0.0);
+  float hemi = 0.5 + 0.5 * n.z;
+  vec3 c = base.rgb * (0.30 + 0.15 * hemi + 0.60 * diff);
+  if (u_grid > 0.0) {
+    vec2 g = v_world.xy / u_grid;
+    vec2 d = abs(fract(g - 0.5) - 0.5) / max(fwidth(g), vec2(1e-6));
+    float line = clamp(min(d.x, d.y), 0.0, 1.0);
+    c = mix(c * 0.78, c, line);
+  }
+  o_color = vec4(min(c, vec3(1.0)), base.a);
+}
+)";
+
+// Lines: each segment becomes a screen-aligned quad of u_width pixels, clipped against the near
+// plane before the perspective divide so that segments passing behind the camera stay right.
+constexpr const char* kLineVs = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in float a_s;
+uniform mat4 u_vp;
+out float v_s;
+void main() {
+  v_s = a_s;
+  gl_Position = u_vp * vec4(a_pos, 1.0);
+}
+)";
+
+constexpr const char* kLineGs = R"(#version 330 core
+layout(lines) in;
+layout(triangle_strip, max_vertices = 4) out;
+in float v_s[];
+out float g_s;
+uniform vec2 u_viewport;
+uniform float u_width;
+void main() {
+  vec4 p0 = gl_in[0].gl_Position;
+  vec4 p1 = gl_in[1].gl_Position;
+  float s0 = v_s[0];
+  float s1 = v_s[1];
+  float d0 = p0.z + p0.w;
+  float d1 = p1.z + p1.w;
+  if (d0 < 0.0 && d1 < 0.0) return;
+  if (d0 < 0.0) {
+    float t = d0 / (d0 - d1);
+    p0 = mix(p0, p1, t);
+    s0 = mix(s0, s1, t);
+  } else if (d1 < 0.0) {
+    float t = d0 / (d0 - d1);
+    p1 = mix(p0, p1, t);
+    s1 = mix(s0, s1, t);
+  }
+  p0.w = max(p0.w, 1e-6);
+  p1.w = max(p1.w, 1e-6);
+  vec2 a = p0.xy / p0.w;
+  vec2 b = p1.xy / p1.w;
+  vec2 dir = (b - a) * u_viewport;
+  float len = length(dir);
+  dir = (len > 1e-6) ? dir / len : vec2(1.0, 0.0);
+  vec2 off_n = vec2(-dir.y, dir.x) * u_width / u_viewport;
+  vec2 off_t = dir * 0.5 * u_width / u_viewport;
+  gl_Position = vec4((a - off_t + off_n) * p0.w, p0.z, p0.w); g_s = s0; EmitVertex();
+  gl_Position = vec4((a - off_t - off_n) * p0.w, p0.z, p0.w); g_s = s0; EmitVertex();
+  gl_Position = vec4((b + off_t + off_n) * p1.w, p1.z, p1.w); g_s = s1; EmitVertex();
+  gl_Position = vec4((b + off_t - off_n) * p1.w, p1.z, p1.w); g_s = s1; EmitVertex();
+  EndPrimitive();
+}
+)";
+
+constexpr const char* kLineFs = R"(#version 330 core
+in float g_s;
+uniform vec4 u_color;
+uniform float u_dash;
+out vec4 o_color;
+void main() {
+  if (u_dash > 0.0 && fract(g_s / u_dash) > 0.55) discard;
+  o_color = u_color;
+}
+)";
+
+constexpr const char* kPointVs = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec4 a_col;
+uniform mat4 u_vp;
+uniform float u_size;
+out vec4 v_col;
+void main() {
+  v_col = a_col;
+  gl_Position = u_vp * vec4(a_pos, 1.0);
+  gl_PointSize = u_size;
+}
+)";
+
+constexpr const char* kPointFs = R"(#version 330 core
+in vec4 v_col;
+out vec4 o_color;
+void main() {
+  if (length(gl_PointCoord - vec2(0.5)) > 0.5) discard;
+  o_color = v_col;
+}
+)";
+
+GLuint compile(GLenum type, const char* src, std::string* log) {
+  GLuint s = glCreateShader(type);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char buf[2048];
+    GLsizei n = 0;
+    glGetShaderInfoLog(s, sizeof(buf), &n, buf);
+    *log = std::string(buf, static_cast<std::size_t>(n));
+    glDeleteShader(s);
+    return 0;
+  }
+  return s;
+}
+
+GLuint link(const char* vs, const char* gs, const char* fs, std::string* error) {
+  std::string log;
+  GLuint v = compile(GL_VERTEX_SHADER, vs, &log);
+  GLuint g = (v && gs) ? compile(GL_GEOMETRY_SHADER, gs, &log) : 0;
+  GLuint f = (v && (g || !gs)) ? compile(GL_FRAGMENT_SHADER, fs, &log) : 0;
+  if (!v || (gs && !g) || !f) {
+    if (v) glDeleteShader(v);
+    if (g) glDeleteShader(g);
+    *error = "shader compilation failed: " + log;
+    return 0;
+  }
+  GLuint p = glCreateProgram();
+  glAttachShader(p, v);
+  if (g) glAttachShader(p, g);
+  glAttachShader(p, f);
+  glLinkProgram(p);
+  glDeleteShader(v);
+  if (g) glDeleteShader(g);
+  glDeleteShader(f);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char buf[2048];
+    GLsizei n = 0;
+    glGetProgramInfoLog(p, sizeof(buf), &n, buf);
+    *error = "shader link failed: " + std::string(buf, static_cast<std::size_t>(n));
+    glDeleteProgram(p);
+    return 0;
+  }
+  return p;
+}
+
+const char* gl_error_name(GLenum e) {
+  switch (e) {
+    case GL_INVALID_ENUM:
+      return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE:
+      return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION:
+      return "GL_INVALID_OPERATION";
+    case GL_INVALID_FRAMEBUFFER_OPERATION:
+      return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    case GL_OUT_OF_MEMORY:
+      return "GL_OUT_OF_MEMORY";
+    default:
+      return "GL error";
+  }
+}
+
+// Vertex layout of meshes in GPU buffers.
+struct MeshVertex {
+  float p[3];
+  float n[3];
+  std::uint8_t c[4];
+};
+
+struct GpuMesh {
+  GLuint vao = 0, vbo = 0, ebo = 0;
+  GLsizei count = 0;
+  bool vcol = false;
+};
+
+bool mesh_consistent(const Mesh& m) {
+  if (m.positions.empty() || m.indices.empty() || m.indices.size() % 3 != 0) return false;
+  if (m.normals.size() != m.positions.size()) return false;
+  if (!m.colors.empty() && m.colors.size() != m.positions.size()) return false;
+  for (auto i : m.indices)
+    if (i >= m.positions.size()) return false;
+  return true;
+}
+
+void fill_vertices(const Mesh& m, std::vector<MeshVertex>* out) {
+  out->resize(m.positions.size());
+  for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    MeshVertex& v = (*out)[i];
+    std::memcpy(v.p, m.positions[i].data(), sizeof(v.p));
+    std::memcpy(v.n, m.normals[i].data(), sizeof(v.n));
+    const Rgba c = m.colors.empty() ? Rgba{255, 255, 255, 255} : m.colors[i];
+    v.c[0] = c.r;
+    v.c[1] = c.g;
+    v.c[2] = c.b;
+    v.c[3] = c.a;
+  }
+}
+
+void set_mesh_attribs() {
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex),
+                        reinterpret_cast<void*>(offsetof(MeshVertex, n)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(MeshVertex),
+                        reinterpret_cast<void*>(offsetof(MeshVertex, c)));
+}
+
+GpuMesh upload(const Mesh& m, std::vector<MeshVertex>* scratch) {
+  GpuMesh g;
+  fill_vertices(m, scratch);
+  glGenVertexArrays(1, &g.vao);
+  glBindVertexArray(g.vao);
+  glGenBuffers(1, &g.vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch->size() * sizeof(MeshVertex)),
+               scratch->data(), GL_STATIC_DRAW);
+  glGenBuffers(1, &g.ebo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)), m.indices.data(),
+               GL_STATIC_DRAW);
+  set_mesh_attribs();
+  glBindVertexArray(0);
+  g.count = static_cast<GLsizei>(m.indices.size());
+  g.vcol = !m.colors.empty();
+  return g;
+}
+
+void free_mesh(GpuMesh& g) {
+  if (g.vao) glDeleteVertexArrays(1, &g.vao);
+  if (g.vbo) glDeleteBuffers(1, &g.vbo);
+  if (g.ebo) glDeleteBuffers(1, &g.ebo);
+  g = GpuMesh{};
+}
+
+Eigen::Vector4f to_vec4(Rgba c) {
+  return Eigen::Vector4f(c.r / 255.0f, c.g / 255.0f, c.b / 255.0f, c.a / 255.0f);
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  OSMesaContext ctx = nullptr;
+  std::vector<std::uint8_t> color_buffer;  // OSMesa's default framebuffer (RGBA)
+  int samples = 0;
+  GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
+  GLuint mesh_prog = 0, line_prog = 0, point_prog = 0;
+  // Uniform locations.
+  GLint m_vp = -1, m_model = -1, m_nrm = -1, m_color = -1, m_vcol = -1, m_light = -1, m_grid = -1;
+  GLint l_vp = -1, l_viewport = -1, l_width = -1, l_color = -1, l_dash = -1;
+  GLint p_vp = -1, p_size = -1;
+  std::vector<GpuMesh> meshes;  // by MeshId
+  GpuMesh heli_body, heli_rotor, ground_quad;
+  // Per-frame streaming buffers.
+  GLuint line_vao = 0, line_vbo = 0, point_vao = 0, point_vbo = 0;
+  GLuint surf_vao = 0, surf_vbo = 0, surf_ebo = 0;
+  std::vector<MeshVertex> scratch;
+  std::vector<float> line_data;
+  struct PointVertex {
+    float p[3];
+    std::uint8_t c[4];
+  };
+  std::vector<PointVertex> point_data;
+  std::vector<std::uint8_t> readback;
+
+  bool make_current(int w, int h) {
+    return OSMesaMakeCurrent(ctx, color_buffer.data(), GL_UNSIGNED_BYTE, w, h) == GL_TRUE;
+  }
+
+  ~Impl() {
+    if (!ctx) return;
+    for (auto& m : meshes) free_mesh(m);
+    free_mesh(heli_body);
+    free_mesh(heli_rotor);
+    free_mesh(ground_quad);
+    GLuint bufs[] = {line_vbo, point_vbo, surf_vbo, surf_ebo};
+    glDeleteBuffers(4, bufs);
+    GLuint vaos[] = {line_vao, point_vao, surf_vao};
+    glDeleteVertexArrays(3, vaos);
+    if (msaa_fbo) glDeleteFramebuffers(1, &msaa_fbo);
+    GLuint rbs[] = {msaa_color, msaa_depth};
+    glDeleteRenderbuffers(2, rbs);
+    if (mesh_prog) glDeleteProgram(mesh_prog);
+    if (line_prog) glDeleteProgram(line_prog);
+    if (point_prog) glDeleteProgram(point_prog);
+    OSMesaDestroyContext(ctx);
+  }
+};
+
+Renderer::Renderer(int w, int h) : width_(w), height_(h), impl_(std::make_unique<Impl>()) {}
+
+Renderer::~Renderer() {
+  if (impl_ && impl_->ctx) impl_->make_current(width_, height_);
+}
+
+std::unique_ptr<Renderer> Renderer::create(int width, int height, std::string* error,
+                                           int msaa_samples) {
+  auto fail = [&](const std::string& m) -> std::unique_ptr<Renderer> {
+    if (error) *error = "renderer: " + m;
+    return nullptr;
+  };
+  if (width < 1 || height < 1 || width > kMaxImageSide || height > kMaxImageSide)
+    return fail("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                " out of range (1.." + std::to_string(kMaxImageSide) + " each side)");
+  if (msaa_samples < 0 || msaa_samples > 16)
+    return fail("msaa_samples " + std::to_string(msaa_samples) + " out of range (0..16)");
+  std::unique_ptr<Renderer> r(new Renderer(width, height));
+  Impl& I = *r->impl_;
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         24,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_ACCUM_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
+                         0};
+  I.ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (!I.ctx)
+    return fail(
+        "OSMesaCreateContextAttribs failed (no GL 3.3 core profile from libOSMesa; is Mesa's "
+        "libosmesa6 installed, and is libGL linked before libOSMesa?)");
+  I.color_buffer.assign(static_cast<std::size_t>(width) * height * 4, 0);
+  if (!I.make_current(width, height)) return fail("OSMesaMakeCurrent failed");
+  const auto* renderer_str = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const auto* version_str = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  if (!renderer_str || !version_str)
+    return fail("glGetString returned NULL (libGL linked before libOSMesa?)");
+  r->gl_info_ = std::string(renderer_str) + "; " + version_str;
+
+  std::string err;
+  I.mesh_prog = link(kMeshVs, nullptr, kMeshFs, &err);
+  if (!I.mesh_prog) return fail("mesh " + err);
+  I.line_prog = link(kLineVs, kLineGs, kLineFs, &err);
+  if (!I.line_prog) return fail("line " + err);
+  I.point_prog = link(kPointVs, nullptr, kPointFs, &err);
+  if (!I.point_prog) return fail("point " + err);
+  I.m_vp = glGetUniformLocation(I.mesh_prog, "u_vp");
+  I.m_model = glGetUniformLocation(I.mesh_prog, "u_model");
+  I.m_nrm = glGetUniformLocation(I.mesh_prog, "u_nrm_mat");
+  I.m_color = glGetUniformLocation(I.mesh_prog, "u_color");
+  I.m_vcol = glGetUniformLocation(I.mesh_prog, "u_use_vcol");
+  I.m_light = glGetUniformLocation(I.mesh_prog, "u_light");
+  I.m_grid = glGetUniformLocation(I.mesh_prog, "u_grid");
+  I.l_vp = glGetUniformLocation(I.line_prog, "u_vp");
+  I.l_viewport = glGetUniformLocation(I.line_prog, "u_viewport");
+  I.l_width = glGetUniformLocation(I.line_prog, "u_width");
+  I.l_color = glGetUniformLocation(I.line_prog, "u_color");
+  I.l_dash = glGetUniformLocation(I.line_prog, "u_dash");
+  I.p_vp = glGetUniformLocation(I.point_prog, "u_vp");
+  I.p_size = glGetUniformLocation(I.point_prog, "u_size");
+
+  // Multisampled target, resolved into OSMesa's buffer after drawing.
+  if (msaa_samples > 0) {
+    GLint max_samples = 0;
+    glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    I.samples = std::min(msaa_samples, static_cast<int>(max_samples));
+  }
+  if (I.samples > 0) {
+    glGenFramebuffers(1, &I.msaa_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, I.msaa_fbo);
+    glGenRenderbuffers(1, &I.msaa_color);
+    glBindRenderbuffer(GL_RENDERBUFFER, I.msaa_color);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, I.samples, GL_RGBA8, width, height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, I.msaa_color);
+    glGenRenderbuffers(1, &I.msaa_depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, I.msaa_depth);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, I.samples, GL_DEPTH_COMPONENT24, width,
+                                     height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, I.msaa_depth);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      return fail("multisampled framebuffer incomplete (try msaa_samples = 0)");
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
+
+  // Streaming buffers.
+  glGenVertexArrays(1, &I.line_vao);
+  glBindVertexArray(I.line_vao);
+  glGenBuffers(1, &I.line_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, I.line_vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 4 * sizeof(float),
+                        reinterpret_cast<void*>(3 * sizeof(float)));
+  glGenVertexArrays(1, &I.point_vao);
+  glBindVertexArray(I.point_vao);
+  glGenBuffers(1, &I.point_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, I.point_vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Impl::PointVertex), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Impl::PointVertex),
+                        reinterpret_cast<void*>(offsetof(Impl::PointVertex, c)));
+  glGenVertexArrays(1, &I.surf_vao);
+  glBindVertexArray(I.surf_vao);
+  glGenBuffers(1, &I.surf_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, I.surf_vbo);
+  glGenBuffers(1, &I.surf_ebo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, I.surf_ebo);
+  set_mesh_attribs();
+  glBindVertexArray(0);
+
+  // Built-in meshes: helicopter and a unit ground quad (scaled per frame).
+  const HelicopterModel heli = make_helicopter();
+  I.heli_body = upload(heli.body, &I.scratch);
+  I.heli_rotor = upload(heli.rotor, &I.scratch);
+  Mesh quad;
+  quad.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+  quad.normals.assign(4, Eigen::Vector3f::UnitZ());
+  quad.indices = {0, 1, 2, 0, 2, 3};
+  I.ground_quad = upload(quad, &I.scratch);
+
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR) return fail(std::string("GL setup error ") + gl_error_name(e));
+  return r;
+}
+
+MeshId Renderer::add_mesh(const Mesh& mesh) {
+  if (!mesh_consistent(mesh)) return -1;
+  impl_->make_current(width_, height_);
+  impl_->meshes.push_back(upload(mesh, &impl_->scratch));
+  return static_cast<MeshId>(impl_->meshes.size() - 1);
+}
+
+void Renderer::clear_meshes() {
+  impl_->make_current(width_, height_);
+  for (auto& m : impl_->meshes) free_mesh(m);
+  impl_->meshes.clear();
+}
+
+bool Renderer::render(const Frame& frame, const Camera& camera, Image* out, std::string* error) {
+  Impl& I = *impl_;
+  auto fail = [&](const std::string& m) {
+    if (error) *error = "render: " + m;
+    return false;
+  };
+  if (!I.make_current(width_, height_)) return fail("OSMesaMakeCurrent failed");
+  while (glGetError() != GL_NO_ERROR) {
+  }
+  stats_ = RenderStats{};
+  const auto on = [&](std::uint32_t layer) { return (frame.layers & layer) != 0; };
+
+  const double aspect = double(width_) / double(height_);
+  const Eigen::Matrix4f vp = (camera.projection(aspect) * camera.view()).cast<float>();
+  const Eigen::Vector3f light = Eigen::Vector3f(0.45f, 0.3f, 0.85f).normalized();
+
+  glBindFramebuffer(GL_FRAMEBUFFER, I.samples > 0 ? I.msaa_fbo : 0);
+  glViewport(0, 0, width_, height_);
+  const Eigen::Vector4f bg = to_vec4(frame.background);
+  glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+
+  glUseProgram(I.mesh_prog);
+  glUniformMatrix4fv(I.m_vp, 1, GL_FALSE, vp.data());
+  glUniform3fv(I.m_light, 1, light.data());
+  auto draw_mesh = [&](const GpuMesh& g, const Eigen::Matrix4f& model, Rgba color, float grid) {
+    const Eigen::Matrix3f nrm = model.block<3, 3>(0, 0).inverse().transpose();
+    glUniformMatrix4fv(I.m_model, 1, GL_FALSE, model.data());
+    glUniformMatrix3fv(I.m_nrm, 1, GL_FALSE, nrm.data());
+    glUniform4fv(I.m_color, 1, to_vec4(color).data());
+    glUniform1i(I.m_vcol, g.vcol ? 1 : 0);
+    glUniform1f(I.m_grid, grid);
+    glBindVertexArray(g.vao);
+    glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+    stats_.triangles += static_cast<std::size_t>(g.count / 3);
+  };
+  for (const auto& d : frame.meshes)
+    if (d.mesh < 0 || d.mesh >= static_cast<MeshId>(I.meshes.size()))
+      return fail("mesh id " + std::to_string(d.mesh) + " was not added to this renderer");
+
+  // Opaque pass: ground, static meshes, vehicle body.
+  if (frame.ground && on(kLayerGround)) {
+    const GroundPlane& gp = *frame.ground;
+    Eigen::Matrix4f model = Eigen::Matrix4f::Identity();
+    model(0, 0) = model(1, 1) = gp.half_size;
+    model(0, 3) = gp.center.x();
+    model(1, 3) = gp.center.y();
+    model(2, 3) = gp.z;
+    // Pull the ground slightly back in depth so that lines and objects on it win.
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0f, 2.0f);
+    draw_mesh(I.ground_quad, model, gp.color, gp.grid_m);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+  }
+  for (const auto& d : frame.meshes)
+    if (on(d.layer) && d.color.a == 255) draw_mesh(I.meshes[d.mesh], d.model, d.color, 0.0f);
+  Eigen::Matrix4f heli_model = Eigen::Matrix4f::Identity();
+  const bool show_vehicle = frame.vehicle && on(kLayerVehicle);
+  if (show_vehicle) {
+    Eigen::Affine3d T = Eigen::Affine3d::Identity();
+    T.translate(frame.vehicle->p_W).rotate(frame.vehicle->q_WB.normalized());
+    T.scale(frame.vehicle->scale);
+    heli_model = T.matrix().cast<float>();
+    draw_mesh(I.heli_body, heli_model, frame.vehicle->color, 0.0f);
+  }
+
+  // Lines.
+  glUseProgram(I.line_prog);
+  glUniformMatrix4fv(I.l_vp, 1, GL_FALSE, vp.data());
+  glUniform2f(I.l_viewport, static_cast<float>(width_), static_cast<float>(height_));
+  I.line_data.clear();
+  for (const auto& l : frame.lines) {
+    if (!on(l.layer)) continue;
+    float s = 0.0f;
+    for (std::size_t i = 0; i < l.points.size(); ++i) {
+      if (i > 0 && !l.segments) s += (l.points[i] - l.points[i - 1]).norm();
+      if (l.segments) s = (i % 2) ? (l.points[i] - l.points[i - 1]).norm() : 0.0f;
+      I.line_data.insert(I.line_data.end(), {l.points[i].x(), l.points[i].y(), l.points[i].z(), s});
+    }
+  }
+  if (!I.line_data.empty()) {
+    glBindVertexArray(I.line_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, I.line_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(I.line_data.size() * sizeof(float)),
+                 I.line_data.data(), GL_STREAM_DRAW);
+    GLint first = 0;
+    for (const auto& l : frame.lines) {
+      if (!on(l.layer)) continue;
+      const auto n = static_cast<GLsizei>(l.points.size());
+      if (n >= 2) {
+        glUniform1f(I.l_width, l.width_px);
+        glUniform1f(I.l_dash, l.dash_m);
+        glUniform4fv(I.l_color, 1, to_vec4(l.color).data());
+        const bool blend = l.color.a < 255;
+        if (blend) {
+          glEnable(GL_BLEND);
+          glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+        }
+        glDrawArrays(l.segments ? GL_LINES : GL_LINE_STRIP, first, n);
+        if (blend) glDisable(GL_BLEND);
+      }
+      first += n;
+      stats_.line_vertices += static_cast<std::size_t>(n);
+    }
+  }
+
+  // Points.
+  glUseProgram(I.point_prog);
+  glEnable(GL_PROGRAM_POINT_SIZE);
+  glUniformMatrix4fv(I.p_vp, 1, GL_FALSE, vp.data());
+  I.point_data.clear();
+  for (const auto& pc : frame.points) {
+    if (!on(pc.layer)) continue;
+    for (std::size_t i = 0; i < pc.points.size(); ++i) {
+      const Rgba c = pc.colors.size() == pc.points.size() ? pc.colors[i] : pc.color;
+      I.point_data.push_back(
+          {{pc.points[i].x(), pc.points[i].y(), pc.points[i].z()}, {c.r, c.g, c.b, c.a}});
+    }
+  }
+  if (!I.point_data.empty()) {
+    glBindVertexArray(I.point_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, I.point_vbo);
+    glBufferData(GL_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(I.point_data.size() * sizeof(Impl::PointVertex)),
+                 I.point_data.data(), GL_STREAM_DRAW);
+    GLint first = 0;
+    for (const auto& pc : frame.points) {
+      if (!on(pc.layer)) continue;
+      const auto n = static_cast<GLsizei>(pc.points.size());
+      glUniform1f(I.p_size, pc.size_px);
+      glDrawArrays(GL_POINTS, first, n);
+      first += n;
+      stats_.points += static_cast<std::size_t>(n);
+    }
+  }
+
+  // Translucent pass: translucent static meshes, per-frame surfaces, rotor discs; no depth writes.
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  glUseProgram(I.mesh_prog);
+  for (const auto& d : frame.meshes)
+    if (on(d.layer) && d.color.a < 255) draw_mesh(I.meshes[d.mesh], d.model, d.color, 0.0f);
+  for (const auto& s : frame.surfaces) {
+    if (!on(s.layer) || !mesh_consistent(s.mesh)) continue;
+    fill_vertices(s.mesh, &I.scratch);
+    glBindVertexArray(I.surf_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, I.surf_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(I.scratch.size() * sizeof(MeshVertex)),
+                 I.scratch.data(), GL_STREAM_DRAW);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, I.surf_ebo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(s.mesh.indices.size() * sizeof(std::uint32_t)),
+                 s.mesh.indices.data(), GL_STREAM_DRAW);
+    GpuMesh g;
+    g.vao = I.surf_vao;
+    g.count = static_cast<GLsizei>(s.mesh.indices.size());
+    g.vcol = !s.mesh.colors.empty();
+    draw_mesh(g, Eigen::Matrix4f::Identity(), s.color, 0.0f);
+  }
+  if (show_vehicle) {
+    Rgba rotor{60, 60, 60, 110};
+    draw_mesh(I.heli_rotor, heli_model, rotor, 0.0f);
+  }
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+  glBindVertexArray(0);
+
+  // Resolve and read back (GL rows are bottom-up; the image is top-down).
+  if (I.samples > 0) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, I.msaa_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
+  I.readback.resize(static_cast<std::size_t>(width_) * height_ * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, I.readback.data());
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR) return fail(std::string("GL error ") + gl_error_name(e));
+
+  if (out->width != width_ || out->height != height_) *out = Image(width_, height_);
+  for (int y = 0; y < height_; ++y) {
+    const std::uint8_t* src =
+        I.readback.data() + static_cast<std::size_t>(height_ - 1 - y) * width_ * 4;
+    std::uint8_t* dst = out->rgb.data() + static_cast<std::size_t>(y) * width_ * 3;
+    for (int x = 0; x < width_; ++x) {
+      dst[3 * x] = src[4 * x];
+      dst[3 * x + 1] = src[4 * x + 1];
+      dst[3 * x + 2] = src[4 * x + 2];
+    }
+  }
+  if (on(kLayerText) && !frame.text.empty()) {
+    const int scale = frame.text_scale > 0 ? frame.text_scale : std::max(1, height_ / 240);
+    draw_text_block(*out, frame.text, scale, Rgba{255, 255, 255, 255}, Rgba{0, 0, 0, 150},
+                    std::max(4, height_ / 90));
+  }
+  return true;
+}
+
+}  // namespace ofn::render
