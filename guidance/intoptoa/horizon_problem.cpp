@@ -41,6 +41,8 @@ RowDeps deps_of(RowKind kind, int axis) {
       return {1u, 1u, false};
     case RowKind::kFinalW:
       return {2u, 4u, true};
+    case RowKind::kFinalZ:
+      return {1u, 4u, false};
     case RowKind::kFinalAccel:
       return {4u, one, true};
   }
@@ -100,6 +102,8 @@ HorizonProblem::HorizonProblem(const HorizonParams& params)
   }
   add(RowKind::kFinalX, N - 1, 0);
   add(RowKind::kFinalW, N - 1, 2);
+  if (P.terminal_z_fixed) add(RowKind::kFinalZ, N - 1, 2);
+  if (P.terminal_z_fixed) add(RowKind::kFinalZ, N - 1, 2);
   if (P.terminal_accel_zero) {
     for (int d = 0; d < 3; ++d) add(RowKind::kFinalAccel, N - 1, d);
   }
@@ -207,7 +211,9 @@ void HorizonProblem::constraint_bounds(double* lo, double* hi) const {
         h = std::max(vhi[row.axis], l);
         break;
       case RowKind::kSpeedSq:
-        l = P.speed_min * P.speed_min;
+        // No lower bound when speed_min = 0: speed^2 >= 0 has a zero gradient at v = 0 (a
+        // degenerate active constraint that blows up the barrier multipliers).
+        l = P.speed_min > 0.0 ? P.speed_min * P.speed_min : -kInf;
         h = P.speed_max * P.speed_max;
         break;
       case RowKind::kAccelEllipsoid:
@@ -226,6 +232,9 @@ void HorizonProblem::constraint_bounds(double* lo, double* hi) const {
         break;
       case RowKind::kFinalX:
         l = h = in_.x_final_G;
+        break;
+      case RowKind::kFinalZ:
+        l = h = in_.z_final_G;
         break;
       case RowKind::kFinalW:
       case RowKind::kFinalAccel:
@@ -340,6 +349,7 @@ double HorizonProblem::row_value(const Row& r, const double* q, double* gq) cons
     }
     case RowKind::kInitialPosition:
     case RowKind::kFinalX:
+    case RowKind::kFinalZ:
       gq[r.axis] = 1.0;
       return q[r.axis];
     case RowKind::kInitialAccel:

@@ -14,7 +14,8 @@
 //   ellipsoid   sum_d (a_d / a_max,d)^2 <= 1                                        (Eq. 75/86)
 //   optionally  the same ellipsoid on the commanded acceleration a_c = a + tau_lag * da/dt (Eq. 71)
 // Initial conditions at node 0: p, v, a equal to the current state (9 equalities).
-// Terminal conditions at node N-1 (Eq. 87): x = x_f, w = 0, and a = 0 if selected.
+// Terminal conditions at node N-1 (Eq. 87): x = x_f, w = 0, and a = 0 if selected; z = z_f if
+// selected (Eq. 73, for the chapter-3 time-optimal studies).
 //
 // Derivatives are analytic; the height map's second derivatives (for the exact Hessian) are
 // central differences of its analytic gradient with step `height_hessian_step`.
@@ -56,6 +57,7 @@ struct HorizonParams {
   Eigen::Vector3d lag_tau{0.3, 0.3, 0.3};        ///< first-order lag tau_x,y,z of Eq. 71 [s]
   bool limit_command_accel = false;       ///< also bound a_c = a + tau da/dt by the ellipsoid
   bool terminal_accel_zero = false;       ///< Eq. 87: a(t_f) = 0 (true) or free (false)
+  bool terminal_z_fixed = false;          ///< Eq. 73 (chapter-3 studies): z(t_f) = input z_final_G
   double t_f_min = 0.5, t_f_max = 120.0;  ///< bounds on the final time [s]
   double height_hessian_step = 0.1;       ///< step of the height map's 2nd differences [m]
 };
@@ -73,6 +75,7 @@ struct HorizonInput {
   Eigen::Vector3d target_G = Eigen::Vector3d::Zero();  ///< target at t = 0 [m]
   Eigen::Vector3d target_velocity_G = Eigen::Vector3d::Zero();  ///< target velocity [m/s]
   double x_final_G = 100.0;        ///< terminal longitudinal position (Eq. 87) [m]
+  double z_final_G = 0.0;          ///< terminal height if params.terminal_z_fixed [m]
   double w_max = -1.0;             ///< climb-rate limit for this solve [m/s]; < 0: params' w_max
   const HeightMap* map = nullptr;  ///< obstacle surface; nullptr: no clearance constraint
 };
@@ -89,6 +92,7 @@ enum class RowKind {
   kInitialAccel,
   kFinalX,
   kFinalW,
+  kFinalZ,
   kFinalAccel,
 };
 

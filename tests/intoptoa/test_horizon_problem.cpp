@@ -162,6 +162,7 @@ TEST(HorizonProblem, DerivativesWithCommandAccelAndTerminalAccel) {
   p.collocation_points = 9;
   p.limit_command_accel = true;
   p.terminal_accel_zero = true;
+  p.terminal_z_fixed = true;
   p.lag_tau = {0.2, 0.4, 0.6};
   check_derivatives(p, 2);
 }

@@ -1,0 +1,217 @@
+#include "guidance/intoptoa/trajectory.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ofn::intoptoa {
+
+core::CommandSample TrajectorySample::to_command() const {
+  core::CommandSample c;
+  c.p_W = p_W;
+  c.v_W = v_W;
+  c.a_W = a_W;
+  c.yaw = yaw;
+  c.yaw_rate = yaw_rate;
+  c.valid = in_horizon;
+  return c;
+}
+
+Trajectory::Trajectory(const BSplineSpec& spline, std::vector<double> x, const GuidanceFrame& frame,
+                       double t_start_s, const Eigen::Vector3d& lag_tau, const YawPolicy& yaw)
+    : spline_(spline),
+      x_(std::move(x)),
+      frame_(frame),
+      t_start_(t_start_s),
+      lag_tau_(lag_tau),
+      yaw_(yaw) {}
+
+void Trajectory::sample_guidance(double t, Eigen::Vector3d* p, Eigen::Vector3d* v,
+                                 Eigen::Vector3d* a, Eigen::Vector3d* j) const {
+  const int n = spline_.num_coefficients();
+  const double T = duration();
+  const double tau = std::clamp(t / T, 0.0, 1.0);
+  for (int d = 0; d < 3; ++d) {
+    const double* c = x_.data() + d * n;
+    if (p) (*p)[d] = spline_.eval(c, tau, 0);
+    if (v) (*v)[d] = spline_.eval(c, tau, 1) / T;
+    if (a) (*a)[d] = spline_.eval(c, tau, 2) / (T * T);
+    if (j) (*j)[d] = spline_.eval(c, tau, 3) / (T * T * T);
+  }
+}
+
+TrajectorySample Trajectory::sample(double t_s) const {
+  TrajectorySample s;
+  if (!valid()) return s;
+  const double T = duration();
+  const double t = t_s - t_start_;
+  Eigen::Vector3d p, v, a, j;
+  if (t > T) {
+    sample_guidance(T, &p, &v, nullptr, nullptr);
+    p += v * (t - T);
+    a.setZero();
+    j.setZero();
+    s.in_horizon = false;
+  } else {
+    sample_guidance(std::max(t, 0.0), &p, &v, &a, &j);
+    s.in_horizon = t >= -1e-9;
+  }
+  s.p_W = frame_.to_world(p);
+  s.v_W = frame_.vec_to_world(v);
+  s.a_W = frame_.vec_to_world(a);
+  s.jerk_W = frame_.vec_to_world(j);
+  s.a_cmd_W = frame_.vec_to_world(a + lag_tau_.cwiseProduct(j));
+  const double vh2 = s.v_W.x() * s.v_W.x() + s.v_W.y() * s.v_W.y();
+  if (yaw_.along_velocity && vh2 > yaw_.min_speed * yaw_.min_speed) {
+    s.yaw = std::atan2(s.v_W.y(), s.v_W.x());
+    s.yaw_rate = (s.v_W.x() * s.a_W.y() - s.v_W.y() * s.a_W.x()) / vh2;
+  } else {
+    s.yaw = yaw_.hold_yaw;
+    s.yaw_rate = 0.0;
+  }
+  return s;
+}
+
+Trajectory make_trajectory(const HorizonProblem& prob, const std::vector<double>& x,
+                           double t_start_s, const YawPolicy& yaw) {
+  return Trajectory(prob.params().spline, x, prob.input().frame, t_start_s, prob.params().lag_tau,
+                    yaw);
+}
+
+bool FeasibilityReport::ok(double clearance_tol_m, double rate_tol, double accel_tol,
+                           double bc_tol) const {
+  return clearance_m <= clearance_tol_m && velocity_mps <= rate_tol && speed_mps <= rate_tol &&
+         accel_ratio <= accel_tol && initial <= bc_tol && terminal <= bc_tol;
+}
+
+FeasibilityReport check_feasibility(const Trajectory& traj, const HorizonParams& P,
+                                    const HorizonInput& in, int samples) {
+  FeasibilityReport r;
+  if (!traj.valid()) {
+    r.worst = "no trajectory";
+    r.clearance_m = r.velocity_mps = r.speed_mps = r.accel_ratio = 1e300;
+    return r;
+  }
+  const double w_max = in.w_max >= 0.0 ? in.w_max : P.w_max;
+  const double lo[3] = {P.u_min, P.v_min, P.w_min};
+  const double hi[3] = {P.u_max, P.v_max, std::max(w_max, P.w_min)};
+  double worst_norm = 0.0;
+  auto note = [&](double viol, double scale, const char* what, double t) {
+    if (viol / scale > worst_norm) {
+      worst_norm = viol / scale;
+      r.worst = what;
+      r.worst_time_s = t;
+    }
+  };
+  const double T = traj.duration();
+  samples = std::max(samples, 1);
+  for (int i = 0; i <= samples; ++i) {
+    const double t = T * i / samples;
+    const TrajectorySample s = traj.sample(traj.t_start() + t);
+    // Guidance-frame velocity from the world sample (the frame of this solve's input).
+    const Eigen::Vector3d v_G = in.frame.vec_to_guidance(s.v_W);
+    const Eigen::Vector3d a_G = in.frame.vec_to_guidance(s.a_W);
+    const Eigen::Vector3d ac_G = in.frame.vec_to_guidance(s.a_cmd_W);
+    if (in.map) {
+      const double h = in.map->sample(s.p_W.x(), s.p_W.y()).h;
+      const double v = P.clearance - (s.p_W.z() - h);
+      r.clearance_m = std::max(r.clearance_m, v);
+      note(v, std::max(P.clearance, 1.0), "clearance", t);
+    }
+    for (int d = 0; d < 3; ++d) {
+      const double v = std::max(lo[d] - v_G[d], v_G[d] - hi[d]);
+      r.velocity_mps = std::max(r.velocity_mps, v);
+      note(v, 1.0, d == 0 ? "velocity_u" : d == 1 ? "velocity_v" : "velocity_w", t);
+    }
+    const double sp = v_G.norm();
+    const double vs = std::max(P.speed_min - sp, sp - P.speed_max);
+    r.speed_mps = std::max(r.speed_mps, vs);
+    note(vs, 1.0, "speed", t);
+    const double e = std::sqrt(a_G.cwiseQuotient(P.accel_max).squaredNorm()) - 1.0;
+    r.accel_ratio = std::max(r.accel_ratio, e);
+    note(e, 1.0, "accel", t);
+    if (P.limit_command_accel) {
+      const double ec = std::sqrt(ac_G.cwiseQuotient(P.accel_max).squaredNorm()) - 1.0;
+      r.accel_ratio = std::max(r.accel_ratio, ec);
+      note(ec, 1.0, "command_accel", t);
+    }
+  }
+  r.clearance_m = std::max(r.clearance_m, 0.0);
+  r.velocity_mps = std::max(r.velocity_mps, 0.0);
+  r.speed_mps = std::max(r.speed_mps, 0.0);
+  r.accel_ratio = std::max(r.accel_ratio, 0.0);
+  // Boundary conditions.
+  const TrajectorySample s0 = traj.sample(traj.t_start());
+  r.initial = std::max({(in.frame.to_guidance(s0.p_W) - in.p0_G).cwiseAbs().maxCoeff(),
+                        (in.frame.vec_to_guidance(s0.v_W) - in.v0_G).cwiseAbs().maxCoeff(),
+                        (in.frame.vec_to_guidance(s0.a_W) - in.a0_G).cwiseAbs().maxCoeff()});
+  const TrajectorySample sf = traj.sample(traj.t_end());
+  const Eigen::Vector3d pf = in.frame.to_guidance(sf.p_W);
+  double term = std::max(std::abs(pf.x() - in.x_final_G), std::abs(sf.v_W.z()));
+  if (P.terminal_z_fixed) term = std::max(term, std::abs(pf.z() - in.z_final_G));
+  if (P.terminal_accel_zero) term = std::max(term, sf.a_W.cwiseAbs().maxCoeff());
+  r.terminal = term;
+  r.samples = samples + 1;
+  if (r.worst.empty()) r.worst = "none";
+  return r;
+}
+
+std::vector<double> shifted_guess(const HorizonProblem& prob, const Trajectory& previous,
+                                  double t_now_s) {
+  if (!previous.valid()) return prob.straight_guess();
+  const double T = previous.duration();
+  const int n = 4 * prob.num_coefficients();
+  std::vector<double> t(n + 1);
+  std::vector<Eigen::Vector3d> p(n + 1);
+  const GuidanceFrame& F = prob.input().frame;
+  for (int i = 0; i <= n; ++i) {
+    t[i] = T * i / n;
+    p[i] = F.to_guidance(previous.sample(t_now_s + t[i]).p_W);
+  }
+  // Start exactly at the current position: shift the samples by the tracking error, fading out.
+  const Eigen::Vector3d err = prob.input().p0_G - p[0];
+  for (int i = 0; i <= n; ++i) p[i] += err * (1.0 - static_cast<double>(i) / n);
+  return prob.guess_from_samples(t, p);
+}
+
+std::vector<double> path_guess(const HorizonProblem& prob,
+                               const std::vector<Eigen::Vector3d>& path_W, double speed) {
+  const HorizonInput& in = prob.input();
+  if (path_W.empty() || speed <= 0.0) return prob.straight_guess();
+  // Polyline in G from the current position through the path points ahead of it.
+  std::vector<Eigen::Vector3d> poly{in.p0_G};
+  for (const Eigen::Vector3d& q : path_W) {
+    const Eigen::Vector3d g = in.frame.to_guidance(q);
+    if (g.x() > poly.back().x()) poly.push_back(g);
+  }
+  // Cut at x_final.
+  std::vector<Eigen::Vector3d> cut{poly[0]};
+  bool reached = false;
+  for (std::size_t i = 1; i < poly.size() && !reached; ++i) {
+    if (poly[i].x() >= in.x_final_G) {
+      const double f = (in.x_final_G - poly[i - 1].x()) / (poly[i].x() - poly[i - 1].x());
+      cut.push_back(poly[i - 1] + f * (poly[i] - poly[i - 1]));
+      reached = true;
+    } else {
+      cut.push_back(poly[i]);
+    }
+  }
+  if (!reached) return prob.straight_guess();
+  std::vector<double> s{0.0};
+  for (std::size_t i = 1; i < cut.size(); ++i) s.push_back(s.back() + (cut[i] - cut[i - 1]).norm());
+  const double len = s.back();
+  const int n = 4 * prob.num_coefficients();
+  std::vector<double> t(n + 1);
+  std::vector<Eigen::Vector3d> p(n + 1);
+  std::size_t seg = 0;
+  for (int i = 0; i <= n; ++i) {
+    const double si = len * i / n;
+    while (seg + 2 < cut.size() && s[seg + 1] < si) ++seg;
+    const double ds = s[seg + 1] - s[seg];
+    const double f = ds > 0.0 ? std::clamp((si - s[seg]) / ds, 0.0, 1.0) : 0.0;
+    p[i] = cut[seg] + f * (cut[seg + 1] - cut[seg]);
+    t[i] = si / speed;
+  }
+  return prob.guess_from_samples(t, p);
+}
+
+}  // namespace ofn::intoptoa

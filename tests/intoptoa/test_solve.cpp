@@ -1,0 +1,154 @@
+// Horizon solves with Ipopt: analytic limits, a wall, failure behaviour; every returned
+// trajectory is checked by the independent feasibility checker.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "guidance/intoptoa/horizon_problem.h"
+#include "guidance/intoptoa/ipopt/ipopt_solver.h"
+#include "guidance/intoptoa/trajectory.h"
+#include "test_maps.h"
+
+namespace ofn::intoptoa {
+namespace {
+
+using testing::BumpMap;
+using testing::FlatMap;
+
+// Tolerances of the fine-grid check: constraints are enforced at N = 30 nodes only, so between
+// nodes a quintic spline can exceed a bound by a small fraction (measured < 1 %); the checks
+// allow 0.3 m clearance, 0.1 m/s rates, 3 % of the acceleration ellipsoid, 1e-3 on the
+// boundary conditions (Ipopt's constr_viol_tol is 1e-4).
+void expect_feasible(const Trajectory& traj, const HorizonParams& p, const HorizonInput& in) {
+  const FeasibilityReport r = check_feasibility(traj, p, in, 1000);
+  EXPECT_TRUE(r.ok(0.3, 0.1, 0.03, 1e-3))
+      << "worst " << r.worst << " at t=" << r.worst_time_s << ": clearance " << r.clearance_m
+      << " velocity " << r.velocity_mps << " speed " << r.speed_mps << " accel " << r.accel_ratio
+      << " initial " << r.initial << " terminal " << r.terminal;
+}
+
+HorizonInput cruise_input(const HeightMap* map) {
+  HorizonInput in;
+  in.p0_G = {0.0, 0.0, 10.0};
+  in.v0_G = {5.0, 0.0, 0.0};
+  in.target_G = {300.0, 0.0, 10.0};
+  in.x_final_G = 100.0;
+  in.map = map;
+  return in;
+}
+
+TEST(HorizonSolve, LevelFlightOverFlatGroundIsFeasible) {
+  FlatMap ground(0.0);
+  HorizonParams p;
+  HorizonProblem prob(p);
+  const HorizonInput in = cruise_input(&ground);
+  prob.set_input(in);
+  IpoptSolver solver;
+  const SolveResult res = solver.solve(prob, prob.straight_guess());
+  ASSERT_TRUE(res.usable()) << to_string(res.status);
+  EXPECT_GT(res.iterations, 0);
+  const Trajectory traj = make_trajectory(prob, res.x, 0.0);
+  expect_feasible(traj, p, in);
+  // Nothing to avoid: the path stays on the leg's line and height (the target is on it).
+  for (int i = 0; i <= 50; ++i) {
+    const TrajectorySample s = traj.sample(traj.duration() * i / 50);
+    EXPECT_NEAR(s.p_W.y(), 0.0, 1e-3);
+    EXPECT_NEAR(s.p_W.z(), 10.0, 1e-3);
+  }
+  EXPECT_NEAR(traj.sample(traj.t_end()).p_W.x(), 100.0, 1e-3);
+}
+
+TEST(HorizonSolve, SingleWallIsCrossedOver) {
+  // A 25 m high wall across the leg (long in y), 6 m clearance: the optimum climbs over it.
+  BumpMap wall(25.0, 60.0, 0.0, 10.0, 1e4);
+  HorizonParams p;
+  p.w_max = 4.0;
+  HorizonProblem prob(p);
+  const HorizonInput in = cruise_input(&wall);
+  prob.set_input(in);
+  IpoptSolver solver;
+  const SolveResult res = solver.solve(prob, prob.straight_guess());
+  ASSERT_TRUE(res.usable()) << to_string(res.status);
+  const Trajectory traj = make_trajectory(prob, res.x, 0.0);
+  expect_feasible(traj, p, in);
+  // At the crest the trajectory is at least 25 + 6 m high (within the checker's tolerance).
+  double z_at_crest = 0.0;
+  for (int i = 0; i <= 2000; ++i) {
+    const TrajectorySample s = traj.sample(traj.duration() * i / 2000);
+    if (std::abs(s.p_W.x() - 60.0) < 0.5) z_at_crest = std::max(z_at_crest, s.p_W.z());
+  }
+  EXPECT_GT(z_at_crest, 31.0 - 0.3);
+}
+
+TEST(HorizonSolve, TimeOptimalClimbMatchesBangCoastBang) {
+  // Lag -> 0, vertical-only: rest-to-rest climb of H with |a_z| <= A, w <= W. Closed form:
+  // t = H / W + W / A when H >= W^2 / A. A spline cannot switch the acceleration instantly, so
+  // its time is a little longer; enforcing the bounds only at the nodes can make it a little
+  // shorter. 10 intervals and 60 nodes: measured within a few percent.
+  const double H = 30.0, W = 3.0, A = 1.5;
+  HorizonParams p;
+  p.spline = {6, 4, 10};
+  p.collocation_points = 60;
+  p.cost = CostKind::kTime;
+  p.lag_tau = {0.0, 0.0, 0.0};
+  // Near-zero horizontal speed bounds (exact zeros would be more equalities than variables).
+  p.u_min = p.v_min = -0.01;
+  p.u_max = p.v_max = 0.01;
+  p.w_min = -W;
+  p.w_max = W;
+  p.speed_max = 10.0;
+  p.accel_max = {100.0, 100.0, A};
+  p.terminal_accel_zero = true;
+  p.terminal_z_fixed = true;
+  HorizonProblem prob(p);
+  HorizonInput in;
+  in.p0_G = {0.0, 0.0, 0.0};
+  in.x_final_G = 0.0;
+  in.z_final_G = H;
+  prob.set_input(in);
+  // Guess: a straight climb at W.
+  std::vector<double> t, z;
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i <= 40; ++i) {
+    t.push_back(1.5 * H / W * i / 40);
+    pts.push_back({0.0, 0.0, H * i / 40.0});
+  }
+  IpoptSolver solver(SolverOptions{.max_iter = 300});
+  const SolveResult res = solver.solve(prob, prob.guess_from_samples(t, pts));
+  ASSERT_TRUE(res.usable()) << to_string(res.status);
+  const double t_closed = H / W + W / A;
+  const double t_f = res.x[prob.tf_index()];
+  EXPECT_GT(t_f, 0.98 * t_closed);
+  EXPECT_LT(t_f, 1.06 * t_closed);
+  expect_feasible(make_trajectory(prob, res.x, 0.0), p, in);
+}
+
+TEST(HorizonSolve, ForcedFailureReportsStatusAndKeepsIterate) {
+  BumpMap wall(25.0, 60.0, 0.0, 10.0, 1e4);
+  HorizonProblem prob(HorizonParams{});
+  prob.set_input(cruise_input(&wall));
+  IpoptSolver solver(SolverOptions{.max_iter = 1});
+  const std::vector<double> x0 = prob.straight_guess();
+  const SolveResult res = solver.solve(prob, x0);
+  EXPECT_EQ(res.status, SolveStatus::kMaxIterations);
+  EXPECT_FALSE(res.usable());
+  EXPECT_EQ(res.x.size(), x0.size());
+  EXPECT_LE(res.iterations, 1);
+}
+
+TEST(HorizonSolve, SolvesAreDeterministic) {
+  BumpMap wall(25.0, 60.0, 0.0, 10.0, 1e4);
+  HorizonProblem prob(HorizonParams{});
+  prob.set_input(cruise_input(&wall));
+  IpoptSolver a, b;
+  const SolveResult ra = a.solve(prob, prob.straight_guess());
+  const SolveResult rb = b.solve(prob, prob.straight_guess());
+  const SolveResult ra2 = a.solve(prob, prob.straight_guess());
+  EXPECT_EQ(ra.x, rb.x);
+  EXPECT_EQ(ra.x, ra2.x);
+  EXPECT_EQ(ra.iterations, rb.iterations);
+}
+
+}  // namespace
+}  // namespace ofn::intoptoa
