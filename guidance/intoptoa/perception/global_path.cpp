@@ -261,6 +261,28 @@ PathGraph build_path_graph(const Eigen::Vector3d& start_W, const Eigen::Vector3d
     goal_in[b] = inside(boxes[b], goal_W);
   }
 
+  // Broad phase: each box's bounds in the leg frame (s along, y across, relative to the start),
+  // box indices sorted by s_lo. A segment only needs the exact test against boxes whose s range
+  // it spans and whose y and z ranges it crosses there (exact for leg-aligned boxes).
+  struct LegBounds {
+    double s_lo, s_hi, y_lo, y_hi, z_lo, z_hi;
+  };
+  std::vector<LegBounds> lb(boxes.size());
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    const CheckBox& b = boxes[k];
+    const Eigen::Vector2d c = b.c - start_W.head<2>();
+    const double rs = std::abs(b.ex.dot(u)) * b.hx + std::abs(b.ey.dot(u)) * b.hy;
+    const double ry = std::abs(b.ex.dot(n)) * b.hx + std::abs(b.ey.dot(n)) * b.hy;
+    lb[k] = {c.dot(u) - rs, c.dot(u) + rs, c.dot(n) - ry, c.dot(n) + ry, b.z_lo, b.z_hi};
+  }
+  std::vector<int> order(boxes.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return lb[static_cast<std::size_t>(a)].s_lo < lb[static_cast<std::size_t>(b)].s_lo;
+  });
+  std::vector<int> near_boxes;
+  near_boxes.reserve(boxes.size());
+
   // Step 6: costs of feasible forward pairs.
   const double a_lim = p.accel_max * p.accel_margin;
   const int nn = static_cast<int>(g.nodes.size());
@@ -269,24 +291,51 @@ PathGraph build_path_graph(const Eigen::Vector3d& start_W, const Eigen::Vector3d
     g.edge_begin[static_cast<std::size_t>(i)] = static_cast<int>(g.edge_to.size());
     const PathNode& a = g.nodes[static_cast<std::size_t>(i)];
     if (i == g.goal) continue;
+    const double ya = cross_of(a.p_W);
+    // Boxes that end ahead of this node, in s_lo order.
+    near_boxes.clear();
+    for (int k : order) {
+      if (lb[static_cast<std::size_t>(k)].s_hi > a.s) near_boxes.push_back(k);
+    }
+    int last_hit = -1;
     for (int j = i + 1; j < nn; ++j) {
       const PathNode& b = g.nodes[static_cast<std::size_t>(j)];
       const double ds = b.s - a.s;
       if (!(ds > 1e-9)) continue;
-      if (i == g.start && j == g.goal && s_goal <= 0.0) continue;
       // (b) Eq. 93, laterally and vertically.
-      const double dy = cross_of(b.p_W) - cross_of(a.p_W);
+      const double yb = cross_of(b.p_W);
+      const double dy = yb - ya;
       const double dz = b.p_W.z() - a.p_W.z();
       if (cubic_peak_accel(ds, dy, p.speed) > a_lim ||
           (p.check_vertical_accel && cubic_peak_accel(ds, dz, p.speed) > a_lim)) {
         ++g.rejected_accel;
         continue;
       }
-      // (a) line-cuboid intersection.
-      bool hit = false;
-      for (std::size_t k = 0; k < boxes.size() && !hit; ++k) {
-        if ((i == g.start && start_in[k]) || (j == g.goal && goal_in[k])) continue;
-        hit = segment_hits(boxes[k], a.p_W, b.p_W);
+      const double inv_ds = 1.0 / ds;
+      // (a) line-cuboid intersection; the box that blocked the previous pair from this node is
+      // tried first (neighbouring targets are usually blocked by the same cuboid).
+      auto blocks = [&](int k) {
+        const std::size_t kk = static_cast<std::size_t>(k);
+        if ((i == g.start && start_in[kk]) || (j == g.goal && goal_in[kk])) return false;
+        const LegBounds& q = lb[kk];
+        const double s1 = std::max(a.s, q.s_lo), s2 = std::min(b.s, q.s_hi);
+        if (!(s1 < s2)) return false;
+        const double f1 = (s1 - a.s) * inv_ds, f2 = (s2 - a.s) * inv_ds;
+        const double y1 = ya + f1 * dy, y2 = ya + f2 * dy;
+        if (std::max(y1, y2) <= q.y_lo || std::min(y1, y2) >= q.y_hi) return false;
+        const double z1 = a.p_W.z() + f1 * dz, z2 = a.p_W.z() + f2 * dz;
+        if (std::max(z1, z2) <= q.z_lo || std::min(z1, z2) >= q.z_hi) return false;
+        return segment_hits(boxes[kk], a.p_W, b.p_W);
+      };
+      bool hit = last_hit >= 0 && blocks(last_hit);
+      for (std::size_t m = 0; m < near_boxes.size() && !hit; ++m) {
+        const int k = near_boxes[m];
+        if (lb[static_cast<std::size_t>(k)].s_lo >= b.s) break;
+        if (k == last_hit) continue;
+        if (blocks(k)) {
+          hit = true;
+          last_hit = k;
+        }
       }
       if (hit) {
         ++g.rejected_intersection;
