@@ -1,0 +1,169 @@
+// 2D scanning LIDAR (Sick LD-MRS like) ray-cast against a scene's collision world, with seeded
+// fault models and a latency queue (thesis §3.1, §3.3.3, §6.5, §7.3.3).
+//
+// Frames: W world (z up); B body (x forward, y left, z up); S sensor, mounted on the body at
+// p_BS with attitude q_BS. A beam at scan angle `a` in layer elevation `e` points along
+//   d_S = (cos e cos a, sin e, cos e sin a),
+// so with the default mount (S = B) the scan plane is the body's vertical x-z plane (a > 0
+// looks up) and the layers fan out sideways (e > 0 toward body +y, left), as on the thesis's
+// vertically mounted LD-MRS. Roll the mount 90 deg for a horizontal scanner.
+//
+// Timing: scan k starts at t = phase + k / rate; its beam steps j = 0..n-1 (angles from
+// `center - fov/2` upward in steps of `resolution`) fire at t_k + j * sweep / n, where
+// sweep = sweep_fraction / rate; all layers of a step fire together. Each beam is cast from the
+// pose interpolated at its own time (position linear, attitude slerp), so motion during a scan
+// is modelled. A completed scan is delivered `latency` after its last beam.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "scenes/scene_world.h"
+#include "sim/core/config.h"
+#include "sim/core/numeric.h"
+#include "sim/core/rng.h"
+#include "sim/core/types.h"
+
+namespace ofn::sensors {
+
+/// A rigid pose: position [m] and attitude (body to world).
+struct Pose {
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
+};
+
+/// A class named in the sensor configuration, with where it was written (for errors raised
+/// when the class is looked up in the scene's table).
+struct ClassRef {
+  std::string name;
+  core::SourceLoc loc;
+  std::string key;
+  double value = 0.0;  ///< per-class parameter (detection range [m])
+};
+
+/// Fault and imperfection models; each is off by default and draws from its own stream
+/// core::Rng(seed, "lidar.<fault>").
+struct LidarFaults {
+  double range_noise_sigma = 0.0;    ///< Gaussian range noise, standard deviation [m]
+  double dropout_probability = 0.0;  ///< a return is lost with this probability
+  /// Class-dependent detection range: hits on these classes beyond `value` [m] give no return
+  /// (trees seen only from ~100 ft, thesis §3.3.3).
+  std::vector<ClassRef> class_max_range;
+  /// Sparse crown: hits within `sparse_top_depth` [m] of the top of a body of these classes are
+  /// missed with `sparse_miss_probability` (the top of a tree missed, thesis §6.5).
+  std::vector<ClassRef> sparse_classes;
+  double sparse_top_depth = 0.0;
+  double sparse_miss_probability = 1.0;
+  /// Near-field "pollen" returns: with this probability per beam a false return appears at a
+  /// range uniform in [min_range, pollen_max_range] (if nearer than the true return).
+  double pollen_probability = 0.0;
+  double pollen_max_range = 3.0;
+  /// Sun: beams within `sun_cone_half_angle` [rad] of the direction to the sun get, with
+  /// `sun_probability`, a false return uniform in [min_range, true range or max range]
+  /// (false hits along the line of sight to the sun, thesis Fig. 94).
+  bool sun_enabled = false;
+  Eigen::Vector3d sun_direction_W = Eigen::Vector3d::UnitZ();  ///< unit, toward the sun
+  double sun_cone_half_angle = 0.0;
+  double sun_probability = 0.0;
+  /// Glossy surfaces: hits on these classes at an incidence angle (between the beam and the
+  /// surface normal) above `glossy_max_incidence` [rad] are missed with
+  /// `glossy_miss_probability` (specular reflection away from the sensor).
+  std::vector<ClassRef> glossy_classes;
+  double glossy_max_incidence = 1.2217;  // 70 deg
+  double glossy_miss_probability = 1.0;
+};
+
+/// LIDAR parameters (constant for a run; latency and a few others may change by timed event).
+struct LidarParams {
+  double rate_hz = 12.5;                        ///< scans per second
+  double fov = 110.0 * 0.01745329251994329577;  ///< field of view in the scan plane [rad]
+  double center_angle = 0.0;  ///< scan angle at the middle of the field of view [rad]
+  double resolution = 0.5 * 0.01745329251994329577;     ///< angle between beam steps [rad]
+  int layers = 1;                                       ///< number of layers
+  double layer_spacing = 0.8 * 0.01745329251994329577;  ///< elevation between layers [rad]
+  double min_range = 0.5;                               ///< [m] nearer hits give no return
+  double max_range = 200.0 * 0.3048;                    ///< [m] (the thesis's nominal 200 ft)
+  double sweep_fraction = 110.0 / 360.0;                ///< part of the scan period the beams take
+  double phase = 0.0;                                   ///< time of the first scan start [s]
+  double latency = 0.0;                            ///< delivery delay after a scan's last beam [s]
+  Eigen::Vector3d p_BS = Eigen::Vector3d::Zero();  ///< mount position in the body frame [m]
+  Eigen::Quaterniond q_BS = Eigen::Quaterniond::Identity();  ///< mount attitude
+  LidarFaults faults;
+  /// Beam steps per scan: floor(fov / resolution) + 1.
+  int steps() const;
+};
+
+/// Reads LidarParams from a section (keys documented in docs/sensors.md; calls s.finish()).
+LidarParams parse_lidar(core::Section& s);
+
+/// The scanner's state: beam schedule, current scan, latency queue, fault generators.
+class Lidar {
+ public:
+  /// `classes` is the scene's class table (SceneWorld::classes()); class names in the faults
+  /// are resolved against it (unknown name: core::ConfigError at the key that named it).
+  Lidar(const LidarParams& params, const std::vector<std::string>& classes, std::uint64_t seed);
+
+  /// Casts every beam whose time lies in [t0, t1) (and any earlier beam not yet cast) from the
+  /// pose interpolated between pose0 at t0 and pose1 at t1. Completed scans enter the latency
+  /// queue. Fails (without casting) on non-finite poses or t1 < t0.
+  core::StepStatus advance(double t0, const Pose& pose0, double t1, const Pose& pose1,
+                           const scenes::SceneWorld& world);
+
+  /// Returns true and moves the oldest delivered scan into `out` if its delivery time is <= t.
+  /// Scans are delivered in order; call repeatedly to drain.
+  bool poll(double t, core::LidarScan& out);
+
+  /// Changes a parameter during the run: "latency_s" (applies to scans completed from now on;
+  /// delivery stays in order), "range_noise_sigma_m", "dropout_probability", "max_range_m".
+  core::StepStatus set_runtime(std::string_view key, double value);
+
+  const LidarParams& params() const { return p_; }
+  /// Beam direction in the sensor frame for step j and layer l, and the scan angle of step j.
+  Eigen::Vector3d beam_direction_S(int step, int layer) const;
+  double beam_angle(int step) const;
+  double layer_elevation(int layer) const;
+  /// Time of beam step j of scan k [s].
+  double beam_time(std::int64_t scan, int step) const;
+
+ private:
+  struct ClassFlags {
+    double max_range = -1.0;  // < 0: none
+    bool sparse = false;
+    bool glossy = false;
+  };
+  struct Pending {
+    double deliver_t = 0.0;
+    core::LidarScan scan;
+  };
+  void cast_beam(double t, const Pose& pose, int step, const scenes::SceneWorld& world);
+  void finish_scan();
+
+  LidarParams p_;
+  int steps_ = 0;
+  std::vector<ClassFlags> class_flags_;
+  std::vector<Eigen::Vector3d> dirs_S_;  // [step * layers + layer]
+  core::Rng rng_noise_, rng_dropout_, rng_sparse_, rng_pollen_, rng_sun_, rng_glossy_;
+  bool sparse_on_ = false;
+  bool glossy_on_ = false;
+  bool started_ = false;
+  std::int64_t scan_ = 0;
+  int step_ = 0;
+  std::uint64_t sequence_ = 0;
+  core::LidarScan current_;
+  std::deque<Pending> queue_;
+  std::vector<core::LidarScan> pool_;
+  double last_deliver_ = -1e300;
+};
+
+/// CSV header of the compact points log written by append_points_csv.
+const char* lidar_points_csv_header();
+/// Appends one row per return of `scan`: sequence, t_s, angle_rad, layer, range_m, hit,
+/// x_m, y_m, z_m, class (hit point in W; x, y, z empty for no-hit rows).
+void append_points_csv(const core::LidarScan& scan, std::string& out);
+
+}  // namespace ofn::sensors
