@@ -1,5 +1,14 @@
 # ofn::render: off-screen OpenGL rendering with OSMesa (GL 3.3 core on llvmpipe, no display),
-# PNG output, run replays. Only this module sees OSMesa.
+# PNG output, run replays. Only this module sees OSMesa. The scene adapter is compiled in when
+# ofn::scenes exists (it is added before sim/ in the top-level CMakeLists.txt).
 file(GLOB render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-ofn_library(render SOURCES ${render_sources} DEPS ofn::core PRIVATE_DEPS PkgConfig::OSMESA PNG::PNG)
+set(render_deps ofn::core)
+if(TARGET ofn_scenes)
+  list(APPEND render_deps ofn::scenes)
+endif()
+ofn_library(render SOURCES ${render_sources} DEPS ${render_deps}
+            PRIVATE_DEPS PkgConfig::OSMESA PNG::PNG nlohmann_json::nlohmann_json)
 target_compile_definitions(ofn_render PRIVATE GL_GLEXT_PROTOTYPES)
+if(TARGET ofn_scenes)
+  target_compile_definitions(ofn_render PUBLIC OFN_RENDER_WITH_SCENES=1)
+endif()

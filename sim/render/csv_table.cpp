@@ -1,0 +1,140 @@
+#include "sim/render/csv_table.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace ofn::render {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
+    s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
+  return s;
+}
+
+void split(std::string_view line, std::vector<std::string>* out) {
+  out->clear();
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t c = line.find(',', pos);
+    out->emplace_back(trim(line.substr(pos, c == std::string_view::npos ? line.npos : c - pos)));
+    if (c == std::string_view::npos) break;
+    pos = c + 1;
+  }
+}
+
+bool to_double(const std::string& s, double* v) {
+  if (s.empty()) return false;
+  const char* b = s.data();
+  const char* e = b + s.size();
+  if (*b == '+') ++b;
+  const auto r = std::from_chars(b, e, *v);
+  if (r.ec == std::errc() && r.ptr == e) return std::isfinite(*v);
+  // from_chars does not take "inf"/"nan": those are rejected as not finite anyway.
+  return false;
+}
+
+}  // namespace
+
+bool CsvTable::load(const std::filesystem::path& path, std::string* error) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) {
+    if (error) *error = path.string() + ": cannot read (" + ec.message() + ")";
+    return false;
+  }
+  if (size > kMaxCsvBytes) {
+    if (error) *error = path.string() + ": larger than the CSV limit of 2 GiB";
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    if (error) *error = path.string() + ": cannot open";
+    return false;
+  }
+  std::string text(size, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  return parse(text, path.string(), error);
+}
+
+bool CsvTable::parse(std::string_view text, const std::string& origin, std::string* error) {
+  origin_ = origin;
+  names_.clear();
+  cells_.clear();
+  rows_ = 0;
+  std::vector<std::string> fields;
+  std::size_t pos = 0;
+  int line_no = 0;
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    std::string_view line = text.substr(pos, nl == text.npos ? text.npos : nl - pos);
+    pos = nl == text.npos ? text.size() : nl + 1;
+    ++line_no;
+    line = trim(line);
+    if (line.empty() || line.front() == '#') continue;
+    split(line, &fields);
+    if (names_.empty()) {
+      names_ = fields;
+      continue;
+    }
+    if (fields.size() != names_.size()) {
+      if (error)
+        *error = origin + ":" + std::to_string(line_no) + ": " + std::to_string(fields.size()) +
+                 " fields, the header has " + std::to_string(names_.size());
+      return false;
+    }
+    for (auto& f : fields) cells_.push_back(std::move(f));
+    ++rows_;
+  }
+  if (names_.empty()) {
+    if (error) *error = origin + ": no header row";
+    return false;
+  }
+  return true;
+}
+
+int CsvTable::index_of(std::string_view name) const {
+  for (std::size_t i = 0; i < names_.size(); ++i)
+    if (names_[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+std::optional<std::vector<double>> CsvTable::numbers(std::string_view name,
+                                                     std::string* error) const {
+  bool bad = false;
+  auto v = numbers_opt(name, error, &bad);
+  if (!v && !bad && error) *error = origin_ + ": missing column '" + std::string(name) + "'";
+  return v;
+}
+
+std::optional<std::vector<double>> CsvTable::numbers_opt(std::string_view name, std::string* error,
+                                                         bool* bad) const {
+  *bad = false;
+  const int c = index_of(name);
+  if (c < 0) return std::nullopt;
+  std::vector<double> out(rows_);
+  for (std::size_t r = 0; r < rows_; ++r) {
+    if (!to_double(cell(r, c), &out[r])) {
+      *bad = true;
+      if (error)
+        *error = origin_ + ": row " + std::to_string(r + 1) + " column " + std::string(name) +
+                 ": '" + cell(r, c) + "' is not a finite number";
+      return std::nullopt;
+    }
+  }
+  return out;
+}
+
+std::optional<std::vector<std::string>> CsvTable::strings(std::string_view name) const {
+  const int c = index_of(name);
+  if (c < 0) return std::nullopt;
+  std::vector<std::string> out(rows_);
+  for (std::size_t r = 0; r < rows_; ++r) out[r] = cell(r, c);
+  return out;
+}
+
+}  // namespace ofn::render

@@ -1,0 +1,708 @@
+#include "sim/render/run_replay.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+#include "sim/core/config.h"
+#include "sim/render/csv_table.h"
+#include "sim/render/renderer.h"
+
+#ifdef OFN_RENDER_WITH_SCENES
+#include "scenes/scene.h"
+#endif
+
+namespace fs = std::filesystem;
+
+namespace ofn::render {
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), f, v);
+  return buf;
+}
+
+// Reads an optional CSV; absent gives false without a note, malformed adds a note.
+bool read_optional(const fs::path& path, CsvTable* t, std::vector<std::string>* notes) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return false;
+  std::string err;
+  if (!t->load(path, &err)) {
+    notes->push_back("skipped " + path.filename().string() + ": " + err);
+    return false;
+  }
+  return true;
+}
+
+// Columns that must all be present and numeric; on failure a note names the first problem.
+bool columns(const CsvTable& t, const std::vector<const char*>& names,
+             std::vector<std::vector<double>>* out, const std::string& what,
+             std::vector<std::string>* notes) {
+  out->clear();
+  for (const char* n : names) {
+    std::string err;
+    auto c = t.numbers(n, &err);
+    if (!c) {
+      notes->push_back("skipped " + what + ": " + err);
+      return false;
+    }
+    out->push_back(std::move(*c));
+  }
+  return true;
+}
+
+// Groups rows into polylines by an id column, each with the time of its first row.
+std::vector<TimedPolyline> read_polylines(const CsvTable& t, const char* id_col,
+                                          const char* time_col, const std::string& what,
+                                          std::vector<std::string>* notes) {
+  std::vector<std::vector<double>> c;
+  if (!columns(t, {id_col, time_col, "x_m", "y_m", "z_m"}, &c, what, notes)) return {};
+  std::vector<TimedPolyline> out;
+  std::map<long long, std::size_t> index;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const auto id = static_cast<long long>(std::llround(c[0][r]));
+    auto it = index.find(id);
+    if (it == index.end()) {
+      it = index.emplace(id, out.size()).first;
+      out.push_back(TimedPolyline{c[1][r], id, {}});
+    }
+    out[it->second].points.emplace_back(static_cast<float>(c[2][r]), static_cast<float>(c[3][r]),
+                                        static_cast<float>(c[4][r]));
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const TimedPolyline& a, const TimedPolyline& b) { return a.t_s < b.t_s; });
+  return out;
+}
+
+// Index of the last snapshot with time <= t, or -1.
+template <typename T>
+int latest_at(const std::vector<T>& v, double t) {
+  int k = -1;
+  for (std::size_t i = 0; i < v.size() && v[i].t_s <= t + 1e-9; ++i) k = static_cast<int>(i);
+  return k;
+}
+
+double yaw_from(const Eigen::Quaterniond& q) {
+  const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
+  return std::atan2(x.y(), x.x());
+}
+
+#ifdef OFN_RENDER_WITH_SCENES
+// Loads the scene named by a scenario's `scene:` value (a path or an inline map).
+bool load_scene_node(const core::ConfigNode& node, const fs::path& run_dir,
+                     scenes::SceneDesc* scene, std::string* error) {
+  try {
+    if (node.is_scalar()) {
+      fs::path p = node.text();
+      if (p.is_relative()) {
+        std::error_code ec;
+        if (fs::exists(run_dir / p, ec)) {
+          p = run_dir / p;
+        } else if (!node.loc().file.empty() &&
+                   fs::exists(fs::path(node.loc().file).parent_path() / p, ec)) {
+          p = fs::path(node.loc().file).parent_path() / p;
+        }
+      }
+      *scene = scenes::load_scene_file(p);
+    } else if (node.is_map()) {
+      core::Section s(&node, "scene");
+      *scene = scenes::parse_scene(s);
+    } else {
+      *error = node.loc().str() + ": key 'scene': expected a scene file path or a scene map";
+      return false;
+    }
+  } catch (const core::ConfigError& e) {
+    *error = std::string("scene: ") + e.what();
+    return false;
+  }
+  return true;
+}
+#endif
+
+// Reads `mission: waypoints:` ([[x, y, z], ...], lengths with optional units) if present.
+std::vector<Eigen::Vector3d> read_waypoints(const core::ConfigNode& root) {
+  std::vector<Eigen::Vector3d> out;
+  const core::ConfigNode* m = root.find("mission");
+  const core::ConfigNode* w = m && m->is_map() ? m->find("waypoints") : nullptr;
+  if (!w || !w->is_sequence()) return out;
+  for (const auto& item : w->items()) {
+    if (!item.is_sequence() || item.items().size() != 3) return {};
+    Eigen::Vector3d p;
+    for (int i = 0; i < 3; ++i) {
+      const auto& s = item.items()[static_cast<std::size_t>(i)];
+      const auto v =
+          s.is_scalar() ? core::parse_quantity(s.text(), core::Dim::kLength) : std::nullopt;
+      if (!v) return {};
+      p[i] = *v;
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace
+
+double nice_grid_spacing(double size_m) {
+  const double raw = std::max(size_m, 1.0) / 20.0;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0})
+    if (raw <= m * p) return m * p;
+  return 10.0 * p;
+}
+
+fs::path find_on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  if (!path) return {};
+  std::stringstream ss(path);
+  std::string dir;
+  while (std::getline(ss, dir, ':')) {
+    if (dir.empty()) continue;
+    const fs::path p = fs::path(dir) / name;
+    if (::access(p.c_str(), X_OK) == 0) return p;
+  }
+  return {};
+}
+
+bool load_run(const fs::path& dir, RunData* run, std::string* error) {
+  *run = RunData{};
+  run->dir = dir;
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  // Track.
+  CsvTable ts;
+  std::string err;
+  if (!ts.load(dir / "timeseries.csv", &err)) return fail(err);
+  std::vector<double> t, x, y, z;
+  for (auto [name, dst] : {std::pair{"t_s", &t}, {"x_m", &x}, {"y_m", &y}, {"z_m", &z}}) {
+    auto c = ts.numbers(name, &err);
+    if (!c) return fail(err);
+    *dst = std::move(*c);
+  }
+  if (t.empty()) return fail((dir / "timeseries.csv").string() + ": no rows");
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i] < t[i - 1])
+      return fail((dir / "timeseries.csv").string() + ": t_s decreases at row " +
+                  std::to_string(i + 1));
+  RunTrack& tr = run->track;
+  const std::size_t n = t.size();
+  tr.t = t;
+  tr.p.resize(n);
+  for (std::size_t i = 0; i < n; ++i) tr.p[i] = Eigen::Vector3d(x[i], y[i], z[i]);
+  bool bad = false;
+  auto vx = ts.numbers_opt("vx_mps", &err, &bad);
+  auto vy = ts.numbers_opt("vy_mps", &err, &bad);
+  auto vz = ts.numbers_opt("vz_mps", &err, &bad);
+  tr.v.assign(n, Eigen::Vector3d::Zero());
+  if (vx && vy && vz) {
+    for (std::size_t i = 0; i < n; ++i) tr.v[i] = Eigen::Vector3d((*vx)[i], (*vy)[i], (*vz)[i]);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t a = i > 0 ? i - 1 : 0, b = std::min(i + 1, n - 1);
+      if (t[b] > t[a]) tr.v[i] = (tr.p[b] - tr.p[a]) / (t[b] - t[a]);
+    }
+  }
+  auto qw = ts.numbers_opt("qw", &err, &bad);
+  auto qx = ts.numbers_opt("qx", &err, &bad);
+  auto qy = ts.numbers_opt("qy", &err, &bad);
+  auto qz = ts.numbers_opt("qz", &err, &bad);
+  tr.q.assign(n, Eigen::Quaterniond::Identity());
+  if (qw && qx && qy && qz) {
+    tr.has_attitude = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      Eigen::Quaterniond q((*qw)[i], (*qx)[i], (*qy)[i], (*qz)[i]);
+      tr.q[i] = q.norm() > 1e-9 ? q.normalized() : Eigen::Quaterniond::Identity();
+    }
+  } else {
+    // Heading along the horizontal velocity; held while hovering.
+    double yaw = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (tr.v[i].head<2>().norm() > 0.3) yaw = std::atan2(tr.v[i].y(), tr.v[i].x());
+      tr.q[i] = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+    }
+  }
+  auto sp = ts.numbers_opt("speed_mps", &err, &bad);
+  if (sp) {
+    tr.speed = std::move(*sp);
+  } else {
+    tr.speed.resize(n);
+    for (std::size_t i = 0; i < n; ++i) tr.speed[i] = tr.v[i].norm();
+  }
+  if (auto st = ts.strings("status")) tr.status = std::move(*st);
+
+  // Scenario: scene and waypoints.
+  const fs::path scen = dir / "scenario.resolved.yaml";
+  std::error_code ec;
+  if (fs::exists(scen, ec)) {
+    core::ConfigNode root;
+    try {
+      root = core::load_yaml_file(scen);
+    } catch (const core::ConfigError& e) {
+      return fail(e.what());
+    }
+    run->waypoints = read_waypoints(root);
+    if (const core::ConfigNode* sn = root.is_map() ? root.find("scene") : nullptr) {
+#ifdef OFN_RENDER_WITH_SCENES
+      scenes::SceneDesc scene;
+      if (!load_scene_node(*sn, dir, &scene, &err)) return fail(err);
+      run->scene = scene_geometry(scene);
+      run->scene_name = scene.name;
+      run->scene_outline = scene_outline_json(scene);
+      if (run->waypoints.empty() && scene.benchmark) run->waypoints = scene.benchmark->waypoints();
+#else
+      (void)sn;
+      run->notes.push_back("this build has no scene support (ofn::scenes): scene not drawn");
+#endif
+    } else {
+      run->notes.push_back("scenario.resolved.yaml has no 'scene' key: no scene drawn");
+    }
+  } else {
+    run->notes.push_back("no scenario.resolved.yaml: no scene drawn");
+  }
+
+  // LIDAR hits.
+  CsvTable t_hits;
+  if (read_optional(dir / "lidar_hits.csv", &t_hits, &run->notes)) {
+    std::vector<std::vector<double>> c;
+    if (columns(t_hits, {"t_s", "x_m", "y_m", "z_m"}, &c, "lidar_hits.csv", &run->notes)) {
+      run->lidar_t = c[0];
+      run->lidar_p.resize(t_hits.rows());
+      for (std::size_t r = 0; r < t_hits.rows(); ++r)
+        run->lidar_p[r] = Eigen::Vector3d(c[1][r], c[2][r], c[3][r]).cast<float>();
+      // Sort by time so that windows are contiguous.
+      std::vector<std::size_t> order(t_hits.rows());
+      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::size_t a, std::size_t b) { return c[0][a] < c[0][b]; });
+      std::vector<double> ts2(order.size());
+      std::vector<Eigen::Vector3f> ps2(order.size());
+      for (std::size_t i = 0; i < order.size(); ++i) {
+        ts2[i] = run->lidar_t[order[i]];
+        ps2[i] = run->lidar_p[order[i]];
+      }
+      run->lidar_t = std::move(ts2);
+      run->lidar_p = std::move(ps2);
+    }
+  }
+
+  // Guidance outputs.
+  const fs::path g = dir / "guidance";
+  CsvTable tab;
+  if (read_optional(g / "solves.csv", &tab, &run->notes))
+    run->solves = read_polylines(tab, "solve", "t_solve_s", "guidance/solves.csv", &run->notes);
+  if (read_optional(g / "global_path.csv", &tab, &run->notes))
+    run->global_paths = read_polylines(tab, "plan", "t_s", "guidance/global_path.csv", &run->notes);
+  if (read_optional(g / "cuboids.csv", &tab, &run->notes)) {
+    std::vector<std::vector<double>> c;
+    if (columns(tab, {"t_s", "cx_m", "cy_m", "hx_m", "hy_m", "yaw_rad", "z_min_m", "z_max_m"}, &c,
+                "guidance/cuboids.csv", &run->notes)) {
+      for (std::size_t r = 0; r < tab.rows(); ++r) {
+        if (run->cuboids.empty() || run->cuboids.back().t_s != c[0][r])
+          run->cuboids.push_back(CuboidSnapshot{c[0][r], {}});
+        run->cuboids.back().boxes.push_back(
+            CuboidBox{{c[1][r], c[2][r]}, {c[3][r], c[4][r]}, c[5][r], c[6][r], c[7][r]});
+      }
+    }
+  }
+  if (read_optional(g / "grid.csv", &tab, &run->notes)) {
+    std::vector<std::vector<double>> c;
+    if (columns(tab, {"t_s", "x_m", "y_m", "h_m"}, &c, "guidance/grid.csv", &run->notes)) {
+      auto cell = tab.numbers_opt("cell_m", &err, &bad);
+      for (std::size_t r = 0; r < tab.rows(); ++r) {
+        if (run->grids.empty() || run->grids.back().t_s != c[0][r])
+          run->grids.push_back(GridSnapshot{c[0][r], cell ? (*cell)[r] : 0.0, {}});
+        run->grids.back().cells.emplace_back(
+            static_cast<float>(c[1][r]), static_cast<float>(c[2][r]), static_cast<float>(c[3][r]));
+      }
+      // Cell size from the smallest spacing of x values when not given.
+      for (auto& s : run->grids) {
+        if (s.cell_m > 0.0) continue;
+        std::vector<float> xs;
+        for (const auto& p : s.cells) xs.push_back(p.x());
+        std::sort(xs.begin(), xs.end());
+        double best = 1e30;
+        for (std::size_t i = 1; i < xs.size(); ++i)
+          if (xs[i] - xs[i - 1] > 1e-4f) best = std::min(best, double(xs[i] - xs[i - 1]));
+        s.cell_m = best < 1e29 ? best : 1.0;
+      }
+    }
+  }
+  return true;
+}
+
+VehicleView vehicle_at(const RunTrack& tr, double t) {
+  VehicleView v;
+  if (tr.t.empty()) return v;
+  if (t <= tr.t.front()) return {tr.p.front(), tr.v.front(), tr.q.front()};
+  if (t >= tr.t.back()) return {tr.p.back(), tr.v.back(), tr.q.back()};
+  const auto it = std::upper_bound(tr.t.begin(), tr.t.end(), t);
+  const std::size_t b = static_cast<std::size_t>(it - tr.t.begin()), a = b - 1;
+  const double span = tr.t[b] - tr.t[a];
+  const double u = span > 0.0 ? (t - tr.t[a]) / span : 0.0;
+  v.p_W = tr.p[a] + u * (tr.p[b] - tr.p[a]);
+  v.v_W = tr.v[a] + u * (tr.v[b] - tr.v[a]);
+  v.q_WB = tr.q[a].slerp(u, tr.q[b]);
+  return v;
+}
+
+Bounds run_bounds(const RunData& run) {
+  Bounds b;
+  if (run.scene) b.extend(run.scene->bounds);
+  for (const auto& p : run.track.p) b.extend(p);
+  for (const auto& w : run.waypoints) b.extend(w);
+  return b;
+}
+
+Frame build_frame(const RunData& run, const std::vector<MeshDraw>& scene_draws, double t,
+                  const FrameStyle& style) {
+  Frame f;
+  f.layers = style.layers;
+  const Bounds b = run_bounds(run);
+  const RunTrack& tr = run.track;
+  const VehicleView veh = vehicle_at(tr, t);
+
+  // Ground plane unless the scene has terrain.
+  if (!(run.scene && run.scene->has_terrain) && b.valid()) {
+    GroundPlane gp;
+    const Eigen::Vector3d c = b.center(), s = b.size();
+    const double extent = std::max({s.x(), s.y(), 20.0});
+    gp.center = c.head<2>().cast<float>();
+    gp.half_size = static_cast<float>(0.5 * extent * 3.0 + 50.0);
+    gp.z = run.scene && run.scene->ground_z ? *run.scene->ground_z : 0.0f;
+    gp.grid_m = static_cast<float>(nice_grid_spacing(extent));
+    f.ground = gp;
+  }
+  f.meshes = scene_draws;
+
+  // Trajectory: the whole track faint, the flown part solid.
+  if (tr.p.size() >= 2) {
+    LineStrip all;
+    all.color = {40, 60, 120, 70};
+    all.width_px = 1.5f;
+    LineStrip flown;
+    flown.color = {20, 50, 160, 255};
+    flown.width_px = 2.5f;
+    for (std::size_t i = 0; i < tr.p.size(); ++i) {
+      all.points.push_back(tr.p[i].cast<float>());
+      if (tr.t[i] <= t) flown.points.push_back(tr.p[i].cast<float>());
+    }
+    flown.points.push_back(veh.p_W.cast<float>());
+    f.lines.push_back(std::move(all));
+    if (flown.points.size() >= 2) f.lines.push_back(std::move(flown));
+  }
+  // Intermediate command trajectories (dotted black, thesis Fig. 65).
+  for (const auto& s : run.solves) {
+    if (s.t_s > t) break;
+    LineStrip l;
+    l.points = s.points;
+    l.color = {0, 0, 0, 200};
+    l.width_px = 1.2f;
+    l.dash_m = 1.5f;
+    l.layer = kLayerCommands;
+    f.lines.push_back(std::move(l));
+  }
+  if (const int k = latest_at(run.global_paths, t); k >= 0) {
+    LineStrip l;
+    l.points = run.global_paths[static_cast<std::size_t>(k)].points;
+    l.color = {190, 30, 170, 255};
+    l.width_px = 2.0f;
+    l.layer = kLayerGlobalPath;
+    f.lines.push_back(std::move(l));
+  }
+  if (const int k = latest_at(run.cuboids, t); k >= 0) {
+    LineStrip l;
+    l.segments = true;
+    l.color = {235, 120, 20, 255};
+    l.width_px = 1.5f;
+    l.layer = kLayerCuboids;
+    for (const auto& c : run.cuboids[static_cast<std::size_t>(k)].boxes) {
+      const Eigen::Rotation2Dd R(c.yaw);
+      Eigen::Vector3f corner[8];
+      for (int i = 0; i < 8; ++i) {
+        const Eigen::Vector2d local((i & 1 ? 1 : -1) * c.half.x(), (i & 2 ? 1 : -1) * c.half.y());
+        const Eigen::Vector2d xy = c.center + R * local;
+        corner[i] = Eigen::Vector3f(static_cast<float>(xy.x()), static_cast<float>(xy.y()),
+                                    static_cast<float>(i & 4 ? c.z_max : c.z_min));
+      }
+      for (int i = 0; i < 8; ++i)
+        for (int bit : {1, 2, 4})
+          if (!(i & bit)) {
+            l.points.push_back(corner[i]);
+            l.points.push_back(corner[i | bit]);
+          }
+    }
+    f.lines.push_back(std::move(l));
+  }
+  if (const int k = latest_at(run.grids, t); k >= 0) {
+    const GridSnapshot& g = run.grids[static_cast<std::size_t>(k)];
+    Surface s;
+    s.layer = kLayerGrid;
+    s.color = {40, 110, 230, 100};
+    const float h = static_cast<float>(0.5 * g.cell_m);
+    for (const auto& c : g.cells) {
+      const auto i = static_cast<std::uint32_t>(s.mesh.positions.size());
+      s.mesh.positions.insert(s.mesh.positions.end(), {{c.x() - h, c.y() - h, c.z()},
+                                                       {c.x() + h, c.y() - h, c.z()},
+                                                       {c.x() + h, c.y() + h, c.z()},
+                                                       {c.x() - h, c.y() + h, c.z()}});
+      s.mesh.normals.insert(s.mesh.normals.end(), 4, Eigen::Vector3f::UnitZ());
+      s.mesh.indices.insert(s.mesh.indices.end(), {i, i + 1, i + 2, i, i + 2, i + 3});
+    }
+    if (!s.mesh.indices.empty()) f.surfaces.push_back(std::move(s));
+  }
+  if (!run.lidar_t.empty()) {
+    PointCloud pc;
+    pc.layer = kLayerLidar;
+    pc.color = {225, 35, 35, 255};
+    pc.size_px = 3.0f;
+    const double t0 = style.lidar_window_s > 0.0 ? t - style.lidar_window_s : -1e300;
+    const auto lo = std::lower_bound(run.lidar_t.begin(), run.lidar_t.end(), t0);
+    const auto hi = std::upper_bound(run.lidar_t.begin(), run.lidar_t.end(), t);
+    pc.points.assign(run.lidar_p.begin() + (lo - run.lidar_t.begin()),
+                     run.lidar_p.begin() + (hi - run.lidar_t.begin()));
+    if (!pc.points.empty()) f.points.push_back(std::move(pc));
+  }
+  if (!run.waypoints.empty()) {
+    PointCloud pc;
+    pc.layer = kLayerWaypoints;
+    pc.color = {200, 0, 200, 255};
+    pc.size_px = 9.0f;
+    for (const auto& w : run.waypoints) pc.points.push_back(w.cast<float>());
+    f.points.push_back(std::move(pc));
+  }
+  if (!tr.t.empty()) {
+    VehicleDraw v;
+    v.p_W = veh.p_W;
+    v.q_WB = veh.q_WB;
+    double scale = style.vehicle_scale;
+    if (scale <= 0.0) {
+      const bool close = style.view == View::kChase || style.view == View::kFollow;
+      scale = close ? 1.0 : std::max(1.0, b.size().norm() / 120.0);
+    }
+    v.scale = scale;
+    f.vehicle = v;
+    // Overlay: time, speed, altitude, status (the status of the last sample at or before t).
+    const auto it = std::upper_bound(tr.t.begin(), tr.t.end(), t);
+    const std::size_t k = it == tr.t.begin() ? 0 : static_cast<std::size_t>(it - tr.t.begin()) - 1;
+    const double speed = vehicle_at(tr, t).v_W.norm();
+    f.text.push_back("t      " + fmt("%8.2f s", t));
+    f.text.push_back("speed  " +
+                     fmt("%8.2f m/s", tr.speed.size() == tr.t.size() && k < tr.speed.size()
+                                          ? tr.speed[k]
+                                          : speed));
+    f.text.push_back("alt    " + fmt("%8.2f m", veh.p_W.z()));
+    f.text.push_back("climb  " + fmt("%8.2f m/s", veh.v_W.z()));
+    f.text.push_back("hdg    " + fmt("%8.1f deg", yaw_from(veh.q_WB) * 180.0 / 3.14159265358979));
+    if (!tr.status.empty()) f.text.push_back("status " + tr.status[k]);
+  }
+  return f;
+}
+
+namespace {
+
+// Runs a program (no shell) and waits; returns its exit code, or -1 if it could not start.
+int run_program(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    ::execv(args[0], args.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  if (::waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+void note(const RenderOptions& opt, const std::string& m) {
+  if (opt.log) *opt.log << "ofnsim render: " << m << "\n";
+}
+
+std::string time_tag(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.2f", t);
+  return buf;
+}
+
+}  // namespace
+
+int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summary) {
+  RenderSummary local;
+  RenderSummary& sum = summary ? *summary : local;
+  sum = RenderSummary{};
+  auto bad = [&](const std::string& m) {
+    if (error) *error = m;
+    return 2;
+  };
+  auto failed = [&](const std::string& m) {
+    if (error) *error = m;
+    return 3;
+  };
+  if (opt.width < 1 || opt.height < 1 || opt.width > kMaxImageSide || opt.height > kMaxImageSide)
+    return bad("--size " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
+               ": each side must be 1.." + std::to_string(kMaxImageSide));
+  if (opt.frames && !(opt.fps > 0.0 && opt.fps <= 1000.0))
+    return bad("--fps " + std::to_string(opt.fps) + ": expected 0 < fps <= 1000");
+  if (opt.run_dir.empty() == opt.scene_file.empty())
+    return bad("give either a run folder or --scene SCENE");
+  if (opt.frames && opt.time_s) return bad("--time and --frames exclude each other");
+
+  RunData run;
+  std::string err;
+  const bool scene_only = !opt.scene_file.empty();
+  if (scene_only) {
+#ifdef OFN_RENDER_WITH_SCENES
+    scenes::SceneDesc scene;
+    try {
+      scene = scenes::load_scene_file(opt.scene_file);
+    } catch (const core::ConfigError& e) {
+      return bad(std::string("scene: ") + e.what());
+    }
+    run.scene = scene_geometry(scene);
+    run.scene_name = scene.name;
+    run.scene_outline = scene_outline_json(scene);
+    if (scene.benchmark) run.waypoints = scene.benchmark->waypoints();
+    if (scene.benchmark) run.waypoints.insert(run.waypoints.begin(), scene.benchmark->start_W);
+    if (scene.course) run.waypoints = scene.course->waypoints_W;
+#else
+    return bad("this build of ofnsim has no scene support (ofn::scenes)");
+#endif
+  } else if (!load_run(opt.run_dir, &run, &err)) {
+    return bad(err);
+  }
+  sum.notes = run.notes;
+  for (const auto& n : run.notes) note(opt, n);
+
+  const fs::path out_dir =
+      !opt.out_dir.empty() ? opt.out_dir : (scene_only ? fs::path(".") : opt.run_dir / "render");
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) return failed("cannot create " + out_dir.string() + ": " + ec.message());
+
+  auto renderer = Renderer::create(opt.width, opt.height, &err, opt.msaa_samples);
+  if (!renderer) return failed(err);
+  const std::vector<MeshDraw> draws =
+      run.scene ? upload_scene(*renderer, *run.scene) : std::vector<MeshDraw>{};
+  if (!run.scene_outline.empty()) {
+    sum.outline_json = out_dir / "scene_outline.json";
+    const fs::path tmp = out_dir / ".scene_outline.json.tmp";
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    const bool ok = f && std::fwrite(run.scene_outline.data(), 1, run.scene_outline.size(), f) ==
+                             run.scene_outline.size();
+    if (f) std::fclose(f);
+    if (!ok) return failed("cannot write " + tmp.string());
+    fs::rename(tmp, sum.outline_json, ec);
+    if (ec) return failed("cannot write " + sum.outline_json.string() + ": " + ec.message());
+  }
+
+  FrameStyle style;
+  style.layers = opt.layers;
+  style.view = opt.view;
+  style.vehicle_scale = opt.vehicle_scale;
+  style.lidar_window_s = opt.lidar_window_s;
+  const double aspect = double(opt.width) / double(opt.height);
+  const Bounds bounds = run_bounds(run);
+  const auto t_start = std::chrono::steady_clock::now();
+  Image img;
+
+  auto render_at = [&](double t, const fs::path& path) -> bool {
+    Frame f = build_frame(run, draws, t, style);
+    if (scene_only) {
+      f.vehicle.reset();
+      f.text = {"scene " + run.scene_name, "view  " + std::string(view_name(opt.view))};
+    }
+    const VehicleView veh =
+        run.track.t.empty() ? VehicleView{bounds.center(), {}, {}} : vehicle_at(run.track, t);
+    const Camera cam = fit_camera(opt.view, bounds, aspect, veh);
+    if (!renderer->render(f, cam, &img, &err)) return false;
+    // Frames are encoded fast (zlib level 1); stills compactly.
+    if (!write_png(path, img, &err, opt.frames ? 1 : 6)) return false;
+    sum.images.push_back(path);
+    return true;
+  };
+
+  if (!opt.frames) {
+    const double t = opt.time_s ? *opt.time_s : (run.track.t.empty() ? 0.0 : run.track.t.back());
+    std::string name = scene_only ? opt.scene_file.stem().string() + "_" + view_name(opt.view)
+                                  : std::string("still_") + view_name(opt.view);
+    if (opt.time_s) name += "_t" + time_tag(t);
+    if (!render_at(t, out_dir / (name + ".png"))) return failed(err);
+  } else {
+    if (run.track.t.empty()) return bad("--frames needs a run with a time series");
+    const fs::path frames_dir = out_dir / (std::string("frames_") + view_name(opt.view));
+    fs::create_directories(frames_dir, ec);
+    if (ec) return failed("cannot create " + frames_dir.string() + ": " + ec.message());
+    // Old frames would be picked up by the video encoder: remove them first.
+    for (const auto& e : fs::directory_iterator(frames_dir, ec)) {
+      const std::string fn = e.path().filename().string();
+      if (fn.rfind("frame_", 0) == 0 && e.path().extension() == ".png") fs::remove(e.path(), ec);
+    }
+    const double t0 = run.track.t.front(), t1 = run.track.t.back();
+    const auto n = static_cast<long long>(std::floor((t1 - t0) * opt.fps + 1e-9)) + 1;
+    for (long long i = 0; i < n; ++i) {
+      const double t = t0 + static_cast<double>(i) / opt.fps;
+      char name[32];
+      std::snprintf(name, sizeof(name), "frame_%05lld.png", i);
+      if (!render_at(t, frames_dir / name)) return failed(err);
+      if (opt.log && (i + 1) % 100 == 0)
+        note(opt, std::to_string(i + 1) + "/" + std::to_string(n) + " frames");
+    }
+    if (opt.video) {
+      const fs::path ffmpeg = find_on_path("ffmpeg");
+      if (ffmpeg.empty()) {
+        sum.notes.push_back("ffmpeg not on PATH: no MP4 made (frames are in " +
+                            frames_dir.string() + ")");
+        note(opt, sum.notes.back());
+      } else {
+        const fs::path mp4 = out_dir / (std::string("replay_") + view_name(opt.view) + ".mp4");
+        const fs::path tmp = out_dir / (std::string(".replay_") + view_name(opt.view) + ".tmp.mp4");
+        const int rc = run_program({ffmpeg.string(),
+                                    "-nostdin",
+                                    "-y",
+                                    "-loglevel",
+                                    "error",
+                                    "-framerate",
+                                    fmt("%g", opt.fps),
+                                    "-i",
+                                    (frames_dir / "frame_%05d.png").string(),
+                                    "-c:v",
+                                    "libx264",
+                                    "-preset",
+                                    "veryfast",
+                                    "-crf",
+                                    "20",
+                                    "-pix_fmt",
+                                    "yuv420p",
+                                    "-vf",
+                                    "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                    tmp.string()});
+        if (rc != 0) {
+          fs::remove(tmp, ec);
+          return failed("ffmpeg failed (exit code " + std::to_string(rc) + ") making " +
+                        mp4.string());
+        }
+        fs::rename(tmp, mp4, ec);
+        if (ec) return failed("cannot rename " + tmp.string() + ": " + ec.message());
+        sum.video = mp4;
+      }
+    }
+  }
+  sum.render_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  note(opt, "wrote " + std::to_string(sum.images.size()) + " image(s) to " + out_dir.string() +
+                (sum.video.empty() ? "" : " and " + sum.video.string()));
+  return 0;
+}
+
+}  // namespace ofn::render

@@ -1,0 +1,354 @@
+// Run replay tests: CSV reading by column name, run folders with and without optional files,
+// interpolation, stills and frames written by render_run, scene adapter and outline JSON.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "sim/render/csv_table.h"
+#include "sim/render/run_replay.h"
+#include "tests/render/render_test_util.h"
+
+namespace fs = std::filesystem;
+
+namespace ofn::render {
+namespace {
+
+// A fresh folder under the build tree for one test.
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::path(OFN_BINARY_DIR) / "test_tmp" / "render" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+}
+
+// A straight, level flight along +x at 3 m/s and 10 m height for 4 s, sampled at 10 Hz, with an
+// extra column the reader must ignore and a status column.
+std::string straight_timeseries() {
+  std::string s = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,qw,qx,qy,qz,speed_mps,rotor_rpm,status\n";
+  for (int i = 0; i <= 40; ++i) {
+    const double t = 0.1 * i;
+    char buf[256];
+    std::snprintf(buf, sizeof(buf), "%.1f,%.3f,0,10,3,0,0,1,0,0,0,3,850,%s\n", t, 3.0 * t,
+                  i < 40 ? "running" : "arrived");
+    s += buf;
+  }
+  return s;
+}
+
+TEST(CsvTable, ReadsColumnsByNameAndIgnoresUnknownOnes) {
+  CsvTable t;
+  std::string err;
+  ASSERT_TRUE(t.parse("# comment\nb_m, a_s ,junk\n1, 2, x\n\n3,4,y\n", "mem", &err)) << err;
+  EXPECT_EQ(t.rows(), 2u);
+  auto a = t.numbers("a_s", &err);
+  ASSERT_TRUE(a) << err;
+  EXPECT_EQ(*a, (std::vector<double>{2, 4}));
+  EXPECT_EQ((*t.strings("junk"))[1], "y");
+  EXPECT_FALSE(t.numbers("c_m", &err));
+  EXPECT_NE(err.find("missing column 'c_m'"), std::string::npos) << err;
+  EXPECT_FALSE(t.numbers("junk", &err));
+  EXPECT_NE(err.find("row 1 column junk"), std::string::npos) << err;
+}
+
+TEST(CsvTable, RowWithWrongFieldCountIsAnErrorWithLine) {
+  CsvTable t;
+  std::string err;
+  EXPECT_FALSE(t.parse("a,b\n1,2\n3\n", "f.csv", &err));
+  EXPECT_NE(err.find("f.csv:3"), std::string::npos) << err;
+  EXPECT_FALSE(t.parse("", "empty.csv", &err));
+  EXPECT_NE(err.find("no header"), std::string::npos) << err;
+}
+
+TEST(RunReplay, LoadsTrackAndInterpolates) {
+  const fs::path d = temp_dir("load_track");
+  write(d / "timeseries.csv", straight_timeseries());
+  RunData run;
+  std::string err;
+  ASSERT_TRUE(load_run(d, &run, &err)) << err;
+  ASSERT_EQ(run.track.t.size(), 41u);
+  EXPECT_TRUE(run.track.has_attitude);
+  EXPECT_EQ(run.track.status.back(), "arrived");
+  // Linear interpolation between samples: x = 3 t exactly.
+  const VehicleView v = vehicle_at(run.track, 1.234);
+  EXPECT_NEAR(v.p_W.x(), 3.0 * 1.234, 1e-9);
+  EXPECT_NEAR(v.p_W.z(), 10.0, 1e-12);
+  // Clamped outside the span.
+  EXPECT_NEAR(vehicle_at(run.track, 99.0).p_W.x(), 12.0, 1e-9);
+  // The absent optional files are noted, not errors.
+  ASSERT_FALSE(run.notes.empty());
+  EXPECT_NE(run.notes[0].find("scenario.resolved.yaml"), std::string::npos);
+}
+
+TEST(RunReplay, MissingRequiredColumnIsNamed) {
+  const fs::path d = temp_dir("missing_col");
+  write(d / "timeseries.csv", "t_s,x_m,y_m\n0,0,0\n");
+  RunData run;
+  std::string err;
+  EXPECT_FALSE(load_run(d, &run, &err));
+  EXPECT_NE(err.find("z_m"), std::string::npos) << err;
+  std::string err2;
+  EXPECT_FALSE(load_run(d / "nope", &run, &err2));
+  EXPECT_NE(err2.find("timeseries.csv"), std::string::npos) << err2;
+}
+
+TEST(RunReplay, HeadingFollowsVelocityWithoutAttitudeColumns) {
+  const fs::path d = temp_dir("heading");
+  // Flying along +y: heading +90 deg.
+  write(d / "timeseries.csv", "t_s,x_m,y_m,z_m\n0,0,0,5\n1,0,2,5\n2,0,4,5\n");
+  RunData run;
+  std::string err;
+  ASSERT_TRUE(load_run(d, &run, &err)) << err;
+  EXPECT_FALSE(run.track.has_attitude);
+  const Eigen::Vector3d fwd = run.track.q[1] * Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(fwd.y(), 1.0, 1e-12);
+  EXPECT_NEAR(run.track.speed[1], 2.0, 1e-12);  // central difference
+}
+
+TEST(RunReplay, OptionalGuidanceFilesAreReadOrSkippedWithANote) {
+  const fs::path d = temp_dir("guidance");
+  write(d / "timeseries.csv", straight_timeseries());
+  write(d / "lidar_hits.csv", "t_s,x_m,y_m,z_m,class\n0.5,20,0,5,3\n0.2,20,1,5,3\n3.9,21,0,6,3\n");
+  write(d / "guidance/solves.csv",
+        "solve,t_solve_s,x_m,y_m,z_m\n0,0.0,0,0,10\n0,0.0,5,0,10\n1,1.0,3,0,10\n1,1.0,8,0,11\n");
+  write(
+      d / "guidance/cuboids.csv",
+      "t_s,id,cx_m,cy_m,hx_m,hy_m,yaw_rad,z_min_m,z_max_m\n1,0,20,0,2,3,0,0,8\n2,0,20,0,2,3,0,0,9\n"
+      "2,1,30,5,1,1,0.3,0,4\n");
+  write(d / "guidance/grid.csv", "t_s,x_m,y_m,h_m\n1,20,0,8\n1,22,0,7\n1,20,2,8\n");
+  write(d / "guidance/global_path.csv", "plan,t_s,x_m\n0,0,1\n");  // malformed: skipped
+  RunData run;
+  std::string err;
+  ASSERT_TRUE(load_run(d, &run, &err)) << err;
+  ASSERT_EQ(run.lidar_t.size(), 3u);
+  EXPECT_EQ(run.lidar_t[0], 0.2);  // sorted by time
+  ASSERT_EQ(run.solves.size(), 2u);
+  EXPECT_EQ(run.solves[1].points.size(), 2u);
+  ASSERT_EQ(run.cuboids.size(), 2u);
+  EXPECT_EQ(run.cuboids[1].boxes.size(), 2u);
+  ASSERT_EQ(run.grids.size(), 1u);
+  EXPECT_DOUBLE_EQ(run.grids[0].cell_m, 2.0);
+  EXPECT_TRUE(run.global_paths.empty());
+  bool noted = false;
+  for (const auto& n : run.notes) noted |= n.find("global_path.csv") != std::string::npos;
+  EXPECT_TRUE(noted);
+
+  // At t = 1.5: one solve of two visible, first cuboid snapshot (4 boxes' worth of edges: 12
+  // segments = 24 points for one box), LIDAR window of 5 s holds the two hits before 1.5 s.
+  FrameStyle st;
+  const Frame f = build_frame(run, {}, 1.5, st);
+  int commands = 0, cuboid_pts = 0;
+  for (const auto& l : f.lines) {
+    if (l.layer == kLayerCommands) ++commands;
+    if (l.layer == kLayerCuboids) cuboid_pts += static_cast<int>(l.points.size());
+  }
+  EXPECT_EQ(commands, 2);
+  EXPECT_EQ(cuboid_pts, 24);
+  ASSERT_FALSE(f.points.empty());
+  EXPECT_EQ(f.points[0].points.size(), 2u);
+  ASSERT_EQ(f.surfaces.size(), 1u);
+  EXPECT_EQ(f.surfaces[0].mesh.triangle_count(), 6u);
+  // Text overlay: time, speed, altitude, status.
+  ASSERT_GE(f.text.size(), 4u);
+  EXPECT_NE(f.text[0].find("1.50 s"), std::string::npos);
+  EXPECT_NE(f.text[1].find("3.00 m/s"), std::string::npos);
+  EXPECT_NE(f.text[2].find("10.00 m"), std::string::npos);
+  EXPECT_NE(f.text.back().find("running"), std::string::npos);
+}
+
+TEST(RunReplay, StillShowsVehicleInFollowView) {
+  const fs::path d = temp_dir("still");
+  write(d / "timeseries.csv", straight_timeseries());
+  RenderOptions o;
+  o.run_dir = d;
+  o.view = View::kFollow;
+  o.width = 160;
+  o.height = 120;
+  o.time_s = 2.0;
+  o.layers = *parse_layers("-trajectory,-text,-ground");
+  RenderSummary sum;
+  std::string err;
+  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
+  ASSERT_EQ(sum.images.size(), 1u);
+  EXPECT_EQ(sum.images[0], d / "render" / "still_follow_t2.00.png");
+  const Image img = read_png(sum.images[0], &err);
+  ASSERT_EQ(img.width, 160) << err;
+  testing::maybe_dump(img, "still_follow");
+  // The follow camera looks at the vehicle: the image centre shows it (body under the
+  // translucent rotor disc); without the vehicle layer it is background.
+  const Rgba c = img.at(80, 60);
+  o.layers &= ~kLayerVehicle;
+  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
+  const Image bare = read_png(sum.images[0], &err);
+  ASSERT_EQ(bare.width, 160) << err;
+  EXPECT_FALSE(testing::near_color(c, bare.at(80, 60), 40));
+  EXPECT_TRUE(testing::near_color(img.at(5, 5), bare.at(5, 5), 0));
+}
+
+TEST(RunReplay, FramesAreNumberedAndCountMatchesFps) {
+  const fs::path d = temp_dir("frames");
+  write(d / "timeseries.csv", straight_timeseries());
+  RenderOptions o;
+  o.run_dir = d;
+  o.view = View::kChase;
+  o.width = 96;
+  o.height = 64;
+  o.frames = true;
+  o.fps = 5.0;
+  o.video = false;
+  RenderSummary sum;
+  std::string err;
+  // Stale frames from an earlier render are removed first.
+  write(d / "render/frames_chase/frame_00099.png", "old");
+  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
+  // 4 s at 5 fps: t = 0, 0.2, ..., 4.0 -> 21 frames.
+  ASSERT_EQ(sum.images.size(), 21u);
+  EXPECT_EQ(sum.images.back().filename(), "frame_00020.png");
+  EXPECT_FALSE(fs::exists(d / "render/frames_chase/frame_00099.png"));
+  EXPECT_TRUE(sum.video.empty());
+}
+
+TEST(RunReplay, BadOptionsAreRejected) {
+  RenderOptions o;
+  std::string err;
+  EXPECT_EQ(render_run(o, &err), 2);
+  EXPECT_NE(err.find("run folder or --scene"), std::string::npos) << err;
+  o.run_dir = "x";
+  o.width = 0;
+  EXPECT_EQ(render_run(o, &err), 2);
+  EXPECT_NE(err.find("--size 0x720"), std::string::npos) << err;
+  o.width = 64;
+  o.frames = true;
+  o.fps = 0;
+  EXPECT_EQ(render_run(o, &err), 2);
+  EXPECT_NE(err.find("--fps"), std::string::npos) << err;
+}
+
+TEST(RunReplay, NiceGridSpacing) {
+  EXPECT_DOUBLE_EQ(nice_grid_spacing(100.0), 5.0);
+  EXPECT_DOUBLE_EQ(nice_grid_spacing(30.0), 2.0);
+  EXPECT_DOUBLE_EQ(nice_grid_spacing(1000.0), 50.0);
+  EXPECT_DOUBLE_EQ(nice_grid_spacing(150.0), 10.0);
+}
+
+TEST(SceneDrawables, ConvexHullOfSquareWithInteriorPoints) {
+  const auto h = convex_hull({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}, {0.2, 0.7}, {1, 0.5}});
+  ASSERT_EQ(h.size(), 4u);
+  double area = 0.0;  // shoelace, positive when counter-clockwise
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    const auto& a = h[i];
+    const auto& b = h[(i + 1) % h.size()];
+    area += 0.5 * (a.x() * b.y() - b.x() * a.y());
+  }
+  EXPECT_DOUBLE_EQ(area, 1.0);
+}
+
+#ifdef OFN_RENDER_WITH_SCENES
+
+constexpr const char* kInlineScenario = R"(scene:
+  name: two_boxes
+  ground: {height: 0 m}
+  objects:
+    - {name: a, shape: box, class: building, base: [20 m, 0 m, 0 m], size: [4 m, 6 m, 8 m]}
+    - {name: b, shape: box, class: building, base: [30 m, 5 m, 0 m], size: [2 m, 2 m, 4 m],
+       yaw_deg: 45}
+  benchmark:
+    start: [0 m, 0 m, 10 m]
+    goal: [40 m, 0 m, 10 m]
+mission:
+  waypoints: [[40 m, 0 m, 10 m]]
+)";
+
+TEST(SceneDrawables, InlineSceneIsDrawnAndOutlined) {
+  const fs::path d = temp_dir("inline_scene");
+  write(d / "timeseries.csv", straight_timeseries());
+  write(d / "scenario.resolved.yaml", kInlineScenario);
+  RunData run;
+  std::string err;
+  ASSERT_TRUE(load_run(d, &run, &err)) << err;
+  ASSERT_TRUE(run.scene);
+  // Both boxes are of one class: merged into one mesh of 2 x 12 triangles.
+  ASSERT_EQ(run.scene->items.size(), 1u);
+  EXPECT_EQ(run.scene->items[0].mesh.triangle_count(), 24u);
+  EXPECT_NEAR(mesh_volume(run.scene->items[0].mesh), 4 * 6 * 8 + 2 * 2 * 4, 1e-3);
+  EXPECT_NEAR(run.scene->bounds.hi.z(), 8.0, 1e-5);
+  ASSERT_EQ(run.waypoints.size(), 1u);
+
+  const auto j = nlohmann::json::parse(run.scene_outline);
+  EXPECT_EQ(j["format"], "ofnsim-scene-outline");
+  ASSERT_EQ(j["objects"].size(), 2u);
+  // Box a: footprint 4 x 6 centred at (20, 0); box b rotated 45 deg: footprint area still 4.
+  for (int k = 0; k < 2; ++k) {
+    const auto& fp = j["objects"][k]["footprint_m"];
+    double area = 0.0;
+    for (std::size_t i = 0; i < fp.size(); ++i) {
+      const auto& a = fp[i];
+      const auto& b = fp[(i + 1) % fp.size()];
+      area +=
+          0.5 * (a[0].get<double>() * b[1].get<double>() - b[0].get<double>() * a[1].get<double>());
+    }
+    EXPECT_NEAR(area, k == 0 ? 24.0 : 4.0, 1e-9);
+  }
+  EXPECT_NEAR(j["objects"][0]["z_max_m"].get<double>(), 8.0, 1e-12);
+  EXPECT_TRUE(j.contains("clearance_horizontal_m"));
+
+  // Rendered from the top, the box at (20, 0) must appear where the camera projects it.
+  RenderOptions o;
+  o.run_dir = d;
+  o.view = View::kTop;
+  o.width = 200;
+  o.height = 100;
+  o.layers = *parse_layers("-text,-vehicle,-trajectory,-waypoints");
+  RenderSummary sum;
+  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
+  EXPECT_TRUE(fs::exists(sum.outline_json));
+  const Image img = read_png(sum.images.at(0), &err);
+  ASSERT_FALSE(img.empty()) << err;
+  testing::maybe_dump(img, "inline_top");
+  const Camera cam = fit_camera(View::kTop, run_bounds(run), 2.0, {});
+  const auto px = cam.project({20, 0, 8}, 200, 100);
+  ASSERT_TRUE(px);
+  const Rgba building = class_color("building");
+  const Rgba c = img.at(static_cast<int>(px->x()), static_cast<int>(px->y()));
+  // Lit from above: the roof shade is 0.30 + 0.15 + 0.60 * 0.8436 = 0.956 of the class colour.
+  EXPECT_NEAR(c.r, 0.956 * building.r, 3);
+  EXPECT_NEAR(c.g, 0.956 * building.g, 3);
+}
+
+TEST(SceneDrawables, BadSceneInScenarioIsAnErrorWithLocation) {
+  const fs::path d = temp_dir("bad_scene");
+  write(d / "timeseries.csv", straight_timeseries());
+  write(d / "scenario.resolved.yaml", "scene:\n  objects:\n    - {shape: blob}\n");
+  RunData run;
+  std::string err;
+  EXPECT_FALSE(load_run(d, &run, &err));
+  EXPECT_NE(err.find("scenario.resolved.yaml:"), std::string::npos) << err;
+}
+
+TEST(SceneDrawables, SceneFileRendersAlone) {
+  const fs::path scene = fs::path(OFN_SOURCE_DIR) / "scenes/benchmark/case4.yaml";
+  if (!fs::exists(scene)) GTEST_SKIP() << "no " << scene;
+  const fs::path d = temp_dir("scene_alone");
+  RenderOptions o;
+  o.scene_file = scene;
+  o.out_dir = d;
+  o.width = 160;
+  o.height = 90;
+  RenderSummary sum;
+  std::string err;
+  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
+  ASSERT_EQ(sum.images.size(), 1u);
+  EXPECT_EQ(sum.images[0].filename(), "case4_iso.png");
+  EXPECT_TRUE(fs::exists(d / "scene_outline.json"));
+}
+
+#endif
+
+}  // namespace
+}  // namespace ofn::render
