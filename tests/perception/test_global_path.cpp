@@ -79,8 +79,13 @@ TEST(GlobalPathAccel, EdgesAreRejectedExactlyAtTheEq93Limit) {
   const auto ok = plan_global_path({0, 0, 10}, {20, dy_limit * 0.999, 10}, 0.0, {}, p);
   EXPECT_EQ(ok.status, PathStatus::kOk);
   const auto bad = plan_global_path({0, 0, 10}, {20, dy_limit * 1.001, 10}, 0.0, {}, p);
-  EXPECT_EQ(bad.status, PathStatus::kNoPath);
+  EXPECT_EQ(bad.status, PathStatus::kAccelLimited);
   EXPECT_EQ(bad.rejected_accel, 1);
+  EXPECT_EQ(bad.accel_violations, 1);
+  EXPECT_NEAR(bad.cost, std::hypot(20.0, dy_limit * 1.001) + p.accel_penalty, 1e-9);
+  p.accel_fallback = false;
+  EXPECT_EQ(plan_global_path({0, 0, 10}, {20, dy_limit * 1.001, 10}, 0.0, {}, p).status,
+            PathStatus::kNoPath);
   // Vertically the same, unless switched off.
   const auto up = plan_global_path({0, 0, 10}, {20, 0, 10 + dy_limit * 1.001}, 0.0, {}, p);
   EXPECT_EQ(up.status, PathStatus::kNoPath);
@@ -266,7 +271,7 @@ TEST(GlobalPath, DynamicProgrammingMatchesDijkstraOnRandomFields) {
       cs.push_back(c);
     }
     p.objective = seed % 2 ? PathObjective::kShortest : PathObjective::kFastest;
-    const PathGraph g = build_path_graph({0, 0, 10}, {400, 10, 12}, 0.02, cs, p);
+    const PathGraph g = build_path_graph({0, 0, 10}, {400, 10, 12}, 0.02, cs, p, seed % 3 == 0);
     const NodeSequence dp = solve_dp(g), dj = solve_dijkstra(g);
     ASSERT_EQ(dp.nodes.empty(), dj.nodes.empty()) << seed;
     if (dp.nodes.empty()) continue;

@@ -106,6 +106,8 @@ const char* path_status_name(PathStatus s) {
       return "no_path";
     case PathStatus::kBadInput:
       return "bad_input";
+    case PathStatus::kAccelLimited:
+      return "accel_limited";
   }
   return "?";
 }
@@ -131,7 +133,7 @@ bool segment_hits_cuboid(const Cuboid& c, const Eigen::Vector3d& a_W, const Eige
 
 PathGraph build_path_graph(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W,
                            double leg_angle, const std::vector<Cuboid>& cuboids,
-                           const GlobalPathParams& p) {
+                           const GlobalPathParams& p, bool accel_soft) {
   PathGraph g;
   const Eigen::Vector2d u(std::cos(leg_angle), std::sin(leg_angle));
   const Eigen::Vector2d n(-u.y(), u.x());
@@ -306,10 +308,11 @@ PathGraph build_path_graph(const Eigen::Vector3d& start_W, const Eigen::Vector3d
       const double yb = cross_of(b.p_W);
       const double dy = yb - ya;
       const double dz = b.p_W.z() - a.p_W.z();
-      if (cubic_peak_accel(ds, dy, p.speed) > a_lim ||
-          (p.check_vertical_accel && cubic_peak_accel(ds, dz, p.speed) > a_lim)) {
+      const bool too_hard = cubic_peak_accel(ds, dy, p.speed) > a_lim ||
+                            (p.check_vertical_accel && cubic_peak_accel(ds, dz, p.speed) > a_lim);
+      if (too_hard) {
         ++g.rejected_accel;
-        continue;
+        if (!accel_soft) continue;
       }
       const double inv_ds = 1.0 / ds;
       // (a) line-cuboid intersection; the box that blocked the previous pair from this node is
@@ -342,8 +345,10 @@ PathGraph build_path_graph(const Eigen::Vector3d& start_W, const Eigen::Vector3d
         continue;
       }
       g.edge_to.push_back(j);
-      g.edge_cost.push_back(p.objective == PathObjective::kShortest ? (b.p_W - a.p_W).norm()
-                                                                    : edge_time(a.p_W, b.p_W, p));
+      g.edge_cost.push_back((p.objective == PathObjective::kShortest ? (b.p_W - a.p_W).norm()
+                                                                     : edge_time(a.p_W, b.p_W, p)) +
+                            (too_hard ? p.accel_penalty : 0.0));
+      g.edge_accel_violation.push_back(too_hard ? 1 : 0);
     }
   }
   g.edge_begin[static_cast<std::size_t>(nn)] = static_cast<int>(g.edge_to.size());
@@ -422,18 +427,36 @@ GlobalPath plan_global_path(const Eigen::Vector3d& start_W, const Eigen::Vector3
     out.status = PathStatus::kBadInput;
     return out;
   }
-  const PathGraph g = build_path_graph(start_W, goal_W, leg_angle, cuboids, p);
+  PathGraph g = build_path_graph(start_W, goal_W, leg_angle, cuboids, p);
+  NodeSequence seq = solve_dp(g);
+  bool soft = false;
+  // Nothing passes Eq. 93: the least-violating path (thesis: infeasible edges get a big cost).
+  if (seq.nodes.empty() && p.accel_fallback && g.rejected_accel > 0) {
+    g = build_path_graph(start_W, goal_W, leg_angle, cuboids, p, true);
+    seq = solve_dp(g);
+    soft = true;
+  }
   out.nodes = static_cast<int>(g.nodes.size());
   out.edges = static_cast<int>(g.edge_to.size());
   out.rejected_intersection = g.rejected_intersection;
   out.rejected_accel = g.rejected_accel;
-  const NodeSequence seq = solve_dp(g);
   if (seq.nodes.empty()) {
     out.status = PathStatus::kNoPath;
     return out;
   }
-  out.status = PathStatus::kOk;
   out.cost = seq.cost;
+  if (soft) {
+    for (std::size_t k = 0; k + 1 < seq.nodes.size(); ++k) {
+      const int a = seq.nodes[k], b = seq.nodes[k + 1];
+      for (int e = g.edge_begin[static_cast<std::size_t>(a)];
+           e < g.edge_begin[static_cast<std::size_t>(a) + 1]; ++e) {
+        if (g.edge_to[static_cast<std::size_t>(e)] == b) {
+          out.accel_violations += g.edge_accel_violation[static_cast<std::size_t>(e)];
+        }
+      }
+    }
+  }
+  out.status = out.accel_violations > 0 ? PathStatus::kAccelLimited : PathStatus::kOk;
   for (int k : seq.nodes) out.waypoints_W.push_back(g.nodes[static_cast<std::size_t>(k)].p_W);
   // Step 8: resample the polyline; time runs at `speed` horizontally, limited by the climb rate.
   double t = t0_s;

@@ -37,6 +37,10 @@ struct GlobalPathParams {
   double accel_max = 0.5;            ///< acceleration limit [m/s^2] (1.64 ft/s^2)
   double accel_margin = 2.0;         ///< Eq. 93 estimate may exceed accel_max by this factor
   bool check_vertical_accel = true;  ///< apply Eq. 93 to z as well as to y
+  /// If no path passes the Eq. 93 check, search again with violating edges kept at cost +
+  /// accel_penalty each (the thesis's "big number") and report kAccelLimited; false: kNoPath.
+  bool accel_fallback = true;
+  double accel_penalty = 1e4;  ///< [cost units: m or s]
   PathObjective objective = PathObjective::kShortest;
   double lateral_extension = 200.0;  ///< extends_lateral cuboids widened by this per side [m]
   double min_node_height = 2.0;      ///< nodes kept at least this above ground_height [m]
@@ -62,7 +66,8 @@ struct PathGraph {
   std::vector<int> edge_begin;  ///< edges of node k are [edge_begin[k], edge_begin[k+1])
   std::vector<int> edge_to;
   std::vector<double> edge_cost;
-  int start = 0, goal = 0;  ///< node indices
+  std::vector<char> edge_accel_violation;  ///< 1 if the edge fails Eq. 93 (soft graphs only)
+  int start = 0, goal = 0;                 ///< node indices
   int rejected_intersection = 0, rejected_accel = 0, nodes_merged = 0, nodes_dropped = 0;
 };
 
@@ -72,7 +77,10 @@ struct PathSample {
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
 };
 
-enum class PathStatus { kOk, kNoPath, kBadInput };
+/// kOk: every edge passes both checks; kAccelLimited: the best path needs edges that fail the
+/// Eq. 93 check (fallback search); kNoPath: every path intersects a cuboid (or the goal is not
+/// ahead along the leg); kBadInput: non-finite input or non-positive speed/spacing.
+enum class PathStatus { kOk, kNoPath, kBadInput, kAccelLimited };
 const char* path_status_name(PathStatus s);
 
 /// Result of one global path search.
@@ -82,6 +90,7 @@ struct GlobalPath {
   std::vector<PathSample> samples;           ///< polyline resampled at output_spacing, with times
   double cost = 0.0;                         ///< DP cost (m or s by objective)
   int nodes = 0, edges = 0, rejected_intersection = 0, rejected_accel = 0;
+  int accel_violations = 0;  ///< edges of the chosen path failing Eq. 93 (kAccelLimited)
 };
 
 /// Eq. 91: coefficients a0..a3 of y(t) = a0 + a1 t + a2 t^2 + a3 t^3 with y(0) = y0, y(tf) = yN,
@@ -92,10 +101,11 @@ Eigen::Vector4d cubic_coefficients(double y0, double yN, double yp0, double ypN,
 /// dx <= 0.
 double cubic_peak_accel(double dx, double dy, double speed);
 
-/// Table 3 steps 1-6: builds the node set and the feasible forward edges.
+/// Table 3 steps 1-6: builds the node set and the feasible forward edges. With
+/// `accel_soft`, edges failing Eq. 93 are kept at cost + accel_penalty and flagged.
 PathGraph build_path_graph(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W,
                            double leg_angle, const std::vector<Cuboid>& cuboids,
-                           const GlobalPathParams& params);
+                           const GlobalPathParams& params, bool accel_soft = false);
 
 /// Optimal node sequence from graph.start to graph.goal and its cost; empty if unreachable.
 struct NodeSequence {

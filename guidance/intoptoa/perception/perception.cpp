@@ -1,0 +1,131 @@
+// Perception schedule and run-folder outputs (see perception.h).
+#include "guidance/intoptoa/perception/perception.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "guidance/intoptoa/perception/cuboid_json.h"
+#include "ofnsim/guidance_plugin.h"
+#include "sim/core/atomic_file.h"
+
+namespace ofn::perception {
+
+Perception::Perception(const PerceptionParams& params)
+    : params_(params), grid_(params.grid), saturation_(params.saturation), db_(params.cuboids) {
+  pending_.reserve(4096);
+}
+
+void Perception::preload_cuboids(const std::vector<Cuboid>& cuboids) {
+  db_.merge_external(cuboids);
+}
+
+void Perception::add_points(std::span<const ofn_lidar_point> points) {
+  for (const auto& q : points) {
+    pending_.push_back({q.t_s,
+                        {q.origin_W[0], q.origin_W[1], q.origin_W[2]},
+                        {q.point_W[0], q.point_W[1], q.point_W[2]},
+                        q.hit != 0});
+  }
+}
+
+void Perception::add_points(std::span<const core::LidarReturn> returns) {
+  for (const auto& r : returns) pending_.push_back({r.t_s, r.origin_W, r.point_W, r.hit});
+}
+
+bool Perception::due(double t, double& next, double period) {
+  if (!(period > 0.0) || t < next - 1e-9) return false;
+  // Next instant on the lattice k * period after t (no drift, no catch-up bursts).
+  next = (std::floor(t / period + 1e-9) + 1.0) * period;
+  return true;
+}
+
+core::StepStatus Perception::step(double t_s, const Eigen::Vector3d& p_W, double leg_angle,
+                                  const Eigen::Vector3d& goal_W, PerceptionStepInfo* info) {
+  PerceptionStepInfo local;
+  PerceptionStepInfo& out = info ? *info : local;
+  out = {};
+  if (!std::isfinite(t_s) || !p_W.allFinite() || !std::isfinite(leg_angle) || !goal_W.allFinite()) {
+    return core::StepStatus::fail("non-finite perception input");
+  }
+  if (due(t_s, next_grid_, params_.grid.update_period)) {
+    grid_.follow(p_W.head<2>(), leg_angle);
+    for (const Beam& b : pending_) saturation_.add(b.origin_W, b.end_W, b.hit, b.t_s, leg_angle);
+    saturation_.evaluate(t_s);
+    for (const Beam& b : pending_) {
+      if (!b.hit) continue;
+      out.points_mapped +=
+          grid_.map_point(b.end_W, saturation_.classify(b.origin_W, b.end_W, leg_angle));
+    }
+    pending_.clear();
+    const core::StepStatus st = grid_.filter();
+    if (!st.ok) return st;
+    out.grid_updated = true;
+  }
+  if (due(t_s, next_snapshot_, params_.grid.snapshot_period)) out.snapshot_due = true;
+  if (due(t_s, next_cuboids_, params_.cuboids.update_period)) {
+    out.cuboid_stats = db_.update_from_grid(grid_);
+    out.cuboids_updated = true;
+  }
+  if (due(t_s, next_path_, params_.global_path.update_period)) {
+    path_ = plan_global_path(p_W, goal_W, leg_angle, db_.cuboids(), params_.global_path, t_s);
+    out.path_updated = true;
+  }
+  return core::StepStatus::good();
+}
+
+const std::vector<std::string>& perception_log_columns() {
+  static const std::vector<std::string> kCols = {
+      "perc_sat_lateral", "perc_sat_top_unseen", "perc_cuboids",      "perc_path_status",
+      "perc_path_cost",   "perc_path_nodes",     "perc_grid_h_here_m"};
+  return kCols;
+}
+
+void perception_log_values(const Perception& p, std::vector<double>& out) {
+  out.resize(perception_log_columns().size());
+  out[0] = p.saturation().lateral;
+  out[1] = p.saturation().top_unseen;
+  out[2] = static_cast<double>(p.cuboids().size());
+  out[3] = static_cast<double>(static_cast<int>(p.global_path().status));
+  out[4] = p.global_path().cost;
+  out[5] = p.global_path().nodes;
+  // Height of the filtered grid under the first path sample (the vehicle at the last search).
+  const auto& s = p.global_path().samples;
+  out[6] = s.empty() ? std::nan("") : p.grid().sample(s.front().p_W.x(), s.front().p_W.y()).h;
+}
+
+PerceptionLog::PerceptionLog(const std::filesystem::path& dir) : dir_(dir) {
+  core::ensure_writable_dir(dir_);
+  grid_.open(dir_ / "grid_snapshots.bin", std::ios::binary | std::ios::trunc);
+  paths_.open(dir_ / "global_paths.csv", std::ios::trunc);
+  if (!grid_ || !paths_)
+    throw core::OutputError("cannot write perception logs in " + dir_.string());
+  paths_ << "t_update_s,status,index,t_s,x_W_m,y_W_m,z_W_m\n";
+}
+
+void PerceptionLog::record(const Perception& p, const PerceptionStepInfo& info, double t_s) {
+  if (info.snapshot_due) write_grid_snapshot_binary(grid_, p.grid(), t_s);
+  if (info.path_updated) {
+    const GlobalPath& g = p.global_path();
+    char buf[256];
+    for (std::size_t k = 0; k < g.samples.size(); ++k) {
+      const auto& s = g.samples[k];
+      std::snprintf(buf, sizeof buf, "%.6f,%s,%zu,%.6f,%.6f,%.6f,%.6f\n", t_s,
+                    path_status_name(g.status), k, s.t_s, s.p_W.x(), s.p_W.y(), s.p_W.z());
+      paths_ << buf;
+    }
+    if (g.samples.empty()) {
+      std::snprintf(buf, sizeof buf, "%.6f,%s,,,,,\n", t_s, path_status_name(g.status));
+      paths_ << buf;
+    }
+  }
+  if (info.cuboids_updated) save_cuboids_file(dir_ / "cuboids.json", p.cuboids().cuboids());
+  if (!grid_ || !paths_) throw core::OutputError("write failed in " + dir_.string());
+}
+
+void PerceptionLog::finish(const Perception& p) {
+  grid_.flush();
+  paths_.flush();
+  save_cuboids_file(dir_ / "cuboids.json", p.cuboids().cuboids());
+}
+
+}  // namespace ofn::perception

@@ -1,0 +1,104 @@
+// The perception layer as the INTOPTOA plug-in runs it (thesis §5.6, Fig. 62): LIDAR points are
+// buffered as they arrive; at the grid period (0.1 s) the grid follows the vehicle, the
+// saturation detector takes the new beams, and the points are mapped and filtered; at the
+// cuboid period (1 s) blobs are merged into the cuboid database; at the global-path period
+// (1 s) the path from the vehicle to the leg's goal is searched. Periods are met on a fixed
+// time lattice (k * period), so results depend only on the inputs. PerceptionLog writes the
+// grid snapshots, the global paths and the cuboid database into a run folder.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <fstream>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "guidance/intoptoa/perception/cuboid_db.h"
+#include "guidance/intoptoa/perception/global_path.h"
+#include "guidance/intoptoa/perception/obstacle_grid.h"
+#include "guidance/intoptoa/perception/perception_params.h"
+#include "guidance/intoptoa/perception/saturation.h"
+#include "sim/core/numeric.h"
+#include "sim/core/types.h"
+
+struct ofn_lidar_point;
+
+namespace ofn::perception {
+
+/// What one step did.
+struct PerceptionStepInfo {
+  bool grid_updated = false;
+  bool cuboids_updated = false;
+  bool path_updated = false;
+  bool snapshot_due = false;  ///< a grid snapshot is due (snapshot_period)
+  int points_mapped = 0;
+  CuboidUpdateStats cuboid_stats;
+};
+
+/// Grid, saturation detector, cuboid database and global path with their update schedule.
+class Perception {
+ public:
+  explicit Perception(const PerceptionParams& params);
+  const PerceptionParams& params() const { return params_; }
+
+  /// Merges cuboids known before flight (file, ground station) into the database.
+  void preload_cuboids(const std::vector<Cuboid>& cuboids);
+  /// Buffers LIDAR beams (hits and misses; misses feed the saturation detector's view).
+  void add_points(std::span<const ofn_lidar_point> points);
+  void add_points(std::span<const core::LidarReturn> returns);
+
+  /// One guidance tick at t_s [s] with the vehicle position p_W, the leg direction leg_angle
+  /// [rad, from world x] and the goal of the leg goal_W. Runs the updates that are due. Fails
+  /// (and changes nothing further) on non-finite input or grid values.
+  core::StepStatus step(double t_s, const Eigen::Vector3d& p_W, double leg_angle,
+                        const Eigen::Vector3d& goal_W, PerceptionStepInfo* info = nullptr);
+
+  const ObstacleGrid& grid() const { return grid_; }
+  /// The height surface for the optimiser (the filtered grid).
+  const intoptoa::HeightMap& height_map() const { return grid_; }
+  const SaturationReport& saturation() const { return saturation_.report(); }
+  const CuboidDatabase& cuboids() const { return db_; }
+  CuboidDatabase& cuboids() { return db_; }
+  /// The latest global path search (status kNoPath until the first search).
+  const GlobalPath& global_path() const { return path_; }
+
+ private:
+  struct Beam {
+    double t_s;
+    Eigen::Vector3d origin_W, end_W;
+    bool hit;
+  };
+  static bool due(double t, double& next, double period);
+  PerceptionParams params_;
+  ObstacleGrid grid_;
+  SaturationDetector saturation_;
+  CuboidDatabase db_;
+  GlobalPath path_;
+  std::vector<Beam> pending_;
+  double next_grid_ = 0.0, next_cuboids_ = 0.0, next_path_ = 0.0, next_snapshot_ = 0.0;
+};
+
+/// Extra log columns of the perception layer (names carry units) and their current values.
+const std::vector<std::string>& perception_log_columns();
+void perception_log_values(const Perception& p, std::vector<double>& out);
+
+/// Run-folder outputs: `grid_snapshots.bin` (concatenated OFNGRID1 records, see
+/// write_grid_snapshot_binary), `global_paths.csv` (one block of rows per search:
+/// t_update_s,status,index,t_s,x_W_m,y_W_m,z_W_m) and `cuboids.json` (rewritten atomically at
+/// every cuboid update and by finish()). Throws core::OutputError if the folder is unwritable.
+class PerceptionLog {
+ public:
+  explicit PerceptionLog(const std::filesystem::path& dir);
+  /// Writes what `info` says was updated at t_s.
+  void record(const Perception& p, const PerceptionStepInfo& info, double t_s);
+  /// Writes the final database.
+  void finish(const Perception& p);
+
+ private:
+  std::filesystem::path dir_;
+  std::ofstream grid_;
+  std::ofstream paths_;
+};
+
+}  // namespace ofn::perception
