@@ -1032,6 +1032,11 @@ void Section::known(std::string_view key) {
   known_->emplace_back(key);
 }
 
+void Section::accept_all() {
+  if (!node_ || !node_->is_map()) return;
+  for (const auto& e : node_->entries()) known_->push_back(e.first);
+}
+
 void Section::finish() const {
   if (rec_ || !node_ || !node_->is_map()) return;
   for (const auto& [k, v] : node_->entries()) {

@@ -220,6 +220,10 @@ class Section {
   const ConfigNode* raw(std::string_view key, std::string_view doc);
   /// Marks a key as known without reading it (read elsewhere).
   void known(std::string_view key);
+  /// Marks every key of this map as known (the whole map is handed on, e.g. to a plug-in).
+  void accept_all();
+  /// The map this section reads (nullptr if absent or in schema mode).
+  const ConfigNode* node() const { return node_; }
 
   /// Throws ConfigError on the first key that no getter asked for.
   void finish() const;

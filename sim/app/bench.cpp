@@ -1,0 +1,191 @@
+#include "sim/app/bench.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "sim/app/app.h"
+#include "sim/core/atomic_file.h"
+#include "sim/core/version.h"
+#include "sim/simulation.h"
+
+namespace ofn::app {
+
+const std::vector<PublishedCase>& published_cases() {
+  static const std::vector<PublishedCase> c = {
+      {1, "out and back", 78.8, 84.5, 80.0}, {2, "point", 39.3, 49.2, 40.0},
+      {3, "wall", 39.3, 54.1, 40.0},         {4, "cube", 42.1, 52.2, 42.0},
+      {5, "wall baffle", 41.7, 52.5, 42.0},  {6, "cube baffle", 39.8, 51.9, 40.0}};
+  return c;
+}
+
+std::vector<int> parse_case_list(const std::string& text) {
+  std::vector<int> out;
+  if (text.empty()) {
+    for (const auto& c : published_cases()) out.push_back(c.number);
+    return out;
+  }
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const long v = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || v < 1 || v > 6)
+      throw core::ConfigError({"--cases " + text, 0, 0}, "cases",
+                              "expected case numbers 1-6 separated by commas, got '" + item + "'");
+    if (std::find(out.begin(), out.end(), static_cast<int>(v)) == out.end())
+      out.push_back(static_cast<int>(v));
+  }
+  return out;
+}
+
+std::string data_dir() {
+  if (const char* d = std::getenv("OFNSIM_DATA_DIR"); d && *d) return d;
+  return OFN_DATA_DIR;
+}
+
+namespace {
+
+struct CaseResult {
+  int number = 0;
+  bool ok = false;
+  std::string error;
+  nlohmann::json summary;
+  double wall_s = 0.0;
+};
+
+std::string fmt(double v, int prec = 1) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+
+}  // namespace
+
+int run_bench(const BenchOptions& opt, const std::vector<guidance::BuiltinGuidance>& builtins,
+              const std::atomic<int>* interrupt) {
+  const std::vector<int> cases = opt.cases.empty() ? parse_case_list("") : opt.cases;
+  const int jobs = std::max(
+      1, std::min<int>(static_cast<int>(cases.size()),
+                       opt.jobs > 0
+                           ? opt.jobs
+                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))));
+  core::ensure_writable_dir(opt.out_dir);
+  std::vector<CaseResult> results(cases.size());
+  std::mutex mu;
+  std::size_t next = 0;
+  auto worker = [&] {
+    while (true) {
+      std::size_t i;
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        if (next >= cases.size()) return;
+        i = next++;
+      }
+      CaseResult& r = results[i];
+      r.number = cases[i];
+      const auto t0 = std::chrono::steady_clock::now();
+      try {
+        std::vector<std::string> sets = opt.sets;
+        if (!opt.vehicle.empty()) sets.push_back("vehicle.model=" + opt.vehicle);
+        if (!opt.guidance.empty()) sets.push_back("guidance.plugin=" + opt.guidance);
+        const std::string file =
+            data_dir() + "/scenes/benchmark/case" + std::to_string(r.number) + ".yaml";
+        sim::Simulation s(sim::load_scenario(file, sets, std::nullopt, false), builtins);
+        r.summary = s.run(opt.out_dir + "/case" + std::to_string(r.number), interrupt).summary;
+        r.ok = true;
+      } catch (const std::exception& e) {
+        r.error = e.what();
+      }
+      r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::thread> pool;
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  nlohmann::json report;
+  report["version"] = core::kVersion;
+  report["jobs"] = jobs;
+  report["wall_time_s"] = wall;
+  report["units"] = "SI: seconds, metres, metres per second";
+  nlohmann::json rows = nlohmann::json::array();
+  std::string md =
+      "# ofnsim benchmark report\n\nCases 1-6 of thesis §6.1-6.3 (after Mettler et al. 2010), "
+      "run headless by `ofnsim bench`. Times in seconds, distances in metres.\n"
+      "Published columns are the thesis's Table 4; `vs published` is ofnsim's time to goal "
+      "divided by the published time-optimal baseline.\n\n"
+      "| case | obstacle | status | time to goal [s] | published baseline [s] | vs published | "
+      "INTOPTOA (thesis) [s] | MPA+RHC [s] | min clearance [m] | in clearance box [s] | "
+      "collisions | max speed [m/s] | max climb [m/s] | max accel [m/s^2] | wall [s] | "
+      "realtime factor |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::printf("%-5s %-13s %-10s %9s %9s %7s %9s %9s %7s\n", "case", "obstacle", "status",
+              "t_goal_s", "publ_s", "ratio", "min_clr_m", "in_box_s", "wall_s");
+  int exit_code = kExitOk;
+  for (const auto& r : results) {
+    const PublishedCase* pc = nullptr;
+    for (const auto& c : published_cases())
+      if (c.number == r.number) pc = &c;
+    nlohmann::json row = {{"case", r.number},
+                          {"obstacle", pc->name},
+                          {"published_baseline_s", pc->baseline_s},
+                          {"published_intoptoa_s", pc->intoptoa_s},
+                          {"published_mpa_rhc_s", pc->mpa_rhc_s},
+                          {"wall_time_s", r.wall_s}};
+    if (!r.ok) {
+      row["status"] = "error";
+      row["error"] = r.error;
+      exit_code = kExitBadInput;
+      std::printf("%-5d %-13s %-10s %s\n", r.number, pc->name, "error", r.error.c_str());
+      md += "| " + std::to_string(r.number) + " | " + pc->name + " | error: " + r.error +
+            " |||||||||||||\n";
+      rows.push_back(row);
+      continue;
+    }
+    const auto& s = r.summary;
+    row["summary"] = s;
+    row["status"] = s["status"];
+    const bool arrived = !s["time_to_goal_s"].is_null();
+    const double tg = arrived ? s["time_to_goal_s"].get<double>() : 0.0;
+    row["time_to_goal_s"] = s["time_to_goal_s"];
+    row["ratio_to_published_baseline"] =
+        arrived ? nlohmann::json(tg / pc->baseline_s) : nlohmann::json(nullptr);
+    rows.push_back(row);
+    const std::string tgs = arrived ? fmt(tg) : "-";
+    const std::string ratio = arrived ? fmt(tg / pc->baseline_s, 3) : "-";
+    std::printf("%-5d %-13s %-10s %9s %9.1f %7s %9.2f %9.2f %7.2f\n", r.number, pc->name,
+                s["status"].get<std::string>().c_str(), tgs.c_str(), pc->baseline_s, ratio.c_str(),
+                s["min_clearance_m"].get<double>(), s["clearance_violation_s"].get<double>(),
+                r.wall_s);
+    const std::string rtf =
+        s["realtime_factor"].is_null() ? "-" : fmt(s["realtime_factor"].get<double>(), 0);
+    md += "| " + std::to_string(r.number) + " | " + pc->name + " | " +
+          s["status"].get<std::string>() + " | " + tgs + " | " + fmt(pc->baseline_s) + " | " +
+          ratio + " | " + fmt(pc->intoptoa_s) + " | " + fmt(pc->mpa_rhc_s) + " | " +
+          fmt(s["min_clearance_m"].get<double>(), 2) + " | " +
+          fmt(s["clearance_violation_s"].get<double>(), 2) + " | " +
+          std::to_string(s["collisions"].get<int>()) + " | " +
+          fmt(s["max_speed_mps"].get<double>(), 2) + " | " +
+          fmt(s["max_climb_rate_mps"].get<double>(), 2) + " | " +
+          fmt(s["max_accel_mps2"].get<double>(), 2) + " | " + fmt(r.wall_s, 2) + " | " + rtf +
+          " |\n";
+  }
+  report["cases"] = rows;
+  md += "\nTotal wall time " + fmt(wall, 2) + " s with " + std::to_string(jobs) +
+        " parallel run(s). Each case's outputs are in `caseN/`.\n";
+  core::write_file_atomic(opt.out_dir + "/bench.json", report.dump(2) + "\n");
+  core::write_file_atomic(opt.out_dir + "/bench.md", md);
+  std::printf("wrote %s/bench.json and %s/bench.md (%.2f s wall, %d job(s))\n", opt.out_dir.c_str(),
+              opt.out_dir.c_str(), wall, jobs);
+  return exit_code;
+}
+
+}  // namespace ofn::app

@@ -1,0 +1,514 @@
+#include "sim/simulation.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <thread>
+
+#include "sim/core/atomic_file.h"
+#include "sim/core/sha256.h"
+#include "sim/core/version.h"
+
+namespace ofn::sim {
+
+using core::ConfigError;
+using core::Dim;
+using core::Range;
+
+const char* to_string(RunStatus s) {
+  switch (s) {
+    case RunStatus::kArrived:
+      return "arrived";
+    case RunStatus::kCollision:
+      return "collision";
+    case RunStatus::kTimeout:
+      return "timeout";
+    case RunStatus::kError:
+      return "error";
+    case RunStatus::kInterrupted:
+      return "interrupted";
+  }
+  return "error";
+}
+
+MissionParams parse_mission(core::Section& s, const scenes::SceneDesc& scene) {
+  MissionParams m;
+  std::optional<Eigen::Vector3d> start;
+  std::vector<Eigen::Vector3d> wps;
+  if (s.has("start"))
+    start = s.vec3("start", Eigen::Vector3d::Zero(), Dim::kLength,
+                   "start position (default: the scene's benchmark start or "
+                   "the course's first waypoint)");
+  else
+    s.known("start");
+  wps =
+      s.vec3_list("waypoints", Dim::kLength, 0,
+                  "waypoints flown in order (default: the scene's benchmark goal, or its course)");
+  m.source = "mission";
+  if (wps.empty() && !s.schema_mode()) {
+    if (scene.benchmark) {
+      wps = scene.benchmark->waypoints();
+      if (!start) start = scene.benchmark->start_W;
+      m.source = "scene.benchmark";
+    } else if (scene.course && !scene.course->waypoints_W.empty()) {
+      const auto& c = scene.course->waypoints_W;
+      if (!start) start = c.front();
+      wps.assign(c.begin() + 1, c.end());
+      if (scene.course->closed) wps.push_back(c.front());
+      m.source = "scene.course";
+    } else {
+      s.fail("waypoints",
+             "expected a list of waypoints [[x, y, z], ...] (the scene has no "
+             "benchmark mission or course to fly)");
+    }
+  }
+  if (wps.empty() && !s.schema_mode()) s.fail("waypoints", "expected at least one waypoint");
+  m.start = start.value_or(Eigen::Vector3d::Zero());
+  m.waypoints = wps;
+  const double default_yaw =
+      wps.empty() ? 0.0 : std::atan2(wps[0].y() - m.start.y(), wps[0].x() - m.start.x());
+  m.start_yaw = s.number("start_yaw", default_yaw, Dim::kAngle, Range::any(),
+                         "initial heading (default: towards the first waypoint)");
+  m.start_on_ground = s.boolean("start_on_ground", false, "start resting on the ground");
+  m.arrival_tolerance = s.number("arrival_tolerance", m.arrival_tolerance, Dim::kLength,
+                                 Range::positive(), "distance to the final waypoint at arrival");
+  m.arrival_speed = s.number("arrival_speed", m.arrival_speed, Dim::kSpeed, Range::positive(),
+                             "speed below which the vehicle has arrived");
+  s.finish();
+  return m;
+}
+
+namespace {
+
+// Shortest round-trip text of a double: deterministic and exact.
+void append_number(std::string& out, double v) {
+  char buf[32];
+  if (!std::isfinite(v)) {
+    out += std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+    return;
+  }
+  if (v == 0.0) v = 0.0;  // no "-0"
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+nlohmann::json vec_json(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+}  // namespace
+
+struct Simulation::Impl {
+  std::unique_ptr<scenes::SceneWorld> world;
+  std::unique_ptr<vehicle::Vehicle> vehicle;
+  std::unique_ptr<guidance::GuidanceInstance> guidance;
+  std::vector<std::string> vehicle_runtime_keys;
+  // Events collected during the run (guidance events arrive through the host callback).
+  std::vector<std::string> event_lines;
+  double now_s = 0.0;
+  core::Tick now_tick = 0;
+  ofn_guidance_host host{};
+  std::filesystem::path guidance_dir;
+  std::string guidance_dir_str;
+
+  void add_event(nlohmann::json e, const char* source) {
+    nlohmann::json line = {{"t_s", now_s}, {"tick", now_tick}, {"source", source}};
+    line.update(e);
+    event_lines.push_back(line.dump());
+  }
+  static void host_event(void* ctx, const char* json_object) {
+    auto* self = static_cast<Impl*>(ctx);
+    auto j = nlohmann::json::parse(json_object ? json_object : "", nullptr, false);
+    if (j.is_discarded() || !j.is_object())
+      j = nlohmann::json{{"type", "invalid_event"}, {"text", json_object ? json_object : ""}};
+    self->add_event(std::move(j), "guidance");
+  }
+};
+
+Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>& builtins)
+    : sc_(std::move(sc)), impl_(std::make_unique<Impl>()) {
+  core::Section root(&sc_.root, "");
+  for (const auto& k : scenario_keys()) root.known(k);
+
+  // Scene.
+  if (!root.has("scene"))
+    root.fail("scene", "required key is missing: expected a scene file path or a scene map");
+  core::Section scene_sec = root.section("scene", "the scene: a scene file path or an inline map");
+  scene_ = scenes::parse_scene(scene_sec);
+  impl_->world = std::make_unique<scenes::SceneWorld>(scene_);
+
+  // Mission.
+  core::Section mission_sec = root.section("mission", "start, waypoints, arrival");
+  mission_ = parse_mission(mission_sec, scene_);
+  if (scene_.benchmark && !root.section("run", "").section("clearance", "").has("horizontal")) {
+    sc_.run.clearance_horizontal = scene_.benchmark->clearance_horizontal;
+    sc_.run.clearance_vertical = scene_.benchmark->clearance_vertical;
+  }
+
+  // Vehicle.
+  core::Section veh_sec = root.section("vehicle", "the vehicle model and its parameters");
+  impl_->vehicle = vehicle::make_vehicle(veh_sec, sc_.run.seed);
+  impl_->vehicle_runtime_keys = impl_->vehicle->runtime_keys();
+
+  // Sensors section (the LIDAR and navigation-sensor models are parsed here when fitted).
+  core::Section sens_sec = root.section("sensors", "LIDAR and navigation sensor");
+  sens_sec.finish();
+
+  // Guidance plug-in.
+  core::Section g_sec = root.section("guidance", "the guidance plug-in and its parameters");
+  const std::string spec = g_sec.string(
+      "plugin", "builtin:waypoints",
+      "builtin:NAME (waypoints, intoptoa, ...) or the path of a shared-library plug-in");
+  nlohmann::json ctx;
+  nlohmann::json wps = nlohmann::json::array();
+  for (const auto& w : mission_.waypoints) wps.push_back(vec_json(w));
+  ctx["mission"] = {{"start", vec_json(mission_.start)},
+                    {"start_yaw", mission_.start_yaw},
+                    {"waypoints", wps},
+                    {"arrival_tolerance", mission_.arrival_tolerance},
+                    {"arrival_speed", mission_.arrival_speed}};
+  ctx["run"] = {{"base_step_s", sc_.run.h},
+                {"guidance_period_s", sc_.run.h * static_cast<double>(sc_.run.rates.guidance)},
+                {"control_period_s", sc_.run.h * static_cast<double>(sc_.run.rates.control)},
+                {"duration_s", sc_.run.duration},
+                {"seed", sc_.run.seed},
+                {"realtime", sc_.run.realtime}};
+  ctx["scene"] = {{"classes", scene_.classes}};
+  impl_->host.ctx = impl_.get();
+  impl_->host.event = &Impl::host_event;
+  impl_->host.output_dir = "";
+  impl_->guidance = guidance::GuidanceInstance::open(spec, g_sec, builtins, ctx, &impl_->host);
+  g_sec.finish();
+
+  // Events must name run-time keys of the modules present.
+  for (const auto& ev : sc_.events) {
+    if (ev.module == "vehicle" &&
+        std::find(impl_->vehicle_runtime_keys.begin(), impl_->vehicle_runtime_keys.end(), ev.key) ==
+            impl_->vehicle_runtime_keys.end()) {
+      std::string keys;
+      for (const auto& k : impl_->vehicle_runtime_keys) keys += (keys.empty() ? "" : ", ") + k;
+      throw ConfigError(ev.loc, "events.set." + ev.target,
+                        "vehicle model '" + impl_->vehicle->model() + "' has no run-time key '" +
+                            ev.key + "'; run-time keys: " + keys);
+    }
+    if (ev.module == "sensors.lidar" || ev.module == "sensors.nav")
+      throw ConfigError(ev.loc, "events.set." + ev.target,
+                        "no " + ev.module.substr(8) + " sensor is fitted in this scenario");
+  }
+  root.finish();
+  resolved_yaml_ = sc_.root.to_yaml();
+}
+
+Simulation::~Simulation() = default;
+
+RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomic<int>* interrupt) {
+  Impl& m = *impl_;
+  const RunParams& rp = sc_.run;
+  const double h = rp.h;
+  core::ensure_writable_dir(out_dir);
+  // A summary from an earlier run in this folder must not outlive a failed new run.
+  std::error_code ec;
+  std::filesystem::remove(out_dir / "summary.json", ec);
+  core::write_file_atomic(out_dir / "scenario.resolved.yaml", resolved_yaml_);
+  m.guidance_dir = out_dir / "guidance";
+  m.guidance_dir_str = m.guidance_dir.string();
+  m.host.output_dir = m.guidance_dir_str.c_str();
+
+  core::AtomicFile ts(out_dir / "timeseries.csv");
+  const std::vector<std::string> base_cols = {"t_s",
+                                              "x_m",
+                                              "y_m",
+                                              "z_m",
+                                              "vx_mps",
+                                              "vy_mps",
+                                              "vz_mps",
+                                              "ax_mps2",
+                                              "ay_mps2",
+                                              "az_mps2",
+                                              "qw",
+                                              "qx",
+                                              "qy",
+                                              "qz",
+                                              "roll_rad",
+                                              "pitch_rad",
+                                              "yaw_rad",
+                                              "speed_mps",
+                                              "hspeed_mps",
+                                              "climb_rate_mps",
+                                              "accel_mps2",
+                                              "cmd_valid",
+                                              "cmd_x_m",
+                                              "cmd_y_m",
+                                              "cmd_z_m",
+                                              "cmd_vx_mps",
+                                              "cmd_vy_mps",
+                                              "cmd_vz_mps",
+                                              "cmd_yaw_rad",
+                                              "clearance_m",
+                                              "clearance_h_m",
+                                              "clearance_v_m",
+                                              "in_clearance_box",
+                                              "ground_height_m"};
+  const auto vcols = m.vehicle->log_columns();
+  const auto gcols = m.guidance->log_columns();
+  {
+    std::string header;
+    auto add = [&](const std::string& c) { header += (header.empty() ? "" : ",") + c; };
+    for (const auto& c : base_cols) add(c);
+    for (const auto& c : vcols) add(c);
+    for (const auto& c : gcols) add("guidance_" + c);
+    header += "\n";
+    ts.write(header);
+  }
+
+  vehicle::InitialCondition ic;
+  ic.p_W = mission_.start;
+  ic.yaw = mission_.start_yaw;
+  ic.on_ground = mission_.start_on_ground;
+  if (ic.on_ground) ic.p_W.z() = m.world->ground_height(ic.p_W.x(), ic.p_W.y());
+
+  RunStatus status = RunStatus::kTimeout;
+  nlohmann::json error_info;
+  auto fail = [&](const char* module, const std::string& what) {
+    status = RunStatus::kError;
+    error_info = {{"module", module}, {"tick", m.now_tick}, {"t_s", m.now_s}, {"message", what}};
+    m.add_event({{"type", "error"}, {"module", module}, {"message", what}}, "kernel");
+  };
+
+  m.now_s = 0.0;
+  m.now_tick = 0;
+  m.add_event({{"type", "run_start"},
+               {"seed", rp.seed},
+               {"vehicle", m.vehicle->model()},
+               {"guidance", m.guidance->name()},
+               {"mission_source", mission_.source}},
+              "kernel");
+  if (auto st = m.vehicle->reset(ic); !st.ok) fail("vehicle", st.what);
+
+  Bus bus;
+  double min_clearance = std::numeric_limits<double>::infinity();
+  core::Tick box_ticks = 0;
+  int collisions = 0;
+  bool in_collision = false;
+  double max_speed = 0.0, max_climb = 0.0, max_accel = 0.0;
+  std::optional<double> time_to_goal;
+  std::size_t next_event = 0;
+  std::string row;
+  std::vector<double> extra;
+  const auto wall_start = std::chrono::steady_clock::now();
+  core::Tick k = 0;
+
+  for (; status != RunStatus::kError; ++k) {
+    const double t = static_cast<double>(k) * h;
+    m.now_s = t;
+    m.now_tick = k;
+    const core::VehicleState& x = m.vehicle->state();
+
+    // 0. events
+    while (next_event < sc_.events.size() && sc_.events[next_event].tick == k) {
+      const TimedEvent& ev = sc_.events[next_event++];
+      bool ok = false;
+      if (ev.module == "vehicle") ok = m.vehicle->set_runtime(ev.key, ev.value);
+      if (ev.module == "guidance") ok = m.guidance->set_runtime(ev.key, ev.value);
+      m.add_event(
+          {{"type", "timed_event"}, {"key", ev.target}, {"value", ev.value}, {"applied", ok}},
+          "kernel");
+      if (!ok) fail("events", "run-time key '" + ev.target + "' was not accepted");
+    }
+    if (status == RunStatus::kError) break;
+
+    // 1. sense
+    if (k % rp.rates.nav == 0) {
+      bus.nav.t_s = t;
+      bus.nav.p_W = x.p_W;
+      bus.nav.v_W = x.v_W;
+      bus.nav.a_W = x.a_W;
+      bus.nav.q_WB = x.q_WB;
+      bus.nav.w_B = x.w_B;
+    }
+
+    // 2. plan
+    if (k % rp.rates.guidance == 0) {
+      ofn_guidance_inputs in{};
+      in.t_s = t;
+      in.nav = guidance::to_c(bus.nav);
+      in.points = bus.pending_points.empty() ? nullptr : bus.pending_points.data();
+      in.n_points = bus.pending_points.size();
+      in.climb_limit_hint_mps = 0.0;
+      const int gs = m.guidance->step(in);
+      bus.pending_points.clear();
+      if (gs == OFN_GUIDANCE_ERROR) {
+        const std::string e = m.guidance->last_error();
+        fail("guidance", e.empty() ? "guidance step failed" : e);
+        break;
+      }
+      if (gs == OFN_GUIDANCE_ARRIVED && !time_to_goal) {
+        time_to_goal = t;
+        m.add_event({{"type", "arrived"}, {"position_m", vec_json(x.p_W)}}, "kernel");
+      }
+    }
+
+    // 3. control
+    if (k % rp.rates.control == 0) {
+      bus.command = m.guidance->sample(t);
+      if (auto st = m.vehicle->control(t, bus.command, bus.nav); !st.ok) {
+        fail("controller", st.what);
+        break;
+      }
+    }
+
+    // 4. monitor
+    const scenes::Clearance clr = m.world->clearance(x.p_W, rp.clearance_query_range);
+    const double ground = m.world->ground_height(x.p_W.x(), x.p_W.y());
+    const double clr_d = clr.found ? clr.distance : rp.clearance_query_range;
+    min_clearance = std::min(min_clearance, clr_d);
+    const bool in_box =
+        m.world->inside_clearance_box(x.p_W, rp.clearance_horizontal, rp.clearance_vertical);
+    if (in_box) ++box_ticks;
+    const bool hit =
+        (clr.found && clr.distance < m.vehicle->collision_radius()) || x.p_W.z() < ground - 1e-9;
+    if (hit && !in_collision) {
+      ++collisions;
+      m.add_event({{"type", "collision"},
+                   {"position_m", vec_json(x.p_W)},
+                   {"object", clr.found && clr.object >= 0 ? m.world->body_name(clr.object)
+                                                           : std::string("ground")}},
+                  "kernel");
+    }
+    in_collision = hit;
+    max_speed = std::max(max_speed, x.v_W.norm());
+    max_climb = std::max(max_climb, x.v_W.z());
+    max_accel = std::max(max_accel, x.a_W.norm());
+
+    // 5. log
+    if (k % rp.rates.log == 0) {
+      row.clear();
+      const Eigen::Matrix3d R = x.q_WB.toRotationMatrix();
+      const double pitch = -std::asin(std::clamp(R(2, 0), -1.0, 1.0));
+      const double roll = std::atan2(R(2, 1), R(2, 2));
+      const double yaw = std::atan2(R(1, 0), R(0, 0));
+      const core::CommandSample& c = bus.command;
+      const double vals[] = {t,
+                             x.p_W.x(),
+                             x.p_W.y(),
+                             x.p_W.z(),
+                             x.v_W.x(),
+                             x.v_W.y(),
+                             x.v_W.z(),
+                             x.a_W.x(),
+                             x.a_W.y(),
+                             x.a_W.z(),
+                             x.q_WB.w(),
+                             x.q_WB.x(),
+                             x.q_WB.y(),
+                             x.q_WB.z(),
+                             roll,
+                             pitch,
+                             yaw,
+                             x.v_W.norm(),
+                             x.v_W.head<2>().norm(),
+                             x.v_W.z(),
+                             x.a_W.norm(),
+                             c.valid ? 1.0 : 0.0,
+                             c.p_W.x(),
+                             c.p_W.y(),
+                             c.p_W.z(),
+                             c.v_W.x(),
+                             c.v_W.y(),
+                             c.v_W.z(),
+                             c.yaw,
+                             clr_d,
+                             clr.found ? clr.horizontal : clr_d,
+                             clr.found ? clr.vertical : clr_d,
+                             in_box ? 1.0 : 0.0,
+                             ground};
+      bool first = true;
+      for (double v : vals) {
+        if (!first) row += ',';
+        first = false;
+        append_number(row, v);
+      }
+      extra.clear();
+      m.vehicle->log_values(extra);
+      m.guidance->log_values(extra);
+      for (double v : extra) {
+        row += ',';
+        append_number(row, v);
+      }
+      row += '\n';
+      ts.write(row);
+    }
+
+    // 6. stop
+    if (time_to_goal && rp.stop_on_arrival) {
+      status = RunStatus::kArrived;
+      break;
+    }
+    if (hit && rp.stop_on_collision) {
+      status = RunStatus::kCollision;
+      break;
+    }
+    if (interrupt && interrupt->load() != 0) {
+      status = RunStatus::kInterrupted;
+      m.add_event({{"type", "interrupted"}}, "kernel");
+      break;
+    }
+    if (k >= rp.n_ticks) {
+      status = time_to_goal ? RunStatus::kArrived : RunStatus::kTimeout;
+      break;
+    }
+
+    // 7. integrate
+    if (auto st = m.vehicle->integrate(h); !st.ok) {
+      m.now_s = t + h;
+      m.now_tick = k + 1;
+      fail("vehicle", st.what);
+      break;
+    }
+    if (rp.realtime)
+      std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(t + h));
+  }
+  if (status != RunStatus::kError && collisions > 0 && status != RunStatus::kInterrupted &&
+      !rp.stop_on_collision && !time_to_goal)
+    status = RunStatus::kCollision;
+
+  const double sim_time = static_cast<double>(std::min(k, rp.n_ticks)) * h;
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  m.add_event({{"type", "run_end"}, {"status", to_string(status)}}, "kernel");
+
+  nlohmann::json s;
+  s["status"] = to_string(status);
+  s["time_to_goal_s"] = time_to_goal ? nlohmann::json(*time_to_goal) : nlohmann::json(nullptr);
+  s["sim_time_s"] = sim_time;
+  s["wall_time_s"] = rp.record_wall_time ? nlohmann::json(wall) : nlohmann::json(nullptr);
+  s["realtime_factor"] =
+      rp.record_wall_time && wall > 0 ? nlohmann::json(sim_time / wall) : nlohmann::json(nullptr);
+  s["min_clearance_m"] = std::isfinite(min_clearance) ? min_clearance : rp.clearance_query_range;
+  s["clearance_violation_s"] = static_cast<double>(box_ticks) * h;
+  s["collisions"] = collisions;
+  s["max_speed_mps"] = max_speed;
+  s["max_climb_rate_mps"] = max_climb;
+  s["max_accel_mps2"] = max_accel;
+  s["seed"] = rp.seed;
+  s["version"] = core::kVersion;
+  s["scenario_sha256"] = core::sha256_hex(resolved_yaml_);
+  s["vehicle"] = m.vehicle->model();
+  s["base_step_s"] = h;
+  s["ticks"] = std::min(k, rp.n_ticks);
+  s["clearance_box_m"] = {{"horizontal", rp.clearance_horizontal},
+                          {"vertical", rp.clearance_vertical}};
+  if (!error_info.is_null()) s["error"] = error_info;
+  s.update(m.guidance->summary());
+
+  ts.commit();
+  std::string events;
+  for (const auto& l : m.event_lines) events += l + "\n";
+  core::write_file_atomic(out_dir / "events.jsonl", events);
+  core::write_file_atomic(out_dir / "summary.json", s.dump(2) + "\n");
+  return {status, s};
+}
+
+}  // namespace ofn::sim

@@ -1,0 +1,93 @@
+// The simulation kernel: builds every module from a validated scenario and runs the fixed step.
+//
+// Time is k * h with integer k. Inside tick k, in this order (written once, here):
+//   0. events   timed events whose tick is k are applied and logged;
+//   1. sense    navigation sensor (every rates.nav ticks); LIDAR beams of [t_{k-1}, t_k) cast
+//               with the pose interpolated between the two ticks; delivered scans collected;
+//   2. plan     guidance plug-in step (every rates.guidance ticks) with the scans since the
+//               last step;
+//   3. control  command sampled from the guidance and the controller updated (every
+//               rates.control ticks);
+//   4. monitor  collision, clearance and envelope statistics on the state at t_k;
+//   5. log      one timeseries row (every rates.log ticks);
+//   6. stop     arrival, collision, numerical error, interruption, or the end of the run;
+//   7. integrate the vehicle dynamics from t_k to t_{k+1}.
+// Each module's output is held on the bus until its next update (zero-order hold). Loggers
+// never feed back. Nothing reads the wall clock except --realtime pacing and the reported
+// wall_time_s.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "guidance/plugin_host.h"
+#include "scenes/scene.h"
+#include "scenes/scene_world.h"
+#include "sim/scenario.h"
+#include "vehicle/vehicle.h"
+
+namespace ofn::sensors {
+class Lidar;
+class NavSensor;
+}  // namespace ofn::sensors
+
+namespace ofn::sim {
+
+/// Final status of a run, as written to summary.json.
+enum class RunStatus { kArrived, kCollision, kTimeout, kError, kInterrupted };
+const char* to_string(RunStatus s);
+
+/// What a finished run reports (also the content of summary.json).
+struct RunResult {
+  RunStatus status = RunStatus::kTimeout;
+  nlohmann::json summary;
+};
+
+/// The bus: each module's latest output, held until its next update.
+struct Bus {
+  core::NavState nav;
+  core::CommandSample command;
+  std::vector<ofn_lidar_point> pending_points;  ///< returns delivered since the last plan step
+  std::size_t scans_delivered = 0;
+};
+
+/// A built, runnable simulation. Construction parses and validates every module's section and
+/// throws core::ConfigError on bad input; nothing is written until run().
+class Simulation {
+ public:
+  Simulation(Scenario scenario, const std::vector<guidance::BuiltinGuidance>& builtins);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Runs to the end and writes the run outputs into `out_dir` (created if needed):
+  /// scenario.resolved.yaml, timeseries.csv, events.jsonl, lidar_hits.csv (if a LIDAR is
+  /// fitted) and summary.json last, each atomically. `interrupt` (may be null) is polled every
+  /// tick; when it becomes non-zero the run stops with status `interrupted`. Throws
+  /// core::OutputError if the folder cannot be written.
+  RunResult run(const std::filesystem::path& out_dir, const std::atomic<int>* interrupt);
+
+  /// The whole configuration after includes and overrides, as YAML.
+  std::string resolved_yaml() const { return resolved_yaml_; }
+  const Scenario& scenario() const { return sc_; }
+  const MissionParams& mission() const { return mission_; }
+  const scenes::SceneDesc& scene() const { return scene_; }
+
+ private:
+  struct Impl;
+  Scenario sc_;
+  MissionParams mission_;
+  scenes::SceneDesc scene_;
+  std::string resolved_yaml_;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Parses the `mission` section, falling back to the scene's benchmark mission or course.
+MissionParams parse_mission(core::Section& s, const scenes::SceneDesc& scene);
+
+}  // namespace ofn::sim
