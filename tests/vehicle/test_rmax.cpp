@@ -1,0 +1,396 @@
+// RMAX-class model: parameters, rotor, turbulence, integrator, rigid body, actuators, ground,
+// open-loop responses. Trim and performance are in test_rmax_trim.cpp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <numbers>
+
+#include "vehicle/rmax.h"
+#include "vehicle/trim.h"
+
+namespace ofn::vehicle {
+namespace {
+
+namespace st = rmax_state;
+using Eigen::Vector3d;
+
+std::filesystem::path rmax_file() {
+  return default_rmax_file(OFN_SOURCE_DIR);
+}
+
+TEST(RmaxParams, FileEqualsInClassDefaults) {
+  const RmaxParams f = load_rmax_params(rmax_file());
+  const RmaxParams d;
+  EXPECT_NEAR(f.mass, d.mass, 1e-3);
+  EXPECT_NEAR(f.rotor_speed, d.rotor_speed, 1e-2);
+  EXPECT_NEAR(f.rated_power_W, d.rated_power_W, 0.1);
+  EXPECT_EQ(f.inertia_diag, d.inertia_diag);
+  EXPECT_DOUBLE_EQ(f.main_rotor.radius, d.main_rotor.radius);
+  EXPECT_DOUBLE_EQ(f.main_rotor.chord, d.main_rotor.chord);
+  EXPECT_DOUBLE_EQ(f.main_rotor.cd0, d.main_rotor.cd0);
+  EXPECT_DOUBLE_EQ(f.main_rotor.induced_power_factor, d.main_rotor.induced_power_factor);
+  EXPECT_DOUBLE_EQ(f.tail_rotor.radius, d.tail_rotor.radius);
+  EXPECT_DOUBLE_EQ(f.tail_rotor.chord, d.tail_rotor.chord);
+  EXPECT_DOUBLE_EQ(f.tail_gear_ratio, d.tail_gear_ratio);
+  EXPECT_EQ(f.r_hub_B, d.r_hub_B);
+  EXPECT_EQ(f.r_tail_B, d.r_tail_B);
+  EXPECT_EQ(f.fuselage_drag_area, d.fuselage_drag_area);
+  EXPECT_DOUBLE_EQ(f.hub_stiffness, d.hub_stiffness);
+  EXPECT_DOUBLE_EQ(f.flap_time_constant, d.flap_time_constant);
+  EXPECT_DOUBLE_EQ(f.rotor_inertia, d.rotor_inertia);
+  EXPECT_DOUBLE_EQ(f.governor_kp, d.governor_kp);
+  EXPECT_DOUBLE_EQ(f.governor_ki, d.governor_ki);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_DOUBLE_EQ(f.actuators[i].min, d.actuators[i].min) << i;
+    EXPECT_DOUBLE_EQ(f.actuators[i].max, d.actuators[i].max) << i;
+    EXPECT_DOUBLE_EQ(f.actuators[i].rate_max, d.actuators[i].rate_max) << i;
+    EXPECT_EQ(f.skid_points_B[i], d.skid_points_B[i]) << i;
+  }
+  EXPECT_NEAR(f.appendix_a_airplane_speed, d.appendix_a_airplane_speed, 1e-9);
+  // 200 lb and 850 rpm with units in the file.
+  EXPECT_NEAR(f.mass, 200 * 0.45359237, 1e-9);
+  EXPECT_NEAR(f.rotor_speed, 850 * 2 * std::numbers::pi / 60, 1e-9);
+}
+
+TEST(RmaxParams, OverridesUnitsAndUnknownKeys) {
+  const RmaxParams p = load_rmax_params(
+      rmax_file(), {"mass_properties.mass=250 lb", "engine.available_power=6300 lbf*ft/s",
+                    "main_rotor.blades.chord=0.14"});
+  EXPECT_NEAR(p.mass, 250 * 0.45359237, 1e-9);
+  EXPECT_NEAR(p.initial_available_power(), 6300 * 1.3558179483314, 1e-6);
+  EXPECT_DOUBLE_EQ(p.main_rotor.chord, 0.14);
+  EXPECT_THROW(load_rmax_params(rmax_file(), {"main_rotor.blades.cord=0.14"}), core::ConfigError);
+  EXPECT_THROW(load_rmax_params(rmax_file(), {"mass_properties.mass=-3"}), core::ConfigError);
+  EXPECT_THROW(load_rmax_params(rmax_file(), {"actuators.pedal.max=-0.5"}), core::ConfigError);
+}
+
+// Axial flight has the closed-form momentum solution lambda_i = -lc/2 + sqrt((lc/2)^2 + CT/2).
+TEST(RmaxRotor, AxialInflowMatchesMomentumTheory) {
+  const RotorParams r;
+  for (double lc : {0.0, 0.02, 0.05, 0.1}) {
+    const RotorSolution s = solve_rotor(r, 1.225, 89.0, 0.2, 0.0, lc);
+    ASSERT_TRUE(s.ok);
+    const double li = -0.5 * lc + std::sqrt(0.25 * lc * lc + 0.5 * s.ct);
+    EXPECT_NEAR(s.lambda_i, li, 1e-12) << lc;
+    // Blade-element thrust at that inflow.
+    const double ct = 0.5 * r.lift_slope * r.solidity() * (0.2 / 3.0 - 0.5 * (lc + s.lambda_i));
+    EXPECT_NEAR(s.ct, ct, 1e-14);
+  }
+}
+
+TEST(RmaxRotor, ForwardFlightSatisfiesGlauertAndPowerSplits) {
+  const RotorParams r;
+  const double rho = 1.225, omega = 89.0, tip = omega * r.radius;
+  for (double mu : {0.02, 0.1, 0.2}) {
+    for (double lc : {-0.03, 0.0, 0.03}) {
+      const RotorSolution s = solve_rotor(r, rho, omega, 0.17, mu, lc);
+      ASSERT_TRUE(s.ok);
+      EXPECT_NEAR(s.lambda_i * 2.0 * std::sqrt(mu * mu + s.lambda * s.lambda), s.ct, 1e-13);
+      const double pscale = rho * r.area() * tip * tip * tip;
+      EXPECT_NEAR(s.power_profile,
+                  pscale * r.solidity() * r.cd0 / 8.0 * (1 + r.profile_k * mu * mu), 1e-9);
+      EXPECT_NEAR(s.power_induced, r.induced_power_factor * s.thrust * s.v_induced, 1e-9);
+      EXPECT_NEAR(s.power_axial, s.thrust * lc * tip, 1e-9);
+      EXPECT_NEAR(s.torque * omega, s.power, 1e-9);
+    }
+  }
+  // Vortex-ring region (axial descent at -1 v_h): still a unique, finite answer.
+  const RotorSolution h = solve_rotor(r, rho, omega, 0.17, 0.0, 0.0);
+  const RotorSolution d = solve_rotor(r, rho, omega, 0.17, 0.0, -h.lambda_i);
+  EXPECT_TRUE(d.ok);
+  EXPECT_GT(d.lambda_i, h.lambda_i);
+  // Negative collective gives negative thrust with the matching inflow sign.
+  const RotorSolution n = solve_rotor(r, rho, omega, -0.05, 0.05, 0.0);
+  EXPECT_TRUE(n.ok);
+  EXPECT_LT(n.thrust, 0.0);
+  EXPECT_LT(n.lambda_i, 0.0);
+}
+
+TEST(RmaxWind, DrydenVariancesAndCorrelation) {
+  const DrydenScales sc = dryden_low_altitude(30.0, 15.0);
+  // MIL-F-8785C at 98.4 ft: sigma_w = 1.5 m/s, L_w = 30 m.
+  EXPECT_NEAR(sc.sigma.z(), 1.5, 1e-12);
+  EXPECT_NEAR(sc.length.z(), 30.0, 1e-9);
+  EXPECT_GT(sc.sigma.x(), sc.sigma.z());
+  DrydenTurbulence t(sc, 10.0, 42);
+  const double h = 0.05;
+  const int n = 400000;  // 20000 s, ~ 2000-6000 correlation times
+  Vector3d sum = Vector3d::Zero(), sum2 = Vector3d::Zero();
+  const int lag = static_cast<int>(std::round(sc.length.x() / 10.0 / h));
+  std::vector<double> u(n);
+  for (int k = 0; k < n; ++k) {
+    t.step(h);
+    const Vector3d v = t.velocity_W();
+    sum += v;
+    sum2 += v.cwiseProduct(v);
+    u[k] = v.x();
+  }
+  const Vector3d mean = sum / n;
+  const Vector3d var = sum2 / n - mean.cwiseProduct(mean);
+  // Relative standard error of a variance over N_eff independent samples is sqrt(2/N_eff); with
+  // ~2000 correlation times that is ~3 %; 10 % is > 3 sigma.
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(std::sqrt(var[i]) / sc.sigma[i], 1.0, 0.05) << i;
+  // u is first order: autocorrelation at lag L/V is exp(-1).
+  double c = 0.0;
+  for (int k = 0; k + lag < n; ++k) c += (u[k] - mean.x()) * (u[k + lag] - mean.x());
+  c /= (n - lag) * var.x();
+  EXPECT_NEAR(c, std::exp(-1.0), 0.05);
+}
+
+TEST(RmaxWind, TurbulenceIsDeterministicPerSeed) {
+  RmaxParams p;
+  p.turbulence.enabled = true;
+  p.turbulence.wind_speed_20ft = 10.0;
+  const TrimResult tr = trim_rmax(p, TrimRequest{});
+  auto run = [&](std::uint64_t seed) {
+    RmaxModel m(p, seed);
+    m.set_state_vector(tr.state);
+    m.set_controls(tr.controls);
+    for (int k = 0; k < 300; ++k) EXPECT_TRUE(m.integrate(0.01).ok);
+    return m.state_vector();
+  };
+  const RmaxStateVector a = run(7), b = run(7), c = run(8);
+  EXPECT_EQ(0, std::memcmp(a.data(), b.data(), sizeof(double) * st::kN));
+  EXPECT_NE(0, std::memcmp(a.data(), c.data(), sizeof(double) * st::kN));
+}
+
+// One integrate() is exactly one classical RK4 step of rmax_derivatives (plus the quaternion
+// renormalisation): ARKODE with our Butcher table, nothing else.
+TEST(RmaxModel, StepIsClassicalRk4OfTheDerivatives) {
+  RmaxParams p;
+  TrimRequest req;
+  req.speed = 8.0;
+  const TrimResult tr = trim_rmax(p, req);
+  ASSERT_TRUE(tr.converged);
+  RmaxStateVector x0 = tr.state;
+  x0[st::kW] = 0.2;  // some motion
+  x0[st::kW + 2] = -0.1;
+  RmaxControls c = tr.controls;
+  c.collective += 0.02;
+  RmaxModel m(p);
+  m.set_state_vector(x0);
+  m.set_controls(c);
+  const double h = 0.01;
+  ASSERT_TRUE(m.integrate(h).ok);
+  RmaxInputs in;
+  in.cmd = c;
+  in.available_power_W = p.initial_available_power();
+  auto f = [&](const RmaxStateVector& x) {
+    RmaxStateVector d;
+    EXPECT_TRUE(rmax_derivatives(p, in, x.data(), d.data(), nullptr));
+    return d;
+  };
+  const RmaxStateVector k1 = f(x0), k2 = f(x0 + 0.5 * h * k1), k3 = f(x0 + 0.5 * h * k2),
+                        k4 = f(x0 + h * k3);
+  RmaxStateVector x1 = x0 + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  x1.segment<4>(st::kQ).normalize();
+  for (int i = 0; i < st::kN; ++i)
+    EXPECT_NEAR(m.state_vector()[i], x1[i], 1e-12 * (1 + std::abs(x1[i]))) << i;
+}
+
+// Bare rigid body (aerodynamics off, gravity on): energy and world angular momentum are
+// conserved to the RK4 truncation error, which falls as h^4.
+TEST(RmaxModel, BareRigidBodyConservesEnergyAndAngularMomentum) {
+  RmaxParams p;
+  p.aerodynamics = false;
+  p.ixz = 0.8;
+  const Vector3d w0(1.5, 2.0, -1.0);  // tumbling, mostly about the intermediate axis
+  const Vector3d v0(3.0, -1.0, 10.0);
+  Eigen::Matrix3d I;
+  I << p.inertia_diag.x(), 0, -p.ixz, 0, p.inertia_diag.y(), 0, -p.ixz, 0, p.inertia_diag.z();
+  auto invariants = [&](const RmaxModel& m) {
+    const auto& s = m.state();
+    const double e = 0.5 * p.mass * s.v_W.squaredNorm() + 0.5 * s.w_B.dot(I * s.w_B) +
+                     p.mass * p.gravity * s.p_W.z();
+    const Vector3d L = s.q_WB.normalized() * (I * s.w_B);
+    return std::make_pair(e, L);
+  };
+  auto drift = [&](double h) {
+    RmaxModel m(p);
+    m.set_state_vector(make_rmax_state(Vector3d(0, 0, 50), v0, rmax_attitude(0.2, 0.1, 0.3), w0,
+                                       RmaxControls{}, 0.0, 0.0));
+    const auto [e0, L0] = invariants(m);
+    double de = 0.0, dl = 0.0;
+    const int n = static_cast<int>(std::round(10.0 / h));
+    for (int k = 0; k < n; ++k) {
+      EXPECT_TRUE(m.integrate(h).ok);
+      const auto [e, L] = invariants(m);
+      de = std::max(de, std::abs(e - e0) / e0);
+      dl = std::max(dl, (L - L0).norm() / L0.norm());
+    }
+    return std::make_pair(de, dl);
+  };
+  const auto [de1, dl1] = drift(0.01);
+  const auto [de2, dl2] = drift(0.005);
+  std::printf(
+      "bare rigid body drift over 10 s: energy %.3e (h=0.01) %.3e (h=0.005), momentum "
+      "%.3e %.3e\n",
+      de1, de2, dl1, dl2);
+  RecordProperty("energy_drift_h0.01", std::to_string(de1));
+  RecordProperty("momentum_drift_h0.01", std::to_string(dl1));
+  // Energy: translation under constant gravity is integrated exactly by RK4 and the rotational
+  // energy error is at round-off level here; 1e-10 relative over 1000 steps.
+  EXPECT_LT(de1, 1e-10);
+  EXPECT_LT(de2, 1e-10);
+  EXPECT_LT(dl1, 1e-7);
+  // Angular momentum: truncation error of a 4th-order method, halving h divides it by ~16.
+  EXPECT_GT(dl1 / dl2, 10.0);
+  EXPECT_LT(dl1 / dl2, 22.0);
+}
+
+TEST(RmaxModel, ActuatorsLimitRateAndPosition) {
+  RmaxParams p;
+  RmaxModel m(p);
+  const TrimResult tr = trim_rmax(p, TrimRequest{});
+  m.set_state_vector(tr.state);
+  RmaxControls c = tr.controls;
+  c.collective = 1.0;   // far beyond the 0.30 rad limit
+  c.lon_cyclic = -1.0;  // far below -0.15
+  m.set_controls(c);
+  const double c0 = tr.controls.collective, l0 = tr.controls.lon_cyclic;
+  for (int k = 0; k < 2; ++k) ASSERT_TRUE(m.integrate(0.01).ok);
+  // Rate limited for 0.02 s at 1.5 rad/s and 2 rad/s (the servo lag would be faster: the
+  // distance to the limit over tau stays above the rate limit during these two steps).
+  EXPECT_NEAR(m.actuator_positions().collective - c0, 1.5 * 0.02, 1e-12);
+  EXPECT_NEAR(m.actuator_positions().lon_cyclic - l0, -2.0 * 0.02, 1e-12);
+  for (int k = 0; k < 100; ++k) ASSERT_TRUE(m.integrate(0.01).ok);
+  EXPECT_NEAR(m.actuator_positions().collective, p.actuators[0].max, 1e-6);
+  EXPECT_NEAR(m.actuator_positions().lon_cyclic, p.actuators[1].min, 1e-6);
+  EXPECT_EQ(m.controls().collective, 1.0);  // the command itself is kept
+}
+
+TEST(RmaxModel, NormalizedControlsMapToLimits) {
+  RmaxParams p;
+  const RmaxControls lo = controls_from_normalized(p, {-1, -1, -1, -1});
+  const RmaxControls hi = controls_from_normalized(p, {1, 1, 1, 1});
+  EXPECT_DOUBLE_EQ(lo.collective, p.actuators[0].min);
+  EXPECT_DOUBLE_EQ(hi.pedal, p.actuators[3].max);
+  const auto n = normalized_from_controls(p, RmaxControls{0.1, 0.02, -0.03, 0.2});
+  const RmaxControls back = controls_from_normalized(p, n);
+  EXPECT_NEAR(back.collective, 0.1, 1e-15);
+  EXPECT_NEAR(back.lat_cyclic, -0.03, 1e-15);
+}
+
+TEST(RmaxModel, NonFiniteStateIsReportedByName) {
+  RmaxParams p;
+  RmaxModel m(p);
+  const TrimResult tr = trim_rmax(p, TrimRequest{});
+  RmaxStateVector x = tr.state;
+  x[st::kV + 2] = std::nan("");
+  m.set_state_vector(x);
+  const core::StepStatus s = m.integrate(0.01);
+  EXPECT_FALSE(s.ok);
+  EXPECT_NE(s.what.find("non-finite"), std::string::npos) << s.what;
+  RmaxModel m2(p);
+  EXPECT_FALSE(m2.integrate(0.0).ok);
+}
+
+// Attitude hold on cyclic and pedal (collective left to the test): keeps open-loop runs upright.
+void hold_attitude(RmaxModel& m, const RmaxControls& trim, const Vector3d& rpy0) {
+  const Vector3d e = rmax_euler(m.state().q_WB);
+  const Vector3d w = m.state().w_B;
+  RmaxControls c = m.controls();
+  c.lon_cyclic = trim.lon_cyclic + 0.5 * (e.y() - rpy0.y()) + 0.15 * (-w.y());
+  c.lat_cyclic = trim.lat_cyclic - 0.3 * (e.x() - rpy0.x()) - 0.08 * w.x();
+  c.pedal = trim.pedal - 0.5 * (e.z() - rpy0.z()) - 0.15 * w.z();
+  m.set_controls(c);
+}
+
+TEST(RmaxModel, TrimmedHoverStaysPut) {
+  RmaxParams p;
+  const TrimResult tr = trim_rmax(p, TrimRequest{});
+  ASSERT_TRUE(tr.converged);
+  RmaxModel m(p);
+  m.set_state_vector(tr.state);
+  m.set_controls(tr.controls);
+  for (int k = 0; k < 200; ++k) ASSERT_TRUE(m.integrate(0.01).ok);
+  // Open loop, unstable modes start from ~1e-12 residuals: still at the trim point after 2 s.
+  EXPECT_LT((m.state().p_W - tr.state.segment<3>(st::kP)).norm(), 1e-6);
+  EXPECT_NEAR(m.rotor_speed(), p.rotor_speed, 1e-6);
+  EXPECT_NEAR(m.state().power_W, tr.power.total, 1e-3);
+}
+
+TEST(RmaxModel, CollectiveStepFromHoverClimbs) {
+  RmaxParams p;
+  const TrimResult tr = trim_rmax(p, TrimRequest{});
+  RmaxModel m(p);
+  m.set_state_vector(tr.state);
+  m.set_controls(tr.controls);
+  const Vector3d rpy0(tr.roll, tr.pitch, 0.0);
+  RmaxControls c = tr.controls;
+  c.collective += 0.03;  // +1.7 deg
+  m.set_controls(c);
+  double vz_max = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    hold_attitude(m, tr.controls, rpy0);
+    ASSERT_TRUE(m.integrate(0.01).ok);
+    vz_max = std::max(vz_max, m.state().v_W.z());
+  }
+  // Climbs, with the heave damping bringing it towards a steady climb rate.
+  EXPECT_GT(m.state().p_W.z(), tr.state[st::kP + 2] + 1.0);
+  EXPECT_GT(m.state().v_W.z(), 1.0);
+  EXPECT_GT(m.state().power_W, tr.power.total);
+  EXPECT_NEAR(m.rotor_speed(), p.rotor_speed, 0.03 * p.rotor_speed);  // governed
+}
+
+TEST(RmaxModel, PowerCutInClimbSaturatesClimbAndDroopsRotor) {
+  RmaxParams p;
+  TrimRequest req;
+  req.climb = 5.0;
+  const TrimResult tr = trim_rmax(p, req);
+  ASSERT_TRUE(tr.converged);
+  ASSERT_FALSE(tr.power_limited);
+  RmaxModel m(p);
+  m.set_state_vector(tr.state);
+  m.set_controls(tr.controls);
+  const Vector3d rpy0(tr.roll, tr.pitch, 0.0);
+  for (int k = 0; k < 100; ++k) {
+    hold_attitude(m, tr.controls, rpy0);
+    ASSERT_TRUE(m.integrate(0.01).ok);
+  }
+  EXPECT_NEAR(m.state().v_W.z(), 5.0, 0.05);
+  EXPECT_FALSE(m.outputs().governor_saturated);
+  // Cut the available power to 75 % of what the climb needs (collective held).
+  const double cut = 0.75 * tr.power.total;
+  m.set_available_power_W(cut);
+  for (int k = 0; k < 800; ++k) {
+    hold_attitude(m, tr.controls, rpy0);
+    ASSERT_TRUE(m.integrate(0.01).ok);
+  }
+  const RmaxOutputs& o = m.outputs();
+  EXPECT_TRUE(o.governor_saturated);
+  EXPECT_NEAR(o.engine_power_W, o.power_limit_W, 1e-9);
+  EXPECT_LT(m.rotor_speed(), 0.97 * p.rotor_speed);  // droop
+  EXPECT_LT(m.state().v_W.z(), 0.7 * 5.0);           // climb rate saturated well below 5 m/s
+  EXPECT_LT(m.state().power_W, cut * 1.02);
+  RecordProperty("climb_after_cut_mps", std::to_string(m.state().v_W.z()));
+  RecordProperty("rotor_speed_after_cut", std::to_string(m.rotor_speed()));
+}
+
+TEST(RmaxModel, RestsOnSkidsAndLiftsOff) {
+  RmaxParams p;
+  RmaxModel m(p);
+  RmaxControls idle{0.0, 0.0, 0.0, 0.05};
+  m.reset_on_ground(Eigen::Vector2d(5.0, -2.0), 0.7, 10.0, idle);
+  ASSERT_TRUE(m.state().on_ground);
+  for (int k = 0; k < 300; ++k) ASSERT_TRUE(m.integrate(0.01).ok);
+  EXPECT_TRUE(m.state().on_ground);
+  EXPECT_LT(m.state().v_W.norm(), 0.02);
+  EXPECT_NEAR(m.outputs().contacts, 4, 0);
+  // Normal force + rotor thrust carry the weight.
+  EXPECT_NEAR(m.outputs().ground_force_N + m.outputs().main.thrust, p.mass * p.gravity,
+              0.05 * p.mass * p.gravity);
+  // Pull collective to the climb value: lifts off.
+  RmaxControls up = idle;
+  up.collective = 0.21;
+  up.pedal = 0.25;
+  m.set_controls(up);
+  for (int k = 0; k < 300; ++k) ASSERT_TRUE(m.integrate(0.01).ok);
+  EXPECT_FALSE(m.state().on_ground);
+  EXPECT_GT(m.state().p_W.z(), 10.0 + 0.62 + 0.3);
+}
+
+}  // namespace
+}  // namespace ofn::vehicle
