@@ -99,6 +99,10 @@ GlobalPathParams parse_global_path_params(core::Section& s) {
                             "factor on accel_max for the Eq. 93 check");
   p.check_vertical_accel =
       s.boolean("check_vertical_accel", p.check_vertical_accel, "Eq. 93 also on z");
+  p.accel_fallback = s.boolean("accel_fallback", p.accel_fallback,
+                               "if nothing passes Eq. 93, take the least-violating path");
+  p.accel_penalty = s.number("accel_penalty", p.accel_penalty, Dim::kNone, Range::positive(),
+                             "cost added per Eq. 93 violation in the fallback search [m or s]");
   const std::string o =
       s.choice("objective", "shortest", {"shortest", "fastest"}, "DP edge cost: length or time");
   p.objective = o == "fastest" ? PathObjective::kFastest : PathObjective::kShortest;
