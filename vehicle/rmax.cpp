@@ -459,4 +459,37 @@ core::StepStatus RmaxModel::integrate(double h) {
   return core::StepStatus::good();
 }
 
+std::vector<std::string> rmax_log_columns() {
+  return {"rotor_speed_rad_s", "shaft_power_W",      "engine_power_W", "power_limit_W",
+          "power_available_W", "governor_saturated", "collective_rad", "lon_cyclic_rad",
+          "lat_cyclic_rad",    "pedal_rad",          "a1_rad",         "b1_rad",
+          "main_thrust_N",     "tail_thrust_N",      "wind_x_mps",     "wind_y_mps",
+          "wind_z_mps"};
+}
+
+void rmax_log_values(const RmaxModel& m, std::vector<double>& out) {
+  constexpr std::size_t kCols = 17;
+  if (out.size() != kCols) out.resize(kCols);
+  const RmaxOutputs& o = m.outputs();
+  const RmaxStateVector& x = m.state_vector();
+  const RmaxControls a = m.actuator_positions();
+  out[0] = x[st::kOmega];
+  out[1] = o.shaft_power_W;
+  out[2] = o.engine_power_W;
+  out[3] = o.power_limit_W;
+  out[4] = m.available_power_W();
+  out[5] = o.governor_saturated ? 1.0 : 0.0;
+  out[6] = a.collective;
+  out[7] = a.lon_cyclic;
+  out[8] = a.lat_cyclic;
+  out[9] = a.pedal;
+  out[10] = x[st::kA1];
+  out[11] = x[st::kB1];
+  out[12] = o.main.thrust;
+  out[13] = o.tail.thrust;
+  out[14] = m.wind_W().x();
+  out[15] = m.wind_W().y();
+  out[16] = m.wind_W().z();
+}
+
 }  // namespace ofn::vehicle

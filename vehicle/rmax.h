@@ -19,6 +19,8 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "sim/core/numeric.h"
 #include "sim/core/types.h"
@@ -206,5 +208,13 @@ class RmaxModel {
   void* y_ = nullptr;
   void* mem_ = nullptr;
 };
+
+/// Names (with units) of the model's extra log columns, in the order of rmax_log_values():
+/// rotor_speed_rad_s, shaft_power_W, engine_power_W, power_limit_W, power_available_W,
+/// governor_saturated, collective_rad, lon_cyclic_rad, lat_cyclic_rad, pedal_rad (actuator
+/// positions), a1_rad, b1_rad, main_thrust_N, tail_thrust_N, wind_x_mps, wind_y_mps, wind_z_mps.
+std::vector<std::string> rmax_log_columns();
+/// Current values of those columns (resizes `out` only if its size differs).
+void rmax_log_values(const RmaxModel& m, std::vector<double>& out);
 
 }  // namespace ofn::vehicle

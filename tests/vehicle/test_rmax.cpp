@@ -392,5 +392,23 @@ TEST(RmaxModel, RestsOnSkidsAndLiftsOff) {
   EXPECT_GT(m.state().p_W.z(), 10.0 + 0.62 + 0.3);
 }
 
+TEST(RmaxModel, LogColumnsMatchValues) {
+  RmaxParams p;
+  RmaxModel m(p);
+  const TrimResult tr = trim_rmax(p, TrimRequest{});
+  m.set_state_vector(tr.state);
+  m.set_controls(tr.controls);
+  ASSERT_TRUE(m.integrate(0.01).ok);
+  std::vector<double> v;
+  rmax_log_values(m, v);
+  const auto cols = rmax_log_columns();
+  ASSERT_EQ(cols.size(), v.size());
+  EXPECT_EQ(cols[0], "rotor_speed_rad_s");
+  EXPECT_DOUBLE_EQ(v[0], m.rotor_speed());
+  EXPECT_DOUBLE_EQ(v[4], p.rated_power_W);
+  EXPECT_DOUBLE_EQ(v[6], m.actuator_positions().collective);
+  EXPECT_NEAR(v[1], tr.power.total, 1e-3);
+}
+
 }  // namespace
 }  // namespace ofn::vehicle
