@@ -514,6 +514,44 @@ bool SceneWorld::collides_sphere(const Eigen::Vector3d& p_W, double radius) cons
   return false;
 }
 
+namespace {
+// Records whether any contact point has zero or negative distance.
+struct PenetrationCb : btCollisionWorld::ContactResultCallback {
+  bool hit = false;
+  btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int,
+                           const btCollisionObjectWrapper*, int, int) override {
+    if (cp.getDistance() <= 0) hit = true;
+    return 0;
+  }
+};
+}  // namespace
+
+bool SceneWorld::collides_box(const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_WB,
+                              const Eigen::Vector3d& half_extents) const {
+  Impl& w = *impl_;
+  const Eigen::Matrix3d R = q_WB.normalized().toRotationMatrix();
+  if (w.plane_body >= 0) {
+    const double reach = (R.row(2).cwiseAbs() * half_extents)(0);
+    if (p_W.z() - reach <= w.bodies[static_cast<std::size_t>(w.plane_body)]->plane_z) return true;
+  }
+  if (w.terrain) {
+    const auto h = w.terrain->height_at(p_W.x(), p_W.y());
+    if (h && p_W.z() < *h) return true;
+  }
+  btBoxShape box(bt(half_extents));
+  btCollisionObject obj;
+  obj.setCollisionShape(&box);
+  const Eigen::Quaterniond q(R);
+  btTransform tr;
+  tr.setOrigin(bt(p_W));
+  tr.setRotation(btQuaternion(static_cast<btScalar>(q.x()), static_cast<btScalar>(q.y()),
+                              static_cast<btScalar>(q.z()), static_cast<btScalar>(q.w())));
+  obj.setWorldTransform(tr);
+  PenetrationCb cb;
+  w.world.contactTest(&obj, cb);
+  return cb.hit;
+}
+
 double SceneWorld::ground_height(double x, double y) const {
   const Impl& w = *impl_;
   std::optional<double> h;

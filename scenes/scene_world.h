@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -72,6 +73,14 @@ class SceneWorld {
   /// True if a sphere of `radius` at p_W touches or penetrates any body, ground included, or its
   /// centre is below the ground plane or terrain.
   bool collides_sphere(const Eigen::Vector3d& p_W, double radius) const;
+
+  /// True if a box (the vehicle, half extents [m] along its body axes, attitude q_WB) touches or
+  /// penetrates any body, ground included, or reaches below the ground plane, or its centre is
+  /// below the terrain. Uses Bullet's GJK/EPA contact test in single precision with Bullet's
+  /// 4 cm collision margin (rounded box edges): contacts within a few centimetres of touching
+  /// may go either way.
+  bool collides_box(const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_WB,
+                    const Eigen::Vector3d& half_extents) const;
 
   /// Height of the ground plane or terrain below (x, y): the higher of the two where both exist,
   /// 0 if neither covers (x, y).

@@ -320,5 +320,35 @@ objects:
   EXPECT_FALSE(w.collides_sphere(Eigen::Vector3d(50, 0, 1.1), 1.0));
 }
 
+TEST(SceneCollision, BoxVehicleAgainstBoxSphereMeshAndGround) {
+  // Bullet contact test with its 4 cm margin: gaps and overlaps of 10 cm are unambiguous.
+  const SceneDesc d = scene_from_yaml(
+      "ground: {height: 0}\nobjects:\n"
+      "  - {name: cube, shape: box, class: building, base: [0, 0, 0], size: [10, 10, 10]}\n"
+      "  - {name: ball, shape: sphere, class: tree_crown, center: [0, 30, 10], radius: 3}\n"
+      "  - {name: house, shape: mesh, class: building, file: " +
+      source_path("scenes/meshes/gable_house.obj") + ", position: [40, 0, 0], scale: 10}\n");
+  const SceneWorld w(d);
+  const Eigen::Vector3d half(1.0, 0.5, 0.5);  // a 2 x 1 x 1 m vehicle
+  const Eigen::Quaterniond level = Eigen::Quaterniond::Identity();
+  EXPECT_TRUE(w.collides_box(Eigen::Vector3d(5.9, 0, 5), level, half));
+  EXPECT_FALSE(w.collides_box(Eigen::Vector3d(6.1, 0, 5), level, half));
+  // Yawed 90 deg the vehicle reaches only 0.5 m along x.
+  const Eigen::Quaterniond yawed(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()));
+  EXPECT_FALSE(w.collides_box(Eigen::Vector3d(5.6, 0, 5), yawed, half));
+  EXPECT_TRUE(w.collides_box(Eigen::Vector3d(5.4, 0, 5), yawed, half));
+  // Sphere: the box face 0.5 m below the centre.
+  EXPECT_TRUE(w.collides_box(Eigen::Vector3d(0, 30, 13.4), level, half));
+  EXPECT_FALSE(w.collides_box(Eigen::Vector3d(0, 30, 13.6), level, half));
+  // Mesh roof: ridge at z = 15 along x over y = 0.
+  EXPECT_TRUE(w.collides_box(Eigen::Vector3d(40, 0, 15.4), level, half));
+  EXPECT_FALSE(w.collides_box(Eigen::Vector3d(40, 0, 15.6), level, half));
+  // Ground plane: level, the box reaches 0.5 m down; pitched 90 deg, 1 m.
+  EXPECT_FALSE(w.collides_box(Eigen::Vector3d(100, 0, 0.6), level, half));
+  const Eigen::Quaterniond pitched(
+      Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE(w.collides_box(Eigen::Vector3d(100, 0, 0.9), pitched, half));
+}
+
 }  // namespace
 }  // namespace ofn::scenes
