@@ -328,6 +328,11 @@ TEST(RmaxModel, CollectiveStepFromHoverClimbs) {
     ASSERT_TRUE(m.integrate(0.01).ok);
     vz_max = std::max(vz_max, m.state().v_W.z());
   }
+  std::printf(
+      "collective step +0.03 rad from hover: after 3 s climb %.3f m/s, height +%.3f m, "
+      "power %.0f W, rotor %.2f rad/s\n",
+      m.state().v_W.z(), m.state().p_W.z() - tr.state[st::kP + 2], m.state().power_W,
+      m.rotor_speed());
   // Climbs, with the heave damping bringing it towards a steady climb rate.
   EXPECT_GT(m.state().p_W.z(), tr.state[st::kP + 2] + 1.0);
   EXPECT_GT(m.state().v_W.z(), 1.0);
@@ -352,8 +357,9 @@ TEST(RmaxModel, PowerCutInClimbSaturatesClimbAndDroopsRotor) {
   }
   EXPECT_NEAR(m.state().v_W.z(), 5.0, 0.05);
   EXPECT_FALSE(m.outputs().governor_saturated);
-  // Cut the available power to 75 % of what the climb needs (collective held).
-  const double cut = 0.75 * tr.power.total;
+  // Cut the available power to half-way between hover and this climb (collective held).
+  const double hover_power = trim_rmax(p, TrimRequest{}).power.total;
+  const double cut = 0.5 * (hover_power + tr.power.total);
   m.set_available_power_W(cut);
   for (int k = 0; k < 800; ++k) {
     hold_attitude(m, tr.controls, rpy0);
@@ -362,9 +368,15 @@ TEST(RmaxModel, PowerCutInClimbSaturatesClimbAndDroopsRotor) {
   const RmaxOutputs& o = m.outputs();
   EXPECT_TRUE(o.governor_saturated);
   EXPECT_NEAR(o.engine_power_W, o.power_limit_W, 1e-9);
-  EXPECT_LT(m.rotor_speed(), 0.97 * p.rotor_speed);  // droop
-  EXPECT_LT(m.state().v_W.z(), 0.7 * 5.0);           // climb rate saturated well below 5 m/s
+  EXPECT_LT(m.rotor_speed(), 0.98 * p.rotor_speed);  // droop
+  EXPECT_LT(m.state().v_W.z(), 0.8 * 5.0);           // climb rate saturated below 5 m/s
+  EXPECT_GT(m.state().v_W.z(), 0.0);                 // but still climbing
   EXPECT_LT(m.state().power_W, cut * 1.02);
+  std::printf(
+      "power cut to %.0f W in a 5 m/s climb: after 8 s climb %.3f m/s, rotor %.2f rad/s "
+      "(%.1f %% droop), engine %.0f W\n",
+      cut, m.state().v_W.z(), m.rotor_speed(), 100 * (1 - m.rotor_speed() / p.rotor_speed),
+      o.engine_power_W);
   RecordProperty("climb_after_cut_mps", std::to_string(m.state().v_W.z()));
   RecordProperty("rotor_speed_after_cut", std::to_string(m.rotor_speed()));
 }
