@@ -304,14 +304,14 @@ double HorizonProblem::row_value(const Row& r, const double* q, double* gq) cons
     case RowKind::kClearance: {
       if (in_.map == nullptr) {
         gq[2] = 1.0;
-        return q[2];
+        return q[2] + in_.frame.origin_W.z();
       }
       double h, hx, hy;
       height_guidance(q[0], q[1], &h, &hx, &hy, nullptr);
       gq[0] = -hx;
       gq[1] = -hy;
       gq[2] = 1.0;
-      return q[2] - h;
+      return q[2] + in_.frame.origin_W.z() - h;  // world height above the surface
     }
     case RowKind::kVelocity:
     case RowKind::kInitialVelocity:
@@ -520,8 +520,7 @@ bool HorizonProblem::eval_h(const double* x, double obj_factor, const double* la
   const int nnz = hessian_nnz();
   std::fill(values, values + nnz, 0.0);
   const int k = k_, L = 3 * k + 1;
-  double q[kQ], gq[kQ], gacc[kQ], G[kQ * kQ], Hphi[kQ * kQ], J[kQ * kQ], tmp[kQ * kQ];
-  double AH[(3 * kMaxK + 1) * kQ];
+  double q[kQ], gq[kQ], gacc[kQ], G[kQ * kQ], Hphi[kQ * kQ], tmp[kQ * kQ];
   for (int j = 0; j < n_nodes_; ++j) {
     node_quantities(x, j, q);
     std::fill(G, G + kQ * kQ, 0.0);
@@ -540,33 +539,38 @@ bool HorizonProblem::eval_h(const double* x, double obj_factor, const double* la
       for (int a = 0; a < kQ; ++a) gacc[a] += lambda[r] * gq[a];
       add_row_hessian(row, q, lambda[r], G);
     }
-    // Chain to phi = (D_{r,d}, T): q_{r,d} = D_{r,d} T^-r.
+    // Chain to phi = (D_{r,d}, T): q_{r,d} = D_{r,d} T^-r, so dq/dphi is diagonal (sd_a = T^-r)
+    // plus a t_f column (ct_a = -r q_a / T): Hphi = J^T G J + sum_a g_a d2q_a/dphi2, O(13^2).
     const double T = q[12];
-    std::fill(J, J + kQ * kQ, 0.0);
+    double sd[kQ], ct[kQ];
     for (int r = 0; r < 4; ++r) {
+      const double tr = std::pow(T, -r);
       for (int d = 0; d < 3; ++d) {
-        const int a = r * 3 + d;
-        J[a * kQ + a] = std::pow(T, -r);
-        J[a * kQ + 12] = -r * q[a] / T;
+        sd[r * 3 + d] = tr;
+        ct[r * 3 + d] = -r * q[r * 3 + d] / T;
       }
     }
-    J[12 * kQ + 12] = 1.0;
-    // Hphi = J^T G J
+    sd[12] = 1.0;
+    ct[12] = 0.0;
+    // GJ = G * J
     for (int a = 0; a < kQ; ++a) {
-      for (int b = 0; b < kQ; ++b) {
-        double s = 0.0;
-        for (int c = 0; c < kQ; ++c) s += G[a * kQ + c] * J[c * kQ + b];
-        tmp[a * kQ + b] = s;
+      double last = G[a * kQ + 12];
+      for (int b = 0; b < 12; ++b) {
+        tmp[a * kQ + b] = G[a * kQ + b] * sd[b];
+        last += G[a * kQ + b] * ct[b];
       }
+      tmp[a * kQ + 12] = last;
     }
-    for (int a = 0; a < kQ; ++a) {
-      for (int b = 0; b < kQ; ++b) {
-        double s = 0.0;
-        for (int c = 0; c < kQ; ++c) s += J[c * kQ + a] * tmp[c * kQ + b];
-        Hphi[a * kQ + b] = s;
+    // Hphi = J^T * GJ
+    for (int b = 0; b < kQ; ++b) {
+      double last = tmp[12 * kQ + b];
+      for (int a = 0; a < 12; ++a) {
+        Hphi[a * kQ + b] = sd[a] * tmp[a * kQ + b];
+        last += ct[a] * tmp[a * kQ + b];
       }
+      Hphi[12 * kQ + b] = last;
     }
-    // + sum_i g_i d2 q_i / dphi2: q = D T^-r has d2/dDdT = -r T^(-r-1), d2/dT2 = r(r+1) q / T^2.
+    // + sum_a g_a d2 q_a / dphi2: d2/dDdT = -r T^(-r-1), d2/dT2 = r(r+1) q / T^2.
     for (int r = 1; r < 4; ++r) {
       for (int d = 0; d < 3; ++d) {
         const int a = r * 3 + d;
@@ -576,37 +580,45 @@ bool HorizonProblem::eval_h(const double* x, double obj_factor, const double* la
         Hphi[12 * kQ + 12] += r * (r + 1) * q[a] / (T * T) * gacc[a];
       }
     }
-    // Local Hessian H_y = A^T Hphi A with A[(r,d), (d,i)] = B_r,i and A[T, T] = 1.
+    // Local Hessian H_y = A^T Hphi A, A[(r,d), (d,i)] = B_r,i, A[T, T] = 1, lower triangle of the
+    // allowed blocks: (x,x), (y,x), (y,y), (z,z), and the t_f row.
     const double* B = &basis_[static_cast<std::size_t>(j) * 4 * k];
-    auto a_row = [&](int y, int phi) -> double {  // A[phi, y]
-      if (y == 3 * k) return phi == 12 ? 1.0 : 0.0;
-      if (phi == 12) return 0.0;
-      const int d = y / k, i = y % k, r = phi / 3, dd = phi % 3;
-      return dd == d ? B[r * k + i] : 0.0;
-    };
-    for (int y = 0; y < L; ++y) {
-      for (int b = 0; b < kQ; ++b) {
-        double s = 0.0;
-        for (int phi = 0; phi < kQ; ++phi) {
-          const double av = a_row(y, phi);
-          if (av != 0.0) s += av * Hphi[phi * kQ + b];
-        }
-        AH[y * kQ + b] = s;
-      }
-    }
     const int* posj = &hess_pos_[static_cast<std::size_t>(j) * L * L];
-    for (int ya = 0; ya < L; ++ya) {
-      for (int yb = 0; yb <= ya; ++yb) {
-        const int pos = posj[ya * L + yb];
-        if (pos < 0) continue;
-        double s = 0.0;
-        for (int phi = 0; phi < kQ; ++phi) {
-          const double av = a_row(yb, phi);
-          if (av != 0.0) s += AH[ya * kQ + phi] * av;
+    static constexpr int kBlocks[4][2] = {{0, 0}, {1, 0}, {1, 1}, {2, 2}};
+    double M[4 * kMaxK];
+    for (const auto& blk : kBlocks) {
+      const int d = blk[0], e = blk[1];
+      // M[r][l] = sum_s Hphi[(r,d),(s,e)] B[s][l]
+      for (int r = 0; r < 4; ++r) {
+        for (int l = 0; l < k; ++l) {
+          double acc = 0.0;
+          for (int s2 = 0; s2 < 4; ++s2) acc += Hphi[(r * 3 + d) * kQ + s2 * 3 + e] * B[s2 * k + l];
+          M[r * k + l] = acc;
         }
-        values[pos] += s;
+      }
+      for (int i = 0; i < k; ++i) {
+        const int ya = d * k + i;
+        for (int l = 0; l < k; ++l) {
+          const int yb = e * k + l;
+          if (yb > ya) break;
+          const int pos = posj[ya * L + yb];
+          if (pos < 0) continue;
+          double acc = 0.0;
+          for (int r = 0; r < 4; ++r) acc += B[r * k + i] * M[r * k + l];
+          values[pos] += acc;
+        }
       }
     }
+    for (int d = 0; d < 3; ++d) {
+      for (int i = 0; i < k; ++i) {
+        const int pos = posj[(3 * k) * L + d * k + i];
+        if (pos < 0) continue;
+        double acc = 0.0;
+        for (int r = 0; r < 4; ++r) acc += B[r * k + i] * Hphi[12 * kQ + r * 3 + d];
+        values[pos] += acc;
+      }
+    }
+    values[posj[(3 * k) * L + 3 * k]] += Hphi[12 * kQ + 12];
   }
   for (int i = 0; i < nnz; ++i) {
     if (!std::isfinite(values[i])) return false;

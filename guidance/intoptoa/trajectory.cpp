@@ -158,17 +158,28 @@ FeasibilityReport check_feasibility(const Trajectory& traj, const HorizonParams&
 std::vector<double> shifted_guess(const HorizonProblem& prob, const Trajectory& previous,
                                   double t_now_s) {
   if (!previous.valid()) return prob.straight_guess();
-  const double T = previous.duration();
+  const HorizonInput& in = prob.input();
+  const GuidanceFrame& F = in.frame;
+  // Duration of the guess: when the shifted (and past its end, extrapolated) previous trajectory
+  // reaches this solve's terminal x.
+  const double dt = std::max(previous.duration() / 200.0, 1e-3);
+  double T = -1.0;
+  for (int i = 1; i <= 1000; ++i) {
+    if (F.to_guidance(previous.sample(t_now_s + i * dt).p_W).x() >= in.x_final_G) {
+      T = i * dt;
+      break;
+    }
+  }
+  if (T < prob.params().t_f_min) return prob.straight_guess();
   const int n = 4 * prob.num_coefficients();
   std::vector<double> t(n + 1);
   std::vector<Eigen::Vector3d> p(n + 1);
-  const GuidanceFrame& F = prob.input().frame;
   for (int i = 0; i <= n; ++i) {
     t[i] = T * i / n;
     p[i] = F.to_guidance(previous.sample(t_now_s + t[i]).p_W);
   }
   // Start exactly at the current position: shift the samples by the tracking error, fading out.
-  const Eigen::Vector3d err = prob.input().p0_G - p[0];
+  const Eigen::Vector3d err = in.p0_G - p[0];
   for (int i = 0; i <= n; ++i) p[i] += err * (1.0 - static_cast<double>(i) / n);
   return prob.guess_from_samples(t, p);
 }

@@ -163,6 +163,9 @@ IpoptSolver::IpoptSolver(const SolverOptions& o) : options_(o), impl_(std::make_
   ok &= opt.SetNumericValue("max_cpu_time", o.max_cpu_time);
   ok &= opt.SetStringValue("hessian_approximation", o.exact_hessian ? "exact" : "limited-memory");
   ok &= opt.SetStringValue("mu_strategy", o.mu_strategy);
+  ok &= opt.SetNumericValue("mu_init", o.mu_init);
+  ok &= opt.SetNumericValue("bound_push", o.bound_push);
+  ok &= opt.SetNumericValue("bound_frac", o.bound_push);
   ok &= opt.SetStringValue("linear_solver", "mumps");
   ok &= opt.SetIntegerValue("mumps_pivot_order", o.mumps_pivot_order);
   ok &= opt.SetStringValue("derivative_test", o.derivative_test);

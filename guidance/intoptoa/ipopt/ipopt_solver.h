@@ -17,13 +17,15 @@ namespace ofn::intoptoa {
 
 /// Ipopt options used by the horizon solves.
 struct SolverOptions {
-  double tol = 1e-6;                     ///< Ipopt `tol` (scaled NLP error)
-  double acceptable_tol = 1e-4;          ///< Ipopt `acceptable_tol`
-  int acceptable_iter = 5;               ///< Ipopt `acceptable_iter`
-  double constr_viol_tol = 1e-4;         ///< Ipopt `constr_viol_tol` (absolute, units of the rows)
-  int max_iter = 100;                    ///< Ipopt `max_iter`
-  double max_cpu_time = 1e6;             ///< Ipopt `max_cpu_time` [s]; default effectively disabled
-  bool exact_hessian = true;             ///< false: Ipopt's limited-memory (L-BFGS) approximation
+  double tol = 1e-6;              ///< Ipopt `tol` (scaled NLP error)
+  double acceptable_tol = 1e-4;   ///< Ipopt `acceptable_tol`
+  int acceptable_iter = 5;        ///< Ipopt `acceptable_iter`
+  double constr_viol_tol = 1e-4;  ///< Ipopt `constr_viol_tol` (absolute, units of the rows)
+  int max_iter = 100;             ///< Ipopt `max_iter`
+  double max_cpu_time = 1e6;      ///< Ipopt `max_cpu_time` [s]; default effectively disabled
+  bool exact_hessian = true;      ///< false: Ipopt's limited-memory (L-BFGS) approximation
+  double mu_init = 0.1;           ///< Ipopt `mu_init` (initial barrier parameter)
+  double bound_push = 0.01;       ///< Ipopt `bound_push` and `bound_frac` (start pushed inside)
   std::string mu_strategy = "monotone";  ///< "monotone" or "adaptive"
   int mumps_pivot_order = 0;             ///< 0 = AMD (measured faster here), 7 = automatic
   int print_level = 0;                   ///< Ipopt print level

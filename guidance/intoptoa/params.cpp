@@ -1,0 +1,195 @@
+// Readers of the intoptoa parameter structs from the scenario (core::Section). Keys and units are
+// documented in docs/intoptoa.md; the schema mode of Section documents them too.
+#include <string>
+
+#include "guidance/intoptoa/climb_limit.h"
+#include "guidance/intoptoa/horizon_problem.h"
+#include "guidance/intoptoa/planner.h"
+#include "guidance/intoptoa/waypoints.h"
+#include "sim/core/config.h"
+
+namespace ofn::intoptoa {
+namespace {
+
+using core::Dim;
+using core::Range;
+
+Eigen::Vector3d positive_vec3(core::Section& s, std::string_view key, const Eigen::Vector3d& def,
+                              Dim dim, std::string_view doc, bool allow_zero = false) {
+  const Eigen::Vector3d v = s.vec3(key, def, dim, doc);
+  if (!s.schema_mode() && (allow_zero ? v.minCoeff() < 0.0 : v.minCoeff() <= 0.0)) {
+    s.fail(key, allow_zero ? "three values >= 0" : "three values > 0");
+  }
+  return v;
+}
+
+}  // namespace
+
+HorizonParams parse_horizon_params(core::Section& s) {
+  HorizonParams p;
+  p.spline.order = static_cast<int>(
+      s.integer("spline_order", p.spline.order, 4, 12, "B-spline order k (degree + 1)"));
+  p.spline.smoothness = static_cast<int>(s.integer("spline_smoothness", p.spline.smoothness, 0, 11,
+                                                   "smoothness s: C^(s-1) at breakpoints"));
+  p.spline.intervals = static_cast<int>(
+      s.integer("spline_intervals", p.spline.intervals, 1, 100, "number of intervals l"));
+  if (!s.schema_mode() && p.spline.smoothness >= p.spline.order) {
+    s.fail("spline_smoothness", "a value below spline_order");
+  }
+  p.collocation_points = static_cast<int>(
+      s.integer("collocation_points", p.collocation_points, 3, 1000, "collocation nodes N"));
+  const std::string cost =
+      s.choice("cost", "tracking", {"tracking", "time"}, "Eq. 84 tracking cost or Eq. 68 time");
+  p.cost = cost == "time" ? CostKind::kTime : CostKind::kTracking;
+  p.cost_scale =
+      positive_vec3(s, "cost_scale", p.cost_scale, Dim::kLength, "R_x, R_y, R_z of Eq. 84");
+  p.clearance = s.number("clearance", p.clearance, Dim::kLength, Range::non_negative(),
+                         "safety clearance above the height surface (Eq. 85)");
+  p.u_min = s.number("u_min", p.u_min, Dim::kSpeed, Range::any(), "longitudinal speed lower bound");
+  p.u_max = s.number("u_max", p.u_max, Dim::kSpeed, Range::any(), "longitudinal speed upper bound");
+  p.v_min = s.number("v_min", p.v_min, Dim::kSpeed, Range::any(), "lateral speed lower bound");
+  p.v_max = s.number("v_max", p.v_max, Dim::kSpeed, Range::any(), "lateral speed upper bound");
+  p.w_min =
+      s.number("w_min", p.w_min, Dim::kSpeed, Range::any(), "vertical speed lower bound (up +)");
+  p.w_max = s.number("w_max", p.w_max, Dim::kSpeed, Range::any(),
+                     "nominal climb-rate limit (the detector may lower it)");
+  p.speed_min = s.number("speed_min", p.speed_min, Dim::kSpeed, Range::non_negative(),
+                         "total speed lower bound");
+  p.speed_max =
+      s.number("speed_max", p.speed_max, Dim::kSpeed, Range::positive(), "total speed upper bound");
+  if (!s.schema_mode()) {
+    if (p.u_min > p.u_max) s.fail("u_min", "u_min <= u_max");
+    if (p.v_min > p.v_max) s.fail("v_min", "v_min <= v_max");
+    if (p.w_min > p.w_max) s.fail("w_min", "w_min <= w_max");
+    if (p.speed_min > p.speed_max) s.fail("speed_min", "speed_min <= speed_max");
+  }
+  p.accel_max = positive_vec3(s, "accel_max", p.accel_max, Dim::kAccel,
+                              "semi-axes of the acceleration ellipsoid (Eq. 75)");
+  p.lag_tau = positive_vec3(s, "lag_tau", p.lag_tau, Dim::kTime,
+                            "first-order lag time constants of Eq. 71", true);
+  p.limit_command_accel = s.boolean("limit_command_accel", p.limit_command_accel,
+                                    "also bound a_c = a + tau da/dt by the ellipsoid");
+  p.terminal_accel_zero = s.choice("terminal_accel", "free", {"free", "zero"},
+                                   "terminal acceleration (Eq. 87)") == "zero";
+  p.terminal_z_fixed =
+      s.boolean("terminal_z_fixed", p.terminal_z_fixed, "fix z(t_f) (chapter-3 studies, Eq. 73)");
+  p.t_f_min =
+      s.number("t_f_min", p.t_f_min, Dim::kTime, Range::positive(), "final time lower bound");
+  p.t_f_max =
+      s.number("t_f_max", p.t_f_max, Dim::kTime, Range::positive(), "final time upper bound");
+  if (!s.schema_mode() && p.t_f_min >= p.t_f_max) s.fail("t_f_min", "t_f_min < t_f_max");
+  p.height_hessian_step =
+      s.number("height_hessian_step", p.height_hessian_step, Dim::kLength, Range::positive(),
+               "step of the height map's second differences (exact Hessian)");
+  return p;
+}
+
+SolverOptions parse_solver_options(core::Section& s) {
+  SolverOptions o;
+  o.tol = s.number("tol", o.tol, Dim::kNone, Range::positive(), "Ipopt tol");
+  o.acceptable_tol = s.number("acceptable_tol", o.acceptable_tol, Dim::kNone, Range::positive(),
+                              "Ipopt acceptable_tol");
+  o.acceptable_iter = static_cast<int>(
+      s.integer("acceptable_iter", o.acceptable_iter, 0, 1000, "Ipopt acceptable_iter"));
+  o.constr_viol_tol = s.number("constr_viol_tol", o.constr_viol_tol, Dim::kNone, Range::positive(),
+                               "Ipopt constr_viol_tol");
+  o.max_iter = static_cast<int>(s.integer("max_iter", o.max_iter, 0, 100000, "Ipopt max_iter"));
+  o.max_cpu_time = s.number("max_cpu_time", o.max_cpu_time, Dim::kTime, Range::positive(),
+                            "Ipopt max_cpu_time (reads the CPU clock: not deterministic)");
+  o.exact_hessian = s.choice("hessian", "exact", {"exact", "limited-memory"},
+                             "exact Hessian or Ipopt's L-BFGS") == "exact";
+  o.mu_strategy =
+      s.choice("mu_strategy", o.mu_strategy, {"monotone", "adaptive"}, "Ipopt mu_strategy");
+  o.mu_init = s.number("mu_init", o.mu_init, Dim::kNone, Range::positive(), "Ipopt mu_init");
+  o.bound_push =
+      s.number("bound_push", o.bound_push, Dim::kNone, Range::positive(), "Ipopt bound_push/frac");
+  o.mumps_pivot_order = static_cast<int>(
+      s.integer("mumps_pivot_order", o.mumps_pivot_order, 0, 7, "MUMPS ordering (0 = AMD)"));
+  return o;
+}
+
+WaypointParams parse_waypoint_params(core::Section& s) {
+  WaypointParams p;
+  p.arrival_radius = s.number("arrival_radius", p.arrival_radius, Dim::kLength, Range::positive(),
+                              "switch to the next leg within this distance");
+  p.sensor_range = s.number("sensor_range", p.sensor_range, Dim::kLength, Range::positive(),
+                            "R_sensor of Eq. 87");
+  p.obstacle_margin = s.number("obstacle_margin", p.obstacle_margin, Dim::kLength,
+                               Range::non_negative(), "margin beyond the farthest obstacle");
+  p.min_horizon =
+      s.number("min_horizon", p.min_horizon, Dim::kLength, Range::positive(), "shortest horizon");
+  return p;
+}
+
+ClimbLimitParams parse_climb_limit_params(core::Section& s) {
+  ClimbLimitParams p;
+  p.enabled = s.boolean("enabled", p.enabled, "lower the climb-rate limit on detection");
+  p.nominal_limit = s.number("nominal_limit", p.nominal_limit, Dim::kSpeed, Range::positive(),
+                             "climb-rate limit when nothing is detected");
+  p.min_limit = s.number("min_limit", p.min_limit, Dim::kSpeed, Range::non_negative(),
+                         "lowest climb-rate limit");
+  p.omega = s.number("omega", p.omega, Dim::kAngRate, Range::non_negative(),
+                     "reference model natural frequency");
+  p.zeta = s.number("zeta", p.zeta, Dim::kNone, Range::non_negative(), "reference model damping");
+  p.kp = s.number("kp", p.kp, Dim::kNone, Range::non_negative(), "height error gain [1/s^2]");
+  p.kd = s.number("kd", p.kd, Dim::kNone, Range::non_negative(), "climb-rate error gain [1/s]");
+  p.filter_tau = s.number("filter_tau", p.filter_tau, Dim::kTime, Range::non_negative(),
+                          "composite error filter time constant");
+  p.threshold = s.number("threshold", p.threshold, Dim::kAccel, Range::positive(),
+                         "trigger level of the filtered composite error (15 ft/s^2)");
+  p.lower_rate = s.number("lower_rate", p.lower_rate, Dim::kAccel, Range::non_negative(),
+                          "rate of lowering the limit [m/s per s]");
+  p.raise_rate = s.number("raise_rate", p.raise_rate, Dim::kAccel, Range::non_negative(),
+                          "rate of recovering the limit [m/s per s]");
+  p.climb_rate_min =
+      s.number("climb_rate_min", p.climb_rate_min, Dim::kSpeed, Range::non_negative(),
+               "commanded climb rate that counts as climbing");
+  p.recover_only_when_climbing =
+      s.boolean("recover_only_when_climbing", p.recover_only_when_climbing,
+                "recover the limit only during un-triggered climbs");
+  if (!s.schema_mode() && p.min_limit > p.nominal_limit) s.fail("min_limit", "<= nominal_limit");
+  return p;
+}
+
+PlannerParams parse_planner_params(core::Section& s) {
+  PlannerParams p;
+  {
+    core::Section h = s.section("horizon", "horizon problem");
+    p.horizon = parse_horizon_params(h);
+    h.finish();
+  }
+  {
+    core::Section o = s.section("solver", "Ipopt options");
+    p.solver = parse_solver_options(o);
+    o.finish();
+  }
+  {
+    core::Section w = s.section("waypoints", "waypoint manager");
+    p.waypoints = parse_waypoint_params(w);
+    w.finish();
+  }
+  {
+    core::Section c = s.section("climb_limit", "climb-rate limit detector");
+    p.climb = parse_climb_limit_params(c);
+    c.finish();
+  }
+  p.latency_steps = static_cast<int>(s.integer("latency_steps", p.latency_steps, 0, 1000,
+                                               "guidance steps from a solve's start to its use"));
+  const std::string g = s.choice("initial_guess", "straight", {"straight", "shifted", "path"},
+                                 "initial guess of each solve");
+  p.guess = g == "shifted" ? GuessKind::kShifted
+            : g == "path"  ? GuessKind::kPath
+                           : GuessKind::kStraight;
+  p.retry_cold = s.boolean("retry_cold", p.retry_cold, "retry a failed warm solve once cold");
+  p.path_speed = s.number("path_speed", p.path_speed, Dim::kSpeed, Range::positive(),
+                          "speed along the global path guess");
+  p.fallback_decel = s.number("fallback_decel", p.fallback_decel, Dim::kAccel, Range::positive(),
+                              "fallback horizontal deceleration");
+  p.fallback_climb_rate = s.number("fallback_climb_rate", p.fallback_climb_rate, Dim::kSpeed,
+                                   Range::positive(), "fallback climb rate");
+  p.min_remaining = s.number("min_remaining", p.min_remaining, Dim::kTime, Range::non_negative(),
+                             "fallback this long before the trajectory's end");
+  return p;
+}
+
+}  // namespace ofn::intoptoa

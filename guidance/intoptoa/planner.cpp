@@ -1,0 +1,214 @@
+#include "guidance/intoptoa/planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace ofn::intoptoa {
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double f = pos - i;
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+}  // namespace
+
+core::CommandSample FallbackPlan::sample(double t_s) const {
+  core::CommandSample c;
+  const double t = std::max(0.0, t_s - t0);
+  Eigen::Vector3d vh(v0_W.x(), v0_W.y(), 0.0);
+  const double speed = vh.norm();
+  Eigen::Vector3d p = p0_W;
+  Eigen::Vector3d v = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
+  if (speed > 1e-9 && decel > 0.0) {
+    const Eigen::Vector3d dir = vh / speed;
+    const double t_stop = speed / decel;
+    const double ts = std::min(t, t_stop);
+    p += dir * (speed * ts - 0.5 * decel * ts * ts);
+    if (t < t_stop) {
+      v = dir * (speed - decel * t);
+      a = -decel * dir;
+    }
+  }
+  // Vertical: move towards z_target at climb_rate (ramp, then hold).
+  const double dz = z_target - p0_W.z();
+  const double t_climb = climb_rate > 0.0 ? std::abs(dz) / climb_rate : 0.0;
+  if (t < t_climb) {
+    const double w = std::copysign(climb_rate, dz);
+    p.z() = p0_W.z() + w * t;
+    v.z() = w;
+  } else {
+    p.z() = z_target;
+  }
+  c.p_W = p;
+  c.v_W = v;
+  c.a_W = a;
+  c.yaw = yaw;
+  c.yaw_rate = 0.0;
+  c.valid = true;
+  return c;
+}
+
+Planner::Planner(const PlannerParams& params, std::vector<Eigen::Vector3d> waypoints_W)
+    : params_(params),
+      problem_(params.horizon),
+      solver_(params.solver),
+      waypoints_(std::move(waypoints_W), params.waypoints),
+      climb_(params.climb) {
+  if (params.latency_steps < 0) throw std::invalid_argument("latency_steps must be >= 0");
+}
+
+void Planner::start_fallback(core::Tick tick, double t_s, const core::NavState& nav,
+                             const HeightMap* map, const std::string& why) {
+  FallbackPlan f;
+  f.t0 = t_s;
+  f.p0_W = nav.p_W;
+  f.v0_W = nav.v_W;
+  f.decel = params_.fallback_decel;
+  f.climb_rate = params_.fallback_climb_rate;
+  f.yaw = core::yaw_of(nav.q_WB);
+  // Climb if the map says the clearance is violated here or where the vehicle stops.
+  const double speed = nav.v_W.head<2>().norm();
+  Eigen::Vector3d dir = Eigen::Vector3d::Zero();
+  if (speed > 1e-9) dir = Eigen::Vector3d(nav.v_W.x(), nav.v_W.y(), 0.0) / speed;
+  const Eigen::Vector3d stop = nav.p_W + dir * (speed * speed / (2.0 * std::max(f.decel, 1e-6)));
+  double z_needed = nav.p_W.z();
+  if (map) {
+    for (int i = 0; i <= 10; ++i) {
+      const Eigen::Vector3d q = nav.p_W + (stop - nav.p_W) * (i / 10.0);
+      z_needed = std::max(z_needed, map->sample(q.x(), q.y()).h + params_.horizon.clearance);
+    }
+  }
+  f.z_target = z_needed;
+  fallback_ = f;
+  events_.push_back({tick, "fallback", why});
+}
+
+void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const HeightMap* map,
+                   const std::vector<Eigen::Vector3d>& global_path_W,
+                   double detected_obstacle_range) {
+  // 1. A pending solution whose latency has elapsed becomes active.
+  if (has_pending_ && tick >= pending_tick_ + params_.latency_steps) {
+    active_ = pending_;
+    has_pending_ = false;
+    if (fallback_) {
+      fallback_.reset();
+      events_.push_back({tick, "fallback_end", "new trajectory"});
+    }
+  }
+  // 2. Leg switching.
+  if (waypoints_.update(nav.p_W)) {
+    events_.push_back({tick, "leg_switch", "leg " + std::to_string(waypoints_.leg())});
+  }
+  // 3. Start a solve unless one is pending (or the mission is finished).
+  if (!has_pending_ && !waypoints_.finished()) {
+    const GuidanceFrame& F = waypoints_.frame();
+    HorizonInput in;
+    in.frame = F;
+    in.p0_G = F.to_guidance(nav.p_W);
+    in.v0_G = F.vec_to_guidance(nav.v_W);
+    in.a0_G = F.vec_to_guidance(nav.a_W);
+    in.target_G = F.to_guidance(waypoints_.target_W());
+    in.target_velocity_G = F.vec_to_guidance(waypoints_.target_velocity_W());
+    in.x_final_G = waypoints_.terminal_x(nav.p_W, detected_obstacle_range);
+    in.w_max = climb_.limit();
+    in.map = map;
+    problem_.set_input(in);
+    auto cold_guess = [&]() {
+      return global_path_W.empty() ? problem_.straight_guess()
+                                   : path_guess(problem_, global_path_W, params_.path_speed);
+    };
+    std::vector<double> x0;
+    bool warm = false;
+    if (params_.guess == GuessKind::kStraight) {
+      x0 = problem_.straight_guess();
+    } else if (params_.guess == GuessKind::kPath && !global_path_W.empty()) {
+      x0 = cold_guess();
+    } else if (active_.valid()) {
+      x0 = shifted_guess(problem_, active_, t_s);
+      warm = true;
+    } else {
+      x0 = cold_guess();
+    }
+    SolveResult res = solver_.solve(problem_, x0);
+    double cpu = res.cpu_time_s;
+    int iters = res.iterations;
+    if (!res.usable() && warm && params_.retry_cold) {
+      SolveResult retry = solver_.solve(problem_, cold_guess());
+      cpu += retry.cpu_time_s;
+      iters += retry.iterations;
+      res = std::move(retry);
+    }
+    solve_ms_.push_back(1e3 * cpu);
+    solve_iterations_.push_back(iters);
+    if (res.usable()) {
+      pending_ = make_trajectory(problem_, res.x, t_s, YawPolicy{});
+      pending_tick_ = tick;
+      has_pending_ = true;
+      if (params_.latency_steps == 0) {
+        active_ = pending_;
+        has_pending_ = false;
+        if (fallback_) {
+          fallback_.reset();
+          events_.push_back({tick, "fallback_end", "new trajectory"});
+        }
+      }
+    } else {
+      ++failures_;
+      events_.push_back({tick, "solve_failed", to_string(res.status)});
+    }
+    last_ = std::move(res);
+  }
+  // 4. Out of a valid trajectory: fallback.
+  if (!fallback_ && (!active_.valid() || t_s > active_.t_end() - params_.min_remaining)) {
+    if (!has_pending_) {
+      start_fallback(tick, t_s, nav, map,
+                     active_.valid() ? "trajectory ran out" : "no trajectory yet");
+    }
+  }
+}
+
+void Planner::update_climb_limit(double dt, const core::CommandSample& cmd,
+                                 const core::NavState& nav) {
+  const double before = climb_.limit();
+  climb_.update(dt, cmd.p_W.z(), cmd.v_W.z(), nav.p_W.z(), nav.v_W.z());
+  if (climb_.limit() < before && !climb_lowered_logged_) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "lowering from %.2f m/s", before);
+    events_.push_back(
+        {static_cast<core::Tick>(std::llround(nav.t_s / std::max(dt, 1e-9))), "climb_limit", buf});
+    climb_lowered_logged_ = true;
+  } else if (climb_.limit() >= before) {
+    climb_lowered_logged_ = false;
+  }
+}
+
+core::CommandSample Planner::command(double t_s) const {
+  if (fallback_) return fallback_->sample(t_s);
+  if (active_.valid()) return active_.sample(t_s).to_command();
+  return {};
+}
+
+SolverStats Planner::stats() const {
+  SolverStats s;
+  s.solves = static_cast<int>(solve_ms_.size());
+  s.failures = failures_;
+  s.median_ms = percentile(solve_ms_, 0.5);
+  s.p95_ms = percentile(solve_ms_, 0.95);
+  s.max_ms = solve_ms_.empty() ? 0.0 : *std::max_element(solve_ms_.begin(), solve_ms_.end());
+  double total_ms = 0.0;
+  long total_it = 0;
+  for (double m : solve_ms_) total_ms += m;
+  for (int i : solve_iterations_) total_it += i;
+  s.mean_iterations = s.solves ? static_cast<double>(total_it) / s.solves : 0.0;
+  s.ms_per_iteration = total_it ? total_ms / total_it : 0.0;
+  return s;
+}
+
+}  // namespace ofn::intoptoa

@@ -1,0 +1,142 @@
+// One INTOPTOA receding-horizon planner (thesis §5.2–5.6): at every guidance step it solves the
+// horizon problem from the current state and the height map, with the leg's guidance frame and
+// target from the waypoint manager and the climb-rate limit from the detector. A solve started
+// at step k becomes the active trajectory at step k + latency_steps (modelled latency, so runs
+// are deterministic); while a solve is pending no new one starts. A failed solve keeps the
+// previous trajectory; when the vehicle runs out of a valid trajectory a fallback takes over
+// (decelerate to hover, climb if the map says the clearance is violated) and an event is logged.
+//
+// Not here yet: the real-time (threaded) and blocking execution modes of the issue.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "guidance/intoptoa/climb_limit.h"
+#include "guidance/intoptoa/height_map.h"
+#include "guidance/intoptoa/horizon_problem.h"
+#include "guidance/intoptoa/ipopt/ipopt_solver.h"
+#include "guidance/intoptoa/trajectory.h"
+#include "guidance/intoptoa/waypoints.h"
+#include "sim/core/types.h"
+
+namespace ofn::core {
+class Section;
+}
+
+namespace ofn::intoptoa {
+
+/// Where a solve's initial guess comes from.
+enum class GuessKind {
+  kShifted,   ///< the previous trajectory shifted in time (path, then straight, if none)
+  kPath,      ///< the global path if given (else shifted)
+  kStraight,  ///< a straight level line (a cold start)
+};
+
+/// Constant parameters of the planner.
+struct PlannerParams {
+  HorizonParams horizon;
+  SolverOptions solver;
+  WaypointParams waypoints;
+  ClimbLimitParams climb;
+  int latency_steps = 1;  ///< a solve started at step k is active from step k + latency
+  GuessKind guess = GuessKind::kStraight;  // measured most robust (docs/intoptoa.md)
+  bool retry_cold = true;            ///< after a failed warm solve, retry once from path/straight
+  double path_speed = 5.0;           ///< speed along the global path for its guess [m/s]
+  double fallback_decel = 1.0;       ///< horizontal deceleration of the fallback [m/s^2]
+  double fallback_climb_rate = 1.0;  ///< climb rate of the fallback when too low [m/s]
+  double min_remaining = 0.5;        ///< the trajectory is "run out" this long before its end [s]
+};
+
+/// Reads PlannerParams with its sub-sections `horizon`, `solver`, `waypoints`, `climb_limit`;
+/// the caller calls finish() on `s`. Throws core::ConfigError.
+PlannerParams parse_planner_params(core::Section& s);
+/// Reads SolverOptions from a section (keys as the field names; hessian: exact|limited-memory).
+SolverOptions parse_solver_options(core::Section& s);
+
+/// Something the planner did that belongs in the event log.
+struct PlannerEvent {
+  core::Tick tick = 0;
+  std::string kind;  ///< "solve_failed", "fallback", "fallback_end", "leg_switch", "climb_limit"
+  std::string detail;
+};
+
+/// Solver statistics over a run (times are thread CPU time, for statistics only).
+struct SolverStats {
+  int solves = 0;
+  int failures = 0;
+  double median_ms = 0.0, p95_ms = 0.0, max_ms = 0.0;
+  double mean_iterations = 0.0;
+  double ms_per_iteration = 0.0;
+};
+
+/// The fallback manoeuvre: horizontal deceleration to hover along the current velocity, and a
+/// climb at a fixed rate to `z_target` (or holding height), from state (p0, v0) at t0.
+struct FallbackPlan {
+  double t0 = 0.0;
+  Eigen::Vector3d p0_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v0_W = Eigen::Vector3d::Zero();
+  double decel = 1.0;       ///< [m/s^2]
+  double z_target = 0.0;    ///< [m]
+  double climb_rate = 1.0;  ///< [m/s]
+  double yaw = 0.0;         ///< held heading [rad]
+  /// Closed-form command at time t [s].
+  core::CommandSample sample(double t_s) const;
+};
+
+/// The planner's mutable state. Not thread-safe.
+class Planner {
+ public:
+  /// Throws std::invalid_argument on inconsistent params or waypoints.
+  Planner(const PlannerParams& params, std::vector<Eigen::Vector3d> waypoints_W);
+
+  /// One guidance step at `tick` (time t_s): promotes a pending solution whose latency has
+  /// elapsed, updates the leg, and starts a new solve (if none is pending) from `nav` over `map`.
+  /// `global_path_W` (may be empty) is used as a guess; `detected_obstacle_range` (< 0: none)
+  /// sets the terminal x (Eq. 87).
+  void step(core::Tick tick, double t_s, const core::NavState& nav, const HeightMap* map,
+            const std::vector<Eigen::Vector3d>& global_path_W, double detected_obstacle_range);
+
+  /// Updates the climb-rate limit detector (call every control step with the command in force).
+  void update_climb_limit(double dt, const core::CommandSample& cmd, const core::NavState& nav);
+
+  /// The command at time t_s: from the active trajectory, else from the fallback.
+  core::CommandSample command(double t_s) const;
+
+  bool in_fallback() const { return fallback_.has_value(); }
+  const Trajectory& active() const { return active_; }
+  const WaypointManager& waypoints() const { return waypoints_; }
+  double climb_limit() const { return climb_.limit(); }
+  const std::vector<PlannerEvent>& events() const { return events_; }
+  SolverStats stats() const;
+  /// The last solve's result (status, iterations, ...).
+  const SolveResult& last_result() const { return last_; }
+  /// The input of the last solve (for feasibility checks and logs).
+  const HorizonInput& last_input() const { return problem_.input(); }
+
+ private:
+  void start_fallback(core::Tick tick, double t_s, const core::NavState& nav, const HeightMap* map,
+                      const std::string& why);
+
+  PlannerParams params_;
+  HorizonProblem problem_;
+  IpoptSolver solver_;
+  WaypointManager waypoints_;
+  ClimbLimitDetector climb_;
+  Trajectory active_;
+  Trajectory pending_;
+  core::Tick pending_tick_ = 0;
+  bool has_pending_ = false;
+  std::optional<FallbackPlan> fallback_;
+  SolveResult last_;
+  std::vector<double> solve_ms_;
+  std::vector<int> solve_iterations_;
+  int failures_ = 0;
+  std::vector<PlannerEvent> events_;
+  bool climb_lowered_logged_ = false;
+};
+
+}  // namespace ofn::intoptoa

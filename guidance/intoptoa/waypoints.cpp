@@ -1,0 +1,75 @@
+#include "guidance/intoptoa/waypoints.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace ofn::intoptoa {
+
+WaypointManager::WaypointManager(std::vector<Eigen::Vector3d> waypoints_W,
+                                 const WaypointParams& params)
+    : wp_(std::move(waypoints_W)), params_(params) {
+  if (wp_.size() < 2) throw std::invalid_argument("waypoint manager needs at least 2 waypoints");
+  for (std::size_t i = 0; i + 1 < wp_.size(); ++i) {
+    if ((wp_[i + 1] - wp_[i]).head<2>().norm() < 1e-6) {
+      throw std::invalid_argument("waypoints " + std::to_string(i) + " and " +
+                                  std::to_string(i + 1) + " have no horizontal separation");
+    }
+  }
+  set_leg(0);
+}
+
+void WaypointManager::set_leg(int leg) {
+  leg_ = leg;
+  const Eigen::Vector3d d = wp_[leg + 1] - wp_[leg];
+  frame_.origin_W = {wp_[leg].x(), wp_[leg].y(), 0.0};  // z stays the world height
+  frame_.heading = std::atan2(d.y(), d.x());
+  leg_length_ = d.head<2>().norm();
+}
+
+bool WaypointManager::update(const Eigen::Vector3d& p_W) {
+  if (finished_) return false;
+  bool switched = false;
+  // Several legs may be completed in one call (short legs).
+  while (!finished_) {
+    const Eigen::Vector3d end = wp_[leg_ + 1];
+    const bool arrived = (p_W - end).norm() < params_.arrival_radius;
+    const bool passed = frame_.to_guidance(p_W).x() >= leg_length_;
+    if (!(arrived || passed)) break;
+    if (final_leg()) {
+      finished_ = arrived || passed;
+      break;
+    }
+    set_leg(leg_ + 1);
+    switched = true;
+  }
+  return switched;
+}
+
+Eigen::Vector3d WaypointManager::target_W() const {
+  return moving_ ? moving_p_ : wp_[leg_ + 1];
+}
+
+Eigen::Vector3d WaypointManager::target_velocity_W() const {
+  return moving_ ? moving_v_ : Eigen::Vector3d::Zero();
+}
+
+void WaypointManager::set_moving_target(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W) {
+  moving_ = true;
+  moving_p_ = p_W;
+  moving_v_ = v_W;
+}
+
+double WaypointManager::terminal_x(const Eigen::Vector3d& p_W, double detected_range) const {
+  const double x0 = frame_.to_guidance(p_W).x();
+  double range =
+      detected_range >= 0.0 ? detected_range + params_.obstacle_margin : params_.sensor_range;
+  range = std::max(range, params_.min_horizon);
+  double xf = x0 + range;
+  if (final_leg() && !moving_) {
+    xf = std::min(xf, std::max(leg_length_, x0 + params_.min_horizon));
+  }
+  return xf;
+}
+
+}  // namespace ofn::intoptoa

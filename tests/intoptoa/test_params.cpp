@@ -1,0 +1,63 @@
+#include <gtest/gtest.h>
+
+#include "guidance/intoptoa/planner.h"
+#include "sim/core/config.h"
+
+namespace ofn::intoptoa {
+namespace {
+
+PlannerParams parse(const std::string& yaml) {
+  const core::ConfigNode root = core::parse_yaml(yaml, "test.yaml");
+  core::Section s(&root, "");
+  PlannerParams p = parse_planner_params(s);
+  s.finish();
+  return p;
+}
+
+TEST(IntoptoaParams, DefaultsWhenEmpty) {
+  const PlannerParams p = parse("{}");
+  EXPECT_EQ(p.horizon.spline.order, 6);
+  EXPECT_EQ(p.horizon.spline.smoothness, 4);
+  EXPECT_EQ(p.horizon.collocation_points, 30);
+  EXPECT_TRUE(p.solver.exact_hessian);
+  EXPECT_EQ(p.guess, GuessKind::kStraight);
+}
+
+TEST(IntoptoaParams, ReadsUnitsAndChoices) {
+  const PlannerParams p = parse(
+      "horizon:\n"
+      "  clearance: 19.8 ft\n"
+      "  w_max: 5 ft/s\n"
+      "  accel_max: [1.64 ft/s^2, 1.64 ft/s^2, 1.64 ft/s^2]\n"
+      "  cost: time\n"
+      "  terminal_accel: zero\n"
+      "solver:\n"
+      "  hessian: limited-memory\n"
+      "  max_iter: 50\n"
+      "climb_limit:\n"
+      "  threshold: 15 ft/s^2\n"
+      "latency_steps: 3\n"
+      "initial_guess: shifted\n");
+  EXPECT_NEAR(p.horizon.clearance, 19.8 * 0.3048, 1e-9);
+  EXPECT_NEAR(p.horizon.w_max, 5 * 0.3048, 1e-9);
+  EXPECT_NEAR(p.horizon.accel_max.x(), 1.64 * 0.3048, 1e-9);
+  EXPECT_EQ(p.horizon.cost, CostKind::kTime);
+  EXPECT_TRUE(p.horizon.terminal_accel_zero);
+  EXPECT_FALSE(p.solver.exact_hessian);
+  EXPECT_EQ(p.solver.max_iter, 50);
+  EXPECT_NEAR(p.climb.threshold, 4.572, 1e-9);
+  EXPECT_EQ(p.latency_steps, 3);
+  EXPECT_EQ(p.guess, GuessKind::kShifted);
+}
+
+TEST(IntoptoaParams, RejectsBadInput) {
+  EXPECT_THROW(parse("horizon:\n  u_min: 5\n  u_max: 1\n"), core::ConfigError);
+  EXPECT_THROW(parse("horizon:\n  spline_smoothness: 6\n"), core::ConfigError);
+  EXPECT_THROW(parse("horizon:\n  accel_max: [1, 0, 1]\n"), core::ConfigError);
+  EXPECT_THROW(parse("horizon:\n  clearence: 5\n"), core::ConfigError);  // unknown key
+  EXPECT_THROW(parse("solver:\n  hessian: bfgs\n"), core::ConfigError);
+  EXPECT_THROW(parse("horizon:\n  clearance: 5 s\n"), core::ConfigError);  // wrong unit
+}
+
+}  // namespace
+}  // namespace ofn::intoptoa

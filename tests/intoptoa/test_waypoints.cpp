@@ -1,0 +1,77 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "guidance/intoptoa/waypoints.h"
+
+namespace ofn::intoptoa {
+namespace {
+
+TEST(Waypoints, GuidanceFrameAlignsWithLeg) {
+  WaypointManager wm({{0, 0, 10}, {100, 100, 20}, {100, 300, 20}});
+  EXPECT_NEAR(wm.frame().heading, std::numbers::pi / 4, 1e-12);
+  // The next waypoint lies on the guidance x axis at the leg's horizontal length.
+  const Eigen::Vector3d g = wm.frame().to_guidance({100, 100, 20});
+  EXPECT_NEAR(g.x(), 100 * std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(g.y(), 0.0, 1e-9);
+  EXPECT_NEAR(g.z(), 20.0, 1e-12);
+  // Round trip of positions and vectors.
+  const Eigen::Vector3d p(12.0, -7.0, 3.0);
+  EXPECT_NEAR((wm.frame().to_world(wm.frame().to_guidance(p)) - p).norm(), 0.0, 1e-12);
+  // y is to the left of x (z up): a point left of the leg has y > 0.
+  EXPECT_GT(wm.frame().to_guidance({0, 10, 10}).y(), 0.0);
+}
+
+TEST(Waypoints, SwitchesOnArrivalAndOnPassing) {
+  WaypointParams p;
+  p.arrival_radius = 5.0;
+  WaypointManager wm({{0, 0, 10}, {100, 0, 10}, {100, 100, 10}, {0, 100, 10}}, p);
+  EXPECT_FALSE(wm.update({50, 0, 10}));
+  EXPECT_EQ(wm.leg(), 0);
+  EXPECT_TRUE(wm.update({97, 1, 10}));  // within 5 m of waypoint 1
+  EXPECT_EQ(wm.leg(), 1);
+  EXPECT_NEAR(wm.frame().heading, std::numbers::pi / 2, 1e-12);
+  EXPECT_TRUE(wm.update({120, 101, 10}));  // 20 m off, but past the end of leg 1 along it
+  EXPECT_EQ(wm.leg(), 2);
+  EXPECT_TRUE(wm.final_leg());
+  EXPECT_FALSE(wm.finished());
+  wm.update({2, 100, 10});
+  EXPECT_TRUE(wm.finished());
+  EXPECT_EQ((wm.target_W() - Eigen::Vector3d(0, 100, 10)).norm(), 0.0);
+}
+
+TEST(Waypoints, TerminalXFollowsEq87) {
+  WaypointParams p;
+  p.sensor_range = 100.0;
+  p.obstacle_margin = 10.0;
+  p.min_horizon = 20.0;
+  WaypointManager wm({{0, 0, 10}, {500, 0, 10}, {500, 500, 10}}, p);
+  EXPECT_DOUBLE_EQ(wm.terminal_x({30, 0, 10}, -1.0), 130.0);  // nothing seen: sensor range
+  EXPECT_DOUBLE_EQ(wm.terminal_x({30, 0, 10}, 45.0), 85.0);   // obstacle horizon + margin
+  EXPECT_DOUBLE_EQ(wm.terminal_x({30, 0, 10}, 2.0), 50.0);    // at least min_horizon
+  wm.update({500, 2, 10});
+  ASSERT_TRUE(wm.final_leg());
+  // Final leg: the horizon stops at the last waypoint (leg length 500).
+  EXPECT_DOUBLE_EQ(wm.terminal_x({500, 450, 10}, -1.0), 500.0);
+  EXPECT_DOUBLE_EQ(wm.terminal_x({500, 490, 10}, -1.0), 510.0);  // closer than min_horizon
+}
+
+TEST(Waypoints, MovingTargetReplacesWaypoint) {
+  WaypointManager wm({{0, 0, 10}, {100, 0, 10}});
+  wm.set_moving_target({50, 20, 15}, {3, 0, 0});
+  EXPECT_EQ((wm.target_W() - Eigen::Vector3d(50, 20, 15)).norm(), 0.0);
+  EXPECT_EQ((wm.target_velocity_W() - Eigen::Vector3d(3, 0, 0)).norm(), 0.0);
+  // Not capped at the last waypoint while tracking a moving point.
+  EXPECT_DOUBLE_EQ(wm.terminal_x({90, 0, 10}, -1.0), 190.0);
+  wm.clear_moving_target();
+  EXPECT_EQ((wm.target_W() - Eigen::Vector3d(100, 0, 10)).norm(), 0.0);
+}
+
+TEST(Waypoints, RejectsDegenerateLists) {
+  EXPECT_THROW(WaypointManager({{0, 0, 0}}), std::invalid_argument);
+  EXPECT_THROW(WaypointManager({{0, 0, 0}, {0, 0, 50}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ofn::intoptoa
