@@ -2,7 +2,8 @@
 // horizontally from the previous to the next waypoint, z up (as the world), y = z × x (left).
 // The thesis puts its origin at the world origin; here it is at `origin_W` (the leg's start),
 // which is only a translation (the cost and constraints are invariant) and keeps the numbers
-// small.
+// small. Keep origin_W.z() = 0 so that G's z is the world height (the waypoint manager does);
+// the horizon problem adds origin_W.z() back when it compares with the height map.
 #pragma once
 
 #include <Eigen/Core>
