@@ -94,19 +94,56 @@ Camera fit_camera(View view, const Bounds& bounds_in, double aspect, const Vehic
   Camera cam;
   switch (view) {
     case View::kIso: {
-      // Perspective from the south-west, 30 deg above the horizon; distance so that the bounding
-      // sphere fits the narrower field of view, with 8 % margin.
+      // Perspective from the south-west, 30 deg above the horizon. The distance is the
+      // smallest at which all 8 corners of the bounds lie within 92 % of the image (bisection
+      // on the distance; the corner projections shrink monotonically as the camera backs off),
+      // then the target is shifted so that the corners' projection is centred.
       const double el = 30.0 * std::numbers::pi / 180.0;
       const Eigen::Vector3d dir(-std::cos(el) * std::sqrt(0.5), -std::cos(el) * std::sqrt(0.5),
                                 std::sin(el));
       cam.fov_y_deg = 40.0;
-      const double half_v = 0.5 * cam.fov_y_deg * std::numbers::pi / 180.0;
-      const double half_h = std::atan(std::tan(half_v) * aspect);
-      const double dist = 1.08 * radius / std::sin(std::min(half_v, half_h));
       cam.target = c;
-      cam.eye = c + dir * dist;
-      cam.near_m = std::max(0.1, dist - 1.5 * radius);
-      cam.far_m = dist + 1.5 * radius;
+      auto extent_at = [&](double dist, Eigen::Vector2d* mid) {
+        Camera k = cam;
+        k.eye = k.target + dir * dist;
+        k.near_m = 1e-3;
+        k.far_m = dist + 4.0 * radius;
+        const Eigen::Matrix4d m = k.projection(aspect) * k.view();
+        Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+        for (int i = 0; i < 8; ++i) {
+          const Eigen::Vector4d p((i & 1) ? b.hi.x() : b.lo.x(), (i & 2) ? b.hi.y() : b.lo.y(),
+                                  (i & 4) ? b.hi.z() : b.lo.z(), 1.0);
+          const Eigen::Vector4d q = m * p;
+          if (q.w() <= 1e-9) return 1e300;
+          const Eigen::Vector2d ndc = q.head<2>() / q.w();
+          lo = lo.cwiseMin(ndc);
+          hi = hi.cwiseMax(ndc);
+        }
+        if (mid) *mid = 0.5 * (lo + hi);
+        return std::max(hi.x() - lo.x(), hi.y() - lo.y()) / 2.0;
+      };
+      double near_d = 1e-3 * radius, far_d = 20.0 * radius;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (near_d + far_d);
+        (extent_at(mid, nullptr) > 0.92 ? near_d : far_d) = mid;
+      }
+      double dist = far_d;
+      // Centre the projected box: move the target in the camera plane by the NDC offset.
+      Eigen::Vector2d off;
+      extent_at(dist, &off);
+      {
+        Camera k = cam;
+        k.eye = k.target + dir * dist;
+        const Eigen::Matrix4d v = k.view();
+        const Eigen::Vector3d right = v.block<1, 3>(0, 0).transpose();
+        const Eigen::Vector3d upv = v.block<1, 3>(1, 0).transpose();
+        const double half_h = std::tan(0.5 * cam.fov_y_deg * std::numbers::pi / 180.0) * dist;
+        cam.target += right * off.x() * half_h * aspect + upv * off.y() * half_h;
+      }
+      for (int it = 0; it < 40 && extent_at(dist, nullptr) > 0.92; ++it) dist *= 1.02;
+      cam.eye = cam.target + dir * dist;
+      cam.near_m = std::max(0.1, 0.05 * dist);
+      cam.far_m = dist + 4.0 * radius;
       break;
     }
     case View::kTop: {

@@ -504,7 +504,7 @@ bool Renderer::render(const Frame& frame, const Camera& camera, Image* out, std:
 
   const double aspect = double(width_) / double(height_);
   const Eigen::Matrix4f vp = (camera.projection(aspect) * camera.view()).cast<float>();
-  const Eigen::Vector3f light = Eigen::Vector3f(0.45f, 0.3f, 0.85f).normalized();
+  const Eigen::Vector3f light = kLightDirW;
 
   glBindFramebuffer(GL_FRAMEBUFFER, I.samples > 0 ? I.msaa_fbo : 0);
   glViewport(0, 0, width_, height_);

@@ -18,6 +18,11 @@ namespace ofn::render {
 /// Largest image side accepted [px].
 inline constexpr int kMaxImageSide = 8192;
 
+/// Direction towards the sun in the world frame (unit; from the south-west, high): faces seen by
+/// the iso view are lit. A surface with unit normal n is shaded by
+/// 0.30 + 0.15 * (0.5 + 0.5 * n.z) + 0.60 * max(n . kLightDirW, 0).
+inline const Eigen::Vector3f kLightDirW = Eigen::Vector3f(-0.35f, -0.55f, 0.76f).normalized();
+
 /// Statistics of the last render call.
 struct RenderStats {
   std::size_t triangles = 0;

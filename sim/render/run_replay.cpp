@@ -486,7 +486,7 @@ Frame build_frame(const RunData& run, const std::vector<MeshDraw>& scene_draws, 
     double scale = style.vehicle_scale;
     if (scale <= 0.0) {
       const bool close = style.view == View::kChase || style.view == View::kFollow;
-      scale = close ? 1.0 : std::max(1.0, b.size().norm() / 120.0);
+      scale = close ? 1.0 : std::max(1.0, b.size().norm() / 40.0);
     }
     v.scale = scale;
     f.vehicle = v;
@@ -590,7 +590,8 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
   fs::create_directories(out_dir, ec);
   if (ec) return failed("cannot create " + out_dir.string() + ": " + ec.message());
 
-  auto renderer = Renderer::create(opt.width, opt.height, &err, opt.msaa_samples);
+  const int msaa = opt.msaa_samples >= 0 ? opt.msaa_samples : (opt.frames ? 0 : 4);
+  auto renderer = Renderer::create(opt.width, opt.height, &err, msaa);
   if (!renderer) return failed(err);
   const std::vector<MeshDraw> draws =
       run.scene ? upload_scene(*renderer, *run.scene) : std::vector<MeshDraw>{};

@@ -40,7 +40,7 @@ struct RenderOptions {
   int height = 720;
   std::filesystem::path out_dir;  ///< default RUN_DIR/render (run) or "." (scene)
   std::uint32_t layers = kLayerAll;
-  int msaa_samples = 4;
+  int msaa_samples = -1;        ///< -1: 4x for stills, none for frames (llvmpipe MSAA costs ~2x)
   double vehicle_scale = 0.0;   ///< 0: 1 in chase/follow, enlarged to stay visible otherwise
   double lidar_window_s = 5.0;  ///< LIDAR hits shown: those of the last W seconds; 0: all so far
   bool video = true;            ///< with `frames`, encode MP4 when ffmpeg is on PATH

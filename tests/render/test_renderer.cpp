@@ -140,8 +140,8 @@ TEST(Renderer, TranslucentSurfaceBlendsWithBackground) {
   f.background = {255, 255, 255, 255};
   Surface s;
   // One horizontal quad seen from straight above. Its shade is 0.30 + 0.15 * hemi + 0.60 * diff
-  // with hemi = 1 and diff = L.z = 0.85 / |(0.45, 0.3, 0.85)| = 0.8436, i.e. 0.956; blue
-  // 255 * 0.956 = 243.8 blended at alpha 128/255 over white gives 249.4, red 0 gives 127.0.
+  // with hemi = 1 and diff = L.z (renderer.h), so blue = 255 * shade blended at alpha 128/255
+  // over white; red and green are 0 blended over 255: 255 * (1 - 128/255) = 127.
   s.mesh.positions = {{-50, -50, 0}, {50, -50, 0}, {50, 50, 0}, {-50, 50, 0}};
   s.mesh.normals.assign(4, Eigen::Vector3f::UnitZ());
   s.mesh.indices = {0, 1, 2, 0, 2, 3};
@@ -158,9 +158,11 @@ TEST(Renderer, TranslucentSurfaceBlendsWithBackground) {
   std::string err;
   ASSERT_TRUE(r->render(f, cam, &img, &err)) << err;
   const Rgba c = img.at(20, 15);
-  EXPECT_NEAR(c.r, 127, 3);
-  EXPECT_NEAR(c.g, 127, 3);
-  EXPECT_NEAR(c.b, 249, 3);
+  const double shade = 0.45 + 0.60 * kLightDirW.z();
+  const double a = 128.0 / 255.0;
+  EXPECT_NEAR(c.r, 255.0 * (1.0 - a), 3);
+  EXPECT_NEAR(c.g, 255.0 * (1.0 - a), 3);
+  EXPECT_NEAR(c.b, 255.0 * shade * a + 255.0 * (1.0 - a), 3);
 }
 
 TEST(Renderer, LinePassingBehindCameraIsClippedAtNearPlane) {

@@ -316,9 +316,10 @@ TEST(SceneDrawables, InlineSceneIsDrawnAndOutlined) {
   ASSERT_TRUE(px);
   const Rgba building = class_color("building");
   const Rgba c = img.at(static_cast<int>(px->x()), static_cast<int>(px->y()));
-  // Lit from above: the roof shade is 0.30 + 0.15 + 0.60 * 0.8436 = 0.956 of the class colour.
-  EXPECT_NEAR(c.r, 0.956 * building.r, 3);
-  EXPECT_NEAR(c.g, 0.956 * building.g, 3);
+  // Seen from above: the roof (n = +z) is shaded 0.30 + 0.15 + 0.60 * L.z of the class colour.
+  const double shade = 0.45 + 0.60 * kLightDirW.z();
+  EXPECT_NEAR(c.r, shade * building.r, 3);
+  EXPECT_NEAR(c.g, shade * building.g, 3);
 }
 
 TEST(SceneDrawables, BadSceneInScenarioIsAnErrorWithLocation) {

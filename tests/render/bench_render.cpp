@@ -1,0 +1,153 @@
+// bench_render: frames per second at 1280x720 on the synthetic benchmark-size run (a wall,
+// a pole, a sphere, ground grid, 400-sample track, 40 horizon solves, LIDAR hits, cuboids, a
+// 600-cell obstacle grid, the helicopter and the text overlay), per view; the frame pipeline
+// with PNG encoding; and a whole 40 s replay at 10 fps (400 frames).
+//
+// OFN_RENDER_DUMP=DIR writes one image per view into DIR for looking at.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "sim/render/renderer.h"
+#include "sim/render/run_replay.h"
+#include "tests/render/synthetic_run.h"
+
+namespace fs = std::filesystem;
+using namespace ofn::render;
+
+namespace {
+
+const fs::path& run_dir() {
+  static const fs::path d = [] {
+    const fs::path p = fs::temp_directory_path() / "ofn_bench_render_run";
+    fs::remove_all(p);
+    testing::write_synthetic_run(p, true);
+    return p;
+  }();
+  return d;
+}
+
+struct Setup {
+  RunData run;
+  std::unique_ptr<Renderer> renderer;
+  std::vector<MeshDraw> draws;
+};
+
+bool setup(Setup* s, int msaa, benchmark::State& state) {
+  std::string err;
+  if (!load_run(run_dir(), &s->run, &err)) {
+    state.SkipWithError(err.c_str());
+    return false;
+  }
+  s->renderer = Renderer::create(1280, 720, &err, msaa);
+  if (!s->renderer) {
+    state.SkipWithError(err.c_str());
+    return false;
+  }
+  if (s->run.scene) s->draws = upload_scene(*s->renderer, *s->run.scene);
+  return true;
+}
+
+void BM_RenderFrame(benchmark::State& state) {
+  const View view = static_cast<View>(state.range(0));
+  const int msaa = static_cast<int>(state.range(1));
+  Setup s;
+  if (!setup(&s, msaa, state)) return;
+  FrameStyle style;
+  style.view = view;
+  const Bounds b = run_bounds(s.run);
+  Image img;
+  std::string err;
+  double t = 0.0;
+  for (auto _ : state) {
+    const Frame f = build_frame(s.run, s.draws, t, style);
+    const Camera cam = fit_camera(view, b, 1280.0 / 720.0, vehicle_at(s.run.track, t));
+    if (!s.renderer->render(f, cam, &img, &err)) {
+      state.SkipWithError(err.c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(img.rgb.data());
+    t = t + 0.1 > 40.0 ? 0.0 : t + 0.1;
+  }
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["triangles"] = static_cast<double>(s.renderer->last_stats().triangles);
+  state.counters["points"] = static_cast<double>(s.renderer->last_stats().points);
+  state.SetLabel(std::string(view_name(view)) + (msaa ? " msaa4" : " no-msaa"));
+  if (const char* dump = std::getenv("OFN_RENDER_DUMP")) {
+    const Frame f = build_frame(s.run, s.draws, 25.0, style);
+    s.renderer->render(f, fit_camera(view, b, 1280.0 / 720.0, vehicle_at(s.run.track, 25.0)), &img,
+                       &err);
+    write_png(fs::path(dump) / (std::string("bench_") + view_name(view) + ".png"), img, &err);
+  }
+}
+BENCHMARK(BM_RenderFrame)
+    ->UseRealTime()
+    ->ArgsProduct({{int(View::kIso), int(View::kTop), int(View::kSide), int(View::kChase),
+                    int(View::kFollow)},
+                   {4}})
+    ->Args({int(View::kIso), 0})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+
+// Render plus PNG encoding (zlib level 1, as for replay frames) to a file.
+void BM_RenderAndWritePng(benchmark::State& state) {
+  Setup s;
+  if (!setup(&s, 4, state)) return;
+  FrameStyle style;
+  const Bounds b = run_bounds(s.run);
+  const fs::path out = fs::temp_directory_path() / "ofn_bench_render_frame.png";
+  Image img;
+  std::string err;
+  double t = 0.0;
+  for (auto _ : state) {
+    const Frame f = build_frame(s.run, s.draws, t, style);
+    s.renderer->render(f, fit_camera(View::kIso, b, 1280.0 / 720.0), &img, &err);
+    if (!write_png(out, img, &err, static_cast<int>(state.range(0)))) {
+      state.SkipWithError(err.c_str());
+      return;
+    }
+    t = t + 0.1 > 40.0 ? 0.0 : t + 0.1;
+  }
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["png_bytes"] = static_cast<double>(fs::file_size(out));
+}
+BENCHMARK(BM_RenderAndWritePng)
+    ->UseRealTime()
+    ->Arg(1)
+    ->Arg(6)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+
+// The whole replay: 40 s at 10 fps, 401 frames, chase view, with the MP4 when ffmpeg exists.
+void BM_Replay40sAt10Fps(benchmark::State& state) {
+  RenderOptions o;
+  o.run_dir = run_dir();
+  o.view = View::kChase;
+  o.frames = true;
+  o.fps = 10.0;
+  o.video = state.range(0) != 0;
+  o.out_dir = fs::temp_directory_path() / "ofn_bench_render_replay";
+  RenderSummary sum;
+  std::string err;
+  for (auto _ : state) {
+    if (render_run(o, &err, &sum) != 0) {
+      state.SkipWithError(err.c_str());
+      return;
+    }
+  }
+  state.counters["frames"] = static_cast<double>(sum.images.size());
+  state.SetLabel(sum.video.empty() ? "no mp4" : "with mp4");
+}
+BENCHMARK(BM_Replay40sAt10Fps)
+    ->Arg(0)
+    ->Arg(1)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
