@@ -108,6 +108,42 @@ TEST(RmaxRotor, ForwardFlightSatisfiesGlauertAndPowerSplits) {
   EXPECT_LT(n.lambda_i, 0.0);
 }
 
+// Hover heave derivative: dC_T/dlambda_c = -2 a sigma lambda_i / (16 lambda_i + a sigma) for
+// uniform inflow (momentum + blade element), against a central difference of the solver.
+TEST(RmaxRotor, HoverThrustDerivativeMatchesClosedForm) {
+  const RotorParams r;
+  const double d = 1e-6;
+  const RotorSolution h = solve_rotor(r, 1.225, 89.0, 0.17, 0.0, 0.0);
+  const RotorSolution up = solve_rotor(r, 1.225, 89.0, 0.17, 0.0, d);
+  const RotorSolution dn = solve_rotor(r, 1.225, 89.0, 0.17, 0.0, -d);
+  const double fd = (up.ct - dn.ct) / (2 * d);
+  const double as = r.lift_slope * r.solidity();
+  const double exact = -2.0 * as * h.lambda_i / (16.0 * h.lambda_i + as);
+  EXPECT_NEAR(fd, exact, 1e-7 * std::abs(exact));
+}
+
+// Galilean check of the wind path: hovering in a 7 m/s headwind is the same trim as flying at
+// 7 m/s airspeed in still air.
+TEST(RmaxWind, HeadwindHoverEqualsForwardFlightTrim) {
+  const RmaxParams p;
+  TrimRequest req;
+  req.speed = 7.0;
+  const TrimResult t = trim_rmax(p, req);
+  ASSERT_TRUE(t.converged);
+  RmaxStateVector x = t.state;
+  x.segment<3>(st::kV).setZero();
+  RmaxInputs in;
+  in.cmd = t.controls;
+  in.available_power_W = p.rated_power_W;
+  in.wind_W = Vector3d(-7.0, 0.0, 0.0);
+  RmaxStateVector xd;
+  RmaxOutputs out;
+  ASSERT_TRUE(rmax_derivatives(p, in, x.data(), xd.data(), &out));
+  EXPECT_LT(xd.segment<3>(st::kV).norm(), 1e-9);
+  EXPECT_LT(xd.segment<3>(st::kW).norm(), 1e-9);
+  EXPECT_NEAR(out.shaft_power_W, t.power.total, 1e-6);
+}
+
 TEST(RmaxWind, DrydenVariancesAndCorrelation) {
   const DrydenScales sc = dryden_low_altitude(30.0, 15.0);
   // MIL-F-8785C at 98.4 ft: sigma_w = 1.5 m/s, L_w = 30 m.
