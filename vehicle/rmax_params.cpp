@@ -85,8 +85,6 @@ RmaxParams parse_rmax_params(core::Section& s) {
                                  Range::positive(), "steady TPP tilt per lat. cyclic");
     p.flapback_factor = m.number("flapback_factor", p.flapback_factor, Dim::kNone,
                                  Range::closed(0.0, 2.0), "scale on blade-element flap-back");
-    p.max_flap = m.number("max_flap", p.max_flap, Dim::kAngle, Range::positive(),
-                          "TPP tilt bound for sanity checks");
     RotorParams r = p.main_rotor;
     parse_rotor(m.section("blades", "blade-element data"), r);
     p.main_rotor = r;

@@ -71,7 +71,6 @@ struct RmaxParams {
   double lon_cyclic_gain = 1.0;             ///< steady TPP tilt per longitudinal cyclic [rad/rad]
   double lat_cyclic_gain = 1.0;             ///< steady TPP tilt per lateral cyclic [rad/rad]
   double flapback_factor = 1.0;             ///< scale on the blade-element flap-back [-]
-  double max_flap = 0.3;                    ///< TPP tilt bound used for sanity checks [rad]
 
   // Tail rotor.
   RotorParams tail_rotor{0.2725, 0.055, 2, 5.0, 0.012, 0.0, 1.15, 4.65};

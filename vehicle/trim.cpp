@@ -137,6 +137,21 @@ TrimResult trim_rmax(const RmaxParams& params, const TrimRequest& req, const Tri
   return res;
 }
 
+RmaxStateVector place_trim(const TrimResult& t, const Vector3d& p_W, double yaw) {
+  RmaxStateVector x = t.state;
+  const Eigen::AngleAxisd rz(yaw, Vector3d::UnitZ());
+  x.segment<3>(st::kP) = p_W;
+  x.segment<3>(st::kV) = rz * Vector3d(t.state.segment<3>(st::kV));
+  const Eigen::Quaterniond q0(t.state[st::kQ], t.state[st::kQ + 1], t.state[st::kQ + 2],
+                              t.state[st::kQ + 3]);
+  const Eigen::Quaterniond q = (Eigen::Quaterniond(rz) * q0).normalized();
+  x[st::kQ] = q.w();
+  x[st::kQ + 1] = q.x();
+  x[st::kQ + 2] = q.y();
+  x[st::kQ + 3] = q.z();
+  return x;
+}
+
 namespace {
 
 nlohmann::json power_json(const PowerBreakdown& p) {

@@ -61,6 +61,10 @@ struct TrimResult {
 TrimResult trim_rmax(const RmaxParams& params, const TrimRequest& req,
                      const TrimResult* warm = nullptr);
 
+/// The trimmed state moved to position `p_W` [m] and rotated about the vertical to heading `yaw`
+/// [rad] (the trim is computed flying along world x; still air makes the result the same trim).
+RmaxStateVector place_trim(const TrimResult& t, const Eigen::Vector3d& p_W, double yaw);
+
 /// The trim as JSON (keys carry units): converged, iterations, speed_mps, climb_mps, mass_kg,
 /// controls {collective_rad, lon_cyclic_rad, lat_cyclic_rad, pedal_rad, normalized {...}},
 /// attitude_rad {roll, pitch, yaw}, flapping_rad {a1_forward, b1_left}, rotor_speed_rad_s,

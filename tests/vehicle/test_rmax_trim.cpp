@@ -173,6 +173,29 @@ TEST(RmaxTrim, ForwardClimbBeatsVerticalClimb) {
   EXPECT_LT(f.speed, 25.0);
 }
 
+TEST(RmaxTrim, PlacedTrimIsStillATrim) {
+  const RmaxParams p;
+  TrimRequest req;
+  req.speed = 9.0;
+  req.climb = 1.5;
+  const TrimResult t = trim_rmax(p, req);
+  ASSERT_TRUE(t.converged);
+  const RmaxStateVector x = place_trim(t, Vector3d(10, -20, 55), 2.0);
+  EXPECT_NEAR(x[st::kV], 9.0 * std::cos(2.0), 1e-12);
+  EXPECT_NEAR(x[st::kV + 1], 9.0 * std::sin(2.0), 1e-12);
+  EXPECT_NEAR(
+      rmax_euler(Eigen::Quaterniond(x[st::kQ], x[st::kQ + 1], x[st::kQ + 2], x[st::kQ + 3])).z(),
+      2.0, 1e-12);
+  RmaxInputs in;
+  in.cmd = t.controls;
+  in.available_power_W = p.rated_power_W;
+  RmaxStateVector xd;
+  ASSERT_TRUE(rmax_derivatives(p, in, x.data(), xd.data(), nullptr));
+  EXPECT_LT(xd.segment<3>(st::kV).norm(), 1e-9);
+  EXPECT_LT(xd.segment<3>(st::kW).norm(), 1e-9);
+  EXPECT_LT(std::abs(xd[st::kOmega]), 1e-9);  // governor state set for the trim power
+}
+
 TEST(RmaxTrim, JsonHasTheDocumentedKeys) {
   const RmaxParams p;
   TrimRequest req;

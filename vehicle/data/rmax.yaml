@@ -37,7 +37,6 @@ main_rotor:
   lon_cyclic_gain: 1.0    # steady TPP tilt equals cyclic blade pitch (teetering rotor)
   lat_cyclic_gain: 1.0
   flapback_factor: 1.0    # blade-element flap-back 2 (4/3 theta0 - lambda) mu, unscaled
-  max_flap: 0.3           # sanity bound on TPP tilt [rad]
   blades:
     radius: 1.5575        # thesis Table 6: main rotor diameter 3,115 mm
     # No public chord. 0.13 m gives solidity 0.053 and a hover blade loading C_T/sigma ~ 0.094
