@@ -66,6 +66,17 @@ TEST(RmaxParams, OverridesUnitsAndUnknownKeys) {
   EXPECT_THROW(load_rmax_params(rmax_file(), {"actuators.pedal.max=-0.5"}), core::ConfigError);
 }
 
+TEST(RmaxParams, SchemaModeDocumentsEveryKey) {
+  core::SchemaRecorder rec;
+  core::Section s = core::Section::schema(&rec);
+  const RmaxParams p = parse_rmax_params(s);
+  EXPECT_DOUBLE_EQ(p.mass, RmaxParams{}.mass);
+  EXPECT_GT(rec.entries().size(), 70u);
+  bool found = false;
+  for (const auto& e : rec.entries()) found = found || e.key == "main_rotor.blades.chord";
+  EXPECT_TRUE(found);
+}
+
 // Axial flight has the closed-form momentum solution lambda_i = -lc/2 + sqrt((lc/2)^2 + CT/2).
 TEST(RmaxRotor, AxialInflowMatchesMomentumTheory) {
   const RotorParams r;
