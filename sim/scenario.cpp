@@ -173,7 +173,7 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
   sc.run = parse_run(run);
   sc.events = parse_events(root, sc.run.h);
   for (const auto& ev : sc.events)
-    if (ev.tick > sc.run.n_ticks)
+    if (ev.tick >= sc.run.n_ticks)
       throw ConfigError(
           ev.loc, "events",
           "event at t = " + std::to_string(ev.t_s) + " s is after the end of the run");

@@ -306,56 +306,61 @@ RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomi
     m.now_tick = k;
     const core::VehicleState& x = m.vehicle->state();
 
-    // 0. events
-    while (next_event < sc_.events.size() && sc_.events[next_event].tick == k) {
-      const TimedEvent& ev = sc_.events[next_event++];
-      bool ok = false;
-      if (ev.module == "vehicle") ok = m.vehicle->set_runtime(ev.key, ev.value);
-      if (ev.module == "guidance") ok = m.guidance->set_runtime(ev.key, ev.value);
-      m.add_event(
-          {{"type", "timed_event"}, {"key", ev.target}, {"value", ev.value}, {"applied", ok}},
-          "kernel");
-      if (!ok) fail("events", "run-time key '" + ev.target + "' was not accepted");
-    }
-    if (status == RunStatus::kError) break;
-
-    // 1. sense
-    if (k % rp.rates.nav == 0) {
-      bus.nav.t_s = t;
-      bus.nav.p_W = x.p_W;
-      bus.nav.v_W = x.v_W;
-      bus.nav.a_W = x.a_W;
-      bus.nav.q_WB = x.q_WB;
-      bus.nav.w_B = x.w_B;
-    }
-
-    // 2. plan
-    if (k % rp.rates.guidance == 0) {
-      ofn_guidance_inputs in{};
-      in.t_s = t;
-      in.nav = guidance::to_c(bus.nav);
-      in.points = bus.pending_points.empty() ? nullptr : bus.pending_points.data();
-      in.n_points = bus.pending_points.size();
-      in.climb_limit_hint_mps = 0.0;
-      const int gs = m.guidance->step(in);
-      bus.pending_points.clear();
-      if (gs == OFN_GUIDANCE_ERROR) {
-        const std::string e = m.guidance->last_error();
-        fail("guidance", e.empty() ? "guidance step failed" : e);
-        break;
+    // The tick at t = duration only monitors and logs the final state: in n ticks a module
+    // with divisor d runs ceil(n / d) times.
+    const bool final_tick = k >= rp.n_ticks;
+    if (!final_tick) {
+      // 0. events
+      while (next_event < sc_.events.size() && sc_.events[next_event].tick == k) {
+        const TimedEvent& ev = sc_.events[next_event++];
+        bool ok = false;
+        if (ev.module == "vehicle") ok = m.vehicle->set_runtime(ev.key, ev.value);
+        if (ev.module == "guidance") ok = m.guidance->set_runtime(ev.key, ev.value);
+        m.add_event(
+            {{"type", "timed_event"}, {"key", ev.target}, {"value", ev.value}, {"applied", ok}},
+            "kernel");
+        if (!ok) fail("events", "run-time key '" + ev.target + "' was not accepted");
       }
-      if (gs == OFN_GUIDANCE_ARRIVED && !time_to_goal) {
-        time_to_goal = t;
-        m.add_event({{"type", "arrived"}, {"position_m", vec_json(x.p_W)}}, "kernel");
-      }
-    }
+      if (status == RunStatus::kError) break;
 
-    // 3. control
-    if (k % rp.rates.control == 0) {
-      bus.command = m.guidance->sample(t);
-      if (auto st = m.vehicle->control(t, bus.command, bus.nav); !st.ok) {
-        fail("controller", st.what);
-        break;
+      // 1. sense
+      if (k % rp.rates.nav == 0) {
+        bus.nav.t_s = t;
+        bus.nav.p_W = x.p_W;
+        bus.nav.v_W = x.v_W;
+        bus.nav.a_W = x.a_W;
+        bus.nav.q_WB = x.q_WB;
+        bus.nav.w_B = x.w_B;
+      }
+
+      // 2. plan
+      if (k % rp.rates.guidance == 0) {
+        ofn_guidance_inputs in{};
+        in.t_s = t;
+        in.nav = guidance::to_c(bus.nav);
+        in.points = bus.pending_points.empty() ? nullptr : bus.pending_points.data();
+        in.n_points = bus.pending_points.size();
+        in.climb_limit_hint_mps = 0.0;
+        const int gs = m.guidance->step(in);
+        bus.pending_points.clear();
+        if (gs == OFN_GUIDANCE_ERROR) {
+          const std::string e = m.guidance->last_error();
+          fail("guidance", e.empty() ? "guidance step failed" : e);
+          break;
+        }
+        if (gs == OFN_GUIDANCE_ARRIVED && !time_to_goal) {
+          time_to_goal = t;
+          m.add_event({{"type", "arrived"}, {"position_m", vec_json(x.p_W)}}, "kernel");
+        }
+      }
+
+      // 3. control
+      if (k % rp.rates.control == 0) {
+        bus.command = m.guidance->sample(t);
+        if (auto st = m.vehicle->control(t, bus.command, bus.nav); !st.ok) {
+          fail("controller", st.what);
+          break;
+        }
       }
     }
 
