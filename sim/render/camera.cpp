@@ -120,18 +120,20 @@ Camera fit_camera(View view, const Bounds& bounds_in, double aspect, const Vehic
           hi = hi.cwiseMax(ndc);
         }
         if (mid) *mid = 0.5 * (lo + hi);
-        return std::max(hi.x() - lo.x(), hi.y() - lo.y()) / 2.0;
+        return std::max({-lo.x(), hi.x(), -lo.y(), hi.y()});
       };
-      double near_d = 1e-3 * radius, far_d = 20.0 * radius;
-      for (int it = 0; it < 60; ++it) {
-        const double mid = 0.5 * (near_d + far_d);
-        (extent_at(mid, nullptr) > 0.92 ? near_d : far_d) = mid;
-      }
-      double dist = far_d;
-      // Centre the projected box: move the target in the camera plane by the NDC offset.
-      Eigen::Vector2d off;
-      extent_at(dist, &off);
-      {
+      // Alternate: bisect the distance for the current target, then centre the projected box
+      // by moving the target in the camera plane by its NDC offset.
+      double dist = 0.0;
+      for (int round = 0; round < 4; ++round) {
+        double near_d = 1e-3 * radius, far_d = 20.0 * radius;
+        for (int it = 0; it < 50; ++it) {
+          const double mid = 0.5 * (near_d + far_d);
+          (extent_at(mid, nullptr) > 0.92 ? near_d : far_d) = mid;
+        }
+        dist = far_d;
+        Eigen::Vector2d off;
+        extent_at(dist, &off);
         Camera k = cam;
         k.eye = k.target + dir * dist;
         const Eigen::Matrix4d v = k.view();

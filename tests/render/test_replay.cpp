@@ -9,6 +9,9 @@
 #include "sim/render/csv_table.h"
 #include "sim/render/run_replay.h"
 #include "tests/render/render_test_util.h"
+#include "tests/render/synthetic_run.h"
+
+#include <sys/wait.h>
 
 namespace fs = std::filesystem;
 
@@ -350,6 +353,39 @@ TEST(SceneDrawables, SceneFileRendersAlone) {
 }
 
 #endif
+
+}  // namespace
+}  // namespace ofn::render
+
+namespace ofn::render {
+namespace {
+
+// scripts/plot_run.py on a synthetic run: three PNGs, and exit code 2 naming a missing column.
+// Skipped where Debian's python3-matplotlib is not installed.
+TEST(PlotRun, WritesFiguresAndNamesMissingColumns) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib, numpy' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no /usr/bin/python3 with matplotlib and numpy (python3-matplotlib)";
+  const fs::path d = temp_dir("plot_run");
+  testing::write_synthetic_run(d, false);
+  const std::string script = std::string(OFN_SOURCE_DIR) + "/scripts/plot_run.py";
+  const std::string cmd = "/usr/bin/python3 " + script + " " + d.string() + " --out " +
+                          (d / "plots").string() + " >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  for (const char* f : {"top.png", "side.png", "history.png"}) {
+    std::string err;
+    const Image img = read_png(d / "plots" / f, &err);
+    EXPECT_GT(img.width, 500) << f << ": " << err;
+  }
+  write(d / "timeseries.csv", "t_s,x_m,y_m\n0,0,0\n");
+  const std::string bad =
+      "/usr/bin/python3 " + script + " " + d.string() + " > " + (d / "err.txt").string() + " 2>&1";
+  const int rc = std::system(bad.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  std::ifstream in(d / "err.txt");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("missing column 'z_m'"), std::string::npos) << text;
+}
 
 }  // namespace
 }  // namespace ofn::render
