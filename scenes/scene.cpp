@@ -487,6 +487,21 @@ SceneDesc parse_scene(core::Section& s) {
   return d;
 }
 
+SceneDesc read_scene(core::Section& parent, std::string_view key) {
+  const core::ConfigNode* n =
+      parent.raw(key, "the scene: a scene file path or an inline scene map (docs/scenes.md)");
+  if (parent.schema_mode()) {
+    core::Section s = parent.section(key, "inline scene");
+    return parse_scene(s);
+  }
+  if (!n || n->is_null())
+    parent.fail(key, "required key is missing: expected a scene file path or map");
+  if (n->is_scalar()) return load_scene_file(parent.file_path(key, true, "scene file"));
+  if (!n->is_map()) parent.fail(key, "expected a scene file path or an inline scene map");
+  core::Section s = parent.section(key, "inline scene");
+  return parse_scene(s);
+}
+
 SceneDesc load_scene_file(const std::filesystem::path& path) {
   const core::ConfigNode root = core::load_yaml_file(path);
   if (!root.is_map())

@@ -128,6 +128,11 @@ SceneDesc parse_scene(core::Section& s);
 /// Loads a scene file (YAML, with extends/include) and parses it.
 SceneDesc load_scene_file(const std::filesystem::path& path);
 
+/// Reads `key` of `parent` as a scene: either a path to a scene file (relative to the file that
+/// holds the key) or an inline scene map. Missing key, another type, or a bad scene throw
+/// core::ConfigError. In schema mode documents the inline form.
+SceneDesc read_scene(core::Section& parent, std::string_view key);
+
 /// Loads the triangles of a mesh file with assimp (OBJ, STL, PLY, glTF/GLB, ...), all meshes of
 /// the file with their node transforms applied, no axis conversion. Throws core::ConfigError
 /// (located at `where`, key `key`) if the file is missing, unreadable, or has no triangles.

@@ -129,7 +129,8 @@ TEST(SceneFile, MissingMeshFileNamesIt) {
 }
 
 TEST(SceneFile, CorruptMeshIsRejected) {
-  const auto junk = temp_file("junk.stl", std::string("solid x\n\x01\x02\x03 not really\n", 26));
+  const auto junk =
+      temp_file("junk.stl", std::string("solid x\n") + std::string(3, '\x01') + " not really\n");
   expect_error(
       "objects:\n  - {name: m, shape: mesh, class: building, file: " + junk.string() + "}\n",
       {"objects.0.file", junk.string()});
@@ -345,6 +346,40 @@ TEST(SceneFile, VillageLoadsWithCourseTreesAndMesh) {
 
 namespace ofn::scenes {
 namespace {
+
+TEST(SceneFile, ReadSceneTakesAPathOrAnInlineMap) {
+  const std::string dir = testing_util::source_path("scenes");
+  // A scenario-like file next to the scenes: the path is relative to it.
+  const auto scen = std::filesystem::path(dir) / "benchmark" / "case2.yaml";
+  core::ConfigNode root = core::parse_yaml("scene: case2.yaml\nother: 1\n", scen.string());
+  // parse_yaml locates nodes in the named file, so the relative path resolves beside it.
+  core::Section s(&root, "");
+  const SceneDesc a = read_scene(s, "scene");
+  EXPECT_EQ(a.name, "benchmark_case2_point");
+  const core::ConfigNode inl = core::parse_yaml(
+      "scene: {name: inline, objects: [{name: p, shape: sphere, class: pole, center: [0, 0, 1], "
+      "radius: 1}]}\n",
+      "scenario.yaml");
+  core::Section si(&inl, "");
+  const SceneDesc b = read_scene(si, "scene");
+  EXPECT_EQ(b.name, "inline");
+  ASSERT_EQ(b.objects.size(), 1u);
+  const core::ConfigNode bad = core::parse_yaml("scene: [1, 2]\n", "scenario.yaml");
+  core::Section sb(&bad, "");
+  EXPECT_THROW(read_scene(sb, "scene"), core::ConfigError);
+  const core::ConfigNode missing = core::parse_yaml("scene: nowhere.yaml\n", "scenario.yaml");
+  core::Section sm(&missing, "");
+  EXPECT_THROW(read_scene(sm, "scene"), core::ConfigError);
+  const core::ConfigNode inner_bad =
+      core::parse_yaml("scene: {objects: [{name: p, shape: sphere}]}\n", "scenario.yaml");
+  core::Section sib(&inner_bad, "");
+  try {
+    read_scene(sib, "scene");
+    ADD_FAILURE();
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("scene.objects.0"), std::string::npos) << e.what();
+  }
+}
 
 TEST(SceneFile, SchemaModeDocumentsEveryShapeKey) {
   core::SchemaRecorder rec;
