@@ -2,7 +2,9 @@
 // each fault's statistics against its parameters, latency, determinism, parsing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 #include "scenes/scene.h"
@@ -497,6 +499,71 @@ TEST(LidarScan, LayersFanSidewaysAndNonFinitePoseFails) {
   Pose bad = at(0, 0, 0);
   bad.p_W.x() = std::nan("");
   EXPECT_FALSE(lidar.advance(1.0, bad, 1.01, bad, w).ok);
+}
+
+}  // namespace
+}  // namespace ofn::sensors
+
+namespace ofn::sensors {
+namespace {
+
+TEST(LidarFlight, YawingFlightTowardBenchmarkWallSeesItsFace) {
+  // Benchmark case 3 (the shipped scene): 10 ft/s along +x at 33 ft, yawing 0.2 Hz +-20 deg
+  // (thesis §5.4), LD-MRS-like 110 deg / 0.5 deg, 200 ft range, 0.2 s latency, for 12 s.
+  const scenes::SceneDesc d = scenes::load_scene_file(
+      (std::filesystem::path(OFN_SOURCE_DIR) / "scenes/benchmark/case3.yaml").string());
+  const scenes::SceneWorld w(d);
+  Lidar lidar(lidar_params("{max_range: 200 ft, latency: 0.2 s}"), w.classes(), 1);
+  const double ft = 0.3048, v = 10 * ft, face = 163.5 * ft;
+  const auto pose = [&](double t) {
+    return at(v * t, 0, 33 * ft, 20 * kDeg * std::sin(2 * std::numbers::pi * 0.2 * t));
+  };
+  const int wall = d.class_index("wall"), ground = d.class_index("ground");
+  double y_min = 0, y_max = 0;
+  int wall_hits = 0, ground_hits = 0, scans = 0;
+  std::string csv = lidar_points_csv_header();
+  core::LidarScan s;
+  for (int k = 0; k < 1200; ++k) {
+    const double t0 = k * 0.01, t1 = t0 + 0.01;
+    ASSERT_TRUE(lidar.advance(t0, pose(t0), t1, pose(t1), w).ok);
+    while (lidar.poll(t1, s)) {
+      ++scans;
+      EXPECT_GE(t1 + 1e-12, s.t_end_s + 0.2);
+      for (const auto& r : s.returns) {
+        if (!r.hit) continue;
+        EXPECT_LE(r.range, 200 * ft + 1e-9);
+        if (r.object_class == wall) {
+          ++wall_hits;
+          // The near face, seen from the pose at the beam's own time.
+          EXPECT_NEAR(r.point_W.x(), face, 1e-9);
+          EXPECT_NEAR(r.origin_W.x(), v * r.t_s, 1e-9);
+          y_min = std::min(y_min, r.point_W.y());
+          y_max = std::max(y_max, r.point_W.y());
+        } else {
+          EXPECT_EQ(r.object_class, ground);
+          EXPECT_NEAR(r.point_W.z(), 0.0, 1e-9);
+          ++ground_hits;
+        }
+      }
+      if (scans <= 3) append_points_csv(s, csv);
+    }
+  }
+  // Scan k ends at 0.08 k + 0.0243 s and is delivered 0.2 s later: k = 0..147 by t = 12 s.
+  EXPECT_EQ(scans, 148);
+  EXPECT_GT(wall_hits, 10000);
+  EXPECT_GT(ground_hits, 10000);
+  // The yaw sweep spreads the vertical scans across the wall: a vertical scan at heading psi
+  // meets the face at y = (face - x) tan(psi), largest near the yaw extremes at 1.25 s (+20 deg,
+  // x = 12.5 ft) and 3.75 s (-20 deg, x = 37.5 ft); scans come every 0.08 s.
+  EXPECT_NEAR(y_max, (face - v * 1.25) * std::tan(20 * kDeg), 0.2);
+  EXPECT_NEAR(y_min, -(face - v * 3.75) * std::tan(20 * kDeg), 0.2);
+  // The log has one header and one row per return, 10 columns each.
+  std::size_t rows = 0, pos = 0;
+  while ((pos = csv.find('\n', pos)) != std::string::npos) ++rows, ++pos;
+  EXPECT_EQ(rows, 1 + 3 * 221u);
+  const std::string first_row =
+      csv.substr(csv.find('\n') + 1, csv.find('\n', csv.find('\n') + 1) - csv.find('\n') - 1);
+  EXPECT_EQ(std::count(first_row.begin(), first_row.end(), ','), 9) << first_row;
 }
 
 }  // namespace
