@@ -54,6 +54,18 @@ int LidarParams::steps() const {
   return static_cast<int>(std::floor(fov / resolution + 1e-9)) + 1;
 }
 
+void parse_lidar_mount(core::Section& m, LidarParams& p) {
+  p.p_BS = m.vec3("position", Eigen::Vector3d::Zero(), Dim::kLength,
+                  "sensor origin in the body frame [m]");
+  const double yaw = m.number("yaw_deg", 0.0, Dim::kNone, Range::closed(-360, 360), "[deg]");
+  const double pitch = m.number("pitch_deg", 0.0, Dim::kNone, Range::closed(-360, 360),
+                                "[deg]; + turns the boresight down (about body y, left)");
+  const double roll = m.number("roll_deg", 0.0, Dim::kNone, Range::closed(-360, 360),
+                               "[deg]; 90 makes the scan plane horizontal");
+  p.q_BS = scenes::rotation_from_ypr(yaw * kDeg, pitch * kDeg, roll * kDeg);
+  m.finish();
+}
+
 LidarParams parse_lidar(core::Section& s) {
   LidarParams p;
   p.rate_hz = s.number("rate", p.rate_hz, Dim::kFrequency, Range::closed(0.1, 1000),
@@ -81,15 +93,7 @@ LidarParams parse_lidar(core::Section& s) {
                        "delivery delay after a scan's last beam [s] (thesis case 3: 0.2 s)");
   {
     core::Section m = s.section("mount", "mount pose on the body");
-    p.p_BS = m.vec3("position", Eigen::Vector3d::Zero(), Dim::kLength,
-                    "sensor origin in the body frame [m]");
-    const double yaw = m.number("yaw_deg", 0.0, Dim::kNone, Range::closed(-360, 360), "[deg]");
-    const double pitch = m.number("pitch_deg", 0.0, Dim::kNone, Range::closed(-360, 360),
-                                  "[deg]; + turns the boresight down (about body y, left)");
-    const double roll = m.number("roll_deg", 0.0, Dim::kNone, Range::closed(-360, 360),
-                                 "[deg]; 90 makes the scan plane horizontal");
-    p.q_BS = scenes::rotation_from_ypr(yaw * kDeg, pitch * kDeg, roll * kDeg);
-    m.finish();
+    parse_lidar_mount(m, p);
   }
   {
     core::Section f = s.section("faults", "fault and imperfection models, all off by default");

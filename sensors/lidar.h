@@ -101,6 +101,10 @@ struct LidarParams {
 /// Reads LidarParams from a section (keys documented in docs/sensors.md; calls s.finish()).
 LidarParams parse_lidar(core::Section& s);
 
+/// Reads a mount map {position, yaw_deg, pitch_deg, roll_deg} into p.p_BS / p.q_BS and calls
+/// m.finish(); for a mount kept in the vehicle file rather than under the sensor's keys.
+void parse_lidar_mount(core::Section& m, LidarParams& p);
+
 /// The scanner's state: beam schedule, current scan, latency queue, fault generators.
 class Lidar {
  public:
