@@ -105,6 +105,13 @@ SolverOptions parse_solver_options(core::Section& s) {
       s.number("bound_push", o.bound_push, Dim::kNone, Range::positive(), "Ipopt bound_push/frac");
   o.mumps_pivot_order = static_cast<int>(
       s.integer("mumps_pivot_order", o.mumps_pivot_order, 0, 7, "MUMPS ordering (0 = AMD)"));
+  if (const core::ConfigNode* extra = s.raw("ipopt", "further Ipopt options, name: value")) {
+    if (!extra->is_map()) s.fail("ipopt", "a map of Ipopt option names to values");
+    for (const auto& [key, value] : extra->entries()) {
+      if (!value.is_scalar()) s.fail("ipopt", "scalar values (option '" + key + "')");
+      o.extra.emplace_back(key, value.text());
+    }
+  }
   return o;
 }
 

@@ -34,6 +34,8 @@ TEST(IntoptoaParams, ReadsUnitsAndChoices) {
       "solver:\n"
       "  hessian: limited-memory\n"
       "  max_iter: 50\n"
+      "  ipopt:\n"
+      "    mu_linear_decrease_factor: 0.1\n"
       "climb_limit:\n"
       "  threshold: 15 ft/s^2\n"
       "latency_steps: 3\n"
@@ -45,6 +47,9 @@ TEST(IntoptoaParams, ReadsUnitsAndChoices) {
   EXPECT_TRUE(p.horizon.terminal_accel_zero);
   EXPECT_FALSE(p.solver.exact_hessian);
   EXPECT_EQ(p.solver.max_iter, 50);
+  ASSERT_EQ(p.solver.extra.size(), 1u);
+  EXPECT_EQ(p.solver.extra[0].first, "mu_linear_decrease_factor");
+  EXPECT_EQ(p.solver.extra[0].second, "0.1");
   EXPECT_NEAR(p.climb.threshold, 4.572, 1e-9);
   EXPECT_EQ(p.latency_steps, 3);
   EXPECT_EQ(p.guess, GuessKind::kShifted);

@@ -114,7 +114,9 @@ TEST(HorizonSolve, TimeOptimalClimbMatchesBangCoastBang) {
     t.push_back(1.5 * H / W * i / 40);
     pts.push_back({0.0, 0.0, H * i / 40.0});
   }
-  IpoptSolver solver(SolverOptions{.max_iter = 300});
+  SolverOptions opts;
+  opts.max_iter = 300;
+  IpoptSolver solver(opts);
   const SolveResult res = solver.solve(prob, prob.guess_from_samples(t, pts));
   ASSERT_TRUE(res.usable()) << to_string(res.status);
   const double t_closed = H / W + W / A;
@@ -128,7 +130,9 @@ TEST(HorizonSolve, ForcedFailureReportsStatusAndKeepsIterate) {
   BumpMap wall(25.0, 60.0, 0.0, 10.0, 1e4);
   HorizonProblem prob(HorizonParams{});
   prob.set_input(cruise_input(&wall));
-  IpoptSolver solver(SolverOptions{.max_iter = 1});
+  SolverOptions opts;
+  opts.max_iter = 1;
+  IpoptSolver solver(opts);
   const std::vector<double> x0 = prob.straight_guess();
   const SolveResult res = solver.solve(prob, x0);
   EXPECT_EQ(res.status, SolveStatus::kMaxIterations);
@@ -148,6 +152,20 @@ TEST(HorizonSolve, SolvesAreDeterministic) {
   EXPECT_EQ(ra.x, rb.x);
   EXPECT_EQ(ra.x, ra2.x);
   EXPECT_EQ(ra.iterations, rb.iterations);
+}
+
+}  // namespace
+}  // namespace ofn::intoptoa
+
+namespace ofn::intoptoa {
+namespace {
+
+TEST(HorizonSolve, RejectsUnknownExtraIpoptOption) {
+  SolverOptions o;
+  o.extra = {{"no_such_option", "1"}};
+  EXPECT_THROW(IpoptSolver{o}, std::invalid_argument);
+  o.extra = {{"mu_linear_decrease_factor", "0.1"}, {"mu_oracle", "loqo"}, {"max_soc", "2"}};
+  EXPECT_NO_THROW(IpoptSolver{o});
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "IpIpoptApplication.hpp"
@@ -169,6 +170,20 @@ IpoptSolver::IpoptSolver(const SolverOptions& o) : options_(o), impl_(std::make_
   ok &= opt.SetStringValue("linear_solver", "mumps");
   ok &= opt.SetIntegerValue("mumps_pivot_order", o.mumps_pivot_order);
   ok &= opt.SetStringValue("derivative_test", o.derivative_test);
+  for (const auto& [key, value] : o.extra) {
+    char* end = nullptr;
+    const long iv = std::strtol(value.c_str(), &end, 10);
+    if (!value.empty() && *end == '\0') {
+      ok &= opt.SetIntegerValue(key, static_cast<Ipopt::Index>(iv));
+      continue;
+    }
+    const double dv = std::strtod(value.c_str(), &end);
+    if (!value.empty() && *end == '\0') {
+      ok &= opt.SetNumericValue(key, dv);
+    } else {
+      ok &= opt.SetStringValue(key, value);
+    }
+  }
   // Skip reading ./ipopt.opt so a stray file cannot change results.
   const Ipopt::ApplicationReturnStatus st = impl_->app->Initialize("");
   if (!ok || st != Ipopt::Solve_Succeeded) {

@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "guidance/intoptoa/nlp.h"
@@ -29,6 +30,8 @@ struct SolverOptions {
   std::string mu_strategy = "monotone";  ///< "monotone" or "adaptive"
   int mumps_pivot_order = 0;             ///< 0 = AMD (measured faster here), 7 = automatic
   int print_level = 0;                   ///< Ipopt print level
+  /// Any further Ipopt options as text (integer, number or string, detected from the text).
+  std::vector<std::pair<std::string, std::string>> extra;
   std::string derivative_test = "none";  ///< debugging: "first-order" / "second-order" check
   bool console = false;  ///< debugging only: let Ipopt print to stdout (banner, iterations)
 };

@@ -1,0 +1,261 @@
+#include "guidance/intoptoa/plugin.h"
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "guidance/intoptoa/perception/perception.h"
+#include "guidance/intoptoa/perception/perception_params.h"
+#include "guidance/intoptoa/planner.h"
+#include "sim/core/config.h"
+
+namespace ofn::intoptoa {
+namespace {
+
+// JSON (as the host passes the validated section) back into a config tree, so the same
+// Section readers parse it again (numbers are SI or keep their unit text).
+core::ConfigNode to_node(const nlohmann::json& j) {
+  const core::SourceLoc loc{"guidance (plug-in configuration)", 0, 0};
+  if (j.is_object()) {
+    core::ConfigNode n = core::ConfigNode::map(loc);
+    for (auto it = j.begin(); it != j.end(); ++it) n.set(it.key(), to_node(it.value()));
+    return n;
+  }
+  if (j.is_array()) {
+    core::ConfigNode n = core::ConfigNode::sequence(loc);
+    for (const auto& e : j) n.push_back(to_node(e));
+    return n;
+  }
+  if (j.is_null()) return {};
+  if (j.is_string()) return core::ConfigNode::scalar(j.get<std::string>(), loc, true);
+  if (j.is_boolean()) return core::ConfigNode::scalar(j.get<bool>() ? "true" : "false", loc);
+  return core::ConfigNode::scalar(j.dump(), loc);
+}
+
+struct Config {
+  PlannerParams planner;
+  perception::PerceptionParams perception;
+};
+
+Config read_config(core::Section& s) {
+  Config c;
+  core::Section a = s.section("intoptoa", "receding-horizon planner (docs/intoptoa.md)");
+  c.planner = parse_planner_params(a);
+  a.finish();
+  core::Section p = s.section("perception", "obstacle grid, cuboids, global path");
+  c.perception = perception::parse_perception_params(p);
+  p.finish();
+  return c;
+}
+
+nlohmann::json parse_section(core::Section& s) {
+  read_config(s);  // validates with file and line
+  nlohmann::json j = nlohmann::json::object();
+  for (const char* key : {"intoptoa", "perception"}) {
+    const core::ConfigNode* n = s.raw(key, "");
+    j[key] = n ? guidance::to_json(*n) : nlohmann::json::object();
+  }
+  return j;
+}
+
+const std::vector<std::string>& own_columns() {
+  static const std::vector<std::string> c = {"intoptoa_climb_limit_mps", "intoptoa_iterations",
+                                             "intoptoa_solve_ok",        "intoptoa_fallback",
+                                             "intoptoa_t_f_s",           "intoptoa_leg"};
+  return c;
+}
+
+struct Instance {
+  Instance(const Config& c, std::vector<Eigen::Vector3d> wps, double period,
+           const ofn_guidance_host* h)
+      : planner(c.planner, std::move(wps)), perception(c.perception), period_s(period), host(h) {}
+  Planner planner;
+  perception::Perception perception;
+  double period_s;
+  const ofn_guidance_host* host;
+  std::size_t events_sent = 0;
+  std::string summary, error;
+  std::vector<std::string> columns;
+  std::vector<double> perception_values;
+};
+
+void copy_err(char* err, std::size_t n, const std::string& msg) {
+  if (!err || n == 0) return;
+  std::strncpy(err, msg.c_str(), n - 1);
+  err[n - 1] = '\0';
+}
+
+void* create(const char* config_json, const ofn_guidance_host* host, char* err, std::size_t len) {
+  try {
+    const auto cfg = nlohmann::json::parse(config_json);
+    const core::ConfigNode g = to_node(cfg.at("guidance"));
+    core::Section s(&g, "guidance");
+    const Config c = read_config(s);
+    std::vector<Eigen::Vector3d> wps;
+    const auto& m = cfg.at("mission");
+    for (const auto& w : m.at("waypoints")) {
+      wps.emplace_back(w.at(0).get<double>(), w.at(1).get<double>(), w.at(2).get<double>());
+    }
+    // The first leg starts at the mission start (unless it is above the first waypoint).
+    if (m.contains("start") && !wps.empty()) {
+      const auto& st = m.at("start");
+      const Eigen::Vector3d p0(st.at(0).get<double>(), st.at(1).get<double>(),
+                               st.at(2).get<double>());
+      if ((wps.front() - p0).head<2>().norm() > 1e-6) wps.insert(wps.begin(), p0);
+    }
+    double period = 0.1;
+    if (cfg.contains("run") && cfg.at("run").contains("guidance_period_s")) {
+      period = cfg.at("run").at("guidance_period_s").get<double>();
+    }
+    auto inst = std::make_unique<Instance>(c, std::move(wps), period, host);
+    inst->columns = own_columns();
+    for (const auto& n : perception::perception_log_columns()) inst->columns.push_back(n);
+    return inst.release();
+  } catch (const std::exception& e) {
+    copy_err(err, len, e.what());
+    return nullptr;
+  }
+}
+
+core::NavState to_nav(const ofn_nav_state& n) {
+  core::NavState s;
+  s.t_s = n.t_s;
+  s.p_W = {n.p_W[0], n.p_W[1], n.p_W[2]};
+  s.v_W = {n.v_W[0], n.v_W[1], n.v_W[2]};
+  s.a_W = {n.a_W[0], n.a_W[1], n.a_W[2]};
+  s.q_WB = Eigen::Quaterniond(n.q_WB[0], n.q_WB[1], n.q_WB[2], n.q_WB[3]);
+  s.w_B = {n.w_B[0], n.w_B[1], n.w_B[2]};
+  return s;
+}
+
+int step(void* self, const ofn_guidance_inputs* in) {
+  auto* I = static_cast<Instance*>(self);
+  const core::NavState nav = to_nav(in->nav);
+  if (in->points && in->n_points) I->perception.add_points({in->points, in->n_points});
+  const WaypointManager& wm = I->planner.waypoints();
+  const core::StepStatus st =
+      I->perception.step(in->t_s, nav.p_W, wm.frame().heading, wm.target_W());
+  if (!st.ok) {
+    I->error = "perception: " + st.what;
+    return OFN_GUIDANCE_ERROR;
+  }
+  const core::Tick tick = std::llround(in->t_s / I->period_s);
+  const perception::GlobalPath& gp = I->perception.global_path();
+  static const std::vector<Eigen::Vector3d> kNone;
+  const std::vector<Eigen::Vector3d>& path = (gp.status == perception::PathStatus::kOk ||
+                                              gp.status == perception::PathStatus::kAccelLimited)
+                                                 ? gp.waypoints_W
+                                                 : kNone;
+  I->planner.update_climb_limit(I->period_s, I->planner.command(in->t_s), nav);
+  I->planner.step(tick, in->t_s, nav, &I->perception.height_map(), path, -1.0);
+  // Forward new planner events to the run's event log.
+  const auto& ev = I->planner.events();
+  for (; I->events_sent < ev.size(); ++I->events_sent) {
+    if (I->host && I->host->event) {
+      const nlohmann::json j = {{"type", ev[I->events_sent].kind},
+                                {"detail", ev[I->events_sent].detail}};
+      I->host->event(I->host->ctx, j.dump().c_str());
+    }
+  }
+  if (I->planner.waypoints().finished()) return OFN_GUIDANCE_ARRIVED;
+  return OFN_GUIDANCE_OK;
+}
+
+int sample(void* self, double t_s, ofn_command_sample* out) {
+  const core::CommandSample c = static_cast<Instance*>(self)->planner.command(t_s);
+  for (int i = 0; i < 3; ++i) {
+    out->p_W[i] = c.p_W[i];
+    out->v_W[i] = c.v_W[i];
+    out->a_W[i] = c.a_W[i];
+  }
+  out->yaw = c.yaw;
+  out->yaw_rate = c.yaw_rate;
+  out->valid = c.valid ? 1 : 0;
+  return c.valid ? 0 : 1;
+}
+
+int set_runtime(void*, const char*, double) {
+  return 1;
+}
+
+std::size_t column_count(void* self) {
+  return static_cast<Instance*>(self)->columns.size();
+}
+
+const char* column_name(void* self, std::size_t i) {
+  return static_cast<Instance*>(self)->columns[i].c_str();
+}
+
+void values(void* self, double* out) {
+  auto* I = static_cast<Instance*>(self);
+  const SolveResult& r = I->planner.last_result();
+  out[0] = I->planner.climb_limit();
+  out[1] = r.iterations;
+  out[2] = r.usable() ? 1.0 : 0.0;
+  out[3] = I->planner.in_fallback() ? 1.0 : 0.0;
+  out[4] = I->planner.active().duration();
+  out[5] = I->planner.waypoints().leg();
+  perception::perception_log_values(I->perception, I->perception_values);
+  for (std::size_t i = 0; i < I->perception_values.size(); ++i)
+    out[6 + i] = I->perception_values[i];
+}
+
+const char* summary_json(void* self) {
+  auto* I = static_cast<Instance*>(self);
+  const SolverStats s = I->planner.stats();
+  int fallbacks = 0;
+  for (const PlannerEvent& e : I->planner.events()) fallbacks += e.kind == "fallback";
+  const nlohmann::json j = {{"solver",
+                             {{"solves", s.solves},
+                              {"failures", s.failures},
+                              {"median_ms", s.median_ms},
+                              {"p95_ms", s.p95_ms},
+                              {"max_ms", s.max_ms},
+                              {"mean_iterations", s.mean_iterations},
+                              {"ms_per_iteration", s.ms_per_iteration}}},
+                            {"intoptoa",
+                             {{"fallbacks", fallbacks},
+                              {"final_leg", I->planner.waypoints().leg()},
+                              {"finished", I->planner.waypoints().finished()}}}};
+  I->summary = j.dump();
+  return I->summary.c_str();
+}
+
+const char* last_error(void* self) {
+  return static_cast<Instance*>(self)->error.c_str();
+}
+
+void destroy(void* self) {
+  delete static_cast<Instance*>(self);
+}
+
+const ofn_guidance_api kApi = {OFN_GUIDANCE_ABI_VERSION,
+                               "intoptoa",
+                               create,
+                               step,
+                               sample,
+                               set_runtime,
+                               column_count,
+                               column_name,
+                               values,
+                               summary_json,
+                               last_error,
+                               destroy};
+
+}  // namespace
+
+const ofn_guidance_api* intoptoa_guidance_api() {
+  return &kApi;
+}
+
+guidance::BuiltinGuidance intoptoa_guidance_builtin() {
+  return {"intoptoa", &kApi, parse_section,
+          "INTOPTOA: receding-horizon trajectory optimisation over the LIDAR obstacle grid"};
+}
+
+}  // namespace ofn::intoptoa
