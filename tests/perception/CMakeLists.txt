@@ -1,7 +1,15 @@
 # test_perception: every test_*.cpp here; bench_perception: every bench_*.cpp here.
+# test_scene_flight.cpp flies the project's LIDAR over its scenes; it is built only when
+# ofn::sensors and ofn::scenes exist.
 file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+set(perception_test_libs ofn::perception)
+if(TARGET ofn_sensors AND TARGET ofn_scenes)
+  list(APPEND perception_test_libs ofn::sensors ofn::scenes)
+else()
+  list(FILTER tests EXCLUDE REGEX "test_scene_flight\\.cpp$")
+endif()
 if(tests AND TARGET ofn_perception)
-  ofn_test(test_perception SOURCES ${tests} LIBS ofn::perception)
+  ofn_test(test_perception SOURCES ${tests} LIBS ${perception_test_libs})
 endif()
 file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 if(benches AND TARGET ofn_perception)

@@ -299,6 +299,21 @@ TEST(GlobalPath, DynamicProgrammingMatchesDijkstraOnRandomFields) {
   EXPECT_GE(solved, 8);
 }
 
+TEST(GlobalPath, StartInsideTheClearanceMayLeaveItButNotCrossTheObstacle) {
+  GlobalPathParams p;
+  p.accel_margin = 100.0;  // geometry only
+  const std::vector<Cuboid> cs = {box(100, 0, 5, 5, 20)};
+  // 5 m in front of the face, 3 m off the axis: inside the grown box. The straight line to the
+  // goal would cross the cuboid and is refused; the path leaves sideways, past the far corner
+  // (the first leg grazes the cuboid's corner by 0.13 m: it only has to miss the bare cuboid).
+  const auto path = plan_global_path({90, 3, 10}, {200, 0, 10}, 0.0, cs, p);
+  ASSERT_EQ(path.status, PathStatus::kOk);
+  ASSERT_GT(path.waypoints_W.size(), 2u);
+  for (std::size_t k = 0; k + 1 < path.waypoints_W.size(); ++k) {
+    EXPECT_FALSE(segment_hits_cuboid(cs[0], path.waypoints_W[k], path.waypoints_W[k + 1], 0, 0));
+  }
+}
+
 TEST(GlobalPath, BadInputIsReported) {
   GlobalPathParams p;
   EXPECT_EQ(plan_global_path({std::nan(""), 0, 0}, {1, 0, 0}, 0.0, {}, p).status,

@@ -256,7 +256,14 @@ PathGraph build_path_graph(const Eigen::Vector3d& start_W, const Eigen::Vector3d
   g.start = 0;
   g.goal = static_cast<int>(g.nodes.size()) - 1;
 
-  // Boxes the start or the goal lie in are ignored for their own edges (inflation near them).
+  // A box the start or the goal lies in (the vehicle is already within the clearance) is
+  // replaced, for that node's own edges, by the bare cuboid: those edges may not cross the
+  // obstacle itself but may leave the clearance zone.
+  std::vector<CheckBox> bare;
+  bare.reserve(cuboids.size());
+  for (const Cuboid& c : cuboids) {
+    bare.push_back(make_box(c, 0.0, 0.0, c.extends_lateral ? p.lateral_extension : 0.0, u, cv));
+  }
   std::vector<char> start_in(boxes.size()), goal_in(boxes.size());
   for (std::size_t b = 0; b < boxes.size(); ++b) {
     start_in[b] = inside(boxes[b], start_W);
@@ -319,7 +326,9 @@ PathGraph build_path_graph(const Eigen::Vector3d& start_W, const Eigen::Vector3d
       // tried first (neighbouring targets are usually blocked by the same cuboid).
       auto blocks = [&](int k) {
         const std::size_t kk = static_cast<std::size_t>(k);
-        if ((i == g.start && start_in[kk]) || (j == g.goal && goal_in[kk])) return false;
+        if ((i == g.start && start_in[kk]) || (j == g.goal && goal_in[kk])) {
+          return segment_hits(bare[kk], a.p_W, b.p_W);
+        }
         const LegBounds& q = lb[kk];
         const double s1 = std::max(a.s, q.s_lo), s2 = std::min(b.s, q.s_hi);
         if (!(s1 < s2)) return false;

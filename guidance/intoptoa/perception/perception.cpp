@@ -21,15 +21,26 @@ void Perception::preload_cuboids(const std::vector<Cuboid>& cuboids) {
 
 void Perception::add_points(std::span<const ofn_lidar_point> points) {
   for (const auto& q : points) {
+    if (pending_.size() >= kMaxPendingBeams) {
+      ++dropped_beams_;
+      continue;
+    }
     pending_.push_back({q.t_s,
                         {q.origin_W[0], q.origin_W[1], q.origin_W[2]},
                         {q.point_W[0], q.point_W[1], q.point_W[2]},
-                        q.hit != 0});
+                        q.hit != 0,
+                        std::nan("")});
   }
 }
 
 void Perception::add_points(std::span<const core::LidarReturn> returns) {
-  for (const auto& r : returns) pending_.push_back({r.t_s, r.origin_W, r.point_W, r.hit});
+  for (const auto& r : returns) {
+    if (pending_.size() >= kMaxPendingBeams) {
+      ++dropped_beams_;
+      continue;
+    }
+    pending_.push_back({r.t_s, r.origin_W, r.point_W, r.hit, r.angle});
+  }
 }
 
 bool Perception::due(double t, double& next, double period) {
@@ -48,13 +59,27 @@ core::StepStatus Perception::step(double t_s, const Eigen::Vector3d& p_W, double
     return core::StepStatus::fail("non-finite perception input");
   }
   if (due(t_s, next_grid_, params_.grid.update_period)) {
+    // Beam azimuths are kept relative to the leg: a new leg starts a new saturation window.
+    if (have_leg_ && leg_angle != last_leg_) saturation_.clear();
+    have_leg_ = true;
+    last_leg_ = leg_angle;
     grid_.follow(p_W.head<2>(), leg_angle);
-    for (const Beam& b : pending_) saturation_.add(b.origin_W, b.end_W, b.hit, b.t_s, leg_angle);
+    // Saturation: every beam into the window, the verdict, then each hit with its flags.
+    auto vertical = [&](const Beam& b) {
+      return std::isfinite(b.scan_angle) ? b.scan_angle
+                                         : beam_angles(b.origin_W, b.end_W, leg_angle).y();
+    };
+    for (const Beam& b : pending_) {
+      const bool end_known = b.hit || !std::isfinite(b.scan_angle);
+      const double az = end_known ? beam_angles(b.origin_W, b.end_W, leg_angle).x() : std::nan("");
+      saturation_.add(az, vertical(b), saturation_.is_obstacle(b.end_W, b.hit), b.t_s);
+    }
     saturation_.evaluate(t_s);
     for (const Beam& b : pending_) {
       if (!b.hit) continue;
-      out.points_mapped +=
-          grid_.map_point(b.end_W, saturation_.classify(b.origin_W, b.end_W, leg_angle));
+      const std::uint8_t flags =
+          saturation_.classify(vertical(b), saturation_.is_obstacle(b.end_W, true));
+      out.points_mapped += grid_.map_point(b.end_W, flags);
     }
     pending_.clear();
     const core::StepStatus st = grid_.filter();

@@ -45,6 +45,9 @@ class Perception {
   /// Merges cuboids known before flight (file, ground station) into the database.
   void preload_cuboids(const std::vector<Cuboid>& cuboids);
   /// Buffers LIDAR beams (hits and misses; misses feed the saturation detector's view).
+  /// ofn_lidar_point: the vertical angle is the beam's elevation (point_W is the beam end for
+  /// misses). core::LidarReturn: the vertical angle is its scan angle `angle` (a vertically
+  /// mounted scanner, positive up); misses carry no end point, so only hits give azimuths.
   void add_points(std::span<const ofn_lidar_point> points);
   void add_points(std::span<const core::LidarReturn> returns);
 
@@ -62,12 +65,17 @@ class Perception {
   CuboidDatabase& cuboids() { return db_; }
   /// The latest global path search (status kNoPath until the first search).
   const GlobalPath& global_path() const { return path_; }
+  /// Beams dropped because more than kMaxPendingBeams waited for one grid update.
+  std::size_t dropped_beams() const { return dropped_beams_; }
+  static constexpr std::size_t kMaxPendingBeams = 1u << 20;
 
  private:
+  // A buffered beam; `scan_angle` is NaN unless the source reports one (core::LidarReturn).
   struct Beam {
     double t_s;
     Eigen::Vector3d origin_W, end_W;
     bool hit;
+    double scan_angle;
   };
   static bool due(double t, double& next, double period);
   PerceptionParams params_;
@@ -76,6 +84,9 @@ class Perception {
   CuboidDatabase db_;
   GlobalPath path_;
   std::vector<Beam> pending_;
+  std::size_t dropped_beams_ = 0;
+  bool have_leg_ = false;
+  double last_leg_ = 0.0;
   double next_grid_ = 0.0, next_cuboids_ = 0.0, next_path_ = 0.0, next_snapshot_ = 0.0;
 };
 

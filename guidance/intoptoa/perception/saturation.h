@@ -33,7 +33,7 @@ struct SaturationReport {
   bool lateral = false;               ///< obstacle hits in every azimuth bin of the swept view
   bool top_unseen = false;            ///< beams at the top of the vertical view hit an obstacle
   double az_min = 0.0, az_max = 0.0;  ///< swept azimuth range [rad]
-  double el_min = 0.0, el_max = 0.0;  ///< swept elevation range [rad]
+  double el_min = 0.0, el_max = 0.0;  ///< swept vertical-angle range [rad]
   int beams = 0;                      ///< beams in the window
   int obstacle_hits = 0;              ///< of which obstacle hits
   int top_band_hits = 0;              ///< obstacle hits in the top band
@@ -42,29 +42,43 @@ struct SaturationReport {
 
 /// Sliding-window saturation detector. Feed every beam (hit or miss) with `add`, call
 /// `evaluate` once per update, then `classify` each hit to get its CellFlag bits.
+///
+/// A beam is described by its azimuth (relative to the leg) and a vertical angle. The vertical
+/// angle is either the geometric elevation of the beam (the `origin/end` overloads) or, for a
+/// vertically mounted scanner that reports its scan angle (core::LidarReturn::angle, positive
+/// up), that scan angle: the "top of the view" is then the top of the scan, whatever the
+/// vehicle's pitch, and misses need no end point. A NaN azimuth (a miss without an end point)
+/// counts for the vertical view only.
 class SaturationDetector {
  public:
   explicit SaturationDetector(const SaturationParams& params);
   const SaturationParams& params() const { return params_; }
 
   void clear();
-  /// Adds one beam: origin and end point (hit point, or beam end at max range) in W [m], time
-  /// [s], the leg angle [rad]. Non-finite beams are ignored.
+  /// Adds one beam with azimuth `az` [rad, relative to the leg; NaN if unknown] and vertical
+  /// angle `vert` [rad], at time t_s [s]; `obstacle`: the beam hit an obstacle (is_obstacle).
+  void add(double az, double vert, bool obstacle, double t_s);
+  /// Adds one beam from its origin and end point (hit point, or beam end at max range) in W [m],
+  /// with the leg angle [rad]; the vertical angle is the elevation. Non-finite beams are ignored.
   void add(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& end_W, bool hit, double t_s,
            double leg_angle);
   /// Drops beams older than t_s - window and computes the verdict.
   const SaturationReport& evaluate(double t_s);
   const SaturationReport& report() const { return report_; }
-  /// CellFlag bits for a hit from origin_W to point_W under the last verdict (0 if disabled).
+  /// CellFlag bits for a beam with vertical angle `vert` under the last verdict (0 if disabled
+  /// or not an obstacle hit).
+  std::uint8_t classify(double vert, bool obstacle) const;
+  /// The same for a hit from origin_W to point_W (vertical angle = elevation).
   std::uint8_t classify(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& point_W,
                         double leg_angle) const;
+  /// True if a return at p_W is an obstacle hit (hit and above ground + min_obstacle_height).
+  bool is_obstacle(const Eigen::Vector3d& p_W, bool hit) const;
 
  private:
   struct Beam {
     double t_s, az, el;
     bool obstacle;
   };
-  bool is_obstacle(const Eigen::Vector3d& p_W, bool hit) const;
   SaturationParams params_;
   std::vector<Beam> ring_;
   std::size_t head_ = 0, size_ = 0;
