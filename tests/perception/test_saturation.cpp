@@ -120,6 +120,33 @@ TEST(Saturation, NarrowSweepGivesNoLateralVerdict) {
   EXPECT_FALSE(run(beams).lateral);
 }
 
+TEST(Saturation, ScanAnglesAndMissesWithoutEndPoints) {
+  // A vertical scanner reporting scan angles (core::LidarReturn::angle): misses have no end
+  // point (NaN azimuth) but still define the top of the view. Three scans at azimuths -10, 0,
+  // +10 deg, scan angles -30..+30 deg; obstacle hits up to +20 deg, misses above.
+  SaturationParams p;
+  p.lateral_bins = 3;
+  SaturationDetector det(p);
+  for (int a : {-10, 0, 10}) {
+    for (int e = -30; e <= 30; ++e) {
+      const bool hit = e <= 20;
+      det.add(hit ? a * kDeg : std::nan(""), e * kDeg, hit && e > -5, 0.0);
+    }
+  }
+  const SaturationReport& r = det.evaluate(0.0);
+  EXPECT_NEAR(r.el_max, 30 * kDeg, 1e-12);  // from the misses
+  EXPECT_NEAR(r.az_min, -10 * kDeg, 1e-12);
+  EXPECT_NEAR(r.az_max, 10 * kDeg, 1e-12);
+  EXPECT_TRUE(r.lateral);
+  EXPECT_FALSE(r.top_unseen);  // the top band (28..30 deg) holds only misses
+  EXPECT_EQ(det.classify(20 * kDeg, true), kCellLateralEdge);
+  // Hits reaching the top of the scan: the top is not seen.
+  for (int a : {-10, 0, 10}) det.add(a * kDeg, 29.5 * kDeg, true, 0.1);
+  EXPECT_TRUE(det.evaluate(0.1).top_unseen);
+  EXPECT_EQ(det.classify(29.5 * kDeg, true), kCellTopUnseen | kCellLateralEdge);
+  EXPECT_EQ(det.classify(29.5 * kDeg, false), 0);
+}
+
 TEST(Saturation, FlagsReachTheGridAndTheCuboid) {
   SaturationDetector det(SaturationParams{});
   const auto beams = scan_wall(100.0, 40.0);
