@@ -13,6 +13,7 @@
 #include "guidance/intoptoa/perception/cuboid_json.h"
 #include "guidance/intoptoa/perception/perception.h"
 #include "ofnsim/guidance_plugin.h"
+#include "sim/core/config.h"
 
 namespace ofn::perception {
 namespace {
@@ -237,6 +238,23 @@ TEST(PerceptionPipeline, SameInputsGiveIdenticalResultsAndLogs) {
     }
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST(PerceptionPipeline, CuboidFileIsLoadedAtConstruction) {
+  const auto path = std::filesystem::temp_directory_path() / "ofn_perception_preload.json";
+  Cuboid c;
+  c.center_W = {60, 0};
+  c.half_size = {10, 10};
+  c.z_max = 20;
+  save_cuboids_file(path, {c});
+  PerceptionParams p;
+  p.cuboid_file = path;
+  Perception perc(p);
+  ASSERT_EQ(perc.cuboids().size(), 1u);
+  EXPECT_EQ(perc.cuboids().cuboids()[0].source, "grid");  // as written in the file
+  std::filesystem::remove(path);
+  p.cuboid_file = "/nonexistent/cuboids.json";
+  EXPECT_THROW(Perception bad(p), core::ConfigError);
 }
 
 TEST(PerceptionPipeline, PreloadedCuboidsPlanBeforeAnythingIsSeen) {

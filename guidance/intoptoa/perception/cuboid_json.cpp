@@ -65,10 +65,12 @@ std::string cuboids_to_json(const std::vector<Cuboid>& cuboids) {
   out << "{\"format\": \"ofnsim-cuboids\", \"version\": 1, \"cuboids\": [";
   for (std::size_t k = 0; k < cuboids.size(); ++k) {
     const Cuboid& c = cuboids[k];
-    out << (k ? ",\n  " : "\n  ") << "{\"id\": " << c.id << ", \"center_m\": [" << c.center_W.x()
-        << ", " << c.center_W.y() << "], \"half_size_m\": [" << c.half_size.x() << ", "
-        << c.half_size.y() << "], \"yaw_rad\": " << c.yaw << ", \"z_min_m\": " << c.z_min
-        << ", \"z_max_m\": " << c.z_max << ", \"extends_up\": " << (c.extends_up ? "true" : "false")
+    out << (k ? ",\n  " : "\n  ") << "{";
+    if (c.id >= 0) out << "\"id\": " << c.id << ", ";  // ids < 0: not from a database
+    out << "\"center_m\": [" << c.center_W.x() << ", " << c.center_W.y() << "], \"half_size_m\": ["
+        << c.half_size.x() << ", " << c.half_size.y() << "], \"yaw_rad\": " << c.yaw
+        << ", \"z_min_m\": " << c.z_min << ", \"z_max_m\": " << c.z_max
+        << ", \"extends_up\": " << (c.extends_up ? "true" : "false")
         << ", \"extends_lateral\": " << (c.extends_lateral ? "true" : "false")
         << ", \"observations\": " << c.observations << ", \"source\": " << json(c.source).dump()
         << "}";

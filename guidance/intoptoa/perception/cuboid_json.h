@@ -21,7 +21,8 @@
 
 namespace ofn::perception {
 
-/// The JSON text of a list of cuboids (numbers with 17 significant digits: round trip exact).
+/// The JSON text of a list of cuboids (numbers with 17 significant digits: round trip exact;
+/// a cuboid with id < 0, i.e. not from a database, is written without "id").
 std::string cuboids_to_json(const std::vector<Cuboid>& cuboids);
 
 /// Parses the JSON text. `origin` names the text in messages (a file name, "ground station");

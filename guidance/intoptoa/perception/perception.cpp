@@ -13,6 +13,7 @@ namespace ofn::perception {
 Perception::Perception(const PerceptionParams& params)
     : params_(params), grid_(params.grid), saturation_(params.saturation), db_(params.cuboids) {
   pending_.reserve(4096);
+  if (!params_.cuboid_file.empty()) db_.merge_external(load_cuboids_file(params_.cuboid_file));
 }
 
 void Perception::preload_cuboids(const std::vector<Cuboid>& cuboids) {

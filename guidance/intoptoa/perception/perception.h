@@ -39,6 +39,7 @@ struct PerceptionStepInfo {
 /// Grid, saturation detector, cuboid database and global path with their update schedule.
 class Perception {
  public:
+  /// Loads `params.cuboid_file` into the database if set (throws core::ConfigError, at load).
   explicit Perception(const PerceptionParams& params);
   const PerceptionParams& params() const { return params_; }
 
