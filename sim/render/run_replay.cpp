@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <future>
 #include <map>
 #include <sstream>
 
@@ -617,6 +618,15 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
   const auto t_start = std::chrono::steady_clock::now();
   Image img;
 
+  // Frames are encoded on a second thread while the next one renders (at 1280x720, PNG
+  // encoding takes about as long as rendering). The bytes written are the same either way.
+  Image encoding;
+  std::future<std::string> pending;
+  auto finish_pending = [&]() -> bool {
+    if (!pending.valid()) return true;
+    err = pending.get();
+    return err.empty();
+  };
   auto render_at = [&](double t, const fs::path& path) -> bool {
     Frame f = build_frame(run, draws, t, style);
     if (scene_only) {
@@ -627,8 +637,16 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
         run.track.t.empty() ? VehicleView{bounds.center(), {}, {}} : vehicle_at(run.track, t);
     const Camera cam = fit_camera(opt.view, bounds, aspect, veh);
     if (!renderer->render(f, cam, &img, &err)) return false;
-    // Frames are encoded fast (zlib level 1); stills compactly.
-    if (!write_png(path, img, &err, opt.frames ? 1 : 6)) return false;
+    if (!opt.frames) {
+      if (!write_png(path, img, &err, 6)) return false;
+    } else {
+      if (!finish_pending()) return false;
+      std::swap(img, encoding);
+      pending = std::async(std::launch::async, [&encoding, path] {
+        std::string e;
+        return write_png(path, encoding, &e, 1) ? std::string() : e;
+      });
+    }
     sum.images.push_back(path);
     return true;
   };
@@ -655,10 +673,15 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
       const double t = t0 + static_cast<double>(i) / opt.fps;
       char name[32];
       std::snprintf(name, sizeof(name), "frame_%05lld.png", i);
-      if (!render_at(t, frames_dir / name)) return failed(err);
+      if (!render_at(t, frames_dir / name)) {
+        const std::string first = err;
+        finish_pending();
+        return failed(first);
+      }
       if (opt.log && (i + 1) % 100 == 0)
         note(opt, std::to_string(i + 1) + "/" + std::to_string(n) + " frames");
     }
+    if (!finish_pending()) return failed(err);
     if (opt.video) {
       const fs::path ffmpeg = find_on_path("ffmpeg");
       if (ffmpeg.empty()) {
@@ -680,7 +703,7 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
                                     "-c:v",
                                     "libx264",
                                     "-preset",
-                                    "veryfast",
+                                    "ultrafast",
                                     "-crf",
                                     "20",
                                     "-pix_fmt",

@@ -91,10 +91,10 @@ BENCHMARK(BM_RenderFrame)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 
-// Render plus PNG encoding (zlib level 1, as for replay frames) to a file.
+// Render plus PNG encoding to a file: /<zlib level>/<msaa samples> (replay frames: 1, 0).
 void BM_RenderAndWritePng(benchmark::State& state) {
   Setup s;
-  if (!setup(&s, 4, state)) return;
+  if (!setup(&s, static_cast<int>(state.range(1)), state)) return;
   FrameStyle style;
   const Bounds b = run_bounds(s.run);
   const fs::path out = fs::temp_directory_path() / "ofn_bench_render_frame.png";
@@ -116,10 +116,29 @@ void BM_RenderAndWritePng(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderAndWritePng)
     ->UseRealTime()
-    ->Arg(1)
-    ->Arg(6)
+    ->Args({1, 0})
+    ->Args({6, 4})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
+
+// PNG encoding alone of a rendered 1280x720 frame: /<zlib level>.
+void BM_EncodePng(benchmark::State& state) {
+  Setup s;
+  if (!setup(&s, 0, state)) return;
+  Image img;
+  std::string err;
+  s.renderer->render(build_frame(s.run, s.draws, 25.0, FrameStyle{}),
+                     fit_camera(View::kIso, run_bounds(s.run), 1280.0 / 720.0), &img, &err);
+  const fs::path out = fs::temp_directory_path() / "ofn_bench_render_encode.png";
+  for (auto _ : state) {
+    if (!write_png(out, img, &err, static_cast<int>(state.range(0)))) {
+      state.SkipWithError(err.c_str());
+      return;
+    }
+  }
+  state.counters["png_bytes"] = static_cast<double>(fs::file_size(out));
+}
+BENCHMARK(BM_EncodePng)->UseRealTime()->Arg(1)->Arg(6)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 // The whole replay: 40 s at 10 fps, 401 frames, chase view, with the MP4 when ffmpeg exists.
 void BM_Replay40sAt10Fps(benchmark::State& state) {
