@@ -217,6 +217,34 @@ TEST(RunReplay, FramesAreNumberedAndCountMatchesFps) {
   EXPECT_TRUE(sum.video.empty());
 }
 
+TEST(RunReplay, VideoIsMadeWhenFfmpegIsOnPathAndSkippedWithANoteOtherwise) {
+  const fs::path d = temp_dir("video");
+  write(d / "timeseries.csv", straight_timeseries());
+  RenderOptions o;
+  o.run_dir = d;
+  o.view = View::kSide;
+  o.width = 64;
+  o.height = 48;
+  o.frames = true;
+  o.fps = 2.0;
+  RenderSummary sum;
+  std::string err;
+  const std::string saved_path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", (d / "empty_bin").c_str(), 1);
+  const int rc = render_run(o, &err, &sum);
+  ::setenv("PATH", saved_path.c_str(), 1);
+  ASSERT_EQ(rc, 0) << err;
+  EXPECT_TRUE(sum.video.empty());
+  ASSERT_FALSE(sum.notes.empty());
+  EXPECT_NE(sum.notes.back().find("ffmpeg not on PATH"), std::string::npos) << sum.notes.back();
+  if (find_on_path("ffmpeg").empty()) GTEST_SKIP() << "ffmpeg not installed";
+  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
+  ASSERT_FALSE(sum.video.empty());
+  EXPECT_EQ(sum.video, d / "render" / "replay_side.mp4");
+  EXPECT_GT(fs::file_size(sum.video), 100u);
+  EXPECT_FALSE(fs::exists(d / "render" / ".replay_side.tmp.mp4"));
+}
+
 TEST(RunReplay, BadOptionsAreRejected) {
   RenderOptions o;
   std::string err;
