@@ -35,6 +35,8 @@ void parse_rotor(core::Section s, RotorParams& r) {
                "kappa: induced power over ideal momentum-theory induced power");
   r.profile_k = s.number("profile_k", r.profile_k, Dim::kNone, Range::closed(0.0, 10.0),
                          "K in the profile power factor (1 + K mu^2)");
+  r.vortex_ring_model = s.boolean("vortex_ring_model", r.vortex_ring_model,
+                                  "empirical vortex-ring induced velocity in slow descent");
   s.finish();
 }
 

@@ -30,6 +30,7 @@ struct RotorParams {
   double twist = 0.0;                  ///< linear twist root to tip [rad] (negative = washout)
   double induced_power_factor = 1.15;  ///< kappa: induced power / ideal induced power [-]
   double profile_k = 4.65;             ///< K in P_0 ~ (1 + K mu^2) [-]
+  bool vortex_ring_model = true;       ///< empirical induced velocity in slow descent
   /// Solidity sigma = blades * chord / (pi R) [-].
   double solidity() const;
   /// Disk area pi R^2 [m^2].
@@ -73,7 +74,7 @@ struct RmaxParams {
   double flapback_factor = 1.0;             ///< scale on the blade-element flap-back [-]
 
   // Tail rotor.
-  RotorParams tail_rotor{0.2725, 0.055, 2, 5.0, 0.012, 0.0, 1.15, 4.65};
+  RotorParams tail_rotor{0.2725, 0.055, 2, 5.0, 0.012, 0.0, 1.15, 4.65, false};
   double tail_gear_ratio = 5.0;                ///< Omega_tr / Omega [-]
   Eigen::Vector3d r_tail_B{-1.80, 0.0, 0.20};  ///< tail-rotor hub position [m]
 

@@ -7,16 +7,28 @@
 //
 // Thrust (uniform inflow, linear twist, no tip loss):
 //   C_T = (a sigma / 2) [theta0 (1/3 + mu^2/2) + theta_tw (1/4 + mu^2/4) - lambda / 2]
-// Inflow (Glauert): lambda_i = C_T / (2 sqrt(mu^2 + lambda^2)), solved for lambda_i by a bracketed
-// Newton iteration. This gives one continuous answer in hover, climb, forward flight and descent
-// (in axial descent between hover and -2 v_h it is the extension of the normal working state and
-// underestimates the vortex-ring induced velocity; see docs/vehicle.md).
+// Inflow (Glauert): lambda_i = C_T / (2 sqrt(mu^2 + lambda^2)), solved for lambda_i by Newton
+// (bracketed fallback) in hover, climb and forward flight. In descent with an edgewise speed below
+// 1.5 lambda_h (and `vortex_ring_model` on) the induced inflow is instead
+// lambda_i = lambda_h F(lambda_c / lambda_h, mu / lambda_h), lambda_h = sqrt(C_T / 2), with F the
+// axial_descent_ratio() scaled by the hover edgewise ratio, blended into Glauert's solution
+// between mu / lambda_h = 0.5 and 1.5; the thrust equation is then solved for lambda_h (unique
+// root, Illinois method). This is continuous everywhere and follows the empirical vortex-ring data
+// in slow axial descent (docs/vehicle.md).
 // Torque: C_Q = kappa C_T lambda_i + C_T lambda_c + (sigma C_d0 / 8) (1 + K mu^2).
 #pragma once
 
 #include "vehicle/rmax_params.h"
 
 namespace ofn::vehicle {
+
+/// Empirical axial induced-velocity ratio v_i / v_h for x = V_c / v_h <= 0 (descent): the momentum
+/// normal working state near hover (same value and slope at x = 0 as the climb solution), blended
+/// by x = -0.6 into the vortex-ring polynomial 1 - 1.112 x - 1.372 x^2 - 1.718 x^3 - 0.655 x^4
+/// (the fit quoted by Johnson and Leishman with constant term 1 and the linear term changed from
+/// -1.125 so that it meets the windmill-brake momentum solution at x = -2), and the windmill-brake
+/// solution -x/2 - sqrt(x^2/4 - 1) below x = -2.
+double axial_descent_ratio(double x);
 
 /// Result of one rotor evaluation. Forces along the rotor axis, SI units.
 struct RotorSolution {

@@ -48,6 +48,28 @@ void BM_RmaxStep(benchmark::State& state) {
 }
 BENCHMARK(BM_RmaxStep);
 
+// One step in a slow descent (5 m/s forward, 1.5 m/s down): the main rotor is in the blended
+// vortex-ring inflow region, the most expensive inflow path.
+void BM_RmaxStepSlowDescent(benchmark::State& state) {
+  const RmaxParams p;
+  TrimRequest req;
+  req.speed = 5.0;
+  req.climb = -1.5;
+  const TrimResult t = trim_rmax(p, req);
+  RmaxModel m(p);
+  m.set_state_vector(t.state);
+  int k = 0;
+  for (auto _ : state) {
+    RmaxControls c = t.controls;
+    c.collective += 1e-4 * ((k++ & 1) ? 1 : -1);
+    m.set_controls(c);
+    benchmark::DoNotOptimize(m.integrate(0.01).ok);
+    if ((k & 4095) == 0) m.set_state_vector(t.state);
+  }
+  state.SetLabel(t.converged ? "trimmed" : "trim failed");
+}
+BENCHMARK(BM_RmaxStepSlowDescent);
+
 // One step plus reading the full truth state (one more derivative evaluation).
 void BM_RmaxStepAndState(benchmark::State& state) {
   const RmaxParams p;
@@ -118,6 +140,17 @@ void BM_RmaxRotorSolve(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RmaxRotorSolve);
+
+// Slow descent: the vortex-ring inflow path (root-find on lambda_h), pure axial and blended.
+void BM_RmaxRotorSolveDescent(benchmark::State& state) {
+  const RotorParams r;
+  double mu = state.range(0) * 1e-3;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(mu);
+    benchmark::DoNotOptimize(solve_rotor(r, 1.225, 89.0, 0.17, mu, -0.03).thrust);
+  }
+}
+BENCHMARK(BM_RmaxRotorSolveDescent)->Arg(0)->Arg(50);
 
 }  // namespace
 }  // namespace ofn::vehicle

@@ -92,7 +92,8 @@ TEST(RmaxRotor, AxialInflowMatchesMomentumTheory) {
 }
 
 TEST(RmaxRotor, ForwardFlightSatisfiesGlauertAndPowerSplits) {
-  const RotorParams r;
+  RotorParams r;
+  r.vortex_ring_model = false;  // Glauert everywhere (descent is tested below)
   const double rho = 1.225, omega = 89.0, tip = omega * r.radius;
   for (double mu : {0.02, 0.1, 0.2}) {
     for (double lc : {-0.03, 0.0, 0.03}) {
@@ -107,11 +108,6 @@ TEST(RmaxRotor, ForwardFlightSatisfiesGlauertAndPowerSplits) {
       EXPECT_NEAR(s.torque * omega, s.power, 1e-9);
     }
   }
-  // Vortex-ring region (axial descent at -1 v_h): still a unique, finite answer.
-  const RotorSolution h = solve_rotor(r, rho, omega, 0.17, 0.0, 0.0);
-  const RotorSolution d = solve_rotor(r, rho, omega, 0.17, 0.0, -h.lambda_i);
-  EXPECT_TRUE(d.ok);
-  EXPECT_GT(d.lambda_i, h.lambda_i);
   // Negative collective gives negative thrust with the matching inflow sign.
   const RotorSolution n = solve_rotor(r, rho, omega, -0.05, 0.05, 0.0);
   EXPECT_TRUE(n.ok);
@@ -153,6 +149,67 @@ TEST(RmaxWind, HeadwindHoverEqualsForwardFlightTrim) {
   EXPECT_LT(xd.segment<3>(st::kV).norm(), 1e-9);
   EXPECT_LT(xd.segment<3>(st::kW).norm(), 1e-9);
   EXPECT_NEAR(out.shaft_power_W, t.power.total, 1e-6);
+}
+
+TEST(RmaxRotor, AxialDescentRatioShape) {
+  EXPECT_DOUBLE_EQ(axial_descent_ratio(0.0), 1.0);
+  // Same slope as the momentum climb solution -x/2 + sqrt(x^2/4 + 1) at hover (-1/2).
+  EXPECT_NEAR((axial_descent_ratio(-1e-6) - 1.0) / -1e-6, -0.5, 1e-5);
+  // Empirical vortex-ring values, windmill-brake momentum values below -2.
+  EXPECT_NEAR(axial_descent_ratio(-1.0), 1.0 + 1.112 - 1.372 + 1.718 - 0.655, 1e-12);
+  EXPECT_NEAR(axial_descent_ratio(-2.0), 1.0, 1e-12);
+  EXPECT_NEAR(axial_descent_ratio(-3.0), 1.5 - std::sqrt(1.25), 1e-12);
+  // Continuous: no step above 0.01 over 1e-5 (the windmill-brake branch has a square-root
+  // slope just below x = -2).
+  for (double x = 0.0; x > -4.0; x -= 1e-5)
+    EXPECT_LT(std::abs(axial_descent_ratio(x - 1e-5) - axial_descent_ratio(x)), 0.01) << x;
+}
+
+// In slow axial descent the solver's inflow satisfies lambda_i = lambda_h F(lambda_c / lambda_h)
+// with lambda_h = sqrt(C_T / 2) of its own thrust, and the blade-element thrust.
+TEST(RmaxRotor, AxialDescentFollowsVortexRingCurve) {
+  const RotorParams r;
+  const double as = r.lift_slope * r.solidity();
+  for (double lc : {-0.005, -0.02, -0.05, -0.08, -0.12, -0.2}) {
+    const RotorSolution s = solve_rotor(r, 1.225, 89.0, 0.17, 0.0, lc);
+    ASSERT_TRUE(s.ok) << lc;
+    const double lh = std::sqrt(0.5 * s.ct);
+    EXPECT_NEAR(s.lambda_i / lh, axial_descent_ratio(lc / lh), 1e-9) << lc;
+    EXPECT_NEAR(s.ct, 0.5 * as * (0.17 / 3.0 - 0.5 * s.lambda), 1e-14) << lc;
+  }
+  // Switched off (tail rotor): plain momentum theory, lower induced velocity in the ring state.
+  RotorParams plain = r;
+  plain.vortex_ring_model = false;
+  const RotorSolution h = solve_rotor(r, 1.225, 89.0, 0.17, 0.0, 0.0);
+  const RotorSolution v = solve_rotor(r, 1.225, 89.0, 0.17, 0.0, -h.lambda_i);
+  const RotorSolution g = solve_rotor(plain, 1.225, 89.0, 0.17, 0.0, -h.lambda_i);
+  EXPECT_GT(v.lambda_i, g.lambda_i);
+  EXPECT_NEAR(g.lambda_i * 2.0 * std::abs(g.lambda), g.ct, 1e-13);
+}
+
+// Thrust is continuous over descent rates and edgewise speeds, including the blend boundaries
+// and the windmill-brake region (plain Glauert jumps between branches there at mu = 0).
+TEST(RmaxRotor, DescentThrustIsContinuous) {
+  const RotorParams r;
+  const double c1 = 0.25 * r.lift_slope * r.solidity();
+  for (double mu : {0.0, 0.004, 0.015, 0.03, 0.06, 0.12}) {
+    double prev = solve_rotor(r, 1.225, 89.0, 0.17, mu, 0.01).ct;
+    for (double lc = 0.01 - 1e-4; lc > -0.35; lc -= 1e-4) {
+      const RotorSolution s = solve_rotor(r, 1.225, 89.0, 0.17, mu, lc);
+      ASSERT_TRUE(s.ok) << mu << " " << lc;
+      EXPECT_LT(std::abs(s.ct - prev), 10.0 * c1 * 1e-4) << mu << " " << lc;
+      prev = s.ct;
+    }
+  }
+  for (double lc : {-0.02, -0.05, -0.1}) {
+    double prev = solve_rotor(r, 1.225, 89.0, 0.17, 0.0, lc).ct;
+    for (double mu = 1e-4; mu < 0.2; mu += 1e-4) {
+      const RotorSolution s = solve_rotor(r, 1.225, 89.0, 0.17, mu, lc);
+      ASSERT_TRUE(s.ok);
+      EXPECT_LT(std::abs(s.ct - prev), 10.0 * c1 * 1e-4) << mu << " " << lc;
+      prev = s.ct;
+    }
+  }
 }
 
 TEST(RmaxWind, DrydenVariancesAndCorrelation) {

@@ -50,6 +50,9 @@ main_rotor:
     # losses. Together with cd0 and the drag areas it sets the 30 ft/s climb at 200 lb.
     induced_power_factor: 1.15
     profile_k: 4.65       # thesis Appendix A (Kong et al.)
+    # Descent below ~0.6 v_h at low edgewise speed follows the empirical vortex-ring curve
+    # instead of momentum theory (docs/vehicle.md).
+    vortex_ring_model: true
 
 tail_rotor:
   # Tail rotor speed ~5x main: tip speed ~121 m/s, a little below the main rotor's (typical).
@@ -66,6 +69,7 @@ tail_rotor:
     twist: 0.0
     induced_power_factor: 1.15
     profile_k: 4.65
+    vortex_ring_model: false  # tail rotor: momentum theory only (cheaper; VRS of the tail not modelled)
 
 fuselage:
   # Drag areas (C_D times area). Gavrilets' X-Cell 0.10, 0.22, 0.15 m^2 times (length ratio 2)^2
