@@ -55,6 +55,30 @@ TEST(RmaxTrim, HoverAndLevelFlightTo60FtpsTrimBelowMicroG) {
   }
 }
 
+TEST(RmaxTrim, DescentsTrimThroughTheVortexRingRegion) {
+  const RmaxParams p;
+  TrimResult prev;
+  for (const auto& [v, vc] : std::vector<std::pair<double, double>>{{0.0, -1.0},
+                                                                    {0.0, -3.0},
+                                                                    {0.0, -6.0},
+                                                                    {0.0, -10.0},
+                                                                    {3.0, -3.0},
+                                                                    {8.0, -4.0},
+                                                                    {15.0, -5.0}}) {
+    TrimRequest req;
+    req.speed = v;
+    req.climb = vc;
+    const TrimResult t = trim_rmax(p, req, prev.converged ? &prev : nullptr);
+    ASSERT_TRUE(t.converged) << v << " " << vc;
+    EXPECT_LT(t.residual_accel, 1e-6 * kG) << v << " " << vc;
+    std::printf(
+        "descent trim V=%4.1f vc=%5.1f m/s: collective %.4f rad, power %.0f W (induced "
+        "%.0f W, v_i %.2f m/s)\n",
+        v, vc, t.controls.collective, t.power.total, t.power.induced, t.outputs.main.v_induced);
+    prev = t;
+  }
+}
+
 TEST(RmaxTrim, PowerComponentsSumAndMatchComponentPhysics) {
   const RmaxParams p;
   TrimRequest req;
