@@ -120,8 +120,9 @@ double governor_state_for_power(const RmaxParams& p, double power_W);
 /// `set_available_power_W()` / `set_available_power_fraction()`.
 class RmaxModel {
  public:
-  /// `seed` seeds the turbulence (stream "vehicle.turbulence"). Starts hovering-at-rest
-  /// conditions are not implied: call a reset or `set_state_vector()` before flying.
+  /// `seed` seeds the turbulence (stream "vehicle.turbulence"). The initial state is at the
+  /// origin, level, at rest, rotor at the governed speed, controls zero, no ground: call
+  /// `set_state_vector()` (e.g. with `place_trim()`) or `reset_on_ground()` before flying.
   explicit RmaxModel(const RmaxParams& params, std::uint64_t seed = 0);
   ~RmaxModel();
   RmaxModel(const RmaxModel&) = delete;
