@@ -589,12 +589,18 @@ bool Renderer::render(const Frame& frame, const Camera& camera, Image* out, std:
         glUniform1f(I.l_dash, l.dash_m);
         glUniform4fv(I.l_color, 1, to_vec4(l.color).data());
         const bool blend = l.color.a < 255;
+        // Translucent lines write no depth, so an opaque line drawn along them later (the
+        // flown part over the faint whole track) is not broken by depth ties.
         if (blend) {
           glEnable(GL_BLEND);
           glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+          glDepthMask(GL_FALSE);
         }
         glDrawArrays(l.segments ? GL_LINES : GL_LINE_STRIP, first, n);
-        if (blend) glDisable(GL_BLEND);
+        if (blend) {
+          glDisable(GL_BLEND);
+          glDepthMask(GL_TRUE);
+        }
       }
       first += n;
       stats_.line_vertices += static_cast<std::size_t>(n);
