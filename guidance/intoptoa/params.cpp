@@ -188,6 +188,9 @@ PlannerParams parse_planner_params(core::Section& s) {
             : g == "path"  ? GuessKind::kPath
                            : GuessKind::kStraight;
   p.retry_cold = s.boolean("retry_cold", p.retry_cold, "retry a failed warm solve once cold");
+  p.accept_feasible_violation =
+      s.number("accept_feasible_violation", p.accept_feasible_violation, Dim::kNone, Range::any(),
+               "use an unconverged (max_iter) iterate violating bounds by at most this; < 0 never");
   p.path_speed = s.number("path_speed", p.path_speed, Dim::kSpeed, Range::positive(),
                           "speed along the global path guess");
   p.fallback_decel = s.number("fallback_decel", p.fallback_decel, Dim::kAccel, Range::positive(),

@@ -147,7 +147,14 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
     }
     solve_ms_.push_back(1e3 * cpu);
     solve_iterations_.push_back(iters);
-    if (res.usable()) {
+    const bool stopped_early =
+        res.status == SolveStatus::kMaxIterations || res.status == SolveStatus::kMaxCpuTime;
+    const bool feasible_iterate =
+        stopped_early && params_.accept_feasible_violation >= 0.0 &&
+        res.x.size() == static_cast<std::size_t>(problem_.num_variables()) &&
+        res.constraint_violation <= params_.accept_feasible_violation;
+    if (feasible_iterate) ++accepted_unconverged_;
+    if (res.usable() || feasible_iterate) {
       pending_ = make_trajectory(problem_, res.x, t_s, YawPolicy{});
       pending_tick_ = tick;
       has_pending_ = true;
@@ -199,6 +206,7 @@ SolverStats Planner::stats() const {
   SolverStats s;
   s.solves = static_cast<int>(solve_ms_.size());
   s.failures = failures_;
+  s.accepted_unconverged = accepted_unconverged_;
   s.median_ms = percentile(solve_ms_, 0.5);
   s.p95_ms = percentile(solve_ms_, 0.95);
   s.max_ms = solve_ms_.empty() ? 0.0 : *std::max_element(solve_ms_.begin(), solve_ms_.end());

@@ -44,7 +44,10 @@ struct PlannerParams {
   ClimbLimitParams climb;
   int latency_steps = 1;  ///< a solve started at step k is active from step k + latency
   GuessKind guess = GuessKind::kStraight;  // measured most robust (docs/intoptoa.md)
-  bool retry_cold = true;            ///< after a failed warm solve, retry once from path/straight
+  bool retry_cold = true;  ///< after a failed warm solve, retry once from path/straight
+  /// Use the final iterate of a solve stopped by max_iter / max_cpu_time if its worst bound
+  /// violation is at most this (units of the rows: m, m/s, (m/s)^2, -); < 0: never.
+  double accept_feasible_violation = 1e-3;
   double path_speed = 5.0;           ///< speed along the global path for its guess [m/s]
   double fallback_decel = 1.0;       ///< horizontal deceleration of the fallback [m/s^2]
   double fallback_climb_rate = 1.0;  ///< climb rate of the fallback when too low [m/s]
@@ -68,6 +71,7 @@ struct PlannerEvent {
 struct SolverStats {
   int solves = 0;
   int failures = 0;
+  int accepted_unconverged = 0;  ///< solves stopped early whose feasible iterate was used
   double median_ms = 0.0, p95_ms = 0.0, max_ms = 0.0;
   double mean_iterations = 0.0;
   double ms_per_iteration = 0.0;
@@ -135,6 +139,7 @@ class Planner {
   std::vector<double> solve_ms_;
   std::vector<int> solve_iterations_;
   int failures_ = 0;
+  int accepted_unconverged_ = 0;
   std::vector<PlannerEvent> events_;
   bool climb_lowered_logged_ = false;
 };

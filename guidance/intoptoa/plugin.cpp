@@ -213,6 +213,7 @@ const char* summary_json(void* self) {
   const nlohmann::json j = {{"solver",
                              {{"solves", s.solves},
                               {"failures", s.failures},
+                              {"accepted_unconverged", s.accepted_unconverged},
                               {"median_ms", s.median_ms},
                               {"p95_ms", s.p95_ms},
                               {"max_ms", s.max_ms},

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -94,6 +97,88 @@ TEST(IntoptoaPlugin, BuiltinParserValidatesWithLocations) {
   const core::ConfigNode bad = core::parse_yaml("intoptoa:\n  latency_steps: -1\n", "g.yaml");
   core::Section sb(&bad, "guidance");
   EXPECT_THROW(b.parse(sb), core::ConfigError);
+}
+
+}  // namespace
+}  // namespace ofn::intoptoa
+
+namespace ofn::intoptoa {
+namespace {
+
+TEST(IntoptoaPlugin, ClimbsOverAWallSeenByLidar) {
+  // End to end through the plug-in: synthetic LIDAR hits on a 15 m high, thin wall across the
+  // leg at x = 40 m feed the perception grid; the planner (perfect tracking) must pass above it
+  // with the 3 m clearance, less 1 m for the grid's smoothing. The grid's 7 x 7 cell average
+  // (Eq. 88, 5.3 m) lowers a thin wall; with the default 1.5 m safety margin the command passed
+  // at 14.1 m, below the wall's top: the margin (4 m here) must exceed the averaging half-width.
+  const ofn_guidance_api* api = intoptoa_guidance_api();
+  const std::string cfg =
+      context(
+          {{"intoptoa", {{"latency_steps", 1}, {"horizon", {{"clearance", 3.0}, {"w_max", 3.0}}}}},
+           {"perception", {{"grid", {{"safety_margin", 4.0}}}}}})
+          .dump();
+  char err[512] = {0};
+  void* self = api->create(cfg.c_str(), nullptr, err, sizeof err);
+  ASSERT_NE(self, nullptr) << err;
+  ofn_guidance_inputs in{};
+  in.nav.q_WB[0] = 1.0;
+  in.nav.p_W[2] = 10.0;
+  in.nav.v_W[0] = 3.0;
+  std::vector<ofn_lidar_point> pts;
+  double z_over_wall = 1e9;
+  int fallbacks = 0;
+  for (int k = 0; k < 40; ++k) {
+    const double t = 0.5 * k;
+    in.t_s = in.nav.t_s = t;
+    pts.clear();
+    for (int iy = -40; iy <= 40; ++iy) {
+      for (int iz = 0; iz <= 30; ++iz) {
+        ofn_lidar_point p{};
+        p.t_s = t;
+        for (int i = 0; i < 3; ++i) p.origin_W[i] = in.nav.p_W[i];
+        p.point_W[0] = 40.0;
+        p.point_W[1] = 0.5 * iy;
+        p.point_W[2] = 0.5 * iz;
+        p.range = std::sqrt(std::pow(p.point_W[0] - p.origin_W[0], 2) +
+                            std::pow(p.point_W[1] - p.origin_W[1], 2) +
+                            std::pow(p.point_W[2] - p.origin_W[2], 2));
+        p.hit = p.point_W[0] > in.nav.p_W[0] ? 1 : 0;
+        p.object_class = -1;
+        if (p.hit) pts.push_back(p);
+      }
+    }
+    in.points = pts.data();
+    in.n_points = pts.size();
+    ASSERT_NE(api->step(self, &in), OFN_GUIDANCE_ERROR) << api->last_error(self);
+    ofn_command_sample c{};
+    api->sample(self, t + 0.5, &c);
+    if (!c.valid) continue;
+    for (int i = 0; i < 3; ++i) {
+      in.nav.p_W[i] = c.p_W[i];
+      in.nav.v_W[i] = c.v_W[i];
+      in.nav.a_W[i] = c.a_W[i];
+    }
+    // The command over this step, finely: where it is within 2 m of the wall face.
+    for (int i = 0; i <= 20; ++i) {
+      ofn_command_sample f{};
+      api->sample(self, t + 0.025 * i, &f);
+      if (f.valid && std::abs(f.p_W[0] - 40.0) < 2.0) z_over_wall = std::min(z_over_wall, f.p_W[2]);
+    }
+    std::vector<double> vals(api->log_column_count(self));
+    api->log_values(self, vals.data());
+    fallbacks += vals[3] > 0.5;
+    if (getenv("OFN_DEBUG"))
+      std::printf("k %d x %.1f z %.1f it %g ok %g tf %g\n", k, in.nav.p_W[0], in.nav.p_W[2],
+                  vals[1], vals[2], vals[4]);
+  }
+  EXPECT_GT(in.nav.p_W[0], 45.0) << "did not pass the wall";
+  ASSERT_LT(z_over_wall, 1e9) << "never sampled over the wall";
+  EXPECT_GT(z_over_wall, 15.0 + 3.0 - 1.0);
+  std::printf("lowest command height within 2 m of the wall: %.2f m\n", z_over_wall);
+  EXPECT_EQ(fallbacks, 0);
+  const auto summary = nlohmann::json::parse(api->summary_json(self));
+  std::printf("%s\n", summary.dump().c_str());
+  api->destroy(self);
 }
 
 }  // namespace
