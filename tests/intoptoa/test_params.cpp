@@ -66,3 +66,24 @@ TEST(IntoptoaParams, RejectsBadInput) {
 
 }  // namespace
 }  // namespace ofn::intoptoa
+
+namespace ofn::intoptoa {
+namespace {
+
+TEST(IntoptoaParams, SchemaModeDocumentsEveryKey) {
+  core::SchemaRecorder rec;
+  core::Section s = core::Section::schema(&rec, "guidance.intoptoa");
+  const PlannerParams p = parse_planner_params(s);
+  EXPECT_EQ(p.horizon.collocation_points, 30);  // defaults in schema mode
+  bool has_clearance = false, has_threshold = false, has_latency = false;
+  for (const core::SchemaEntry& e : rec.entries()) {
+    has_clearance |= e.key.find("horizon.clearance") != std::string::npos;
+    has_threshold |= e.key.find("climb_limit.threshold") != std::string::npos;
+    has_latency |= e.key.find("latency_steps") != std::string::npos;
+    EXPECT_FALSE(e.doc.empty()) << e.key;
+  }
+  EXPECT_TRUE(has_clearance && has_threshold && has_latency);
+}
+
+}  // namespace
+}  // namespace ofn::intoptoa
