@@ -14,8 +14,9 @@ DIR (default RUN_DIR/plots):
                column when present) and clearance
 
 Optional columns used when present: vx_mps, vy_mps, vz_mps (else differences of position),
-ax_mps2, ay_mps2, az_mps2 (else differences of velocity), speed_mps, climb_limit_mps (the
-climb-limit detector's current limit), clearance_m (distance to the nearest obstacle).
+ax_mps2, ay_mps2, az_mps2 (else differences of velocity), speed_mps, climb_limit_mps or any
+column ending in it such as guidance_climb_limit_mps (the climb-limit detector's current limit),
+clearance_m (distance to the nearest obstacle).
 Exit code 0 on success, 2 on bad input (the message names the file and column).
 Needs Debian's python3-matplotlib and python3-numpy; runs headless (Agg backend).
 """
@@ -185,7 +186,11 @@ def main(argv):
     speed = numeric(cols, "speed_mps", ts_path, False)
     if speed is None:
         speed = np.sqrt(vx ** 2 + vy ** 2 + vz ** 2)
-    climb_limit = numeric(cols, "climb_limit_mps", ts_path, False)
+    # The climb-limit detector's current limit: `climb_limit_mps`, or a guidance column ending
+    # in it (the kernel prefixes guidance columns with "guidance_").
+    limit_col = next((n for n in cols if n == "climb_limit_mps"), None) or next(
+        (n for n in cols if n.endswith("climb_limit_mps")), None)
+    climb_limit = numeric(cols, limit_col, ts_path) if limit_col else None
     clearance = numeric(cols, "clearance_m", ts_path, False)
 
     outline_path = find_outline(run, a.outline)
