@@ -402,6 +402,30 @@ void hold_attitude(RmaxModel& m, const RmaxControls& trim, const Vector3d& rpy0)
   m.set_controls(c);
 }
 
+// Control signs as documented in RmaxControls: +lon nose down, +lat roll right, +pedal nose
+// left, +collective up (responses 0.3 s after a 0.02 rad step from the hover trim).
+TEST(RmaxModel, ControlSignsFromHover) {
+  RmaxParams p;
+  const TrimResult tr = trim_rmax(p, TrimRequest{});
+  auto respond = [&](int channel) {
+    RmaxModel m(p);
+    m.set_state_vector(tr.state);
+    auto c = tr.controls.as_array();
+    c[static_cast<std::size_t>(channel)] += 0.02;
+    m.set_controls(RmaxControls::from_array(c));
+    for (int k = 0; k < 30; ++k) EXPECT_TRUE(m.integrate(0.01).ok);
+    return std::make_pair(m.state().w_B, m.state().v_W);
+  };
+  const auto [wc, vc] = respond(0);
+  EXPECT_GT(vc.z(), 0.1);
+  const auto [wl, vl] = respond(1);
+  EXPECT_GT(wl.y(), 0.05);  // +y rate in FLU: nose down
+  const auto [wa, va] = respond(2);
+  EXPECT_GT(wa.x(), 0.05);  // +x rate: right wing down
+  const auto [wp, vp] = respond(3);
+  EXPECT_GT(wp.z(), 0.05);  // +z rate: nose left
+}
+
 TEST(RmaxModel, TrimmedHoverStaysPut) {
   RmaxParams p;
   const TrimResult tr = trim_rmax(p, TrimRequest{});
