@@ -5,6 +5,7 @@
 //
 // OFN_RENDER_DUMP=DIR writes one image per view into DIR for looking at.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -26,6 +27,16 @@ const fs::path& run_dir() {
     return p;
   }();
   return d;
+}
+
+// CPU time of the whole process (all threads, llvmpipe's included) [s]. Per frame it bounds the
+// wall time a frame needs on an otherwise idle machine with at least one free core, which the
+// real-time figures on a shared machine do not show.
+double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 struct Setup {
@@ -60,6 +71,7 @@ void BM_RenderFrame(benchmark::State& state) {
   Image img;
   std::string err;
   double t = 0.0;
+  const double cpu0 = process_cpu_s();
   for (auto _ : state) {
     const Frame f = build_frame(s.run, s.draws, t, style);
     const Camera cam = fit_camera(view, b, 1280.0 / 720.0, vehicle_at(s.run.track, t));
@@ -72,6 +84,9 @@ void BM_RenderFrame(benchmark::State& state) {
   }
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["cpu_ms_per_frame"] =
+      1e3 * (process_cpu_s() - cpu0) /
+      static_cast<double>(std::max<std::int64_t>(state.iterations(), 1));
   state.counters["triangles"] = static_cast<double>(s.renderer->last_stats().triangles);
   state.counters["points"] = static_cast<double>(s.renderer->last_stats().points);
   state.SetLabel(std::string(view_name(view)) + (msaa ? " msaa4" : " no-msaa"));
@@ -151,12 +166,21 @@ void BM_Replay40sAt10Fps(benchmark::State& state) {
   o.out_dir = fs::temp_directory_path() / "ofn_bench_render_replay";
   RenderSummary sum;
   std::string err;
+  rusage c0{};
+  getrusage(RUSAGE_CHILDREN, &c0);
+  const double cpu0 = process_cpu_s();
   for (auto _ : state) {
     if (render_run(o, &err, &sum) != 0) {
       state.SkipWithError(err.c_str());
       return;
     }
   }
+  rusage c1{};
+  getrusage(RUSAGE_CHILDREN, &c1);
+  const double child_s = double(c1.ru_utime.tv_sec - c0.ru_utime.tv_sec) +
+                         1e-6 * double(c1.ru_utime.tv_usec - c0.ru_utime.tv_usec);
+  state.counters["cpu_s"] = process_cpu_s() - cpu0;
+  state.counters["ffmpeg_cpu_s"] = child_s;
   state.counters["frames"] = static_cast<double>(sum.images.size());
   state.SetLabel(sum.video.empty() ? "no mp4" : "with mp4");
 }
