@@ -117,7 +117,7 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
     in.target_G = F.to_guidance(waypoints_.target_W());
     in.target_velocity_G = F.vec_to_guidance(waypoints_.target_velocity_W());
     in.x_final_G = waypoints_.terminal_x(nav.p_W, detected_obstacle_range);
-    in.w_max = climb_.limit();
+    in.w_max = climb_cap_ > 0.0 ? std::min(climb_.limit(), climb_cap_) : climb_.limit();
     in.map = map;
     problem_.set_input(in);
     auto cold_guess = [&]() {

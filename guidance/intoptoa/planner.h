@@ -114,6 +114,8 @@ class Planner {
   const Trajectory& active() const { return active_; }
   const WaypointManager& waypoints() const { return waypoints_; }
   double climb_limit() const { return climb_.limit(); }
+  /// An external cap on the climb-rate limit (e.g. the host's estimate) [m/s]; <= 0: none.
+  void set_climb_limit_cap(double cap) { climb_cap_ = cap; }
   const std::vector<PlannerEvent>& events() const { return events_; }
   SolverStats stats() const;
   /// The last solve's result (status, iterations, ...).
@@ -140,6 +142,7 @@ class Planner {
   std::vector<int> solve_iterations_;
   int failures_ = 0;
   int accepted_unconverged_ = 0;
+  double climb_cap_ = 0.0;
   std::vector<PlannerEvent> events_;
   bool climb_lowered_logged_ = false;
 };

@@ -1,5 +1,6 @@
 #include "guidance/intoptoa/plugin.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -79,6 +80,8 @@ struct Instance {
   double period_s;
   const ofn_guidance_host* host;
   std::size_t events_sent = 0;
+  int leg = 0;
+  double obstacle_range = -1.0;  ///< Eq. 87 obstacle horizon ahead of the vehicle [m], < 0 none
   std::string summary, error;
   std::vector<std::string> columns;
   std::vector<double> perception_values;
@@ -151,8 +154,28 @@ int step(void* self, const ofn_guidance_inputs* in) {
                                               gp.status == perception::PathStatus::kAccelLimited)
                                                  ? gp.waypoints_W
                                                  : kNone;
+  // Obstacle horizon (Eq. 87): the farthest hit ahead along the leg, above the ground by more
+  // than 1 m, in the latest points (kept while no new points arrive; reset on a leg change).
+  if (wm.leg() != I->leg) {
+    I->leg = wm.leg();
+    I->obstacle_range = -1.0;
+  }
+  if (in->points && in->n_points) {
+    const double x0 = wm.frame().to_guidance(nav.p_W).x();
+    const double ground = I->perception.params().grid.ground_height;
+    double far = -1.0;
+    for (std::size_t i = 0; i < in->n_points; ++i) {
+      const ofn_lidar_point& pt = in->points[i];
+      if (!pt.hit || pt.point_W[2] < ground + 1.0) continue;
+      const double d =
+          wm.frame().to_guidance({pt.point_W[0], pt.point_W[1], pt.point_W[2]}).x() - x0;
+      if (d > 0.0) far = std::max(far, d);
+    }
+    I->obstacle_range = far;
+  }
+  I->planner.set_climb_limit_cap(in->climb_limit_hint_mps);
   I->planner.update_climb_limit(I->period_s, I->planner.command(in->t_s), nav);
-  I->planner.step(tick, in->t_s, nav, &I->perception.height_map(), path, -1.0);
+  I->planner.step(tick, in->t_s, nav, &I->perception.height_map(), path, I->obstacle_range);
   // Forward new planner events to the run's event log.
   const auto& ev = I->planner.events();
   for (; I->events_sent < ev.size(); ++I->events_sent) {
