@@ -8,8 +8,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <future>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "sim/core/config.h"
@@ -239,6 +241,19 @@ bool load_run(const fs::path& dir, RunData* run, std::string* error) {
     for (std::size_t i = 0; i < n; ++i) tr.speed[i] = tr.v[i].norm();
   }
   if (auto st = ts.strings("status")) tr.status = std::move(*st);
+  if (auto box = ts.numbers_opt("in_clearance_box", &err, &bad)) {
+    tr.in_clearance_box.resize(n);
+    for (std::size_t i = 0; i < n; ++i) tr.in_clearance_box[i] = (*box)[i] != 0.0;
+  }
+  // The run's final status from summary.json (the kernel writes it there, not per row).
+  {
+    std::ifstream in(dir / "summary.json");
+    if (in) {
+      const auto j = nlohmann::json::parse(in, nullptr, false);
+      if (!j.is_discarded() && j.is_object() && j.contains("status") && j["status"].is_string())
+        tr.final_status = j["status"].get<std::string>();
+    }
+  }
 
   // Scenario: scene and waypoints.
   const fs::path scen = dir / "scenario.resolved.yaml";
@@ -503,7 +518,14 @@ Frame build_frame(const RunData& run, const std::vector<MeshDraw>& scene_draws, 
     f.text.push_back("alt    " + fmt("%8.2f m", veh.p_W.z()));
     f.text.push_back("climb  " + fmt("%8.2f m/s", veh.v_W.z()));
     f.text.push_back("hdg    " + fmt("%8.1f deg", yaw_from(veh.q_WB) * 180.0 / 3.14159265358979));
-    if (!tr.status.empty()) f.text.push_back("status " + tr.status[k]);
+    std::string status;
+    if (!tr.status.empty())
+      status = tr.status[k];
+    else if (!tr.final_status.empty())
+      status = t >= tr.t.back() ? tr.final_status : "flying";
+    if (!tr.in_clearance_box.empty() && tr.in_clearance_box[k])
+      status += status.empty() ? "IN CLEARANCE BOX" : ", IN CLEARANCE BOX";
+    if (!status.empty()) f.text.push_back("status " + status);
   }
   return f;
 }

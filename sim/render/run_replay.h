@@ -6,6 +6,7 @@
 //                           speed_mps, status, ...]; columns read by name, others ignored
 //   scenario.resolved.yaml  `scene:` a scene file path or an inline scene map;
 //                           `mission: waypoints:` (optional)
+//   summary.json            "status": the run's final status (shown at the last sample)
 //   lidar_hits.csv          t_s, x_m, y_m, z_m [, class]
 //   guidance/solves.csv     solve, t_solve_s, x_m, y_m, z_m      (command trajectory samples)
 //   guidance/global_path.csv plan, t_s, x_m, y_m, z_m
@@ -64,12 +65,14 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
 
 /// The vehicle's track from timeseries.csv.
 struct RunTrack {
-  std::vector<double> t;              ///< [s], non-decreasing
-  std::vector<Eigen::Vector3d> p;     ///< [m]
-  std::vector<Eigen::Vector3d> v;     ///< [m/s] (finite differences if no velocity columns)
-  std::vector<Eigen::Quaterniond> q;  ///< identity-based yaw from velocity if no quaternion
-  std::vector<double> speed;          ///< [m/s] (|v| if no speed_mps column)
-  std::vector<std::string> status;    ///< empty if no status column
+  std::vector<double> t;               ///< [s], non-decreasing
+  std::vector<Eigen::Vector3d> p;      ///< [m]
+  std::vector<Eigen::Vector3d> v;      ///< [m/s] (finite differences if no velocity columns)
+  std::vector<Eigen::Quaterniond> q;   ///< identity-based yaw from velocity if no quaternion
+  std::vector<double> speed;           ///< [m/s] (|v| if no speed_mps column)
+  std::vector<std::string> status;     ///< empty if no status column
+  std::vector<bool> in_clearance_box;  ///< from `in_clearance_box` (empty if absent)
+  std::string final_status;  ///< summary.json "status" (empty if absent), shown at the end
   bool has_attitude = false;
 };
 

@@ -89,6 +89,21 @@ TEST(RunReplay, LoadsTrackAndInterpolates) {
   EXPECT_NE(run.notes[0].find("scenario.resolved.yaml"), std::string::npos);
 }
 
+TEST(RunReplay, StatusFromSummaryAndClearanceBoxColumn) {
+  const fs::path d = temp_dir("status");
+  write(d / "timeseries.csv",
+        "t_s,x_m,y_m,z_m,in_clearance_box\n0,0,0,5,0\n1,1,0,5,1\n2,2,0,5,0\n");
+  write(d / "summary.json", R"({"status": "arrived", "sim_time_s": 2.0})");
+  RunData run;
+  std::string err;
+  ASSERT_TRUE(load_run(d, &run, &err)) << err;
+  EXPECT_EQ(run.track.final_status, "arrived");
+  auto last_line = [&](double t) { return build_frame(run, {}, t, FrameStyle{}).text.back(); };
+  EXPECT_EQ(last_line(0.5), "status flying");
+  EXPECT_EQ(last_line(1.5), "status flying, IN CLEARANCE BOX");
+  EXPECT_EQ(last_line(2.0), "status arrived");
+}
+
 TEST(RunReplay, MissingRequiredColumnIsNamed) {
   const fs::path d = temp_dir("missing_col");
   write(d / "timeseries.csv", "t_s,x_m,y_m\n0,0,0\n");
