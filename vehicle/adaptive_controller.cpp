@@ -366,7 +366,7 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
       if (!weight_on_skids && p.z() > z_top - 0.3) {
         mode = cmd_in.valid ? FlightMode::kTrack : FlightMode::kHover;
         t_track_ = t;
-        hold_p_ = p;
+        hold_p_ = Vector3d(p.x(), p.y(), z_top);
       }
       break;
     }
@@ -515,6 +515,22 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
   const Vector3d al_pd = pd_kp_i_.cwiseProduct(e_i) + pd_kd_i_.cwiseProduct(ed_i);
   const Vector3d al_des = al_rm + al_pd - al_ad;
   c[0] = clampd(c[0], m_.actuators[0].min, m_.actuators[0].max);
+  // ---- Power bound on the effective collective: part of the actuator model, so it limits the
+  // command (over-pitching a power-limited rotor only droops the rotor speed) and feeds the hedge.
+  sig_.power_limited = false;
+  sig_.collective_power_bound = m_.actuators[0].max;
+  if (p_.power_hedge) {
+    const double v_ax = v.dot(t_axis);
+    const double f_max =
+        max_thrust_for_power(m_, available_power_W, v_ax) / (m_.mass * m_.download);
+    // Actual specific thrust ~ model(delta) + a_ad: the bound in the model's collective.
+    const double bound = m_.trim.collective + (f_max - a_ad.dot(t_axis) - g) / m_.z_collective;
+    sig_.collective_power_bound = bound;
+    if (c[0] > bound) {
+      c[0] = std::max(bound, m_.actuators[0].min);
+      sig_.power_limited = true;
+    }
+  }
   const Vector3d rhs = al_des - m_.a_w * w - m_.b.col(0) * (c[0] - m_.trim.collective);
   const Vector3d u3 = m_.b3_inv * rhs;
   c[1] = m_.trim.lon_cyclic + u3[0];
@@ -525,20 +541,6 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
   // ---- Actuator model and hedges.
   propagate_actuators(c, dt);
   std::array<double, 4> d_eff = delta_hat_;
-  sig_.power_limited = false;
-  sig_.collective_power_bound = m_.actuators[0].max;
-  if (p_.power_hedge) {
-    const double v_ax = v.dot(t_axis);
-    const double f_max =
-        max_thrust_for_power(m_, available_power_W, v_ax) / (m_.mass * m_.download);
-    // Actual specific thrust ~ model(delta) + a_ad: the bound in the model's collective.
-    const double bound = m_.trim.collective + (f_max - a_ad.dot(t_axis) - g) / m_.z_collective;
-    sig_.collective_power_bound = bound;
-    if (d_eff[0] > bound) {
-      d_eff[0] = bound;
-      sig_.power_limited = true;
-    }
-  }
   const Vector3d a_hat = t_axis * (g + m_.z_collective * (d_eff[0] - m_.trim.collective)) - g * ez;
   Vector3d a_h = a_des - a_hat;
   Eigen::Vector4d dd;

@@ -130,3 +130,381 @@ TEST(ControllerClimb, Fig45HeightStep50To200FtFollowsTheReferenceModel) {
   EXPECT_NEAR(v.state().p_W.z(), 200 * kFt, 0.5);
   EXPECT_LT(f.max_e_outer, 1.0);
 }
+
+namespace {
+
+/// Fig. 45/46 climb at available power fraction `frac` (hedge on or off); prints a summary.
+struct ClimbResult {
+  Flight f;
+  double max_vz_rm = 0.0;    ///< max climb rate of the (hedged) reference model [m/s]
+  double max_vz = 0.0;       ///< max climb rate of the vehicle [m/s]
+  double max_hedge_z = 0.0;  ///< max |a_h,z| [m/s^2]
+  double final_h = 0.0;      ///< [m]
+  double limited_s = 0.0;    ///< time with the power bound active [s]
+};
+
+ClimbResult climb(double frac, bool power_hedge, double duration) {
+  RmaxVehicleConfig cfg = base_config();
+  cfg.flown.available_power_fraction = frac;
+  cfg.controller.power_hedge = power_hedge;
+  RmaxVehicle v(cfg, 1);
+  InitialCondition ic;
+  ic.p_W = Vector3d(0, 0, 50 * kFt);
+  EXPECT_TRUE(v.reset(ic).ok);
+  ClimbResult r;
+  r.f = fly(
+      v, duration, [&](double) { return hold(Vector3d(0, 0, 200 * kFt)); },
+      [&](double, RmaxVehicle& x) {
+        const auto& s = x.controller().signals();
+        r.max_vz_rm = std::max(r.max_vz_rm, s.v_rm.z());
+        r.max_vz = std::max(r.max_vz, x.state().v_W.z());
+        r.max_hedge_z = std::max(r.max_hedge_z, std::abs(s.a_h.z()));
+        if (s.power_limited) r.limited_s += kH;
+      });
+  r.final_h = v.state().p_W.z();
+  std::printf(
+      "[climb %.0f%% hedge %s] max |p_rm-p| %.3f m (%.2f ft), rms %.3f m, max climb ref "
+      "%.2f / vehicle %.2f ft/s, max |a_h,z| %.2f m/s2, power-limited %.1f s, final h "
+      "%.1f ft, max |W| %.3f |V| %.3f\n",
+      100 * frac, power_hedge ? "on" : "off", r.f.max_e_outer, r.f.max_e_outer / kFt,
+      r.f.rms_e_outer, r.max_vz_rm / kFt, r.max_vz / kFt, r.max_hedge_z, r.limited_s,
+      r.final_h / kFt, r.f.max_w_norm, r.f.max_v_norm);
+  return r;
+}
+
+}  // namespace
+
+// Thesis Fig. 46. This model cannot hover below 61.9 % of the rated power (docs/vehicle.md), so
+// the thesis's 60 % is replaced by 70 % (steady vertical climb limit 8.0 ft/s): the hedge must
+// slow the reference model to what the power allows while the error to it stays small.
+TEST(ControllerClimb, Fig46ReducedPowerHedgeSlowsTheReferenceModel) {
+  const ClimbResult r = climb(0.70, true, 50.0);
+  ASSERT_TRUE(r.f.ok) << r.f.what;
+  EXPECT_GT(r.limited_s, 1.0);                       // the power bound was active
+  EXPECT_LT(r.max_vz_rm, 12.0 * kFt);                // reference slowed (nominal reaches ~21 ft/s)
+  EXPECT_LT(r.f.max_e_outer, 1.0);                   // error to the hedged reference stays small
+  EXPECT_LT(r.f.max_w_norm + r.f.max_v_norm, 20.0);  // weights bounded
+  EXPECT_NEAR(r.final_h, 200 * kFt, 1.0);
+  // Without the power bound in the hedge the reference runs away from the vehicle.
+  const ClimbResult u = climb(0.70, false, 50.0);
+  ASSERT_TRUE(u.f.ok) << u.f.what;
+  EXPECT_GT(u.f.max_e_outer, 2.0 * r.f.max_e_outer);
+}
+
+TEST(ControllerClimb, SixtyPercentPowerCannotHoverAndTheReferenceDescendsWithTheVehicle) {
+  // Below the hover power the bound is under the hover collective: the hedged reference
+  // model descends with the vehicle instead of running away from it.
+  const ClimbResult r = climb(0.60, true, 10.0);
+  ASSERT_TRUE(r.f.ok) << r.f.what;
+  EXPECT_LT(r.final_h, 50 * kFt);
+  EXPECT_LT(r.f.max_e_outer, 1.0);
+}
+
+TEST(ControllerNn, AdaptationDrivesTheOutputToATargetAndResetIsDeterministic) {
+  NnParams p;
+  p.e_mod = 0.0;
+  AdaptiveNetwork a(5, 3, p), b(5, 3, p);
+  Eigen::VectorXd x(5), target(3), r(3);
+  x << 0.3, -0.2, 0.5, 0.1, -0.4;
+  target << 0.5, -1.0, 0.25;
+  double err0 = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    // r = y - target: the update laws (W' = -Gamma sigma r^T ...) descend 1/2 |y - target|^2.
+    r = a.evaluate(x) - target;
+    if (k == 0) err0 = r.norm();
+    a.adapt(r, 0.0, 0.01);
+  }
+  r = a.evaluate(x) - target;
+  EXPECT_LT(r.norm(), 1e-3 * err0);
+  a.reset();
+  EXPECT_EQ(a.w_norm(), 0.0);
+  EXPECT_DOUBLE_EQ(a.v_norm(), b.v_norm());
+  // One small step decreases the squared error at first order: check against the analytic
+  // rate -Gamma_W |sigma|^2 |r|^2 - Gamma_V |xbar|^2 |sigma'^T W r|^2 (finite step 1e-6).
+  AdaptiveNetwork c(5, 3, p);
+  for (int k = 0; k < 50; ++k) c.adapt(c.evaluate(x) - target, 0.0, 0.01);
+  const Eigen::VectorXd y0 = c.evaluate(x);
+  const Eigen::VectorXd r0 = y0 - target;
+  const double e0 = 0.5 * r0.squaredNorm();
+  c.adapt(r0, 0.0, 1e-6);
+  const double e1 = 0.5 * (c.evaluate(x) - target).squaredNorm();
+  EXPECT_LT(e1, e0);
+}
+
+TEST(ControllerNn, EModificationBoundsTheWeightsUnderAPersistentSignal) {
+  NnParams p;
+  p.e_mod = 1.0;
+  AdaptiveNetwork a(3, 2, p);
+  Eigen::VectorXd x(3), r(2);
+  x << 0.2, 0.1, -0.3;
+  r << 1.0, -1.0;
+  double n_prev = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    a.evaluate(x);
+    a.adapt(r, 1.0, 0.01);
+    if (k == 9999) n_prev = a.w_norm();
+  }
+  // Without e-modification W grows linearly forever; with it the norm settles.
+  EXPECT_TRUE(a.finite());
+  EXPECT_NEAR(a.w_norm(), n_prev, 1e-3 * n_prev);
+}
+
+TEST(ControllerGuard, NonFiniteNavigationIsAFailureNamingTheSignal) {
+  RmaxVehicle v(base_config(), 1);
+  InitialCondition ic;
+  ic.p_W = Vector3d(0, 0, 30);
+  ASSERT_TRUE(v.reset(ic).ok);
+  core::NavState nav = v.truth_nav();
+  nav.v_W.x() = std::nan("");
+  const auto st = v.control(0.0, hold(ic.p_W), nav);
+  EXPECT_FALSE(st.ok);
+  EXPECT_NE(st.what.find("non-finite"), std::string::npos) << st.what;
+}
+
+TEST(ControllerModes, TakesOffFromTheGroundHoversAndLands) {
+  RmaxVehicle v(base_config(), 1);
+  InitialCondition ic;
+  ic.p_W = Vector3d(5, -3, 2.0);  // ground at 2 m
+  ic.on_ground = true;
+  ASSERT_TRUE(v.reset(ic).ok);
+  EXPECT_TRUE(v.state().on_ground || v.rmax().outputs().contacts > 0);
+  core::CommandSample none;  // no guidance command: take-off then hover hold
+  double max_h = 0.0;
+  Flight f = fly(
+      v, 15.0, [&](double) { return none; },
+      [&](double, RmaxVehicle& x) { max_h = std::max(max_h, x.state().p_W.z()); });
+  ASSERT_TRUE(f.ok) << f.what;
+  EXPECT_EQ(v.controller().mode(), FlightMode::kHover);
+  const double h_skid = v.state().p_W.z() - 2.0 - 0.62;
+  std::printf("[takeoff] height of the skids %.2f m after 15 s, drift %.2f m\n", h_skid,
+              (v.state().p_W.head<2>() - ic.p_W.head<2>()).norm());
+  EXPECT_NEAR(h_skid, 3.0, 0.3);
+  EXPECT_LT((v.state().p_W.head<2>() - ic.p_W.head<2>()).norm(), 0.5);
+  ASSERT_TRUE(v.set_runtime("land", 1.0));
+  f = fly(v, 15.0, [&](double) { return none; });
+  ASSERT_TRUE(f.ok) << f.what;
+  EXPECT_EQ(v.controller().mode(), FlightMode::kGround);
+  EXPECT_GT(v.rmax().outputs().contacts, 0);
+  EXPECT_LT(v.state().v_W.norm(), 0.05);
+}
+
+namespace {
+
+struct Perturbation {
+  const char* name;
+  std::function<void(RmaxVehicleConfig&)> apply;
+};
+
+/// A manoeuvre that excites all axes: 5 m/s along x with a lateral weave and a height step.
+core::CommandSample manoeuvre(double t, const Vector3d& p0) {
+  core::CommandSample c;
+  const double w = 2.0 * M_PI / 20.0;
+  const double ramp = std::min(t / 5.0, 1.0);
+  const double vx = 5.0 * ramp;
+  c.p_W = p0 + Vector3d(t < 5.0 ? 0.5 * t * t : 2.5 * 5.0 + 5.0 * (t - 5.0), 5.0 * std::sin(w * t),
+                        t > 10.0 ? 10.0 : 0.0);
+  c.v_W = Vector3d(vx, 5.0 * w * std::cos(w * t), 0.0);
+  c.a_W = Vector3d(t < 5.0 ? 1.0 : 0.0, -5.0 * w * w * std::sin(w * t), 0.0);
+  c.valid = true;
+  return c;
+}
+
+double rms_tracking(const RmaxVehicleConfig& cfg, double* rms_cmd) {
+  RmaxVehicle v(cfg, 1);
+  InitialCondition ic;
+  ic.p_W = Vector3d(0, 0, 30);
+  EXPECT_TRUE(v.reset(ic).ok);
+  double se = 0.0;
+  long n = 0;
+  const Flight f = fly(
+      v, 60.0, [&](double t) { return manoeuvre(t, ic.p_W); },
+      [&](double t, RmaxVehicle& x) {
+        if (t > 20.0) {
+          se += (manoeuvre(t, ic.p_W).p_W - x.state().p_W).squaredNorm();
+          ++n;
+        }
+      },
+      20.0);
+  EXPECT_TRUE(f.ok) << f.what;
+  if (!f.ok) return 1e9;
+  if (rms_cmd) *rms_cmd = std::sqrt(se / n);
+  return f.rms_e_outer;
+}
+
+}  // namespace
+
+// Robustness: the flown vehicle differs from the design model; the tracking error (to the
+// hedged reference model and to the command, RMS over 20-60 s after learning) with the network
+// on and off.
+TEST(ControllerRobustness, NetworkReducesTrackingErrorUnderModelErrors) {
+  const std::vector<Perturbation> cases = {
+      {"nominal", [](RmaxVehicleConfig&) {}},
+      {"mass +20%", [](RmaxVehicleConfig& c) { c.flown.mass *= 1.2; }},
+      {"mass -20%", [](RmaxVehicleConfig& c) { c.flown.mass *= 0.8; }},
+      {"cg +0.05 m x, +0.02 m y",
+       [](RmaxVehicleConfig& c) { apply_cg_offset(c.flown, Vector3d(0.05, 0.02, 0.0)); }},
+      {"fuselage drag x2", [](RmaxVehicleConfig& c) { c.flown.fuselage_drag_area *= 2.0; }},
+      {"actuator delay +80 ms", [](RmaxVehicleConfig& c) { c.actuator_delay = 0.08; }},
+  };
+  int improved = 0;
+  for (const auto& pc : cases) {
+    RmaxVehicleConfig on = base_config();
+    pc.apply(on);
+    RmaxVehicleConfig off = on;
+    off.controller.nn_enabled = false;
+    double cmd_on = 0.0, cmd_off = 0.0;
+    const double e_on = rms_tracking(on, &cmd_on);
+    const double e_off = rms_tracking(off, &cmd_off);
+    std::printf(
+        "[robust] %-26s rms |p_rm-p| NN on %.4f m, off %.4f m; rms |p_c-p| on %.4f m, "
+        "off %.4f m\n",
+        pc.name, e_on, e_off, cmd_on, cmd_off);
+    EXPECT_LT(e_on, 1.0) << pc.name;
+    if (e_on < e_off) ++improved;
+  }
+  // The network must help in the majority of the cases (it is measured, not assumed).
+  EXPECT_GE(improved, 4);
+}
+
+namespace {
+
+struct SquareResult {
+  double max_cross = 0.0, rms_cross = 0.0;  ///< legs only, 5 s after each corner excluded [m]
+  double max_along = 0.0, rms_along = 0.0;  ///< [m]
+  double max_cross_all = 0.0;               ///< including the corners [m]
+  double yaw_amp = 0.0;                     ///< half the measured yaw excursion on the legs [rad]
+  bool ok = true;
+};
+
+/// Square course of side `side` at speed `speed`, yaw oscillation on (defaults 0.2 Hz, 40 deg).
+SquareResult square(double speed, double side) {
+  RmaxVehicleConfig cfg;  // yaw oscillation on (default)
+  RmaxVehicle v(cfg, 1);
+  InitialCondition ic;
+  ic.p_W = Vector3d(0, 0, 30);
+  EXPECT_TRUE(v.reset(ic).ok);
+  const Vector3d corners[5] = {Vector3d(0, 0, 30), Vector3d(side, 0, 30), Vector3d(side, side, 30),
+                               Vector3d(0, side, 30), Vector3d(0, 0, 30)};
+  const double t_leg = side / speed;
+  auto leg_of = [&](double t) { return std::min(static_cast<int>(t / t_leg), 3); };
+  auto command = [&](double t) {
+    const int k = leg_of(t);
+    const Vector3d d = (corners[k + 1] - corners[k]).normalized();
+    const double s = std::min(t - k * t_leg, t_leg) * speed;
+    core::CommandSample c;
+    c.p_W = corners[k] + s * d;
+    c.v_W = (t < 4 * t_leg) ? Vector3d(speed * d) : Vector3d::Zero();
+    c.yaw = std::atan2(d.y(), d.x());
+    c.valid = true;
+    return c;
+  };
+  SquareResult r;
+  double sc = 0.0, sa = 0.0, ymin = 1e9, ymax = -1e9;
+  long n = 0;
+  const Flight f = fly(v, 4 * t_leg, command, [&](double t, RmaxVehicle& x) {
+    const int k = leg_of(t);
+    const Vector3d d = (corners[k + 1] - corners[k]).normalized();
+    const Vector3d rel = x.state().p_W - corners[k];
+    const Vector3d nrm(-d.y(), d.x(), 0.0);
+    const double cross = std::abs(rel.dot(nrm));
+    const double along = command(t).p_W.dot(d) - x.state().p_W.dot(d);
+    r.max_cross_all = std::max(r.max_cross_all, cross);
+    if (t - k * t_leg > 5.0) {
+      r.max_cross = std::max(r.max_cross, cross);
+      r.max_along = std::max(r.max_along, std::abs(along));
+      sc += cross * cross;
+      sa += along * along;
+      ++n;
+      if (k == 1) {
+        const double y = core::yaw_of(x.state().q_WB) - M_PI / 2;
+        ymin = std::min(ymin, y);
+        ymax = std::max(ymax, y);
+      }
+    }
+  });
+  EXPECT_TRUE(f.ok) << f.what;
+  r.ok = f.ok;
+  r.rms_cross = std::sqrt(sc / std::max(n, 1L));
+  r.rms_along = std::sqrt(sa / std::max(n, 1L));
+  r.yaw_amp = 0.5 * (ymax - ymin);
+  std::printf(
+      "[square %.0f ft/s, side %.0f m, yaw osc] cross-track max %.2f m rms %.2f m (with "
+      "corners max %.2f m); along-track max %.2f m rms %.2f m; yaw half-sweep %.1f deg\n",
+      speed / kFt, side, r.max_cross, r.rms_cross, r.max_cross_all, r.max_along, r.rms_along,
+      r.yaw_amp * 180 / M_PI);
+  return r;
+}
+
+}  // namespace
+
+TEST(ControllerCourse, SquareAt15And25FtpsWithYawOscillation) {
+  const SquareResult a = square(15 * kFt, 100.0);
+  const SquareResult b = square(25 * kFt, 100.0);
+  ASSERT_TRUE(a.ok && b.ok);
+  // Corners are commanded as velocity steps (no corner smoothing in this command): at 25 ft/s
+  // the accel-limited (10 ft/s^2) reference model overshoots each corner by several metres and
+  // the 13 s legs are not long enough to settle. Bounds: measured values plus ~25 %.
+  EXPECT_LT(a.max_cross, 2.5);
+  EXPECT_LT(a.rms_cross, 0.5);
+  EXPECT_LT(a.rms_along, 1.0);
+  EXPECT_LT(b.max_cross, 14.0);
+  EXPECT_LT(b.rms_along, 7.5);
+  // The oscillation is flown: about +-20 deg on the legs.
+  EXPECT_NEAR(a.yaw_amp, 20.0 * M_PI / 180, 6.0 * M_PI / 180);
+}
+
+TEST(ControllerHover, PositionHoldInModerateDrydenTurbulence) {
+  RmaxVehicleConfig cfg = base_config();
+  cfg.flown.turbulence.enabled = true;
+  cfg.flown.turbulence.wind_speed_20ft = 15.43;  // MIL-F-8785C "moderate": W20 = 30 kn
+  cfg.flown.turbulence.altitude = 30.0;
+  cfg.flown.turbulence.airspeed = 5.0;
+  RmaxVehicle v(cfg, 7);
+  InitialCondition ic;
+  ic.p_W = Vector3d(0, 0, 30);
+  ASSERT_TRUE(v.reset(ic).ok);
+  double se = 0.0, emax = 0.0, ezmax = 0.0, wmax = 0.0;
+  long n = 0;
+  const Flight f = fly(
+      v, 120.0, [&](double) { return hold(ic.p_W); },
+      [&](double t, RmaxVehicle& x) {
+        if (t < 10.0) return;
+        const Vector3d e = x.state().p_W - ic.p_W;
+        se += e.squaredNorm();
+        ++n;
+        emax = std::max(emax, e.head<2>().norm());
+        ezmax = std::max(ezmax, std::abs(e.z()));
+        wmax = std::max(wmax, x.rmax().wind_W().norm());
+      });
+  ASSERT_TRUE(f.ok) << f.what;
+  const double rms = std::sqrt(se / n);
+  std::printf(
+      "[turbulence W20 30 kn] hold error rms %.2f m, max horizontal %.2f m, max vertical "
+      "%.2f m (gusts up to %.1f m/s), max |W| %.2f |V| %.2f\n",
+      rms, emax, ezmax, wmax, f.max_w_norm, f.max_v_norm);
+  EXPECT_GT(wmax, 2.0);  // the turbulence is really there
+  EXPECT_LT(rms, 2.0);
+  EXPECT_LT(f.max_w_norm + f.max_v_norm, 50.0);
+}
+
+TEST(ControllerDeterminism, SameSeedSameFlightBitForBit) {
+  auto run = [] {
+    RmaxVehicleConfig cfg;
+    cfg.flown.turbulence.enabled = true;
+    cfg.flown.turbulence.wind_speed_20ft = 7.7;
+    RmaxVehicle v(cfg, 3);
+    InitialCondition ic;
+    ic.p_W = Vector3d(0, 0, 30);
+    EXPECT_TRUE(v.reset(ic).ok);
+    fly(v, 5.0, [&](double t) { return manoeuvre(t, ic.p_W); });
+    std::vector<double> out;
+    v.log_values(out);
+    out.push_back(v.state().p_W.x());
+    return out;
+  };
+  const auto a = run(), b = run();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << i;
+  RmaxVehicle v(RmaxVehicleConfig{}, 1);
+  EXPECT_EQ(v.log_columns().size(), a.size() - 1);
+}
