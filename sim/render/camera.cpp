@@ -184,7 +184,7 @@ Camera fit_camera(View view, const Bounds& bounds_in, double aspect, const Vehic
     case View::kFollow: {
       const Eigen::Vector3d dir = Eigen::Vector3d(-1.0, -1.0, 0.9).normalized();
       cam.fov_y_deg = 45.0;
-      cam.eye = vehicle.p_W + 60.0 * dir;
+      cam.eye = vehicle.p_W + 35.0 * dir;
       cam.target = vehicle.p_W;
       cam.near_m = 0.5;
       cam.far_m = std::max(500.0, (cam.eye - c).norm() + 2.0 * radius);

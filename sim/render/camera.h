@@ -48,7 +48,7 @@ struct VehicleView {
 /// A camera for `view` that shows all of `bounds` (iso: perspective from the south-west above;
 /// top: orthographic looking down, x to the right; side: orthographic looking north along +y,
 /// x to the right, z up) or follows the vehicle (chase: behind it along its velocity, or its
-/// heading when slow, 22 m back and 7 m up; follow: from the south-west above at 60 m).
+/// heading when slow, 22 m back and 7 m up; follow: from the south-west above at 35 m).
 /// `aspect` is width/height of the image.
 Camera fit_camera(View view, const Bounds& bounds, double aspect, const VehicleView& vehicle = {});
 
