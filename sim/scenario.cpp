@@ -147,9 +147,19 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
   if (!loaded.is_map())
     throw ConfigError({file.string(), 1, 1}, "", "expected a scenario (a map of keys)");
   if (looks_like_scene(loaded)) {
-    // A bare scene file: run its own mission with default vehicle, sensors and guidance.
+    // A scene file (or a file that extends one): its scene keys become the `scene` section,
+    // scenario keys (run, mission, sensors, ...) stay where they are; the scene's own mission
+    // is flown with every other section at its defaults.
     ConfigNode wrapped = ConfigNode::map(loaded.loc());
-    wrapped.set("scene", std::move(loaded));
+    ConfigNode scene = ConfigNode::map(loaded.loc());
+    for (auto& [k, v] : loaded.entries()) {
+      const auto& keys = scenario_keys();
+      if (std::find(keys.begin(), keys.end(), k) != keys.end() && k != "name" && k != "description")
+        wrapped.set(k, std::move(v));
+      else
+        scene.set(k, std::move(v));
+    }
+    wrapped.set("scene", std::move(scene));
     loaded = std::move(wrapped);
   }
   sc.root = std::move(loaded);

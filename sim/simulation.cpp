@@ -7,6 +7,8 @@
 #include <numbers>
 #include <thread>
 
+#include "sensors/lidar.h"
+#include "sensors/nav_sensor.h"
 #include "sim/core/atomic_file.h"
 #include "sim/core/sha256.h"
 #include "sim/core/version.h"
@@ -105,6 +107,9 @@ struct Simulation::Impl {
   std::unique_ptr<vehicle::Vehicle> vehicle;
   std::unique_ptr<guidance::GuidanceInstance> guidance;
   std::vector<std::string> vehicle_runtime_keys;
+  sensors::LidarParams lidar_params;
+  std::unique_ptr<sensors::Lidar> lidar;  ///< null when no LIDAR is fitted
+  std::unique_ptr<sensors::NavSensor> nav;
   // Events collected during the run (guidance events arrive through the host callback).
   std::vector<std::string> event_lines;
   double now_s = 0.0;
@@ -152,8 +157,18 @@ Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>
   impl_->vehicle = vehicle::make_vehicle(veh_sec, sc_.run.seed);
   impl_->vehicle_runtime_keys = impl_->vehicle->runtime_keys();
 
-  // Sensors section (the LIDAR and navigation-sensor models are parsed here when fitted).
+  // Sensors: the navigation sensor always (perfect by default), the LIDAR when configured.
   core::Section sens_sec = root.section("sensors", "LIDAR and navigation sensor");
+  {
+    core::Section nav_sec = sens_sec.section("nav", "navigation sensor (perfect by default)");
+    impl_->nav = std::make_unique<sensors::NavSensor>(sensors::parse_nav(nav_sec), sc_.run.seed);
+    if (sens_sec.has("lidar")) {
+      core::Section l_sec = sens_sec.section("lidar", "2D scanning LIDAR (docs/sensors.md)");
+      impl_->lidar_params = sensors::parse_lidar(l_sec);
+      impl_->lidar = std::make_unique<sensors::Lidar>(impl_->lidar_params, impl_->world->classes(),
+                                                      sc_.run.seed);
+    }
+  }
   sens_sec.finish();
 
   // Guidance plug-in.
@@ -193,9 +208,20 @@ Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>
                         "vehicle model '" + impl_->vehicle->model() + "' has no run-time key '" +
                             ev.key + "'; run-time keys: " + keys);
     }
-    if (ev.module == "sensors.lidar" || ev.module == "sensors.nav")
-      throw ConfigError(ev.loc, "events.set." + ev.target,
-                        "no " + ev.module.substr(8) + " sensor is fitted in this scenario");
+    if (ev.module == "sensors.lidar") {
+      if (!impl_->lidar)
+        throw ConfigError(ev.loc, "events.set." + ev.target,
+                          "no LIDAR is fitted in this scenario (sensors.lidar is absent)");
+      // Try the key on a scratch LIDAR with the same parameters.
+      sensors::Lidar scratch(impl_->lidar_params, impl_->world->classes(), 0);
+      if (auto st = scratch.set_runtime(ev.key, ev.value); !st.ok)
+        throw ConfigError(ev.loc, "events.set." + ev.target, st.what);
+    }
+    if (ev.module == "sensors.nav") {
+      sensors::NavSensor scratch(impl_->nav->params(), 0);
+      if (auto st = scratch.set_runtime(ev.key, ev.value); !st.ok)
+        throw ConfigError(ev.loc, "events.set." + ev.target, st.what);
+    }
   }
   root.finish();
   resolved_yaml_ = sc_.root.to_yaml();
@@ -288,6 +314,14 @@ RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomi
   if (auto st = m.vehicle->reset(ic); !st.ok) fail("vehicle", st.what);
 
   Bus bus;
+  sensors::Pose prev_pose{m.vehicle->state().p_W, m.vehicle->state().q_WB};
+  core::LidarScan scan;
+  std::string lidar_row;
+  std::unique_ptr<core::AtomicFile> lidar_log;
+  if (m.lidar && rp.log_lidar) {
+    lidar_log = std::make_unique<core::AtomicFile>(out_dir / "lidar_hits.csv");
+    lidar_log->write("scan,t_s,angle_rad,layer,range_m,x_m,y_m,z_m,class_index\n");
+  }
   double min_clearance = std::numeric_limits<double>::infinity();
   core::Tick box_ticks = 0;
   int collisions = 0;
@@ -316,6 +350,8 @@ RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomi
         bool ok = false;
         if (ev.module == "vehicle") ok = m.vehicle->set_runtime(ev.key, ev.value);
         if (ev.module == "guidance") ok = m.guidance->set_runtime(ev.key, ev.value);
+        if (ev.module == "sensors.lidar" && m.lidar) ok = m.lidar->set_runtime(ev.key, ev.value).ok;
+        if (ev.module == "sensors.nav") ok = m.nav->set_runtime(ev.key, ev.value).ok;
         m.add_event(
             {{"type", "timed_event"}, {"key", ev.target}, {"value", ev.value}, {"applied", ok}},
             "kernel");
@@ -324,13 +360,42 @@ RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomi
       if (status == RunStatus::kError) break;
 
       // 1. sense
-      if (k % rp.rates.nav == 0) {
-        bus.nav.t_s = t;
-        bus.nav.p_W = x.p_W;
-        bus.nav.v_W = x.v_W;
-        bus.nav.a_W = x.a_W;
-        bus.nav.q_WB = x.q_WB;
-        bus.nav.w_B = x.w_B;
+      if (k % rp.rates.nav == 0) bus.nav = m.nav->measure(t, x);
+      if (m.lidar) {
+        const sensors::Pose pose{x.p_W, x.q_WB};
+        if (k > 0) {
+          if (auto st = m.lidar->advance(t - h, prev_pose, t, pose, *m.world); !st.ok) {
+            fail("lidar", st.what);
+            break;
+          }
+        }
+        prev_pose = pose;
+        while (m.lidar->poll(t, scan)) {
+          ++bus.scans_delivered;
+          for (const auto& r : scan.returns) {
+            ofn_lidar_point pt{};
+            pt.t_s = r.t_s;
+            for (int i = 0; i < 3; ++i) {
+              pt.origin_W[i] = r.origin_W[i];
+              pt.point_W[i] = r.point_W[i];
+            }
+            pt.range = r.range;
+            pt.hit = r.hit ? 1 : 0;
+            pt.object_class = r.object_class;
+            bus.pending_points.push_back(pt);
+            if (r.hit && lidar_log) {
+              lidar_row.clear();
+              append_number(lidar_row, static_cast<double>(scan.sequence));
+              for (double v : {r.t_s, r.angle, static_cast<double>(r.layer), r.range, r.point_W.x(),
+                               r.point_W.y(), r.point_W.z(), static_cast<double>(r.object_class)}) {
+                lidar_row += ',';
+                append_number(lidar_row, v);
+              }
+              lidar_row += '\n';
+              lidar_log->write(lidar_row);
+            }
+          }
+        }
       }
 
       // 2. plan
@@ -509,6 +574,8 @@ RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomi
   s.update(m.guidance->summary());
 
   ts.commit();
+  if (lidar_log) lidar_log->commit();
+  if (m.lidar) s["lidar"] = {{"scans", bus.scans_delivered}};
   std::string events;
   for (const auto& l : m.event_lines) events += l + "\n";
   core::write_file_atomic(out_dir / "events.jsonl", events);

@@ -7,10 +7,13 @@
 #include <cstdio>
 #include <iostream>
 
+#include "guidance/intoptoa/plugin.h"
 #include "guidance/waypoint_follower.h"
 #include "sim/app/bench.h"
+#include "sim/app/sweep.h"
 #include "sim/core/atomic_file.h"
 #include "sim/core/version.h"
+#include "sim/render/run_replay.h"
 #include "sim/simulation.h"
 #include "vehicle/vehicle.h"
 
@@ -24,6 +27,7 @@ std::atomic<int>& interrupt_flag() {
 std::vector<guidance::BuiltinGuidance> builtin_guidance() {
   std::vector<guidance::BuiltinGuidance> b;
   b.push_back(guidance::waypoint_guidance_builtin());
+  b.push_back(intoptoa::intoptoa_guidance_builtin());
   return b;
 }
 
@@ -135,6 +139,33 @@ int main_with_args(int argc, char** argv) {
   bench->add_option("--set", bo.sets, "override a key in every case")->type_name("KEY=VALUE");
   bench->add_option("--vehicle", bo.vehicle, "vehicle model for every case (point_mass, ...)");
   bench->add_option("--guidance", bo.guidance, "guidance plug-in for every case");
+  bool no_images = false;
+  bench->add_flag("--no-images", no_images, "skip the still images and figures");
+
+  // sweep (sim/app/sweep.h, docs/sweeps.md)
+  auto* sweep = app.add_subcommand(
+      "sweep", "Run a parameter sweep: one `ofnsim run` per combination, locally or on Slurm");
+  SweepOptions so;
+  add_sweep_options(*sweep, so);
+
+  // render
+  auto* rend = app.add_subcommand(
+      "render", "Render a run (still or frames, MP4 with ffmpeg) or a scene off-screen (OSMesa)");
+  std::string r_run, r_scene, r_view = "iso", r_size = "1280x720", r_out, r_layers;
+  std::optional<double> r_time;
+  bool r_frames = false;
+  double r_fps = 10.0;
+  rend->add_option("RUN_DIR", r_run, "run folder written by `ofnsim run`");
+  rend->add_option("--scene", r_scene, "render this scene (or scenario) file alone");
+  rend->add_option("--view", r_view, "iso | top | side | chase | follow");
+  rend->add_option("--time", r_time, "still at this run time [s] (default: the last sample)");
+  rend->add_flag("--frames", r_frames, "numbered PNG frames over the run (and an MP4 if ffmpeg)");
+  rend->add_option("--fps", r_fps, "frame rate of --frames [1/s]")->check(CLI::Range(0.1, 120.0));
+  rend->add_option("--size", r_size, "image size WxH in pixels");
+  rend->add_option("--out", r_out, "output folder (default RUN_DIR/render, or . with --scene)");
+  rend->add_option("--layers", r_layers,
+                   "switch layers, e.g. -lidar,-grid (scene, vehicle, trajectory, commands, "
+                   "lidar, grid, cuboids, path, text, ...)");
 
   try {
     app.parse(argc, argv);
@@ -182,11 +213,68 @@ int main_with_args(int argc, char** argv) {
       return kExitOk;
     });
   }
+  if (rend->parsed()) {
+    return guarded([&] {
+      render::RenderOptions ro;
+      ro.run_dir = r_run;
+      ro.scene_file = r_scene;
+      if (r_run.empty() == r_scene.empty())
+        throw core::ConfigError({"ofnsim render", 0, 0}, "RUN_DIR",
+                                "expected either a RUN_DIR or --scene FILE");
+      const auto view = render::parse_view(r_view);
+      if (!view)
+        throw core::ConfigError({"--view " + r_view, 0, 0}, "view",
+                                "expected iso, top, side, chase or follow");
+      ro.view = *view;
+      int w = 0, hgt = 0;
+      char x = 0;
+      if (std::sscanf(r_size.c_str(), "%d%c%d", &w, &x, &hgt) != 3 || x != 'x' || w < 16 ||
+          hgt < 16 || w > 8192 || hgt > 8192)
+        throw core::ConfigError({"--size " + r_size, 0, 0}, "size",
+                                "expected WxH with 16 <= W, H <= 8192, e.g. 1280x720");
+      ro.width = w;
+      ro.height = hgt;
+      ro.time_s = r_time;
+      ro.frames = r_frames;
+      ro.fps = r_fps;
+      ro.out_dir = r_out;
+      if (!r_layers.empty()) {
+        const auto layers = render::parse_layers(r_layers);
+        if (!layers)
+          throw core::ConfigError({"--layers " + r_layers, 0, 0}, "layers",
+                                  "expected a comma-separated list of [+|-]LAYER");
+        ro.layers = *layers;
+      }
+      ro.log = &std::cerr;
+      std::string err;
+      render::RenderSummary sum;
+      const int rc = render::render_run(ro, &err, &sum);
+      if (rc != 0) {
+        std::fprintf(stderr, "ofnsim: error: %s\n", err.c_str());
+        return rc == 2 ? kExitBadInput : kExitInternal;
+      }
+      for (const auto& img :
+           sum.images.size() > 3
+               ? std::vector<std::filesystem::path>{sum.images.front(), sum.images.back()}
+               : sum.images)
+        std::printf("%s\n", img.c_str());
+      if (sum.images.size() > 3) std::printf("(%zu frames)\n", sum.images.size());
+      if (!sum.video.empty()) std::printf("%s\n", sum.video.c_str());
+      return kExitOk;
+    });
+  }
   if (bench->parsed()) {
     return guarded([&] {
       install_signal_handlers();
       bo.cases = parse_case_list(cases_text);
+      bo.images = !no_images;
       return run_bench(bo, builtin_guidance(), &interrupt_flag());
+    });
+  }
+  if (sweep->parsed()) {
+    return guarded([&] {
+      install_signal_handlers();
+      return run_sweep(so, &interrupt_flag());
     });
   }
   return kExitBadInput;

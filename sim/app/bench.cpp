@@ -13,6 +13,7 @@
 #include "sim/app/app.h"
 #include "sim/core/atomic_file.h"
 #include "sim/core/version.h"
+#include "sim/render/run_replay.h"
 #include "sim/simulation.h"
 
 namespace ofn::app {
@@ -112,6 +113,36 @@ int run_bench(const BenchOptions& opt, const std::vector<guidance::BuiltinGuidan
   for (auto& t : pool) t.join();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+  // Images, one case at a time (one OSMesa context at a time): an iso still of the flown run and
+  // the trajectory figures of scripts/plot_run.py.
+  std::vector<std::string> image_md(results.size());
+  if (opt.images) {
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const CaseResult& r = results[i];
+      if (!r.ok) continue;
+      const std::string dir = opt.out_dir + "/case" + std::to_string(r.number);
+      render::RenderOptions ro;
+      ro.run_dir = dir;
+      std::string err;
+      std::string links;
+      if (render::render_run(ro, &err) == 0)
+        links += "![case " + std::to_string(r.number) + "](case" + std::to_string(r.number) +
+                 "/render/still_iso.png)";
+      else
+        links += "(no still: " + err + ")";
+      const std::string cmd = "/usr/bin/python3 '" + data_dir() + "/scripts/plot_run.py' '" + dir +
+                              "' > '" + dir + "/plots.log' 2>&1";
+      if (std::system(cmd.c_str()) == 0) {
+        for (const char* f : {"top", "side", "history"})
+          links +=
+              " [" + std::string(f) + "](case" + std::to_string(r.number) + "/plots/" + f + ".png)";
+      } else {
+        links += " (figures failed: see case" + std::to_string(r.number) + "/plots.log)";
+      }
+      image_md[i] = links;
+    }
+  }
+
   nlohmann::json report;
   report["version"] = core::kVersion;
   report["jobs"] = jobs;
@@ -179,6 +210,14 @@ int run_bench(const BenchOptions& opt, const std::vector<guidance::BuiltinGuidan
           " |\n";
   }
   report["cases"] = rows;
+  if (opt.images) {
+    md +=
+        "\n## Images\n\nIso still of each flown run (`ofnsim render`) and its figures "
+        "(`scripts/plot_run.py`: top and side projections with the clearance boxes, time "
+        "histories).\n\n";
+    for (std::size_t i = 0; i < results.size(); ++i)
+      md += "### Case " + std::to_string(results[i].number) + "\n\n" + image_md[i] + "\n\n";
+  }
   md += "\nTotal wall time " + fmt(wall, 2) + " s with " + std::to_string(jobs) +
         " parallel run(s). Each case's outputs are in `caseN/`.\n";
   core::write_file_atomic(opt.out_dir + "/bench.json", report.dump(2) + "\n");
