@@ -111,7 +111,7 @@ struct RmaxParams {
   double ground_stiffness = 20000.0;  ///< per contact point [N/m]
   double ground_damping = 700.0;      ///< per contact point [N s/m]
   double ground_friction = 0.5;       ///< Coulomb friction coefficient [-]
-  double friction_speed = 0.05;       ///< regularisation speed of the friction law [m/s]
+  double friction_speed = 0.2;        ///< regularisation speed of the friction law [m/s]
 
   // Wind.
   Eigen::Vector3d wind_W = Eigen::Vector3d::Zero();  ///< steady wind (air velocity) [m/s]

@@ -49,6 +49,9 @@ TEST(RmaxParams, FileEqualsInClassDefaults) {
     EXPECT_EQ(f.skid_points_B[i], d.skid_points_B[i]) << i;
   }
   EXPECT_NEAR(f.appendix_a_airplane_speed, d.appendix_a_airplane_speed, 1e-9);
+  EXPECT_DOUBLE_EQ(f.friction_speed, d.friction_speed);
+  EXPECT_DOUBLE_EQ(f.ground_stiffness, d.ground_stiffness);
+  EXPECT_DOUBLE_EQ(f.ground_damping, d.ground_damping);
   // 200 lb and 850 rpm with units in the file.
   EXPECT_NEAR(f.mass, 200 * 0.45359237, 1e-9);
   EXPECT_NEAR(f.rotor_speed, 850 * 2 * std::numbers::pi / 60, 1e-9);
@@ -507,6 +510,46 @@ TEST(RmaxModel, PowerCutInClimbSaturatesClimbAndDroopsRotor) {
       o.engine_power_W);
   RecordProperty("climb_after_cut_mps", std::to_string(m.state().v_W.z()));
   RecordProperty("rotor_speed_after_cut", std::to_string(m.rotor_speed()));
+}
+
+// Ends on the ground: from hover with the skids 1 m up, lowered collective, attitude held: touches
+// down, settles on four skids, comes to rest.
+TEST(RmaxModel, DescendsAndLandsOnSkids) {
+  RmaxParams p;
+  const TrimResult tr = trim_rmax(p, TrimRequest{});
+  RmaxModel m(p);
+  const double ground = 5.0;
+  m.set_ground_height(ground);
+  m.set_state_vector(place_trim(tr, Vector3d(0, 0, ground + 0.62 + 1.0), 0.0));
+  RmaxControls c = tr.controls;
+  c.collective -= 0.01;
+  m.set_controls(c);
+  const Vector3d rpy0(tr.roll, tr.pitch, 0.0);
+  double max_sink = 0.0;
+  bool touched = false;
+  for (int k = 0; k < 800; ++k) {
+    if (!m.state().on_ground) hold_attitude(m, tr.controls, rpy0);
+    RmaxControls now = m.controls();
+    now.collective = c.collective;
+    if (m.state().on_ground) {  // collective and pedal down after touchdown
+      now.collective = 0.0;
+      now.pedal = 0.06;
+    }
+    m.set_controls(now);
+    ASSERT_TRUE(m.integrate(0.01).ok) << k;
+    max_sink = std::max(max_sink, -m.state().v_W.z());
+    touched = touched || m.state().on_ground;
+  }
+  std::printf("landed: w_B %.4f %.4f %.4f v %.4f %.4f %.4f contacts %d z %.4f\n", m.state().w_B.x(),
+              m.state().w_B.y(), m.state().w_B.z(), m.state().v_W.x(), m.state().v_W.y(),
+              m.state().v_W.z(), m.outputs().contacts, m.state().p_W.z());
+  EXPECT_TRUE(touched);
+  EXPECT_TRUE(m.state().on_ground);
+  EXPECT_EQ(m.outputs().contacts, 4);
+  EXPECT_LT(m.state().v_W.norm(), 0.05);
+  EXPECT_LT(m.state().w_B.norm(), 0.05);
+  EXPECT_LT(max_sink, 3.0);
+  EXPECT_NEAR(m.state().p_W.z(), ground + 0.62, 0.05);
 }
 
 TEST(RmaxModel, RestsOnSkidsAndLiftsOff) {

@@ -119,7 +119,10 @@ ground:
   stiffness: 20000.0      # per point: 11 mm static deflection at 200 lb, ~30 rad/s bounce
   damping: 700.0          # per point: ~0.5 of critical for a quarter of the mass
   friction: 0.5           # skid on grass/concrete
-  friction_speed: 0.05    # below this sliding speed friction is regularised (viscous)
+  # Below this sliding speed friction is regularised (viscous). It must not be smaller: the
+  # equivalent rotational damping of the skids, 4 mu m g / (4 v_eps) z^2 / Ixx, has to stay inside
+  # RK4's stability limit (2.8 / h) at the 0.01 s step (0.05 m/s gave a spurious steady roll rate).
+  friction_speed: 0.2
 
 wind:
   steady: [0.0, 0.0, 0.0]
