@@ -178,6 +178,8 @@ InversionModel design_inversion(const RmaxParams& design) {
   m.tail_fraction = main_power > 0.0 ? t.power.tail / main_power : 0.0;
   m.download = t.outputs.main.thrust / (t.mass * design.gravity);
   m.hover_power_W = t.power.total;
+  m.skid_depth = 0.0;
+  for (const auto& sp : design.skid_points_B) m.skid_depth = std::max(m.skid_depth, -sp.z());
 
   Eval ev{design, RmaxInputs{}, RmaxOutputs{}, RmaxStateVector::Zero()};
   ev.in.cmd = t.controls;
@@ -359,7 +361,7 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
     case FlightMode::kGround:
       break;
     case FlightMode::kTakeoff: {
-      const double z_top = ground_height_ + p_.takeoff_height + 0.62;
+      const double z_top = ground_height_ + p_.takeoff_height + m_.skid_depth;
       hold_p_.z() = std::min(hold_p_.z() + p_.takeoff_speed * dt, z_top);
       p_c = hold_p_;
       v_c.z() = hold_p_.z() < z_top ? p_.takeoff_speed : 0.0;

@@ -100,6 +100,7 @@ struct InversionModel {
   double tail_fraction = 0.08;   ///< tail-rotor power over main-rotor power at hover [-]
   double download = 1.0;         ///< hover thrust over weight [-]
   double hover_power_W = 0.0;    ///< trimmed hover shaft power [W]
+  double skid_depth = 0.62;      ///< height of the c.g. above the lowest skid point [m]
 };
 
 /// Identifies the inversion model from `design` (trims the hover). Throws core::ConfigError if

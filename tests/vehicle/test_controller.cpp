@@ -508,3 +508,36 @@ TEST(ControllerDeterminism, SameSeedSameFlightBitForBit) {
   RmaxVehicle v(RmaxVehicleConfig{}, 1);
   EXPECT_EQ(v.log_columns().size(), a.size() - 1);
 }
+
+TEST(ControllerConfig, FactoryBuildsRmaxWithUnitsAndRejectsUnknownKeys) {
+  const core::ConfigNode root = core::parse_yaml(
+      "model: rmax\n"
+      "mass_properties: {mass: 240 lb}\n"
+      "actuator_delay: 40 ms\n"
+      "controller:\n"
+      "  max_accel_vertical: 10 ft/s^2\n"
+      "  yaw_oscillation: {sweep: 40 deg, frequency: 0.2 Hz}\n"
+      "  nn: {enabled: false}\n",
+      "inline.yaml");
+  core::Section s(&root, "vehicle");
+  auto v = make_vehicle(s, 1);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->model(), "rmax");
+  auto* r = dynamic_cast<RmaxVehicle*>(v.get());
+  ASSERT_NE(r, nullptr);
+  EXPECT_NEAR(r->config().flown.mass, 240 * 0.45359237, 1e-9);
+  EXPECT_NEAR(r->config().design.mass, RmaxParams{}.mass, 1e-12);  // designed on nominal
+  EXPECT_NEAR(r->config().actuator_delay, 0.04, 1e-12);
+  EXPECT_NEAR(r->config().controller.max_accel_vertical, 3.048, 1e-9);
+  EXPECT_NEAR(r->config().controller.yaw_sweep, 40 * M_PI / 180, 1e-12);
+  EXPECT_FALSE(r->config().controller.nn_enabled);
+  for (const char* k : {"available_power_fraction", "available_power", "land", "takeoff"})
+    EXPECT_TRUE(v->set_runtime(k, 0.9)) << k;
+  EXPECT_FALSE(v->set_runtime("no_such_key", 1.0));
+  EXPECT_NEAR(r->rmax().available_power_W(), 0.9, 1e-12);  // the last one set was in W
+
+  const core::ConfigNode bad =
+      core::parse_yaml("model: rmax\ncontroller: {pd_wn_outr: [1, 1, 1]}\n", "bad.yaml");
+  core::Section sb(&bad, "vehicle");
+  EXPECT_THROW(make_vehicle(sb, 1), core::ConfigError);
+}
