@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -15,6 +16,8 @@
 #include "sim/core/version.h"
 #include "sim/render/run_replay.h"
 #include "sim/simulation.h"
+#include "vehicle/rmax_params.h"
+#include "vehicle/trim.h"
 #include "vehicle/vehicle.h"
 
 namespace ofn::app {
@@ -148,6 +151,22 @@ int main_with_args(int argc, char** argv) {
   SweepOptions so;
   add_sweep_options(*sweep, so);
 
+  // trim
+  auto* trim = app.add_subcommand(
+      "trim", "Trim the RMAX-class helicopter, or print its power-required and climb curve (JSON)");
+  std::string t_vehicle, t_speed = "0", t_climb = "0", t_weight, t_power;
+  std::vector<std::string> t_sets;
+  bool t_curve = false;
+  trim->add_option("--vehicle", t_vehicle, "vehicle file (default vehicle/data/rmax.yaml)");
+  trim->add_option("--speed", t_speed, "forward airspeed [m/s] (units allowed: '30 ft/s')");
+  trim->add_option("--climb", t_climb, "climb rate [m/s] (units allowed)");
+  trim->add_option("--weight", t_weight, "flight mass [kg] (units allowed: '200 lb')");
+  trim->add_option("--power", t_power, "available power [W] (units allowed: '11500 lbf*ft/s')");
+  trim->add_option("--set", t_sets, "override a vehicle-file key")->type_name("KEY=VALUE");
+  trim->add_flag("--curve", t_curve,
+                 "power required from hover to 60 ft/s, max_climb_rate_mps, "
+                 "max_climb_rate_forward_mps");
+
   // render
   auto* rend = app.add_subcommand(
       "render", "Render a run (still or frames, MP4 with ffmpeg) or a scene off-screen (OSMesa)");
@@ -210,6 +229,40 @@ int main_with_args(int argc, char** argv) {
                   static_cast<long long>(simulation.scenario().run.n_ticks),
                   simulation.scenario().run.h,
                   simulation.scenario().root.find("vehicle") ? "as configured" : "point_mass");
+      return kExitOk;
+    });
+  }
+  if (trim->parsed()) {
+    return guarded([&] {
+      auto qty = [](const std::string& opt, const std::string& text, core::Dim d) {
+        const auto v = core::parse_quantity(text, d);
+        if (!v || !std::isfinite(*v))
+          throw core::ConfigError(
+              {opt + " " + text, 0, 0}, opt.substr(2),
+              std::string("expected a number in ") + core::dim_si_unit(d) + " (a unit may follow)");
+        return *v;
+      };
+      const std::string file =
+          t_vehicle.empty() ? data_dir() + "/vehicle/data/rmax.yaml" : t_vehicle;
+      const auto params = vehicle::load_rmax_params(file, t_sets);
+      std::optional<double> mass, power;
+      if (!t_weight.empty()) mass = qty("--weight", t_weight, core::Dim::kMass);
+      if (!t_power.empty()) power = qty("--power", t_power, core::Dim::kPower);
+      nlohmann::json out;
+      if (t_curve) {
+        vehicle::CurveRequest c;
+        c.mass = mass;
+        c.available_power_W = power;
+        out = vehicle::performance_json(params, c);
+      } else {
+        vehicle::TrimRequest r;
+        r.speed = qty("--speed", t_speed, core::Dim::kSpeed);
+        r.climb = qty("--climb", t_climb, core::Dim::kSpeed);
+        r.mass = mass;
+        r.available_power_W = power;
+        out = vehicle::trim_json(params, r);
+      }
+      std::printf("%s\n", out.dump(2).c_str());
       return kExitOk;
     });
   }

@@ -17,6 +17,7 @@ struct BenchOptions {
   std::vector<std::string> sets;  ///< --set overrides applied to every case
   std::string vehicle;            ///< override vehicle.model when non-empty
   std::string guidance;           ///< override guidance.plugin when non-empty
+  bool images = true;             ///< render an iso still and the figures of every case
 };
 
 /// Published times of the thesis's Table 4 (reproduction.md §1) [s].
