@@ -8,6 +8,6 @@ vehicle:
   controller:
     max_accel_vertical: 10 ft/s^2
     max_climb_rate: 50 ft/s
-guidance: {cruise_speed: 50 ft/s, max_accel: 10 ft/s^2}
+guidance: {cruise_speed: 50 ft/s, max_climb_rate: 50 ft/s, max_accel: 10 ft/s^2}
 mission: {start: [0 ft, 0 ft, 50 ft], waypoints: [[0 ft, 0 ft, 200 ft]]}
 run: {duration: 40 s}
