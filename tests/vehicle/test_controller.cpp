@@ -541,3 +541,14 @@ TEST(ControllerConfig, FactoryBuildsRmaxWithUnitsAndRejectsUnknownKeys) {
   core::Section sb(&bad, "vehicle");
   EXPECT_THROW(make_vehicle(sb, 1), core::ConfigError);
 }
+
+TEST(ControllerConfig, SchemaModeDocumentsTheControllerKeys) {
+  core::SchemaRecorder rec;
+  core::Section s = core::Section::schema(&rec, "vehicle");
+  EXPECT_EQ(make_vehicle(s, 1), nullptr);
+  const std::string md = rec.markdown();
+  for (const char* k : {"vehicle.controller.pd_wn_outer", "vehicle.controller.nn.e_mod",
+                        "vehicle.controller.yaw_oscillation.sweep", "vehicle.actuator_delay",
+                        "vehicle.design_params", "vehicle.cg_offset"})
+    EXPECT_NE(md.find(k), std::string::npos) << k;
+}
