@@ -436,6 +436,7 @@ bool run_children(const SweepPlan& plan, const fs::path& out, const std::string&
       c.pid = spawn_run(exe, plan, plan.runs[i], run_dir(out, plan.runs[i]), sig.old_mask());
       running.push_back(c);
     }
+    on_change(running.size());
     if (running.empty()) break;
     sig.wait(250);
     for (std::size_t k = 0; k < running.size();) {
@@ -456,9 +457,7 @@ bool run_children(const SweepPlan& plan, const fs::path& out, const std::string&
       if (o.retry && stopping) o.rec = RunRecord{};  // killed while stopping: pending
       if (o.rec.state == SweepRunState::kFailed) write_failure(dir, o.rec.failure);
       recs[c.run] = std::move(o.rec);
-      on_change(running.size());
     }
-    on_change(running.size());
   }
   return !stopping;
 }

@@ -1,0 +1,15 @@
+# Turbulence intensity on benchmark case 4 (the cube), Monte Carlo over seeds: 4 intensities x
+# 10 seeded samples of run.seed (the same 10 seeds at every intensity: common random numbers).
+# WAITING for keys: vehicle.model=rmax wired into the kernel with its wind section
+# (vehicle.wind.turbulence.enabled, vehicle.wind.turbulence.wind_speed_20ft).
+name: case4_wind_seeds
+base: ../../scenes/benchmark/case4.yaml
+set: [vehicle.model=rmax, vehicle.wind.turbulence.enabled=true]
+parameters:
+  - key: vehicle.wind.turbulence.wind_speed_20ft
+    values: [0 kn, 15 kn, 30 kn, 45 kn]
+samples:
+  count: 10
+  seed: 2012
+  parameters:
+    - {key: run.seed, integer: [1, 1000000]}

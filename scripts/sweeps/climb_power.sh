@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Available engine power on the climb-limit study (thesis §6.4, Fig. 42: 6,300 of 11,500
+# lbf ft/s; docs/vehicle.md: this RMAX model needs 0.828 of rated power for the thesis's 18 ft/s
+# climb limit). One RMAX run per power fraction, in OUT/power_<f>/.
+# WAITING for keys: vehicle.model=rmax wired into the kernel (vehicle/engine sections), and
+# the study scene (BASE, default scenes/studies/climb_limit.yaml, not written yet; case 3's
+# wall also needs a climb: BASE=scenes/benchmark/case3.yaml).
+# Usage: scripts/sweeps/climb_power.sh [OUT_DIR]
+set -euo pipefail
+source "$(dirname "$0")/common.sh"
+out=${1:-sweep-climb-power}
+base=${BASE:-$root/scenes/studies/climb_limit.yaml}
+if [[ ! -f "$base" ]]; then
+  echo "this sweep cannot run yet: the climb-limit study scene $base does not exist (set BASE)" >&2
+  exit 2
+fi
+require_keys "$base" vehicle.model=rmax "vehicle.engine.available_power_fraction=0.9"
+mkdir -p "$out"
+for f in 0.70 0.75 0.80 0.828 0.90 1.00; do
+  "$ofnsim" run "$base" --set vehicle.model=rmax \
+    --set "vehicle.engine.available_power_fraction=$f" --out "$out/power_$f" --quiet ||
+    echo "power fraction $f: run failed" >&2
+done
+"$root/scripts/sweeps/summarize.py" "$out"/power_*/ > "$out/table.csv"
+echo "wrote $out/table.csv"
