@@ -409,7 +409,8 @@ SweepCounts counts_of(const std::vector<RunRecord>& recs) {
 }
 
 // Runs the runs `todo` (indices into plan.runs) with up to `jobs` children at a time, updating
-// `recs` and writing failure.json files. `on_change` is called after each finished run.
+// `recs` and writing failure.json files. `on_change(running, finished)` is called on every
+// wake-up, with the number of runs finished (done or failed) so far by this call.
 // Returns false if interrupted.
 template <typename OnChange>
 bool run_children(const SweepPlan& plan, const fs::path& out, const std::string& exe,
@@ -420,6 +421,7 @@ bool run_children(const SweepPlan& plan, const fs::path& out, const std::string&
   std::vector<Child> running;
   std::map<std::size_t, int> attempts;
   bool stopping = false;
+  std::size_t finished = 0;
   auto interrupted = [&] { return interrupt && interrupt->load() != 0; };
   while (true) {
     if (interrupted() && !stopping) {
@@ -434,9 +436,10 @@ bool run_children(const SweepPlan& plan, const fs::path& out, const std::string&
       c.attempt = ++attempts[i];
       c.start = Clock::now();
       c.pid = spawn_run(exe, plan, plan.runs[i], run_dir(out, plan.runs[i]), sig.old_mask());
+      recs[i] = RunRecord{};  // its old failure.json is gone: pending while it runs
       running.push_back(c);
     }
-    on_change(running.size());
+    on_change(running.size(), finished);
     if (running.empty()) break;
     sig.wait(250);
     for (std::size_t k = 0; k < running.size();) {
@@ -456,6 +459,7 @@ bool run_children(const SweepPlan& plan, const fs::path& out, const std::string&
       }
       if (o.retry && stopping) o.rec = RunRecord{};  // killed while stopping: pending
       if (o.rec.state == SweepRunState::kFailed) write_failure(dir, o.rec.failure);
+      if (o.rec.state != SweepRunState::kPending) ++finished;
       recs[c.run] = std::move(o.rec);
     }
   }
@@ -539,24 +543,23 @@ int sweep_local(const SweepPlan& plan, const fs::path& out, const SweepOptions& 
   const auto t0 = Clock::now();
   auto last_write = Clock::now();
   std::size_t finished_here = 0;
-  std::size_t last_done_failed = 0;
   write_table(plan, out, recs);
-  const bool completed = run_children(
-      plan, out, exe, todo, jobs, opt.retries, interrupt, recs, [&](std::size_t running) {
-        const SweepCounts c = counts_of(recs);
-        const std::size_t df = c.done + c.failed;
-        const bool changed = df != last_done_failed;
-        if (changed) {
-          finished_here += df - last_done_failed;
-          last_done_failed = df;
-          // The table is rewritten as runs finish, at most every 0.5 s (and at the end).
-          if (Clock::now() - last_write > std::chrono::milliseconds(500)) {
-            write_table(plan, out, recs);
-            last_write = Clock::now();
-          }
-        }
-        progress.update(c, running, finished_here, changed);
-      });
+  const bool completed =
+      run_children(plan, out, exe, todo, jobs, opt.retries, interrupt, recs,
+                   [&](std::size_t running, std::size_t finished) {
+                     const SweepCounts c = counts_of(recs);
+                     const bool changed = finished != finished_here;
+                     if (changed) {
+                       finished_here = finished;
+                       // The table is rewritten as runs finish, at most every 0.5 s (and at the
+                       // end).
+                       if (Clock::now() - last_write > std::chrono::milliseconds(500)) {
+                         write_table(plan, out, recs);
+                         last_write = Clock::now();
+                       }
+                     }
+                     progress.update(c, running, finished_here, changed);
+                   });
   const SweepCounts c = write_table(plan, out, recs);
   progress.end();
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -738,8 +741,8 @@ int sweep_worker(const SweepPlan& plan, const fs::path& out, const SweepOptions&
   }
   const std::string exe = self_exe(opt);
   const std::vector<std::size_t> mine(todo.begin(), todo.end());
-  const bool ok =
-      run_children(plan, out, exe, todo, 1, opt.retries, interrupt, recs, [](std::size_t) {});
+  const bool ok = run_children(plan, out, exe, todo, 1, opt.retries, interrupt, recs,
+                               [](std::size_t, std::size_t) {});
   for (std::size_t i : mine)
     std::printf("run %s: %s\n", plan.runs[i].id.c_str(), to_string(recs[i].state));
   return ok ? kExitOk : kExitInternal;
