@@ -6,9 +6,12 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <map>
 #include <numbers>
 #include <set>
+#include <sstream>
 
 #include "scenes/png_io.h"
 
@@ -349,16 +352,115 @@ std::size_t SceneDesc::triangle_count() const {
   return n;
 }
 
+namespace {
+
+// Largest mesh file read (a 5-million-triangle binary STL is 250 MB).
+constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t{1} << 30;
+
+// assimp allocates the element counts that PLY and OFF headers declare before it reads the
+// elements, so a few bytes claiming 2e9 vertices exhaust memory (found by fuzz_mesh). Every
+// element takes at least one byte of the file: a header declaring more elements than the file
+// has bytes is rejected before assimp sees it. Returns "" or the reason.
+std::string check_declared_counts(const std::filesystem::path& path, std::uintmax_t size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  auto too_many = [&](const std::string& token) -> bool {
+    char* end = nullptr;
+    const unsigned long long n = std::strtoull(token.c_str(), &end, 10);
+    return token.empty() || token[0] == '-' || *end != '\0' || n > size;
+  };
+  std::istringstream lines(head);
+  std::string line;
+  if (head.rfind("ply", 0) == 0) {
+    // assimp 5.2 also loops forever on some malformed PLY headers (fuzz_mesh): accept only
+    // the header lines of the PLY format, ending with end_header.
+    bool ended = false;
+    std::getline(lines, line);  // "ply"
+    while (!ended && std::getline(lines, line)) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      std::istringstream w(line);
+      std::string kw, name, count, extra;
+      w >> kw;
+      if (kw == "end_header") {
+        ended = true;
+      } else if (kw == "element") {
+        if (!(w >> name >> count) || (w >> extra))
+          return "malformed PLY header line '" + line + "'";
+        if (too_many(count))
+          return "its PLY header declares " + count + " " + name + " elements in a file of " +
+                 std::to_string(size) + " bytes";
+      } else if (kw == "property") {
+        std::vector<std::string> t;
+        for (std::string x; w >> x;) t.push_back(x);
+        if (!(t.size() == 2 || (t.size() == 4 && t[0] == "list")))
+          return "malformed PLY header line '" + line + "'";
+      } else if (kw != "format" && kw != "comment" && kw != "obj_info") {
+        return "malformed PLY header line '" + line + "'";
+      }
+    }
+    if (!ended) return "PLY header without end_header in its first 4096 bytes";
+  } else if (head.find("OFF") != std::string::npos && head.find("OFF") < 8) {
+    std::getline(lines, line);  // the OFF keyword (COFF, NOFF, ...), maybe followed by counts
+    std::istringstream first(line);
+    std::string kw, nv, nf;
+    first >> kw;
+    if (!(first >> nv >> nf)) {
+      while (std::getline(lines, line)) {
+        std::istringstream w(line);
+        if ((w >> nv) && nv[0] != '#') {
+          w >> nf;
+          break;
+        }
+        nv.clear();
+      }
+    }
+    for (const std::string& c : {nv, nf})
+      if (!c.empty() && too_many(c))
+        return "its OFF header declares " + c + " elements in a file of " + std::to_string(size) +
+               " bytes";
+  }
+  return "";
+}
+
+}  // namespace
+
 MeshData load_mesh_file(const std::filesystem::path& path, const core::SourceLoc& where,
                         const std::string& key) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw core::ConfigError(where, key, "mesh file not found: " + path.string());
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec || size > kMaxMeshFileBytes)
+    throw core::ConfigError(where, key,
+                            "mesh file " + path.string() + " is larger than " +
+                                std::to_string(kMaxMeshFileBytes) + " bytes");
+  if (const std::string why = check_declared_counts(path, size); !why.empty())
+    throw core::ConfigError(where, key, "cannot read mesh file " + path.string() + ": " + why);
   Assimp::Importer imp;
   imp.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* sc =
-      imp.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                      aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  // Read, check the faces, then post-process: assimp 5.2's post-processing asserts (aborts) on
+  // faces an importer left malformed (found by fuzz_mesh: an OFF file with a bad index).
+  const aiScene* sc = imp.ReadFile(path.string(), 0);
+  if (!sc)
+    throw core::ConfigError(where, key,
+                            "cannot read mesh file " + path.string() + ": " + imp.GetErrorString());
+  for (unsigned mi = 0; mi < sc->mNumMeshes; ++mi) {
+    const aiMesh* mesh = sc->mMeshes[mi];
+    if (!mesh) continue;
+    for (unsigned fi = 0; fi < mesh->mNumFaces; ++fi) {
+      const aiFace& f = mesh->mFaces[fi];
+      bool ok = f.mNumIndices > 0 && f.mIndices != nullptr;
+      for (unsigned k = 0; ok && k < f.mNumIndices; ++k) ok = f.mIndices[k] < mesh->mNumVertices;
+      if (!ok)
+        throw core::ConfigError(where, key,
+                                "cannot read mesh file " + path.string() + ": face " +
+                                    std::to_string(fi) + " has no or out-of-range vertex indices");
+    }
+  }
+  sc = imp.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                               aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (!sc)
     throw core::ConfigError(where, key,
                             "cannot read mesh file " + path.string() + ": " + imp.GetErrorString());

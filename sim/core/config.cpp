@@ -131,6 +131,8 @@ bool needs_quotes(const std::string& s) {
     const char c = s[i];
     if (c == '#' && i > 0 && s[i - 1] == ' ') return true;
     if (c == ':' && (i + 1 == s.size() || s[i + 1] == ' ')) return true;
+    // yaml-cpp reads "? " as a key indicator inside a flow sequence (found by fuzz_override).
+    if (c == '?' && (i + 1 == s.size() || s[i + 1] == ' ')) return true;
     if (c == '\n' || c == '\t' || c == '\r' || static_cast<unsigned char>(c) < 0x20) return true;
     if (c == ',' || c == '[' || c == ']' || c == '{' || c == '}') return true;
   }
@@ -375,9 +377,17 @@ std::string read_file_text(const std::filesystem::path& path, const SourceLoc& f
         "file larger than " + std::to_string(kMaxConfigFileBytes) + " bytes: " + path.string());
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(from, key, "cannot read file: " + path.string());
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // Bounded read: a device or pipe (/dev/zero) has no size and must not be read forever.
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxConfigFileBytes)
+      throw ConfigError(
+          from, key,
+          "file larger than " + std::to_string(kMaxConfigFileBytes) + " bytes: " + path.string());
+  }
+  return text;
 }
 
 struct Composer {

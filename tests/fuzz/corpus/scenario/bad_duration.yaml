@@ -1,0 +1,2 @@
+extends: base.yaml
+run: {duration: 1e12 s}

@@ -1,0 +1,3 @@
+extends: base.yaml
+events:
+  - {t: 0.055 s, set: {vehicle.max_accel: 3}}

@@ -1,0 +1,1 @@
+extends: [base.yaml, missing.yaml]

@@ -1,0 +1,2 @@
+scene: scenes/benchmark/case3.yaml
+unknown_key: 1

@@ -1,0 +1,2 @@
+extends: base.yaml
+run: {duration: 30 s, seed: 3}

@@ -1,0 +1,3 @@
+extends: base.yaml
+vehicle: {model: rmax}
+sensors: {lidar: {}}

@@ -1,0 +1,2 @@
+objects:
+  - {name: m, shape: mesh, file: /dev/zero}

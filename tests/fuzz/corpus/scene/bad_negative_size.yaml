@@ -1,0 +1,2 @@
+objects:
+  - {name: a, shape: box, center: [0,0,0], size: [-1, 1, 1]}

@@ -1,0 +1,21 @@
+// Fuzz target: scenes::load_mesh_file (assimp) on OBJ, STL (ASCII and binary), PLY and OFF
+// bytes. The first input byte selects the file extension, the rest is the file.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "scenes/scene.h"
+#include "tests/fuzz/fuzz_util.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 1) return 0;
+  static const char* const kExt[] = {".obj", ".stl", ".ply", ".off"};
+  const auto& dir = ofn::fuzz::scratch_dir("mesh");
+  const auto path = dir / (std::string("m") + kExt[data[0] % 4]);
+  ofn::fuzz::write_bytes(path, std::string_view(reinterpret_cast<const char*>(data) + 1, size - 1));
+  ofn::fuzz::expect_load_or_config_error([&] {
+    const ofn::scenes::MeshData m = ofn::scenes::load_mesh_file(path, {"fuzz", 1, 1}, "file");
+    (void)m.triangles.size();
+  });
+  return 0;
+}

@@ -1,0 +1,11 @@
+# test_reliability: process-level faults of the ofnsim binary (SIGINT, SIGTERM, kill -9,
+# unwritable and full output folders), determinism across runs and bench workers, and the
+# documented limits (docs/limits.md). The tests that spawn ofnsim need the binary built.
+# test_reliability_tsan: the tests that exercise threads, labelled tsan (scripts/tsan.sh runs
+# `ctest -L tsan` in a ThreadSanitizer build); a second executable because ctest labels are
+# per executable and the process tests need not run under TSan.
+ofn_test(test_reliability SOURCES test_process_faults.cpp test_determinism.cpp test_limits.cpp
+                                 test_fuzz_regressions.cpp
+         LIBS ofn::app LABELS reliability)
+add_dependencies(test_reliability ofnsim)
+ofn_test(test_reliability_tsan SOURCES test_threads.cpp LIBS ofn::app LABELS tsan)

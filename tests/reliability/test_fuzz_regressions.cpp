@@ -1,0 +1,84 @@
+// Regression tests for the bugs fuzzing found (tests/fuzz; the crashing inputs are also in the
+// seed corpus): each input now gives a core::ConfigError (or the round trip holds).
+#include <gtest/gtest.h>
+
+#include "scenes/scene.h"
+#include "sim/core/config.h"
+#include "tests/reliability/reliability_util.h"
+
+namespace {
+
+using namespace ofn::reltest;
+
+// Writes a fuzz_mesh corpus input (first byte: the extension selector) as a mesh file.
+fs::path mesh_from_corpus(const std::string& corpus_name, const std::string& ext) {
+  const std::string bytes = read_text(source_path("tests/fuzz/corpus/mesh/" + corpus_name));
+  EXPECT_GT(bytes.size(), 1u) << corpus_name;
+  const fs::path dir = fresh_dir("fuzz_regress_" + corpus_name);
+  write_text(dir / ("m" + ext), bytes.substr(1));
+  return dir / ("m" + ext);
+}
+
+std::string mesh_error(const fs::path& p) {
+  try {
+    ofn::scenes::load_mesh_file(p, {"scene.yaml", 3, 5}, "objects.0.file");
+  } catch (const ofn::core::ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a ConfigError for " << p;
+  return "";
+}
+
+TEST(FuzzRegressions, PlyHeaderDeclaringTwoBillionVerticesIsRejected) {
+  // Was: assimp allocated the declared count, > 2 GB for a 120-byte file.
+  EXPECT_NE(mesh_error(mesh_from_corpus("bad_huge.ply.bin", ".ply"))
+                .find("declares 2000000000 vertex elements"),
+            std::string::npos);
+}
+
+TEST(FuzzRegressions, MalformedPlyHeaderIsRejected) {
+  // Was: assimp's PLY reader looped forever (libFuzzer timeout).
+  EXPECT_NE(mesh_error(mesh_from_corpus("regress_ply_header_hang.ply.bin", ".ply"))
+                .find("malformed PLY header line"),
+            std::string::npos);
+}
+
+TEST(FuzzRegressions, OffFaceWithBadIndexIsRejected) {
+  // Was: an assertion (abort) in assimp's triangulation of the face the OFF reader left.
+  const std::string e = mesh_error(mesh_from_corpus("regress_off_bad_index.off.bin", ".off"));
+  EXPECT_NE(e.find("scene.yaml:3:5"), std::string::npos) << e;
+}
+
+TEST(FuzzRegressions, ValidMeshesStillLoad) {
+  // One triangle in each format the fuzz corpus seeds.
+  for (const auto& [name, ext] :
+       std::vector<std::pair<std::string, std::string>>{{"tri.obj.bin", ".obj"},
+                                                        {"tri_ascii.stl.bin", ".stl"},
+                                                        {"tri_binary.stl.bin", ".stl"},
+                                                        {"tri.ply.bin", ".ply"},
+                                                        {"tri_binary.ply.bin", ".ply"},
+                                                        {"tri.off.bin", ".off"}}) {
+    const auto m = ofn::scenes::load_mesh_file(mesh_from_corpus(name, ext), {}, "file");
+    EXPECT_EQ(m.triangles.size(), 1u) << name;
+  }
+}
+
+TEST(FuzzRegressions, QuestionMarkInAFlowSequenceRoundTrips) {
+  // Was: to_yaml wrote [i=? x] unquoted, which yaml-cpp cannot read back, so a resolved
+  // scenario could not be re-run.
+  ofn::core::ConfigNode root = ofn::core::parse_yaml("a: 1\n", "t.yaml");
+  ofn::core::apply_override(root, "k=- i=? x");  // the fuzzer's input: a block list, plain
+  root.find("k")->push_back(ofn::core::ConfigNode::scalar("y ?", {}));
+  root.find("k")->push_back(ofn::core::ConfigNode::scalar("plain", {}));
+  ASSERT_FALSE(root.find("k")->items()[0].quoted());
+  const std::string once = root.to_yaml();
+  ofn::core::ConfigNode again;
+  ASSERT_NO_THROW(again = ofn::core::parse_yaml(once, "resolved.yaml")) << once;
+  EXPECT_EQ(again.to_yaml(), once);
+  ASSERT_NE(again.find("k"), nullptr);
+  ASSERT_EQ(again.find("k")->items().size(), 3u);
+  EXPECT_EQ(again.find("k")->items()[0].text(), "i=? x");
+  EXPECT_EQ(again.find("k")->items()[1].text(), "y ?");
+}
+
+}  // namespace
