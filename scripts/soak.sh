@@ -41,7 +41,8 @@ for d in 300 900 1800; do
   dir=$out/t$d
   /usr/bin/time -v -o "$out/time_$d.txt" "$bin" run "$root/scenes/village.yaml" --out "$dir" \
     --quiet --set "run.duration=$d s" --set run.stop_on_arrival=false \
-    --set "mission.waypoints=[$wps]" --set "guidance.cruise_speed=15 ft/s" \
+    --set "mission.start=[-400 ft, -300 ft, 70 ft]" --set "mission.waypoints=[$wps]" \
+    --set "guidance.cruise_speed=15 ft/s" \
     --set 'sensors.lidar={}' "${extra[@]}"
   peak[$d]=$(sed -n 's/.*Maximum resident set size (kbytes): *//p' "$out/time_$d.txt")
   wall=$(sed -n 's/.*Elapsed (wall clock) time (h:mm:ss or m:ss): *//p' "$out/time_$d.txt")
