@@ -8,7 +8,7 @@ namespace ofn::vehicle {
 
 std::unique_ptr<Vehicle> make_vehicle(core::Section& s, std::uint64_t seed) {
   const std::string model =
-      s.choice("model", "point_mass", {"point_mass", "rmax"},
+      s.choice("model", "rmax", {"point_mass", "rmax"},
                "vehicle model: point_mass (thesis Eq. 69-71) or rmax (6-DOF RMAX-class "
                "helicopter under the adaptive controller, docs/controller.md)");
   if (s.schema_mode()) {

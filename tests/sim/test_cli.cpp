@@ -159,8 +159,9 @@ TEST(CliRun, SameSeedGivesByteIdenticalOutputs) {
 TEST(CliRunE2E, BenchmarkScenesWithTheWaypointFollower) {
   for (int c = 1; c <= 6; ++c) {
     const fs::path out = fresh_dir("e2e") / ("case" + std::to_string(c));
+    // The point-mass vehicle, so case 1 can be checked against the closed form.
     ASSERT_EQ(ofnsim({"run", source_path("scenes/benchmark/case" + std::to_string(c) + ".yaml"),
-                      "--out", out.string(), "-q"}),
+                      "--out", out.string(), "--set", "vehicle.model=point_mass", "-q"}),
               0);
     const auto s = nlohmann::json::parse(read_text(out / "summary.json"));
     if (c == 1) {
