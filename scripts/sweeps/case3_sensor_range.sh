@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # LIDAR range on benchmark case 3 (the wall; thesis §6.1-6.3 used a 200 ft sensor): INTOPTOA
 # flown with ranges from 100 to 300 ft, two runs at a time (xargs -P 2), in OUT/range_<r>ft/.
-# WAITING for keys: sensors.lidar.max_range (the LIDAR in the scenario, sensors/kernel wiring)
-# and guidance.plugin=builtin:intoptoa (the plug-in registered in the app). Until both are
-# accepted the script stops at once with ofnsim's message. Meanwhile the same loop with
-# RANGE_KEY=... VALUE_UNIT=... can vary any key that exists.
+# Needs sensors.lidar.max_range (the LIDAR in the scenario) and guidance.plugin=builtin:intoptoa:
+# both are accepted since the kernel wiring of commit e845adc (the script checks them first and
+# stops with ofnsim's message otherwise). INTOPTOA runs take many seconds each. RANGE_KEY=...
+# VALUE_UNIT=... vary another key with the same loop.
 # Usage: scripts/sweeps/case3_sensor_range.sh [OUT_DIR]
 set -euo pipefail
 source "$(dirname "$0")/common.sh"

@@ -1,7 +1,7 @@
 # Turbulence intensity on benchmark case 4 (the cube), Monte Carlo over seeds: 4 intensities x
 # 10 seeded samples of run.seed (the same 10 seeds at every intensity: common random numbers).
-# WAITING for keys: vehicle.model=rmax wired into the kernel with its wind section
-# (vehicle.wind.turbulence.enabled, vehicle.wind.turbulence.wind_speed_20ft).
+# The keys are accepted now. With the default waypoint follower the vehicle flies into the cube;
+# add guidance.plugin=builtin:intoptoa to `set` for avoidance.
 name: case4_wind_seeds
 base: ../../scenes/benchmark/case4.yaml
 set: [vehicle.model=rmax, vehicle.wind.turbulence.enabled=true]

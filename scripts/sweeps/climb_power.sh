@@ -2,9 +2,9 @@
 # Available engine power on the climb-limit study (thesis §6.4, Fig. 42: 6,300 of 11,500
 # lbf ft/s; docs/vehicle.md: this RMAX model needs 0.828 of rated power for the thesis's 18 ft/s
 # climb limit). One RMAX run per power fraction, in OUT/power_<f>/.
-# WAITING for keys: vehicle.model=rmax wired into the kernel (vehicle/engine sections), and
+# vehicle.model=rmax and vehicle.engine.available_power_fraction are accepted now; WAITING for
 # the study scene (BASE, default scenes/studies/climb_limit.yaml, not written yet; case 3's
-# wall also needs a climb: BASE=scenes/benchmark/case3.yaml).
+# wall also needs a climb: BASE=scenes/benchmark/case3.yaml works today).
 # Usage: scripts/sweeps/climb_power.sh [OUT_DIR]
 set -euo pipefail
 source "$(dirname "$0")/common.sh"

@@ -1,7 +1,6 @@
 # Available power on the climb-limit study (thesis §6.4, Fig. 42), RMAX model.
-# WAITING for keys: vehicle.model=rmax wired into the kernel with its engine section
-# (vehicle.engine.available_power_fraction) and the study scene; case 3 (the wall) stands in
-# as the base until scenes/studies/ has it.
+# The keys are accepted now; case 3 (the wall, which needs a climb) stands in as the base until
+# scenes/studies/ has the climb-limit study scene.
 name: climb_power
 base: ../../scenes/benchmark/case3.yaml
 set: [vehicle.model=rmax]
