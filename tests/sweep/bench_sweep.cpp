@@ -43,7 +43,9 @@ std::string case1() {
 fs::path write_spec() {
   fs::create_directories(bench_dir());
   const fs::path p = bench_dir() / "spec.yaml";
-  std::ofstream(p) << "base: " << case1() << "\n"
+  std::ofstream(bench_dir() / "base.yaml")
+      << "scene: " << case1() << "\nvehicle: {model: point_mass}\n";
+  std::ofstream(p) << "base: " << (bench_dir() / "base.yaml").string() << "\n"
                    << "parameters:\n  - {key: run.seed, range: {start: 1, stop: " << kRuns
                    << ", step: 1}}\n";
   return p;

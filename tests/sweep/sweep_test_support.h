@@ -46,11 +46,19 @@ inline std::string ofnsim_exe() {
   return std::string(OFN_BINARY_DIR) + "/ofnsim";
 }
 
-/// Writes `dir/spec.yaml` with `base: case1` followed by `body`; returns its path.
+/// The tests' base scenario, `dir/base.yaml`: case 1 with the point-mass vehicle (the default
+/// vehicle is the RMAX model).
+inline std::filesystem::path write_base(const std::filesystem::path& dir) {
+  const auto p = dir / "base.yaml";
+  write_text(p, "scene: " + case1() + "\nvehicle: {model: point_mass}\n");
+  return p;
+}
+
+/// Writes `dir/spec.yaml` with `base: dir/base.yaml` followed by `body`; returns its path.
 inline std::filesystem::path write_spec(const std::filesystem::path& dir, const std::string& body,
                                         const std::string& name = "spec.yaml") {
   const auto p = dir / name;
-  write_text(p, "base: " + case1() + "\n" + body);
+  write_text(p, "base: " + write_base(dir).string() + "\n" + body);
   return p;
 }
 

@@ -259,6 +259,7 @@ TEST(SweepLocal, TheCliRunsASweepAndCollectsAndRejectsABadSpecWithExitTwo) {
   EXPECT_NE(o.find("2 done"), std::string::npos) << o;
 
   ofn::test::write_text(d / "bad.yaml", "base: " + ofn::test::case1() + "\nparameters: 3\n");
+  ASSERT_TRUE(fs::exists(d / "bad.yaml"));
   std::tie(rc, o, e) = cli({"sweep", (d / "bad.yaml").string(), "--out", (d / "o2").string()});
   EXPECT_EQ(rc, 2);
   EXPECT_NE(e.find("bad.yaml:2"), std::string::npos) << e;

@@ -51,7 +51,7 @@ parameters:
               "guidance.cruise_speed=" + std::to_string(static_cast<int>(speeds[i])) + " m/s");
   }
   EXPECT_EQ(p.runs[0].sets[2], "run.seed=7");
-  EXPECT_EQ(p.base, fs::path(ofn::test::case1()));
+  EXPECT_EQ(p.base, std::filesystem::temp_directory_path() / "ofn_test_sweep_grid" / "base.yaml");
 }
 
 TEST(SweepSpec, ZipPairsTheIthValuesAndRejectsListsOfUnequalLength) {
