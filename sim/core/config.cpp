@@ -131,8 +131,9 @@ bool needs_quotes(const std::string& s) {
     const char c = s[i];
     if (c == '#' && i > 0 && s[i - 1] == ' ') return true;
     if (c == ':' && (i + 1 == s.size() || s[i + 1] == ' ')) return true;
-    // yaml-cpp reads "? " as a key indicator inside a flow sequence (found by fuzz_override).
-    if (c == '?' && (i + 1 == s.size() || s[i + 1] == ' ')) return true;
+    // yaml-cpp rejects '?' inside a plain scalar of a flow sequence ("[i=? x]", "[m=?+]"),
+    // found by fuzz_override: quote any '?'.
+    if (c == '?') return true;
     if (c == '\n' || c == '\t' || c == '\r' || static_cast<unsigned char>(c) < 0x20) return true;
     if (c == ',' || c == '[' || c == ']' || c == '{' || c == '}') return true;
   }

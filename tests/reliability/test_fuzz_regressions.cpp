@@ -69,6 +69,7 @@ TEST(FuzzRegressions, QuestionMarkInAFlowSequenceRoundTrips) {
   ofn::core::ConfigNode root = ofn::core::parse_yaml("a: 1\n", "t.yaml");
   ofn::core::apply_override(root, "k=- i=? x");  // the fuzzer's input: a block list, plain
   root.find("k")->push_back(ofn::core::ConfigNode::scalar("y ?", {}));
+  root.find("k")->push_back(ofn::core::ConfigNode::scalar("t= m=?+", {}));  // second finding
   root.find("k")->push_back(ofn::core::ConfigNode::scalar("plain", {}));
   ASSERT_FALSE(root.find("k")->items()[0].quoted());
   const std::string once = root.to_yaml();
@@ -76,7 +77,8 @@ TEST(FuzzRegressions, QuestionMarkInAFlowSequenceRoundTrips) {
   ASSERT_NO_THROW(again = ofn::core::parse_yaml(once, "resolved.yaml")) << once;
   EXPECT_EQ(again.to_yaml(), once);
   ASSERT_NE(again.find("k"), nullptr);
-  ASSERT_EQ(again.find("k")->items().size(), 3u);
+  ASSERT_EQ(again.find("k")->items().size(), 4u);
+  EXPECT_EQ(again.find("k")->items()[2].text(), "t= m=?+");
   EXPECT_EQ(again.find("k")->items()[0].text(), "i=? x");
   EXPECT_EQ(again.find("k")->items()[1].text(), "y ?");
 }
