@@ -13,10 +13,12 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # sanitizer and fuzzing jobs (clang's libFuzzer and sanitizer runtimes)
   clang libclang-rt-14-dev
-  # figures
-  python3 python3-matplotlib python3-numpy
+  # figures and replay videos
+  python3 python3-matplotlib python3-numpy ffmpeg
+  # cluster sweeps: a real single-node Slurm for the sweep tests
+  slurm-wlm munge
 )
-# Extra packages for optional features, enabled by OFN_SETUP_EXTRA (e.g. "ffmpeg slurm-wlm munge").
+# More packages can be added with OFN_SETUP_EXTRA="pkg1 pkg2".
 if [[ -n "${OFN_SETUP_EXTRA:-}" ]]; then
   read -r -a extra <<<"${OFN_SETUP_EXTRA}"
   packages+=("${extra[@]}")
