@@ -15,13 +15,15 @@ namespace {
 using namespace ofn::reltest;
 using namespace std::chrono_literals;
 
-// Benchmark case 1 flown on after arrival: about 20000 s of simulated time, far longer than
-// any test waits, so the run is always mid-flight when it is signalled.
+// Benchmark case 1 flown on after arrival (point-mass vehicle, whatever the default): about
+// 20000 s of simulated time, far longer than any test waits, so the run is always mid-flight
+// when it is signalled.
 std::vector<std::string> long_run_args(const fs::path& out) {
   return {ofnsim_binary(), source_path("scenes/benchmark/case1.yaml"),
           "--out",         out.string(),
           "--set",         "run.stop_on_arrival=false",
           "--set",         "run.duration=20000 s",
+          "--set",         "vehicle.model=point_mass",
           "--quiet"};
 }
 
