@@ -234,9 +234,10 @@ RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomi
   const RunParams& rp = sc_.run;
   const double h = rp.h;
   core::ensure_writable_dir(out_dir);
-  // A summary from an earlier run in this folder must not outlive a failed new run.
+  // Outputs of an earlier run in this folder must not outlive a failed or killed new run.
   std::error_code ec;
-  std::filesystem::remove(out_dir / "summary.json", ec);
+  for (const char* f : {"summary.json", "timeseries.csv", "events.jsonl", "lidar_hits.csv"})
+    std::filesystem::remove(out_dir / f, ec);
   core::write_file_atomic(out_dir / "scenario.resolved.yaml", resolved_yaml_);
   m.guidance_dir = out_dir / "guidance";
   m.guidance_dir_str = m.guidance_dir.string();
