@@ -264,6 +264,8 @@ void Lidar::cast_beam(double t, const Pose& pose, int step, const scenes::SceneW
     if (hit) {
       r.range = range;
       r.point_W = o + range * d;
+    } else {
+      r.point_W = o + p_.max_range * d;  // beam end, so consumers know the direction
     }
     current_.returns.push_back(r);
   }

@@ -59,7 +59,7 @@ struct LidarReturn {
   int layer = 0;       ///< scan layer index
   double range = 0.0;  ///< measured range [m] (max range when no hit)
   bool hit = false;    ///< true if a return was detected
-  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();   ///< hit point [m]
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();   ///< hit point [m]; beam end if no hit
   Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();  ///< beam origin [m]
   int object_class = -1;  ///< index into the scene's class table, -1 if none/false return
 };
