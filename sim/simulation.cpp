@@ -189,7 +189,8 @@ Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>
                 {"control_period_s", sc_.run.h * static_cast<double>(sc_.run.rates.control)},
                 {"duration_s", sc_.run.duration},
                 {"seed", sc_.run.seed},
-                {"realtime", sc_.run.realtime}};
+                {"realtime", sc_.run.realtime},
+                {"record_wall_time", sc_.run.record_wall_time}};
   ctx["scene"] = {{"classes", scene_.classes}};
   impl_->host.ctx = impl_.get();
   impl_->host.event = &Impl::host_event;

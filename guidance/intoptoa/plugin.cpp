@@ -85,6 +85,7 @@ struct Instance {
   std::string summary, error;
   std::vector<std::string> columns;
   std::vector<double> perception_values;
+  bool record_timing = true;  ///< false: measured solve times are null (byte-identical summary)
 };
 
 void copy_err(char* err, std::size_t n, const std::string& msg) {
@@ -116,6 +117,8 @@ void* create(const char* config_json, const ofn_guidance_host* host, char* err, 
       period = cfg.at("run").at("guidance_period_s").get<double>();
     }
     auto inst = std::make_unique<Instance>(c, std::move(wps), period, host);
+    if (cfg.contains("run") && cfg.at("run").contains("record_wall_time"))
+      inst->record_timing = cfg.at("run").at("record_wall_time").get<bool>();
     inst->columns = own_columns();
     for (const auto& n : perception::perception_log_columns()) inst->columns.push_back(n);
     return inst.release();
@@ -233,15 +236,16 @@ const char* summary_json(void* self) {
   const SolverStats s = I->planner.stats();
   int fallbacks = 0;
   for (const PlannerEvent& e : I->planner.events()) fallbacks += e.kind == "fallback";
+  auto timing = [&](double ms) { return I->record_timing ? nlohmann::json(ms) : nlohmann::json(); };
   const nlohmann::json j = {{"solver",
                              {{"solves", s.solves},
                               {"failures", s.failures},
                               {"accepted_unconverged", s.accepted_unconverged},
-                              {"median_ms", s.median_ms},
-                              {"p95_ms", s.p95_ms},
-                              {"max_ms", s.max_ms},
+                              {"median_ms", timing(s.median_ms)},
+                              {"p95_ms", timing(s.p95_ms)},
+                              {"max_ms", timing(s.max_ms)},
                               {"mean_iterations", s.mean_iterations},
-                              {"ms_per_iteration", s.ms_per_iteration}}},
+                              {"ms_per_iteration", timing(s.ms_per_iteration)}}},
                             {"intoptoa",
                              {{"fallbacks", fallbacks},
                               {"final_leg", I->planner.waypoints().leg()},
