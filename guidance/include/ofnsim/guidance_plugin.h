@@ -43,11 +43,11 @@ typedef struct ofn_nav_state {
 } ofn_nav_state;
 
 typedef struct ofn_lidar_point {
-  double t_s;         /* beam time [s] */
-  double origin_W[3]; /* beam origin [m] */
-  double point_W[3];  /* hit point [m]; beam end at max range if hit == 0 */
-  double range;       /* [m] */
-  int32_t hit;        /* 1 if a return */
+  double t_s;           /* beam time [s] */
+  double origin_W[3];   /* beam origin [m] */
+  double point_W[3];    /* hit point [m]; beam end at max range if hit == 0 */
+  double range;         /* [m] */
+  int32_t hit;          /* 1 if a return */
   int32_t object_class; /* scene class index, -1 if unknown */
 } ofn_lidar_point;
 
@@ -56,7 +56,7 @@ typedef struct ofn_guidance_inputs {
   ofn_nav_state nav;             /* latest navigation solution */
   const ofn_lidar_point* points; /* returns of scans completed since the last step (may be 0) */
   size_t n_points;
-  double climb_limit_hint_mps;   /* host-side estimate of the achievable climb rate; <= 0 if none */
+  double climb_limit_hint_mps; /* host-side estimate of the achievable climb rate; <= 0 if none */
 } ofn_guidance_inputs;
 
 typedef struct ofn_command_sample {
