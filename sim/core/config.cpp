@@ -202,7 +202,6 @@ void emit_flow(const ConfigNode& n, std::string& out) {
 
 void ConfigNode::emit(std::string& out, int indent, bool in_sequence) const {
   const std::string pad(static_cast<std::size_t>(indent), ' ');
-  (void)in_sequence;
   if (kind_ == Kind::kMap) {
     bool first = true;
     for (const auto& [k, v] : entries_) {
@@ -924,11 +923,7 @@ Eigen::Vector3d Section::vec3_req(std::string_view key, Dim dim, std::string_vie
     known_->emplace_back(key);
     fail(key, "required key is missing: expected a list of 3 numbers [x, y, z]");
   }
-  Eigen::Vector3d v = vec3(key, Eigen::Vector3d::Zero(), dim, doc);
-  if (rec_ && !rec_->entries().empty()) {
-    // Mark as required in the schema.
-  }
-  return v;
+  return vec3(key, Eigen::Vector3d::Zero(), dim, doc);
 }
 
 std::vector<double> Section::numbers(std::string_view key, const std::vector<double>& def, Dim dim,
