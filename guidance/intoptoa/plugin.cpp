@@ -5,6 +5,7 @@
 #include <cstring>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -13,6 +14,7 @@
 #include "guidance/intoptoa/perception/perception.h"
 #include "guidance/intoptoa/perception/perception_params.h"
 #include "guidance/intoptoa/planner.h"
+#include "guidance/waypoint_follower.h"
 #include "sim/core/config.h"
 
 namespace ofn::intoptoa {
@@ -41,6 +43,8 @@ core::ConfigNode to_node(const nlohmann::json& j) {
 struct Config {
   PlannerParams planner;
   perception::PerceptionParams perception;
+  bool perception_only = false;       ///< fly the waypoint follower; perception runs and logs
+  guidance::WaypointParams follower;  ///< its limits (as builtin:waypoints)
 };
 
 Config read_config(core::Section& s) {
@@ -51,16 +55,30 @@ Config read_config(core::Section& s) {
   core::Section p = s.section("perception", "obstacle grid, cuboids, global path");
   c.perception = perception::parse_perception_params(p);
   p.finish();
+  core::Section w = s.section(
+      "perception_only",
+      "fly the plain waypoint follower while perception runs and logs (the optimiser is off)");
+  c.perception_only = w.boolean("enabled", false, "perception-only mode");
+  const nlohmann::json f = guidance::parse_waypoint_guidance(w);
+  c.follower.cruise_speed = f.at("cruise_speed").get<double>();
+  c.follower.max_climb_rate = f.at("max_climb_rate").get<double>();
+  c.follower.max_descent_rate = f.at("max_descent_rate").get<double>();
+  c.follower.max_accel = f.at("max_accel").get<double>();
+  c.follower.stop_at_waypoints = f.at("stop_at_waypoints").get<bool>();
+  w.finish();
   return c;
 }
 
 nlohmann::json parse_section(core::Section& s) {
-  read_config(s);  // validates with file and line
+  const Config c = read_config(s);  // validates with file and line
   nlohmann::json j = nlohmann::json::object();
-  for (const char* key : {"intoptoa", "perception"}) {
+  for (const char* key : {"intoptoa", "perception", "perception_only"}) {
     const core::ConfigNode* n = s.raw(key, "");
     j[key] = n ? guidance::to_json(*n) : nlohmann::json::object();
   }
+  // The cuboid file as resolved against the scenario file (create() re-reads it elsewhere).
+  if (!c.perception.cuboid_file.empty())
+    j["perception"]["cuboid_file"] = std::filesystem::absolute(c.perception.cuboid_file).string();
   return j;
 }
 
@@ -79,6 +97,14 @@ struct Instance {
   perception::Perception perception;
   double period_s;
   const ofn_guidance_host* host;
+  // Perception log (run folder; opened at the first step, when the host has set output_dir)
+  // and the perception-only mode (waypoint follower, legs of the mission).
+  std::unique_ptr<perception::PerceptionLog> log;
+  bool log_opened = false;
+  std::optional<guidance::WaypointFollower> follower;
+  Eigen::Vector3d mission_start = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> mission_wps;
+  double follow_heading = 0.0;
   std::size_t events_sent = 0;
   int leg = 0;
   double obstacle_range = -1.0;  ///< Eq. 87 obstacle horizon ahead of the vehicle [m], < 0 none
@@ -120,6 +146,20 @@ void* create(const char* config_json, const ofn_guidance_host* host, char* err, 
     if (cfg.contains("run") && cfg.at("run").contains("record_wall_time"))
       inst->record_timing = cfg.at("run").at("record_wall_time").get<bool>();
     inst->columns = own_columns();
+    if (m.contains("start")) {
+      const auto& st = m.at("start");
+      inst->mission_start = {st.at(0).get<double>(), st.at(1).get<double>(),
+                             st.at(2).get<double>()};
+    }
+    for (const auto& w : m.at("waypoints"))
+      inst->mission_wps.emplace_back(w.at(0).get<double>(), w.at(1).get<double>(),
+                                     w.at(2).get<double>());
+    if (c.perception_only) {
+      if (inst->mission_wps.empty()) throw std::runtime_error("mission has no waypoints");
+      inst->follow_heading = m.value("start_yaw", 0.0);
+      inst->follower.emplace(c.follower, inst->mission_wps, m.value("arrival_tolerance", 3.0),
+                             m.value("arrival_speed", 1.0), host);
+    }
     for (const auto& n : perception::perception_log_columns()) inst->columns.push_back(n);
     return inst.release();
   } catch (const std::exception& e) {
@@ -144,12 +184,35 @@ int step(void* self, const ofn_guidance_inputs* in) {
   const core::NavState nav = to_nav(in->nav);
   if (in->points && in->n_points) I->perception.add_points({in->points, in->n_points});
   const WaypointManager& wm = I->planner.waypoints();
-  const core::StepStatus st =
-      I->perception.step(in->t_s, nav.p_W, wm.frame().heading, wm.target_W());
+  // The leg perception works in: the planner's, or in perception-only mode the follower's.
+  double heading = wm.frame().heading;
+  Eigen::Vector3d goal = wm.target_W();
+  if (I->follower) {
+    const std::size_t k = std::min(I->follower->target_index(), I->mission_wps.size() - 1);
+    const Eigen::Vector3d& from = k == 0 ? I->mission_start : I->mission_wps[k - 1];
+    const Eigen::Vector2d d = (I->mission_wps[k] - from).head<2>();
+    if (d.norm() > 1e-6) I->follow_heading = std::atan2(d.y(), d.x());
+    heading = I->follow_heading;
+    goal = I->mission_wps[k];
+  }
+  perception::PerceptionStepInfo info;
+  const core::StepStatus st = I->perception.step(in->t_s, nav.p_W, heading, goal, &info);
   if (!st.ok) {
     I->error = "perception: " + st.what;
     return OFN_GUIDANCE_ERROR;
   }
+  try {
+    if (!I->log_opened && I->host && I->host->output_dir && *I->host->output_dir) {
+      I->log_opened = true;
+      I->log = std::make_unique<perception::PerceptionLog>(I->host->output_dir,
+                                                           I->perception.params().grid);
+    }
+    if (I->log) I->log->record(I->perception, info, in->t_s);
+  } catch (const std::exception& e) {
+    I->error = std::string("perception log: ") + e.what();
+    return OFN_GUIDANCE_ERROR;
+  }
+  if (I->follower) return I->follower->step(*in);
   const core::Tick tick = std::llround(in->t_s / I->period_s);
   const perception::GlobalPath& gp = I->perception.global_path();
   static const std::vector<Eigen::Vector3d> kNone;
@@ -193,6 +256,10 @@ int step(void* self, const ofn_guidance_inputs* in) {
 }
 
 int sample(void* self, double t_s, ofn_command_sample* out) {
+  if (auto& f = static_cast<Instance*>(self)->follower) {
+    *out = f->sample(t_s);
+    return out->valid ? 0 : 1;
+  }
   const core::CommandSample c = static_cast<Instance*>(self)->planner.command(t_s);
   for (int i = 0; i < 3; ++i) {
     out->p_W[i] = c.p_W[i];
@@ -250,7 +317,22 @@ const char* summary_json(void* self) {
                              {{"fallbacks", fallbacks},
                               {"final_leg", I->planner.waypoints().leg()},
                               {"finished", I->planner.waypoints().finished()}}}};
-  I->summary = j.dump();
+  // The host asks for the summary once, at the end of the run: the perception log is
+  // finished here (cuboids.json holds the final database).
+  nlohmann::json out = j;
+  std::string log_error;
+  try {
+    if (I->log) I->log->finish(I->perception);
+  } catch (const std::exception& e) {
+    log_error = e.what();
+  }
+  out["perception"] = {
+      {"cuboids", I->perception.cuboids().size()},
+      {"path_status", perception::path_status_name(I->perception.global_path().status)},
+      {"dropped_beams", I->perception.dropped_beams()},
+      {"perception_only", I->follower.has_value()}};
+  if (!log_error.empty()) out["perception"]["log_error"] = log_error;
+  I->summary = out.dump();
   return I->summary.c_str();
 }
 

@@ -4,6 +4,7 @@
 // are built online and checked against the true obstacles. Also the log files and determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -212,30 +213,52 @@ TEST(PerceptionPipeline, SameInputsGiveIdenticalResultsAndLogs) {
   const std::vector<Box> boxes = {{{50, -10, 0}, {70, 10, 20}}, {{60, 25, 0}, {75, 40, 12}}};
   const auto dir = std::filesystem::temp_directory_path() / "ofn_perception_log_test";
   std::filesystem::remove_all(dir);
-  std::string first_paths;
-  std::string first_json;
+  const char* files[] = {"grid.csv", "grid_snapshots.bin", "cuboids.csv", "global_path.csv",
+                         "cuboids.json"};
+  auto read = [&](const char* name) {
+    std::ifstream in(dir / name, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  std::vector<std::string> first;
   for (int run = 0; run < 2; ++run) {
-    Perception perc{PerceptionParams{}};
-    PerceptionLog log(dir);
+    PerceptionParams params;
+    params.grid.snapshot_binary = true;
+    Perception perc{params};
+    PerceptionLog log(dir, params.grid);
     const FlightResult r = fly(perc, boxes, 6.0, &log);
     log.finish(perc);
     EXPECT_EQ(r.snapshots, 7);
-    std::ifstream pin(dir / "global_paths.csv");
-    std::stringstream ps;
-    ps << pin.rdbuf();
-    // Grid snapshots: 7 records of 8 + 12 + 24 + 100 * 100 * 9 bytes.
+    // Whole-grid snapshots: 7 records of 8 + 12 + 24 + 100 * 100 * 9 bytes.
     EXPECT_EQ(std::filesystem::file_size(dir / "grid_snapshots.bin"),
               7u * (8u + 12u + 24u + 90000u));
     const auto back = load_cuboids_file(dir / "cuboids.json");
     EXPECT_EQ(back.size(), perc.cuboids().size());
-    if (run == 0) {
-      first_paths = ps.str();
-      first_json = r.cuboids_json;
-      EXPECT_EQ(first_paths.rfind("t_update_s,status,index,t_s,x_W_m,y_W_m,z_W_m\n", 0), 0u);
-    } else {
-      EXPECT_EQ(ps.str(), first_paths);
-      EXPECT_EQ(r.cuboids_json, first_json);
+    EXPECT_EQ(read("global_path.csv").rfind("plan,t_s,status,index,t_path_s,x_m,y_m,z_m\n", 0), 0u);
+    EXPECT_EQ(read("cuboids.csv").rfind("t_s,id,cx_m,cy_m,hx_m,hy_m,yaw_rad,z_min_m,z_max_m,", 0),
+              0u);
+    // The sparse grid log holds only cells above the ground: far fewer than 7 * 100 * 100.
+    const std::string grid = read("grid.csv");
+    const auto rows = std::count(grid.begin(), grid.end(), '\n') - 1;
+    EXPECT_GT(rows, 100);
+    EXPECT_LT(rows, 7 * 100 * 100 / 4);
+    const std::string cub = read("cuboids.csv");
+    EXPECT_GT(std::count(cub.begin(), cub.end(), '\n'), 1);
+    for (std::size_t f = 0; f < std::size(files); ++f) {
+      if (run == 0) {
+        first.push_back(read(files[f]));
+        EXPECT_FALSE(first.back().empty()) << files[f];
+      } else {
+        EXPECT_EQ(read(files[f]), first[f]) << files[f];
+      }
     }
+  }
+  // Without snapshot_binary the whole-grid file is not written (and an old one is removed).
+  {
+    Perception perc{PerceptionParams{}};
+    PerceptionLog log(dir);
+    EXPECT_FALSE(std::filesystem::exists(dir / "grid_snapshots.bin"));
   }
   std::filesystem::remove_all(dir);
 }

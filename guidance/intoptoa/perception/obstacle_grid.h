@@ -47,8 +47,10 @@ struct GridParams {
   double first_order_tau = 4.572;          ///< tau_r of Eq. 89 [m] (thesis: alpha 0.143 at 2.5 ft)
   bool first_order_bidirectional = false;  ///< also run Eq. 89 backwards (zero phase lag)
   double unseen_top_extra = 10.0;          ///< height added to cells flagged top-unseen [m] (§6.3)
-  double update_period = 0.1;    ///< grid update period for the caller [s] (thesis: 0.1 s)
-  double snapshot_period = 1.0;  ///< snapshot logging period for the caller [s]; 0 = never
+  double update_period = 0.1;        ///< grid update period for the caller [s] (thesis: 0.1 s)
+  double snapshot_period = 1.0;      ///< snapshot logging period for the caller [s]; 0 = never
+  bool snapshot_binary = false;      ///< also log whole-grid binary snapshots (grid_snapshots.bin)
+  double snapshot_min_height = 0.1;  ///< grid.csv keeps cells above ground + this [m]
 };
 
 /// Per-cell flags (bit set).

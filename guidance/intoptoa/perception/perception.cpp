@@ -1,8 +1,10 @@
 // Perception schedule and run-folder outputs (see perception.h).
 #include "guidance/intoptoa/perception/perception.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 
 #include "guidance/intoptoa/perception/cuboid_json.h"
 #include "ofnsim/guidance_plugin.h"
@@ -119,39 +121,83 @@ void perception_log_values(const Perception& p, std::vector<double>& out) {
   out[6] = s.empty() ? std::nan("") : p.grid().sample(s.front().p_W.x(), s.front().p_W.y()).h;
 }
 
-PerceptionLog::PerceptionLog(const std::filesystem::path& dir) : dir_(dir) {
+PerceptionLog::PerceptionLog(const std::filesystem::path& dir, const GridParams& grid)
+    : dir_(dir), grid_params_(grid) {
   core::ensure_writable_dir(dir_);
-  grid_.open(dir_ / "grid_snapshots.bin", std::ios::binary | std::ios::trunc);
-  paths_.open(dir_ / "global_paths.csv", std::ios::trunc);
-  if (!grid_ || !paths_)
-    throw core::OutputError("cannot write perception logs in " + dir_.string());
-  paths_ << "t_update_s,status,index,t_s,x_W_m,y_W_m,z_W_m\n";
+  auto open = [&](std::ofstream& f, const char* name, const char* header) {
+    f.open(dir_ / name, std::ios::binary | std::ios::trunc);
+    if (!f) throw core::OutputError("cannot write " + (dir_ / name).string());
+    f << header;
+  };
+  open(grid_csv_, "grid.csv", "t_s,x_m,y_m,h_m,raw_m,flags,cell_m,yaw_rad\n");
+  open(cuboids_csv_, "cuboids.csv",
+       "t_s,id,cx_m,cy_m,hx_m,hy_m,yaw_rad,z_min_m,z_max_m,extends_up,extends_lateral,"
+       "observations\n");
+  open(paths_, "global_path.csv", "plan,t_s,status,index,t_path_s,x_m,y_m,z_m\n");
+  if (grid_params_.snapshot_binary) open(grid_bin_, "grid_snapshots.bin", "");
+  // An earlier run's whole-grid snapshots must not pass for this run's.
+  std::error_code ec;
+  if (!grid_params_.snapshot_binary) std::filesystem::remove(dir_ / "grid_snapshots.bin", ec);
 }
 
 void PerceptionLog::record(const Perception& p, const PerceptionStepInfo& info, double t_s) {
-  if (info.snapshot_due) write_grid_snapshot_binary(grid_, p.grid(), t_s);
+  char buf[320];
+  if (info.snapshot_due) {
+    const ObstacleGrid& g = p.grid();
+    const double floor = grid_params_.ground_height + grid_params_.snapshot_min_height;
+    for (int i = 0; i < g.cells(); ++i) {
+      for (int j = 0; j < g.cells(); ++j) {
+        if (std::max(g.raw(i, j), g.filtered(i, j)) <= floor) continue;
+        const Eigen::Vector2d c = g.cell_center_W(i, j);
+        std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f,%.3f,%.3f,%u,%.6f,%.6f\n", t_s, c.x(), c.y(),
+                      g.filtered(i, j), g.raw(i, j), static_cast<unsigned>(g.flags(i, j)),
+                      g.cell_size(), g.leg_angle());
+        grid_csv_ << buf;
+      }
+    }
+    if (grid_params_.snapshot_binary) write_grid_snapshot_binary(grid_bin_, g, t_s);
+  }
   if (info.path_updated) {
     const GlobalPath& g = p.global_path();
-    char buf[256];
+    const long long plan = searches_++;
     for (std::size_t k = 0; k < g.samples.size(); ++k) {
       const auto& s = g.samples[k];
-      std::snprintf(buf, sizeof buf, "%.6f,%s,%zu,%.6f,%.6f,%.6f,%.6f\n", t_s,
+      std::snprintf(buf, sizeof buf, "%lld,%.3f,%s,%zu,%.3f,%.3f,%.3f,%.3f\n", plan, t_s,
                     path_status_name(g.status), k, s.t_s, s.p_W.x(), s.p_W.y(), s.p_W.z());
       paths_ << buf;
     }
-    if (g.samples.empty()) {
-      std::snprintf(buf, sizeof buf, "%.6f,%s,,,,,\n", t_s, path_status_name(g.status));
-      paths_ << buf;
+  }
+  if (info.cuboids_updated) {
+    std::string rows;
+    for (const Cuboid& c : p.cuboids().cuboids()) {
+      std::snprintf(buf, sizeof buf, ",%d,%.3f,%.3f,%.3f,%.3f,%.6f,%.3f,%.3f,%d,%d,%d\n", c.id,
+                    c.center_W.x(), c.center_W.y(), c.half_size.x(), c.half_size.y(), c.yaw,
+                    c.z_min, c.z_max, c.extends_up ? 1 : 0, c.extends_lateral ? 1 : 0,
+                    c.observations);
+      rows += buf;
+    }
+    if (rows != last_cuboids_) {
+      std::snprintf(buf, sizeof buf, "%.3f", t_s);
+      const std::string t = buf;
+      for (std::size_t a = 0; a < rows.size();) {
+        const std::size_t b = rows.find('\n', a) + 1;
+        cuboids_csv_ << t << std::string_view(rows).substr(a, b - a);
+        a = b;
+      }
+      last_cuboids_ = std::move(rows);
+      save_cuboids_file(dir_ / "cuboids.json", p.cuboids().cuboids());
     }
   }
-  if (info.cuboids_updated) save_cuboids_file(dir_ / "cuboids.json", p.cuboids().cuboids());
-  if (!grid_ || !paths_) throw core::OutputError("write failed in " + dir_.string());
+  if (!grid_csv_ || !paths_ || !cuboids_csv_ || (grid_params_.snapshot_binary && !grid_bin_))
+    throw core::OutputError("write failed in " + dir_.string());
 }
 
 void PerceptionLog::finish(const Perception& p) {
-  grid_.flush();
-  paths_.flush();
+  for (std::ofstream* f : {&grid_csv_, &grid_bin_, &cuboids_csv_, &paths_})
+    if (f->is_open()) f->flush();
   save_cuboids_file(dir_ / "cuboids.json", p.cuboids().cuboids());
+  if (!grid_csv_ || !paths_ || !cuboids_csv_ || (grid_params_.snapshot_binary && !grid_bin_))
+    throw core::OutputError("write failed in " + dir_.string());
 }
 
 }  // namespace ofn::perception

@@ -95,22 +95,35 @@ class Perception {
 const std::vector<std::string>& perception_log_columns();
 void perception_log_values(const Perception& p, std::vector<double>& out);
 
-/// Run-folder outputs: `grid_snapshots.bin` (concatenated OFNGRID1 records, see
-/// write_grid_snapshot_binary), `global_paths.csv` (one block of rows per search:
-/// t_update_s,status,index,t_s,x_W_m,y_W_m,z_W_m) and `cuboids.json` (rewritten atomically at
-/// every cuboid update and by finish()). Throws core::OutputError if the folder is unwritable.
+/// Run-folder outputs (formats in docs/perception.md, "Outputs"; the names and columns
+/// `ofnsim render` reads, docs/rendering.md):
+/// - `grid.csv`: t_s,x_m,y_m,h_m,raw_m,flags,cell_m,yaw_rad; at each due snapshot, one row per
+///   cell whose raw or filtered height is above ground + grid.snapshot_min_height (h_m filtered);
+/// - `grid_snapshots.bin`: every cell of each snapshot (OFNGRID1 records), only if
+///   grid.snapshot_binary;
+/// - `cuboids.csv`: t_s,id,cx_m,cy_m,hx_m,hy_m,yaw_rad,z_min_m,z_max_m,extends_up,
+///   extends_lateral,observations; the database after each cuboid update that changed it;
+/// - `global_path.csv`: plan,t_s,status,index,t_path_s,x_m,y_m,z_m; each search that gave a path
+///   (plan = search number, t_s = search time, t_path_s = time along the path);
+/// - `cuboids.json`: the database (cuboid_json.h), rewritten atomically when it changed and by
+///   finish().
+/// Numbers are printed with fixed precision, so the same inputs give byte-identical files.
+/// Throws core::OutputError if the folder is unwritable.
 class PerceptionLog {
  public:
-  explicit PerceptionLog(const std::filesystem::path& dir);
+  explicit PerceptionLog(const std::filesystem::path& dir, const GridParams& grid = GridParams{});
   /// Writes what `info` says was updated at t_s.
   void record(const Perception& p, const PerceptionStepInfo& info, double t_s);
-  /// Writes the final database.
+  /// Flushes the files and writes the final database (cuboids.json).
   void finish(const Perception& p);
+  const std::filesystem::path& dir() const { return dir_; }
 
  private:
   std::filesystem::path dir_;
-  std::ofstream grid_;
-  std::ofstream paths_;
+  GridParams grid_params_;
+  std::ofstream grid_csv_, grid_bin_, cuboids_csv_, paths_;
+  std::string last_cuboids_;  // rows of the last cuboid snapshot, without their time
+  long long searches_ = 0;
 };
 
 }  // namespace ofn::perception

@@ -39,6 +39,11 @@ GridParams parse_grid_params(core::Section& s) {
                              "grid update period");
   p.snapshot_period = s.number("snapshot_period", p.snapshot_period, Dim::kTime,
                                Range::non_negative(), "grid snapshot logging period (0: never)");
+  p.snapshot_binary = s.boolean("snapshot_binary", p.snapshot_binary,
+                                "also log every cell of each snapshot in grid_snapshots.bin");
+  p.snapshot_min_height =
+      s.number("snapshot_min_height", p.snapshot_min_height, Dim::kLength, Range::non_negative(),
+               "grid.csv logs the cells whose raw or filtered height is above ground + this");
   if (p.safety_margin > 0.25 * p.cells * p.cell_size) {
     s.fail("safety_margin", "a margin of at most a quarter of the grid width");
   }
