@@ -29,3 +29,12 @@ if(intoptoa_sources)
   endforeach()
   ofn_library(intoptoa SOURCES ${intoptoa_sources} DEPS ${intoptoa_deps})
 endif()
+# ofn::baseline: the offline time-optimal baseline of the benchmark scenes (guidance/baseline)
+file(GLOB baseline_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/baseline/*.cpp)
+if(baseline_sources AND TARGET ofn_intoptoa)
+  ofn_library(baseline SOURCES ${baseline_sources}
+              DEPS ofn::core ofn::scenes ofn::intoptoa ofn::perception ofn::intoptoa_ipopt)
+endif()
+
+# the chapter-3 studies (docs/studies.md)
+add_subdirectory(studies)

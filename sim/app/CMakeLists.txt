@@ -1,7 +1,7 @@
 # The ofnsim command-line program. ofn_app holds the subcommands (testable); ofnsim is main().
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM app_sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-ofn_library(app SOURCES ${app_sources} DEPS ofn::sim ofn::intoptoa ofn::render CLI11::CLI11)
+ofn_library(app SOURCES ${app_sources} DEPS ofn::sim ofn::intoptoa ofn::baseline ofn::render CLI11::CLI11)
 add_executable(ofnsim main.cpp)
 target_link_libraries(ofnsim PRIVATE ofn::app)
 ofn_warnings(ofnsim)

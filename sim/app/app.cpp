@@ -10,6 +10,7 @@
 
 #include "guidance/intoptoa/plugin.h"
 #include "guidance/waypoint_follower.h"
+#include "sim/app/baseline_cmd.h"
 #include "sim/app/bench.h"
 #include "sim/app/sweep.h"
 #include "sim/core/atomic_file.h"
@@ -144,6 +145,10 @@ int main_with_args(int argc, char** argv) {
   bench->add_option("--guidance", bo.guidance, "guidance plug-in for every case");
   bool no_images = false;
   bench->add_flag("--no-images", no_images, "skip the still images and figures");
+
+  // baseline (sim/app/baseline_cmd.h, docs/benchmark.md)
+  BaselineOptions base_opt;
+  auto* base = add_baseline_subcommand(app, base_opt);
 
   // sweep (sim/app/sweep.h, docs/sweeps.md)
   auto* sweep = app.add_subcommand(
@@ -324,6 +329,7 @@ int main_with_args(int argc, char** argv) {
       return run_bench(bo, builtin_guidance(), &interrupt_flag());
     });
   }
+  if (base->parsed()) return guarded([&] { return run_baseline(base_opt); });
   if (sweep->parsed()) {
     return guarded([&] {
       install_signal_handlers();
