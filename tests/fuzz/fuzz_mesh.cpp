@@ -9,6 +9,13 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
+  // The importer child gets less than a real load (libFuzzer's -timeout is 10 s): a loop or a
+  // blow-up inside assimp is reported as a mesh error well before libFuzzer calls it a hang.
+  static const bool limited = [] {
+    ofn::scenes::set_mesh_import_limits({.cpu_seconds = 3, .memory_bytes = 1ULL << 30});
+    return true;
+  }();
+  (void)limited;
   static const char* const kExt[] = {".obj", ".stl", ".ply", ".off"};
   const auto& dir = ofn::fuzz::scratch_dir("mesh");
   const auto path = dir / (std::string("m") + kExt[data[0] % 4]);

@@ -63,6 +63,22 @@ TEST(FuzzRegressions, ValidMeshesStillLoad) {
   }
 }
 
+TEST(FuzzRegressions, ImporterFailureInsideAssimpIsAnErrorNotACrash) {
+  // Was: a SEGV inside libassimp (fuzz_mesh in CI, after every header check passed) took the
+  // whole process down. assimp now runs in a child process with CPU and memory limits; make
+  // it fail on purpose (no memory beyond what the process has mapped) and check that the
+  // failure comes back as a located ConfigError and the next load works again.
+  const fs::path good = mesh_from_corpus("tri.obj.bin", ".obj");
+  const ofn::scenes::MeshImportLimits saved = ofn::scenes::mesh_import_limits();
+  ofn::scenes::set_mesh_import_limits({.cpu_seconds = 10, .memory_bytes = 0});
+  const std::string e = mesh_error(good);
+  ofn::scenes::set_mesh_import_limits(saved);
+  EXPECT_NE(e.find("scene.yaml:3:5"), std::string::npos) << e;
+  EXPECT_NE(e.find("mesh file"), std::string::npos) << e;
+  EXPECT_NE(e.find("m.obj"), std::string::npos) << e;
+  EXPECT_EQ(ofn::scenes::load_mesh_file(good, {}, "file").triangles.size(), 1u);
+}
+
 TEST(FuzzRegressions, QuestionMarkInAFlowSequenceRoundTrips) {
   // Was: to_yaml wrote [i=? x] unquoted, which yaml-cpp cannot read back, so a resolved
   // scenario could not be re-run.
