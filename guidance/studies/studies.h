@@ -1,0 +1,99 @@
+// The preliminary studies of the thesis's chapter 3 as guidance modes on the B-spline/Ipopt
+// machinery (guidance/studies/ocp.h, guidance/intoptoa/ipopt):
+//   time_optimal      one cuboid through a safe waypoint, free initial x (Eq. 68-76), and the
+//                     choice of the avoidance direction by the shorter t_f (Fig. 11)
+//   multi_obstacle    further obstacles as p-norm path constraints (Eq. 77)
+//   manifold          terminal manifold(s) from discrete points, cubic-spline interpolated
+//                     (Eq. 78); several layers detected one after another or at once
+//   terrain_following receding-horizon vertical avoidance over a sensed contour (Eq. 79-82)
+// Each is described by a scenario file (scenes/studies/study_*.yaml, docs/studies.md) and
+// run by run_study_file(), which writes result.json and trajectory CSVs. SI throughout.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "guidance/intoptoa/bspline.h"
+#include "guidance/intoptoa/ipopt/ipopt_solver.h"
+#include "guidance/studies/ocp.h"
+#include "guidance/studies/spline1d.h"
+
+namespace ofn::studies {
+
+/// Path limits, Eq. 75-76 (and the command acceleration of Eq. 71 if limit_command_accel).
+struct Limits {
+  std::array<double, 3> accel_max{2.942, 2.942, 4.903};  ///< Table 1: 0.3 g, 0.3 g, 0.5 g
+  double u_max = 12.192;                                 ///< u in [0, u_max]
+  double v_min = 0.0, v_max = 0.0;                       ///< pure vertical: v = 0
+  double w_min = -9.144, w_max = 9.144;                  ///< climb limit w_U (30 ft/s)
+  double speed_max = 0.0;                                ///< total speed bound (0: none)
+  double lag_tau = 0.0;                                  ///< Eq. 71 time constant [s]
+  bool limit_command_accel = false;  ///< also bound a_c = a + tau da/dt by Eq. 75
+};
+
+struct Discretisation {
+  intoptoa::BSplineSpec spline{};
+  int nodes = 30;
+};
+
+/// Level, non-accelerating start (Eq. 72) with the initial x free in [x_min, x_max].
+struct FreeStart {
+  double x_min = -1e4, x_max = 1e4;
+  double y = 0.0, z = 0.0, speed = 0.0;
+  bool x_free = true;  ///< false: x fixed at x_min
+};
+
+/// A p-norm obstacle (Eq. 77): centre (x_c, y_c), semi-axes a, b, c including clearance.
+struct PNormObstacle {
+  double x = 0, y = 0, a = 1, b = 1, c = 1;
+};
+
+/// Terminal manifold layer (Eq. 78): at x, height M(y) through the discrete points.
+struct ManifoldLayer {
+  double x = 0;
+  CubicSpline shape;
+};
+
+/// One solved trajectory (all phases), sampled.
+struct Solution {
+  bool ok = false;
+  std::string status;
+  int iterations = 0;
+  double cpu_s = 0.0;
+  double t_f = 0.0;                             ///< total duration (sum of the phases)
+  std::vector<double> phase_t;                  ///< duration of each phase
+  double max_violation = 0.0;                   ///< worst row violation at the nodes
+  std::vector<std::array<double, 14>> samples;  ///< t, then the 13 quantities (q[12] = phase T)
+};
+
+/// Minimum rest-to-rest time to climb dz with |a| <= a_up (accelerating) / a_down
+/// (decelerating) and w <= w_max: the zero-lag, vertical-limits-only optimum (bang-coast-bang).
+double bang_coast_bang_time(double dz, double a_up, double a_down, double w_max);
+
+/// Builds and solves a time-optimal problem with K phases: phase k ends at `ends[k]`. An end is
+/// either a safe waypoint (x, y, z fixed; the last end is level and non-accelerating) or a
+/// manifold layer (x fixed, z >= M(y)). Obstacles are path rows in every phase.
+struct EndCondition {
+  double x = 0, y = 0, z = 0;
+  const ManifoldLayer* layer = nullptr;  ///< non-null: manifold end instead of (y, z)
+  bool level = true;                     ///< v = w = 0, a = 0, u in [0, u_cmd] at the end
+};
+Solution solve_time_optimal(const FreeStart& start, const std::vector<EndCondition>& ends,
+                            const std::vector<PNormObstacle>& obstacles, const Limits& lim,
+                            const Discretisation& disc, const intoptoa::SolverOptions& opt,
+                            double p_norm = 8.0, double t_guess = 0.0,
+                            const std::array<double, 9>* start_state = nullptr);
+
+/// Value of the p-norm function of Eq. 77 at (x, y, z) (>= 0 outside).
+double pnorm_value(const PNormObstacle& o, double p, double x, double y, double z);
+
+/// Runs the study in `file` into `out_dir` (created); returns the summary JSON (also written to
+/// out_dir/result.json). Throws core::ConfigError for bad input (file, line, key).
+nlohmann::json run_study_file(const std::filesystem::path& file,
+                              const std::filesystem::path& out_dir);
+
+}  // namespace ofn::studies
