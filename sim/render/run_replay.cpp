@@ -333,9 +333,11 @@ bool load_run(const fs::path& dir, RunData* run, std::string* error) {
     std::vector<std::vector<double>> c;
     if (columns(tab, {"t_s", "x_m", "y_m", "h_m"}, &c, "guidance/grid.csv", &run->notes)) {
       auto cell = tab.numbers_opt("cell_m", &err, &bad);
+      auto yaw = tab.numbers_opt("yaw_rad", &err, &bad);
       for (std::size_t r = 0; r < tab.rows(); ++r) {
         if (run->grids.empty() || run->grids.back().t_s != c[0][r])
-          run->grids.push_back(GridSnapshot{c[0][r], cell ? (*cell)[r] : 0.0, {}});
+          run->grids.push_back(
+              GridSnapshot{c[0][r], cell ? (*cell)[r] : 0.0, yaw ? (*yaw)[r] : 0.0, {}});
         run->grids.back().cells.emplace_back(
             static_cast<float>(c[1][r]), static_cast<float>(c[2][r]), static_cast<float>(c[3][r]));
       }
@@ -464,12 +466,14 @@ Frame build_frame(const RunData& run, const std::vector<MeshDraw>& scene_draws, 
     s.layer = kLayerGrid;
     s.color = {40, 110, 230, 100};
     const float h = static_cast<float>(0.5 * g.cell_m);
+    // Half-cell edge vectors along the grid's axes (rotated by its yaw).
+    const Eigen::Vector3f ex(h * static_cast<float>(std::cos(g.yaw)),
+                             h * static_cast<float>(std::sin(g.yaw)), 0.0f);
+    const Eigen::Vector3f ey(-ex.y(), ex.x(), 0.0f);
     for (const auto& c : g.cells) {
       const auto i = static_cast<std::uint32_t>(s.mesh.positions.size());
-      s.mesh.positions.insert(s.mesh.positions.end(), {{c.x() - h, c.y() - h, c.z()},
-                                                       {c.x() + h, c.y() - h, c.z()},
-                                                       {c.x() + h, c.y() + h, c.z()},
-                                                       {c.x() - h, c.y() + h, c.z()}});
+      s.mesh.positions.insert(s.mesh.positions.end(),
+                              {c - ex - ey, c + ex - ey, c + ex + ey, c - ex + ey});
       s.mesh.normals.insert(s.mesh.normals.end(), 4, Eigen::Vector3f::UnitZ());
       s.mesh.indices.insert(s.mesh.indices.end(), {i, i + 1, i + 2, i, i + 2, i + 3});
     }

@@ -11,7 +11,7 @@
 //   guidance/solves.csv     solve, t_solve_s, x_m, y_m, z_m      (command trajectory samples)
 //   guidance/global_path.csv plan, t_s, x_m, y_m, z_m
 //   guidance/cuboids.csv    t_s, id, cx_m, cy_m, hx_m, hy_m, yaw_rad, z_min_m, z_max_m
-//   guidance/grid.csv       t_s, x_m, y_m, h_m [, cell_m]         (obstacle grid snapshots)
+//   guidance/grid.csv       t_s, x_m, y_m, h_m [, cell_m, yaw_rad] (obstacle grid snapshots)
 #pragma once
 
 #include <Eigen/Core>
@@ -96,10 +96,12 @@ struct CuboidSnapshot {
   std::vector<CuboidBox> boxes;
 };
 
-/// Obstacle grid cells at one time: (x, y, height) of each cell centre and the cell size.
+/// Obstacle grid cells at one time: (x, y, height) of each cell centre, the cell size and the
+/// grid's rotation (cell edges along the leg, yaw_rad from world x).
 struct GridSnapshot {
   double t_s = 0.0;
   double cell_m = 1.0;
+  double yaw = 0.0;
   std::vector<Eigen::Vector3f> cells;
 };
 

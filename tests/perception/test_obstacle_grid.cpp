@@ -2,7 +2,9 @@
 // the C1 interpolation against finite differences, snapshots.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <sstream>
 
@@ -370,6 +372,75 @@ TEST(ObstacleGridSnapshot, CsvAndBinaryLayouts) {
   write_grid_snapshot_binary(bin, g, 1.5);
   EXPECT_EQ(bin.str().size(), 8u + 12u + 24u + 100u * 9u);
   EXPECT_EQ(bin.str().substr(0, 8), "OFNGRID1");
+}
+
+// Eq. 88 blunts thin obstacles (thesis §5.4.1: averaging "may overly blunt the corners"). A
+// 3 ft thick, 66 ft tall wall across the leg and a 3 ft pole (benchmark cases 3 and 2) seen on
+// their front face only, mapped with the grid's safety boundary and filtered; the height the
+// optimiser sees at the obstacle (the surface at the wall's mid-thickness / the pole's axis) and
+// the highest filtered cell, as fractions of the true top. Printed for docs/perception.md.
+// The boundary keeps the full height under the average iff the filled band is at least the
+// window: margin >= (a + 1/2) d along x for a wall (any alignment of the face to the cells);
+// a round pole needs more (its filled disc does not cover the square window's corners).
+TEST(ObstacleGrid, ThinObstaclesAreBluntedByTheAveragingWindowUnlessTheMarginCoversIt) {
+  constexpr double kFt = 0.3048, H = 66 * kFt, T = 3 * kFt, x0 = 20.03;
+  struct Case {
+    const char* what;
+    GridFilter filter;
+    int a;
+    double margin;
+  };
+  const Case cases[] = {
+      {"average a=b=3, margin 1.5 m (defaults)", GridFilter::kAverage, 3, 1.5},
+      {"average a=b=3, margin 0.762 m", GridFilter::kAverage, 3, 0.762},
+      {"average a=b=3, margin 2.29 m (a d)", GridFilter::kAverage, 3, 2.286},
+      {"average a=b=3, margin 2.67 m ((a+1/2) d)", GridFilter::kAverage, 3, 3.5 * 0.762 + 1e-6},
+      {"average a=b=6, margin 1.5 m", GridFilter::kAverage, 6, 1.5},
+      {"average a=b=6, margin 4.95 m ((a+1/2) d)", GridFilter::kAverage, 6, 6.5 * 0.762 + 1e-6},
+      {"first order tau 15 ft, margin 1.5 m", GridFilter::kFirstOrder, 3, 1.5},
+      {"none, margin 1.5 m", GridFilter::kNone, 3, 1.5}};
+  std::printf("%-44s %10s %10s %10s %10s\n", "filter / margin", "wall@obst", "wall peak",
+              "pole@obst", "pole peak");
+  for (const Case& c : cases) {
+    GridParams p;
+    p.filter = c.filter;
+    p.average_half_x = p.average_half_y = c.a;
+    p.safety_margin = c.margin;
+    double frac[4] = {0, 0, 0, 0};
+    for (int shape = 0; shape < 2; ++shape) {
+      ObstacleGrid g(p);
+      g.follow({0.0, 0.0}, 0.0);
+      if (shape == 0) {  // wall face x = x0, |y| <= 15 m, hits every 0.1 m up to the top
+        for (double y = -15.0; y <= 15.0; y += 0.1) g.map_point({x0, y, H});
+      } else {  // pole of radius T/2 at (x0 + T/2, 0): its front half seen
+        for (double th = 0.5 * std::numbers::pi; th <= 1.5 * std::numbers::pi; th += 0.05)
+          g.map_point({x0 + 0.5 * T + 0.5 * T * std::cos(th), 0.5 * T * std::sin(th), H});
+      }
+      ASSERT_TRUE(g.filter().ok);
+      double peak = 0.0;
+      for (int i = 0; i < g.cells(); ++i)
+        for (int j = 0; j < g.cells(); ++j) peak = std::max(peak, g.filtered(i, j));
+      frac[2 * shape] = g.sample(x0 + 0.5 * T, 0.0).h / H;
+      frac[2 * shape + 1] = peak / H;
+    }
+    std::printf("%-44s %10.3f %10.3f %10.3f %10.3f\n", c.what, frac[0], frac[1], frac[2], frac[3]);
+    if (c.filter == GridFilter::kAverage && c.margin == 1.5 && c.a == 3) {
+      // Defaults: 4 of the 7 window cells along x are filled -> 4/7 of the top on the wall.
+      EXPECT_NEAR(frac[1], 4.0 / 7.0, 0.01);
+      EXPECT_LT(frac[0], 0.6);
+      EXPECT_GT(frac[3], 0.35);  // the pole keeps about 0.41 of its height
+      EXPECT_LT(frac[3], 0.45);
+    }
+    if (c.filter == GridFilter::kAverage && c.margin > (c.a + 0.5) * 0.762) {
+      // The boundary covers the window: cells on the wall keep the full height; the
+      // Catmull-Rom surface at the wall's mid-thickness dips a little towards the roll-off.
+      EXPECT_NEAR(frac[1], 1.0, 1e-6);
+      EXPECT_GT(frac[0], 0.95);
+    }
+    if (c.filter == GridFilter::kNone) {
+      EXPECT_NEAR(frac[1], 1.0, 1e-9);
+    }
+  }
 }
 
 }  // namespace

@@ -50,7 +50,7 @@ struct GridParams {
   double update_period = 0.1;        ///< grid update period for the caller [s] (thesis: 0.1 s)
   double snapshot_period = 1.0;      ///< snapshot logging period for the caller [s]; 0 = never
   bool snapshot_binary = false;      ///< also log whole-grid binary snapshots (grid_snapshots.bin)
-  double snapshot_min_height = 0.1;  ///< grid.csv keeps cells above ground + this [m]
+  double snapshot_min_height = 2.0;  ///< grid.csv keeps cells above ground + this [m]
 };
 
 /// Per-cell flags (bit set).
