@@ -100,7 +100,7 @@ BaselineSettings::BaselineSettings() {
   solver.acceptable_tol = 1e-6;
   solver.acceptable_iter = 10;
   solver.constr_viol_tol = 1e-6;
-  solver.max_iter = 3000;
+  solver.max_iter = 600;
   solver.mu_strategy = "adaptive";
   solver.mu_init = 0.1;
   solver.bound_push = 0.01;

@@ -9,8 +9,10 @@
 # climb that fits in the approach at 5 ft/s, which is why the published time-optimal baseline
 # (39.3 s) equals the unobstructed minimum.
 #
-# Units: the thesis's feet, stored in SI. First values: the offline time-optimal baseline
-# (benchmark issue) fixes the final numbers; its result goes in `offline_baseline`.
+# Units: the thesis's feet, stored in SI.
+# Offline baseline (benchmark issue, `build/ofnsim baseline scenes/benchmark/case3.yaml`, the
+# same solver settings for all six cases): 39.138 s, -0.41 % from the published 39.3 s, OVER the
+# wall (peak ~92 ft); around it (200 ft wide) costs 48.2 s. Nothing was adjusted.
 name: benchmark_case3_wall
 description: A 3 ft thick, 66 ft tall, 200 ft wide wall across the line at mid-course.
 ground: {height: 0 m}
@@ -27,4 +29,5 @@ benchmark:
   goal: [330 ft, 0 ft, 33 ft]
   clearance_horizontal: 25 ft
   clearance_vertical: 19.8 ft
+  offline_baseline: 39.138 s
   published_baseline: 39.3 s

@@ -10,8 +10,11 @@
 # spacing (1/3 and 2/3 of the course) leaves the climb too little room, which is the small
 # penalty of the published baseline (41.7 s against 39.3 s).
 #
-# Units: the thesis's feet, stored in SI. First values: the offline time-optimal baseline
-# (benchmark issue) fixes spacing and reach; its result goes in `offline_baseline`.
+# Units: the thesis's feet, stored in SI.
+# Offline baseline (benchmark issue, `build/ofnsim baseline scenes/benchmark/case5.yaml`, the
+# same solver settings for all six cases): 41.392 s, -0.74 % from the published 41.7 s, OVER both
+# walls (peak ~112 ft); the slalom around both ends costs 49.0 s. Nothing was adjusted (spacing
+# and reach as first chosen).
 name: benchmark_case5_wall_baffle
 description: Two staggered 66 ft walls from opposite sides, each across the line.
 ground: {height: 0 m}
@@ -35,4 +38,5 @@ benchmark:
   goal: [330 ft, 0 ft, 33 ft]
   clearance_horizontal: 25 ft
   clearance_vertical: 19.8 ft
+  offline_baseline: 41.392 s
   published_baseline: 41.7 s
