@@ -27,6 +27,12 @@ RowDeps deps_of(RowKind kind, int axis) {
       return {2u, one, true};
     case RowKind::kSpeedSq:
       return {2u, 7u, true};
+    case RowKind::kHorizontalSpeedSq:
+      return {2u, 3u, true};
+    case RowKind::kFinalVelocity:
+      return {2u, one, true};
+    case RowKind::kFinalY:
+      return {1u, 2u, false};
     case RowKind::kAccelEllipsoid:
       return {4u, 7u, true};
     case RowKind::kCommandAccelEllipsoid:
@@ -97,16 +103,18 @@ HorizonProblem::HorizonProblem(const HorizonParams& params)
     add(RowKind::kClearance, j, -1);
     for (int d = 0; d < 3; ++d) add(RowKind::kVelocity, j, d);
     add(RowKind::kSpeedSq, j, -1);
+    if (P.speed_max_horizontal > 0.0) add(RowKind::kHorizontalSpeedSq, j, -1);
     add(RowKind::kAccelEllipsoid, j, -1);
     if (P.limit_command_accel) add(RowKind::kCommandAccelEllipsoid, j, -1);
   }
   add(RowKind::kFinalX, N - 1, 0);
   add(RowKind::kFinalW, N - 1, 2);
   if (P.terminal_z_fixed) add(RowKind::kFinalZ, N - 1, 2);
-  if (P.terminal_z_fixed) add(RowKind::kFinalZ, N - 1, 2);
-  if (P.terminal_accel_zero) {
-    for (int d = 0; d < 3; ++d) add(RowKind::kFinalAccel, N - 1, d);
-  }
+  // Terminal acceleration (zero if terminal_accel_zero or at rest, else free) and the rest rows.
+  for (int d = 0; d < 3; ++d) add(RowKind::kFinalAccel, N - 1, d);
+  add(RowKind::kFinalVelocity, N - 1, 0);
+  add(RowKind::kFinalVelocity, N - 1, 1);
+  add(RowKind::kFinalY, N - 1, 1);
   node_rows_.assign(N, {});
   for (std::size_t r = 0; r < row_data_.size(); ++r) {
     node_rows_[row_data_[r].node].push_back(static_cast<int>(r));
@@ -216,6 +224,10 @@ void HorizonProblem::constraint_bounds(double* lo, double* hi) const {
         l = P.speed_min > 0.0 ? P.speed_min * P.speed_min : -kInf;
         h = P.speed_max * P.speed_max;
         break;
+      case RowKind::kHorizontalSpeedSq:
+        l = -kInf;
+        h = P.speed_max_horizontal * P.speed_max_horizontal;
+        break;
       case RowKind::kAccelEllipsoid:
       case RowKind::kCommandAccelEllipsoid:
         l = -kInf;
@@ -237,8 +249,31 @@ void HorizonProblem::constraint_bounds(double* lo, double* hi) const {
         l = h = in_.z_final_G;
         break;
       case RowKind::kFinalW:
-      case RowKind::kFinalAccel:
         l = h = 0.0;
+        break;
+      case RowKind::kFinalAccel:
+        if (P.terminal_accel_zero || in_.terminal_rest) {
+          l = h = 0.0;
+        } else {
+          l = -kInf;
+          h = kInf;
+        }
+        break;
+      case RowKind::kFinalVelocity:
+        if (in_.terminal_rest) {
+          l = h = 0.0;
+        } else {
+          l = -kInf;
+          h = kInf;
+        }
+        break;
+      case RowKind::kFinalY:
+        if (in_.terminal_rest) {
+          l = h = in_.y_final_G;
+        } else {
+          l = -kInf;
+          h = kInf;
+        }
         break;
     }
     lo[r] = l;
@@ -316,8 +351,13 @@ double HorizonProblem::row_value(const Row& r, const double* q, double* gq) cons
     case RowKind::kVelocity:
     case RowKind::kInitialVelocity:
     case RowKind::kFinalW:
+    case RowKind::kFinalVelocity:
       gq[3 + r.axis] = 1.0;
       return q[3 + r.axis];
+    case RowKind::kHorizontalSpeedSq:
+      gq[3] = 2.0 * q[3];
+      gq[4] = 2.0 * q[4];
+      return q[3] * q[3] + q[4] * q[4];
     case RowKind::kSpeedSq: {
       double s = 0.0;
       for (int d = 0; d < 3; ++d) {
@@ -350,6 +390,7 @@ double HorizonProblem::row_value(const Row& r, const double* q, double* gq) cons
     case RowKind::kInitialPosition:
     case RowKind::kFinalX:
     case RowKind::kFinalZ:
+    case RowKind::kFinalY:
       gq[r.axis] = 1.0;
       return q[r.axis];
     case RowKind::kInitialAccel:
@@ -376,6 +417,9 @@ void HorizonProblem::add_row_hessian(const Row& r, const double* q, double weigh
     }
     case RowKind::kSpeedSq:
       for (int d = 0; d < 3; ++d) G[(3 + d) * kQ + 3 + d] += 2.0 * weight;
+      return;
+    case RowKind::kHorizontalSpeedSq:
+      for (int d = 0; d < 2; ++d) G[(3 + d) * kQ + 3 + d] += 2.0 * weight;
       return;
     case RowKind::kAccelEllipsoid:
       for (int d = 0; d < 3; ++d) G[(6 + d) * kQ + 6 + d] += 2.0 * weight / (m[d] * m[d]);
@@ -627,16 +671,20 @@ bool HorizonProblem::eval_h(const double* x, double obj_factor, const double* la
 }
 
 std::vector<double> HorizonProblem::straight_guess() const {
-  const double cruise = std::max(1.0, std::min(params_.u_max, params_.speed_max));
+  double cruise = std::min(params_.u_max, params_.speed_max);
+  if (params_.speed_max_horizontal > 0.0) cruise = std::min(cruise, params_.speed_max_horizontal);
+  cruise = std::max(1.0, cruise);
   const double dist = std::abs(in_.x_final_G - in_.p0_G.x());
-  const double T = std::clamp(dist / cruise, params_.t_f_min, params_.t_f_max);
+  // At rest on the goal: decelerating along the line (f = s (2 - s), mean speed cruise / 2).
+  const bool rest = in_.terminal_rest;
+  const double T = std::clamp((rest ? 2.0 : 1.0) * dist / cruise, params_.t_f_min, params_.t_f_max);
   std::vector<double> t;
   std::vector<Eigen::Vector3d> p;
-  const Eigen::Vector3d end(in_.x_final_G, in_.p0_G.y(), in_.p0_G.z());
+  const Eigen::Vector3d end(in_.x_final_G, rest ? in_.y_final_G : in_.p0_G.y(), in_.p0_G.z());
   for (int j = 0; j <= 4 * p_; ++j) {
     const double s = static_cast<double>(j) / (4 * p_);
     t.push_back(s * T);
-    p.push_back(in_.p0_G + s * (end - in_.p0_G));
+    p.push_back(in_.p0_G + (rest ? s * (2.0 - s) : s) * (end - in_.p0_G));
   }
   return guess_from_samples(t, p);
 }

@@ -11,11 +11,14 @@
 //   clearance   z - h(x_W, y_W) >= clearance        (Eq. 85 on the height surface)
 //   velocity    u in [u_min, u_max], v in [v_min, v_max], w in [w_min, w_max]    (Eq. 86)
 //   speed       u^2 + v^2 + w^2 in [V_min^2, V_max^2]                              (Eq. 86)
+//   optionally  u^2 + v^2 <= V_h,max^2 (a horizontal speed limit, as the benchmark's 10 ft/s)
 //   ellipsoid   sum_d (a_d / a_max,d)^2 <= 1                                        (Eq. 75/86)
 //   optionally  the same ellipsoid on the commanded acceleration a_c = a + tau_lag * da/dt (Eq. 71)
 // Initial conditions at node 0: p, v, a equal to the current state (9 equalities).
 // Terminal conditions at node N-1 (Eq. 87): x = x_f, w = 0, and a = 0 if selected; z = z_f if
-// selected (Eq. 73, for the chapter-3 time-optimal studies).
+// selected (Eq. 73, for the chapter-3 time-optimal studies). When the horizon reaches the final
+// waypoint (input terminal_rest): also u = v = 0, y = y_f and a = 0, i.e. rest at the goal. These
+// rest rows are always in the problem (fixed sparsity) and free unless terminal_rest is set.
 //
 // Derivatives are analytic; the height map's second derivatives (for the exact Hessian) are
 // central differences of its analytic gradient with step `height_hessian_step`.
@@ -53,6 +56,7 @@ struct HorizonParams {
   double v_min = -5.0, v_max = 5.0;              ///< lateral speed bounds [m/s]
   double w_min = -2.0, w_max = 3.0;              ///< vertical speed bounds (up +) [m/s]
   double speed_min = 0.0, speed_max = 12.0;      ///< total speed bounds [m/s]
+  double speed_max_horizontal = 0.0;             ///< bound on sqrt(u^2 + v^2) [m/s]; 0: none
   Eigen::Vector3d accel_max{2.0, 2.0, 1.5};      ///< semi-axes of the ellipsoid [m/s^2]
   Eigen::Vector3d lag_tau{0.3, 0.3, 0.3};        ///< first-order lag tau_x,y,z of Eq. 71 [s]
   bool limit_command_accel = false;       ///< also bound a_c = a + tau da/dt by the ellipsoid
@@ -76,6 +80,8 @@ struct HorizonInput {
   Eigen::Vector3d target_velocity_G = Eigen::Vector3d::Zero();  ///< target velocity [m/s]
   double x_final_G = 100.0;        ///< terminal longitudinal position (Eq. 87) [m]
   double z_final_G = 0.0;          ///< terminal height if params.terminal_z_fixed [m]
+  bool terminal_rest = false;      ///< end at rest at (x_final_G, y_final_G): u = v = 0, a = 0
+  double y_final_G = 0.0;          ///< terminal lateral position if terminal_rest [m]
   double w_max = -1.0;             ///< climb-rate limit for this solve [m/s]; < 0: params' w_max
   const HeightMap* map = nullptr;  ///< obstacle surface; nullptr: no clearance constraint
 };
@@ -85,6 +91,7 @@ enum class RowKind {
   kClearance,
   kVelocity,  ///< axis = component
   kSpeedSq,
+  kHorizontalSpeedSq,
   kAccelEllipsoid,
   kCommandAccelEllipsoid,
   kInitialPosition,  ///< axis = component
@@ -94,6 +101,8 @@ enum class RowKind {
   kFinalW,
   kFinalZ,
   kFinalAccel,
+  kFinalVelocity,  ///< axis 0 or 1: u or v at the end (rest)
+  kFinalY,
 };
 
 /// Diagnostic description of one constraint row.
@@ -125,7 +134,8 @@ class HorizonProblem final : public SparseNlp {
   double effective_w_max() const;
 
   /// A straight, level initial guess: from p0 to (x_final, y0, z0) at the cruise speed
-  /// min(u_max, speed_max) (at least 1 m/s).
+  /// min(u_max, speed_max, speed_max_horizontal) (at least 1 m/s); with terminal_rest to
+  /// (x_final, y_final, z0), decelerating to rest.
   std::vector<double> straight_guess() const;
   /// An initial guess fitted to samples of a path: times t_j >= 0 from now [s] (increasing,
   /// last = the guessed t_f) and positions in the guidance frame.

@@ -57,6 +57,9 @@ HorizonParams parse_horizon_params(core::Section& s) {
                          "total speed lower bound");
   p.speed_max =
       s.number("speed_max", p.speed_max, Dim::kSpeed, Range::positive(), "total speed upper bound");
+  p.speed_max_horizontal =
+      s.number("speed_max_horizontal", p.speed_max_horizontal, Dim::kSpeed, Range::non_negative(),
+               "horizontal speed upper bound sqrt(u^2 + v^2) (0: none)");
   if (!s.schema_mode()) {
     if (p.u_min > p.u_max) s.fail("u_min", "u_min <= u_max");
     if (p.v_min > p.v_max) s.fail("v_min", "v_min <= v_max");
@@ -125,6 +128,8 @@ WaypointParams parse_waypoint_params(core::Section& s) {
                                Range::non_negative(), "margin beyond the farthest obstacle");
   p.min_horizon =
       s.number("min_horizon", p.min_horizon, Dim::kLength, Range::positive(), "shortest horizon");
+  p.stop_at_goal = s.boolean("stop_at_goal", p.stop_at_goal,
+                             "end the final horizon at rest on the last waypoint");
   return p;
 }
 

@@ -96,6 +96,7 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
   // 1. A pending solution whose latency has elapsed becomes active.
   if (has_pending_ && tick >= pending_tick_ + params_.latency_steps) {
     active_ = pending_;
+    active_rest_ = pending_rest_;
     has_pending_ = false;
     if (fallback_) {
       fallback_.reset();
@@ -117,6 +118,8 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
     in.target_G = F.to_guidance(waypoints_.target_W());
     in.target_velocity_G = F.vec_to_guidance(waypoints_.target_velocity_W());
     in.x_final_G = waypoints_.terminal_x(nav.p_W, detected_obstacle_range);
+    in.terminal_rest = waypoints_.terminal_at_goal(in.x_final_G);
+    in.y_final_G = F.to_guidance(waypoints_.waypoints().back()).y();
     in.w_max = climb_cap_ > 0.0 ? std::min(climb_.limit(), climb_cap_) : climb_.limit();
     in.map = map;
     problem_.set_input(in);
@@ -156,10 +159,12 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
     if (feasible_iterate) ++accepted_unconverged_;
     if (res.usable() || feasible_iterate) {
       pending_ = make_trajectory(problem_, res.x, t_s, YawPolicy{});
+      pending_rest_ = in.terminal_rest;
       pending_tick_ = tick;
       has_pending_ = true;
       if (params_.latency_steps == 0) {
         active_ = pending_;
+        active_rest_ = pending_rest_;
         has_pending_ = false;
         if (fallback_) {
           fallback_.reset();
@@ -172,8 +177,11 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
     }
     last_ = std::move(res);
   }
-  // 4. Out of a valid trajectory: fallback.
-  if (!fallback_ && (!active_.valid() || t_s > active_.t_end() - params_.min_remaining)) {
+  // 4. Out of a valid trajectory: fallback. Not when the mission is finished and the active
+  // trajectory ends at rest on the last waypoint: it is held there (hover at the goal).
+  const bool holding_goal = waypoints_.finished() && active_.valid() && active_rest_;
+  if (!fallback_ && !holding_goal &&
+      (!active_.valid() || t_s > active_.t_end() - params_.min_remaining)) {
     if (!has_pending_) {
       start_fallback(tick, t_s, nav, map,
                      active_.valid() ? "trajectory ran out" : "no trajectory yet");

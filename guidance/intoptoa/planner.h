@@ -136,6 +136,8 @@ class Planner {
   Trajectory pending_;
   core::Tick pending_tick_ = 0;
   bool has_pending_ = false;
+  bool pending_rest_ = false;  ///< the pending trajectory ends at rest on the last waypoint
+  bool active_rest_ = false;   ///< the active one does
   std::optional<FallbackPlan> fallback_;
   SolveResult last_;
   std::vector<double> solve_ms_;

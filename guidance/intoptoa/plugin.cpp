@@ -89,6 +89,14 @@ const std::vector<std::string>& own_columns() {
   return c;
 }
 
+// Fault injection for the numerical-guard tests (timed events guidance.debug_nan_optimiser):
+// the surface the horizon problem evaluates reads NaN heights.
+struct NanHeightMap final : HeightMap {
+  HeightSample sample(double, double) const override {
+    return {std::nan(""), std::nan(""), std::nan("")};
+  }
+};
+
 struct Instance {
   Instance(const Config& c, std::vector<Eigen::Vector3d> wps, double period,
            const ofn_guidance_host* h)
@@ -97,6 +105,9 @@ struct Instance {
   perception::Perception perception;
   double period_s;
   const ofn_guidance_host* host;
+  // The mission's arrival criterion (ARRIVED only at the last waypoint, slow enough).
+  double arrival_tolerance = 1.0;  // [m]
+  double arrival_speed = 0.3;      // [m/s]
   // Perception log (run folder; opened at the first step, when the host has set output_dir)
   // and the perception-only mode (waypoint follower, legs of the mission).
   std::unique_ptr<perception::PerceptionLog> log;
@@ -111,7 +122,10 @@ struct Instance {
   std::string summary, error;
   std::vector<std::string> columns;
   std::vector<double> perception_values;
-  bool record_timing = true;  ///< false: measured solve times are null (byte-identical summary)
+  bool record_timing = true;    ///< false: measured solve times are null (byte-identical summary)
+  bool debug_nan_grid = false;  ///< inject one absurd LIDAR return (1e308 m high) once
+  bool debug_nan_optimiser = false;  ///< the horizon problem sees NaN surface heights
+  NanHeightMap nan_map;
 };
 
 void copy_err(char* err, std::size_t n, const std::string& msg) {
@@ -146,6 +160,8 @@ void* create(const char* config_json, const ofn_guidance_host* host, char* err, 
     if (cfg.contains("run") && cfg.at("run").contains("record_wall_time"))
       inst->record_timing = cfg.at("run").at("record_wall_time").get<bool>();
     inst->columns = own_columns();
+    inst->arrival_tolerance = m.value("arrival_tolerance", inst->arrival_tolerance);
+    inst->arrival_speed = m.value("arrival_speed", inst->arrival_speed);
     if (m.contains("start")) {
       const auto& st = m.at("start");
       inst->mission_start = {st.at(0).get<double>(), st.at(1).get<double>(),
@@ -183,6 +199,20 @@ int step(void* self, const ofn_guidance_inputs* in) {
   auto* I = static_cast<Instance*>(self);
   const core::NavState nav = to_nav(in->nav);
   if (in->points && in->n_points) I->perception.add_points({in->points, in->n_points});
+  if (I->debug_nan_grid) {
+    // A return 1e308 m high, 5 m ahead: finite, so the grid maps it, and its filter overflows.
+    I->debug_nan_grid = false;
+    ofn_lidar_point bad{};
+    bad.t_s = in->t_s;
+    for (int i = 0; i < 3; ++i) bad.origin_W[i] = in->nav.p_W[i];
+    bad.point_W[0] = in->nav.p_W[0] + 5.0 * std::cos(I->planner.waypoints().frame().heading);
+    bad.point_W[1] = in->nav.p_W[1] + 5.0 * std::sin(I->planner.waypoints().frame().heading);
+    bad.point_W[2] = 1e308;
+    bad.range = 1e308;
+    bad.hit = 1;
+    bad.object_class = -1;
+    I->perception.add_points({&bad, 1});
+  }
   const WaypointManager& wm = I->planner.waypoints();
   // The leg perception works in: the planner's, or in perception-only mode the follower's.
   double heading = wm.frame().heading;
@@ -241,17 +271,37 @@ int step(void* self, const ofn_guidance_inputs* in) {
   }
   I->planner.set_climb_limit_cap(in->climb_limit_hint_mps);
   I->planner.update_climb_limit(I->period_s, I->planner.command(in->t_s), nav);
-  I->planner.step(tick, in->t_s, nav, &I->perception.height_map(), path, I->obstacle_range);
-  // Forward new planner events to the run's event log.
+  const HeightMap* map = &I->perception.height_map();
+  if (I->debug_nan_optimiser) map = &I->nan_map;
+  I->planner.step(tick, in->t_s, nav, map, path, I->obstacle_range);
+  // Forward new planner events to the run's event log. A solve that ended on a non-finite
+  // value of the horizon problem (Ipopt's invalid_number: a NaN or infinity at a point it could
+  // not step back from) is a numerical error, not a solver failure to fly through: the run
+  // stops with status error (issue 12). Other failures keep the previous trajectory/fallback.
   const auto& ev = I->planner.events();
+  bool invalid_number = false;
   for (; I->events_sent < ev.size(); ++I->events_sent) {
+    const PlannerEvent& e = ev[I->events_sent];
+    invalid_number |= e.kind == "solve_failed" && e.detail == "invalid_number";
     if (I->host && I->host->event) {
-      const nlohmann::json j = {{"type", ev[I->events_sent].kind},
-                                {"detail", ev[I->events_sent].detail}};
+      const nlohmann::json j = {{"type", e.kind}, {"detail", e.detail}};
       I->host->event(I->host->ctx, j.dump().c_str());
     }
   }
-  if (I->planner.waypoints().finished()) return OFN_GUIDANCE_ARRIVED;
+  if (invalid_number) {
+    I->error =
+        "optimiser: non-finite value in the horizon problem (Ipopt invalid_number) in the solve "
+        "at t = " +
+        std::to_string(in->t_s) + " s";
+    return OFN_GUIDANCE_ERROR;
+  }
+  // Finished means within waypoints.arrival_radius (the planner stops solving and holds the
+  // last trajectory, which ends at rest on the goal with stop_at_goal); arrived is the
+  // mission's own criterion.
+  if (I->planner.waypoints().finished() &&
+      (nav.p_W - I->planner.waypoints().waypoints().back()).norm() <= I->arrival_tolerance &&
+      nav.v_W.norm() <= I->arrival_speed)
+    return OFN_GUIDANCE_ARRIVED;
   return OFN_GUIDANCE_OK;
 }
 
@@ -272,8 +322,17 @@ int sample(void* self, double t_s, ofn_command_sample* out) {
   return c.valid ? 0 : 1;
 }
 
-int set_runtime(void*, const char*, double) {
-  return 1;
+int set_runtime(void* self, const char* key, double value) {
+  auto* I = static_cast<Instance*>(self);
+  const std::string k = key ? key : "";
+  if (k == "debug_nan_grid") {
+    I->debug_nan_grid = value != 0.0;
+  } else if (k == "debug_nan_optimiser") {
+    I->debug_nan_optimiser = value != 0.0;
+  } else {
+    return 1;
+  }
+  return 0;
 }
 
 std::size_t column_count(void* self) {

@@ -67,9 +67,14 @@ double WaypointManager::terminal_x(const Eigen::Vector3d& p_W, double detected_r
   range = std::max(range, params_.min_horizon);
   double xf = x0 + range;
   if (final_leg() && !moving_) {
-    xf = std::min(xf, std::max(leg_length_, x0 + params_.min_horizon));
+    xf = params_.stop_at_goal ? std::min(xf, leg_length_)
+                              : std::min(xf, std::max(leg_length_, x0 + params_.min_horizon));
   }
   return xf;
+}
+
+bool WaypointManager::terminal_at_goal(double x_final) const {
+  return final_leg() && !moving_ && params_.stop_at_goal && x_final >= leg_length_ - 1e-9;
 }
 
 }  // namespace ofn::intoptoa

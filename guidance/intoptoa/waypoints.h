@@ -21,6 +21,9 @@ struct WaypointParams {
   double sensor_range = 100.0;    ///< R_sensor of Eq. 87 [m]
   double obstacle_margin = 10.0;  ///< added beyond the farthest detected obstacle [m]
   double min_horizon = 20.0;      ///< the horizon is never shorter than this [m]
+  /// On the final leg, once the horizon reaches the last waypoint, end it there at rest (the
+  /// benchmark's rest-to-rest missions); false: fly through it (min_horizon beyond it).
+  bool stop_at_goal = true;
 };
 
 /// Reads WaypointParams (keys as the field names); the caller calls finish().
@@ -53,9 +56,13 @@ class WaypointManager {
 
   /// Terminal x in the guidance frame (Eq. 87): x0 + (farthest detected obstacle range + margin)
   /// if `detected_obstacle_range` >= 0, else x0 + sensor_range; at least x0 + min_horizon; on the
-  /// final leg (without a moving target) not beyond the last waypoint unless that is closer than
-  /// min_horizon. `p_W` is the current position.
+  /// final leg (without a moving target) not beyond the last waypoint: with stop_at_goal it is
+  /// then exactly the last waypoint (even closer than min_horizon), else at least min_horizon.
+  /// `p_W` is the current position.
   double terminal_x(const Eigen::Vector3d& p_W, double detected_obstacle_range) const;
+  /// True if a horizon ending at `x_final` (guidance frame) ends at the last waypoint and must
+  /// end there at rest (final leg, no moving target, stop_at_goal).
+  bool terminal_at_goal(double x_final) const;
 
  private:
   void set_leg(int leg);

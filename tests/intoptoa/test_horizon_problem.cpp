@@ -167,6 +167,40 @@ TEST(HorizonProblem, DerivativesWithCommandAccelAndTerminalAccel) {
   check_derivatives(p, 2);
 }
 
+TEST(HorizonProblem, DerivativesWithHorizontalSpeedAndTerminalRest) {
+  HorizonParams p;
+  p.collocation_points = 10;
+  p.speed_max_horizontal = 3.0;
+  check_derivatives(p, 4);
+  // The rest rows are equalities only when the input asks for rest at the goal.
+  HorizonProblem prob(p);
+  HorizonInput in;
+  in.x_final_G = 50.0;
+  in.y_final_G = 2.0;
+  std::vector<double> lo(prob.num_constraints()), hi(prob.num_constraints());
+  auto count_rest = [&] {
+    prob.set_input(in);
+    prob.constraint_bounds(lo.data(), hi.data());
+    int eq = 0;
+    for (std::size_t r = 0; r < prob.rows().size(); ++r) {
+      const RowKind k = prob.rows()[r].kind;
+      if ((k == RowKind::kFinalVelocity || k == RowKind::kFinalY || k == RowKind::kFinalAccel) &&
+          lo[r] == hi[r])
+        ++eq;
+      if (k == RowKind::kFinalY && lo[r] == hi[r]) {
+        EXPECT_EQ(lo[r], 2.0);
+      }
+      if (k == RowKind::kHorizontalSpeedSq) {
+        EXPECT_DOUBLE_EQ(hi[r], 9.0);
+      }
+    }
+    return eq;
+  };
+  EXPECT_EQ(count_rest(), 0);
+  in.terminal_rest = true;
+  EXPECT_EQ(count_rest(), 6);
+}
+
 TEST(HorizonProblem, TimeCostDerivativesMatchFiniteDifferences) {
   HorizonParams p;
   p.collocation_points = 8;
@@ -178,15 +212,16 @@ TEST(HorizonProblem, JacobianIsSparseAsTheBasisSupport) {
   HorizonParams p;  // thesis: 3 x 14 coefficients + t_f, N = 30
   HorizonProblem prob(p);
   EXPECT_EQ(prob.num_variables(), 43);
-  // 9 initial + 29 nodes x 6 path rows + 2 terminal.
-  EXPECT_EQ(prob.num_constraints(), 9 + 29 * 6 + 2);
+  // 9 initial + 29 nodes x 6 path rows + 2 terminal + 6 terminal rest rows (a, u, v, y; free
+  // unless the horizon ends at rest on the goal).
+  EXPECT_EQ(prob.num_constraints(), 9 + 29 * 6 + 2 + 6);
   // A clearance row touches at most 3 axes x 6 coefficients; a velocity row 6 + t_f.
   std::vector<int> r(prob.jacobian_nnz()), c(prob.jacobian_nnz());
   prob.jacobian_structure(r.data(), c.data());
   std::vector<int> per_row(prob.num_constraints(), 0);
   for (int e : r) ++per_row[e];
   for (int n : per_row) EXPECT_LE(n, 3 * 6 + 1);
-  EXPECT_LE(prob.jacobian_nnz(), 9 * 7 + 29 * (18 + 3 * 7 + 19 + 19) + 2 * 7);
+  EXPECT_LE(prob.jacobian_nnz(), 9 * 7 + 29 * (18 + 3 * 7 + 19 + 19) + 8 * 7);
 }
 
 TEST(HorizonProblem, StraightGuessSatisfiesInitialPositionAndTerminalX) {

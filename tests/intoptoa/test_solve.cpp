@@ -2,6 +2,8 @@
 // trajectory is checked by the independent feasibility checker.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <vector>
 
@@ -57,6 +59,40 @@ TEST(HorizonSolve, LevelFlightOverFlatGroundIsFeasible) {
     EXPECT_NEAR(s.p_W.z(), 10.0, 1e-3);
   }
   EXPECT_NEAR(traj.sample(traj.t_end()).p_W.x(), 100.0, 1e-3);
+}
+
+TEST(HorizonSolve, FinalHorizonEndsAtRestOnTheGoalWithinTheHorizontalSpeedLimit) {
+  // The benchmark's last horizon: from 5 m/s along the leg, stop at (100, 4) with u = v = 0 and
+  // a = 0; the horizontal speed limit (3 m/s, lower than u_max 10 and v_max 5) holds between
+  // nodes too (fine-grid check, small tolerance for the collocation).
+  FlatMap ground(0.0);
+  HorizonParams p;
+  p.speed_max_horizontal = 3.0;
+  HorizonProblem prob(p);
+  HorizonInput in = cruise_input(&ground);
+  in.v0_G = {2.5, 0.0, 0.0};
+  in.terminal_rest = true;
+  in.y_final_G = 4.0;
+  in.target_G = {100.0, 4.0, 10.0};
+  prob.set_input(in);
+  IpoptSolver solver;
+  const SolveResult res = solver.solve(prob, prob.straight_guess());
+  ASSERT_TRUE(res.usable()) << to_string(res.status);
+  const Trajectory traj = make_trajectory(prob, res.x, 0.0);
+  const TrajectorySample end = traj.sample(traj.t_end());
+  EXPECT_NEAR(end.p_W.x(), 100.0, 1e-4);
+  EXPECT_NEAR(end.p_W.y(), 4.0, 1e-4);
+  EXPECT_LT(end.v_W.norm(), 1e-4);
+  EXPECT_LT(end.a_W.norm(), 1e-4);
+  double hmax = 0.0;
+  for (int i = 0; i <= 1000; ++i) {
+    const TrajectorySample q = traj.sample(traj.duration() * i / 1000);
+    hmax = std::max(hmax, q.v_W.head<2>().norm());
+  }
+  EXPECT_LT(hmax, 3.0 * 1.01);
+  EXPECT_GT(hmax, 3.0 * 0.95);  // the limit is what bounds a tracking solve
+  // Held after the end: the sample stays at the goal.
+  EXPECT_NEAR(traj.sample(traj.t_end() + 5.0).p_W.x(), 100.0, 1e-3);
 }
 
 TEST(HorizonSolve, SingleWallIsCrossedOver) {

@@ -54,7 +54,16 @@ TEST(Waypoints, TerminalXFollowsEq87) {
   ASSERT_TRUE(wm.final_leg());
   // Final leg: the horizon stops at the last waypoint (leg length 500).
   EXPECT_DOUBLE_EQ(wm.terminal_x({500, 450, 10}, -1.0), 500.0);
-  EXPECT_DOUBLE_EQ(wm.terminal_x({500, 490, 10}, -1.0), 510.0);  // closer than min_horizon
+  // Closer than min_horizon: with stop_at_goal (default) still the last waypoint, where the
+  // horizon ends at rest; without it, min_horizon beyond (fly through).
+  EXPECT_DOUBLE_EQ(wm.terminal_x({500, 490, 10}, -1.0), 500.0);
+  EXPECT_TRUE(wm.terminal_at_goal(500.0));
+  EXPECT_FALSE(wm.terminal_at_goal(480.0));
+  p.stop_at_goal = false;
+  WaypointManager through({{0, 0, 10}, {500, 0, 10}, {500, 500, 10}}, p);
+  through.update({500, 2, 10});
+  EXPECT_DOUBLE_EQ(through.terminal_x({500, 490, 10}, -1.0), 510.0);
+  EXPECT_FALSE(through.terminal_at_goal(510.0));
 }
 
 TEST(Waypoints, MovingTargetReplacesWaypoint) {
