@@ -130,6 +130,11 @@ WaypointParams parse_waypoint_params(core::Section& s) {
       s.number("min_horizon", p.min_horizon, Dim::kLength, Range::positive(), "shortest horizon");
   p.stop_at_goal = s.boolean("stop_at_goal", p.stop_at_goal,
                              "end the final horizon at rest on the last waypoint");
+  p.stop_turn_angle =
+      s.number("stop_turn_angle", p.stop_turn_angle, Dim::kAngle, Range::closed(0.0, 3.2),
+               "stop (rest) at a waypoint where the course turns by more than this");
+  p.stop_speed = s.number("stop_speed", p.stop_speed, Dim::kSpeed, Range::positive(),
+                          "leave a stop once slower than this");
   return p;
 }
 

@@ -104,11 +104,13 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
     }
   }
   // 2. Leg switching.
-  if (waypoints_.update(nav.p_W)) {
+  if (waypoints_.update(nav.p_W, nav.v_W)) {
     events_.push_back({tick, "leg_switch", "leg " + std::to_string(waypoints_.leg())});
   }
-  // 3. Start a solve unless one is pending (or the mission is finished).
-  if (!has_pending_ && !waypoints_.finished()) {
+  // 3. Start a solve unless one is pending, the mission is finished, or the vehicle is near a
+  // stop whose trajectory (ending at rest there) is active.
+  const bool at_stop = waypoints_.holding(nav.p_W) && active_.valid() && active_rest_;
+  if (!has_pending_ && !waypoints_.finished() && !at_stop) {
     const GuidanceFrame& F = waypoints_.frame();
     HorizonInput in;
     in.frame = F;
@@ -179,7 +181,8 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
   }
   // 4. Out of a valid trajectory: fallback. Not when the mission is finished and the active
   // trajectory ends at rest on the last waypoint: it is held there (hover at the goal).
-  const bool holding_goal = waypoints_.finished() && active_.valid() && active_rest_;
+  const bool holding_goal =
+      (waypoints_.finished() || waypoints_.holding(nav.p_W)) && active_.valid() && active_rest_;
   if (!fallback_ && !holding_goal &&
       (!active_.valid() || t_s > active_.t_end() - params_.min_remaining)) {
     if (!has_pending_) {

@@ -25,9 +25,25 @@ void WaypointManager::set_leg(int leg) {
   frame_.origin_W = {wp_[leg].x(), wp_[leg].y(), 0.0};  // z stays the world height
   frame_.heading = std::atan2(d.y(), d.x());
   leg_length_ = d.head<2>().norm();
+  if (final_leg()) {
+    stop_leg_ = params_.stop_at_goal;
+  } else {
+    const Eigen::Vector3d n = wp_[leg + 2] - wp_[leg + 1];
+    const double turn = std::abs(
+        std::remainder(std::atan2(n.y(), n.x()) - frame_.heading, 2.0 * 3.14159265358979323846));
+    stop_leg_ = turn > params_.stop_turn_angle + 1e-9;
+  }
 }
 
-bool WaypointManager::update(const Eigen::Vector3d& p_W) {
+bool WaypointManager::stop_leg() const {
+  return stop_leg_ && !moving_;
+}
+
+bool WaypointManager::holding(const Eigen::Vector3d& p_W) const {
+  return !finished_ && stop_leg() && (p_W - wp_[leg_ + 1]).norm() < params_.arrival_radius;
+}
+
+bool WaypointManager::update(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W) {
   if (finished_) return false;
   bool switched = false;
   // Several legs may be completed in one call (short legs).
@@ -36,6 +52,7 @@ bool WaypointManager::update(const Eigen::Vector3d& p_W) {
     const bool arrived = (p_W - end).norm() < params_.arrival_radius;
     const bool passed = frame_.to_guidance(p_W).x() >= leg_length_;
     if (!(arrived || passed)) break;
+    if (!final_leg() && stop_leg() && !(arrived && v_W.norm() < params_.stop_speed)) break;
     if (final_leg()) {
       finished_ = arrived || passed;
       break;
@@ -66,15 +83,16 @@ double WaypointManager::terminal_x(const Eigen::Vector3d& p_W, double detected_r
       detected_range >= 0.0 ? detected_range + params_.obstacle_margin : params_.sensor_range;
   range = std::max(range, params_.min_horizon);
   double xf = x0 + range;
-  if (final_leg() && !moving_) {
-    xf = params_.stop_at_goal ? std::min(xf, leg_length_)
-                              : std::min(xf, std::max(leg_length_, x0 + params_.min_horizon));
+  if (stop_leg()) {
+    xf = std::min(xf, leg_length_);
+  } else if (final_leg() && !moving_) {
+    xf = std::min(xf, std::max(leg_length_, x0 + params_.min_horizon));
   }
   return xf;
 }
 
 bool WaypointManager::terminal_at_goal(double x_final) const {
-  return final_leg() && !moving_ && params_.stop_at_goal && x_final >= leg_length_ - 1e-9;
+  return stop_leg() && x_final >= leg_length_ - 1e-9;
 }
 
 }  // namespace ofn::intoptoa

@@ -24,6 +24,13 @@ struct WaypointParams {
   /// On the final leg, once the horizon reaches the last waypoint, end it there at rest (the
   /// benchmark's rest-to-rest missions); false: fly through it (min_horizon beyond it).
   bool stop_at_goal = true;
+  /// An intermediate waypoint where the course turns by more than this is a stop: the horizon
+  /// ends there at rest and the next leg starts from rest. Default 90 deg: beyond it the
+  /// velocity kept through the turn points backwards in the next leg's frame, where u >= u_min
+  /// (0) cannot hold (an out-and-back course, benchmark case 1). [rad]
+  double stop_turn_angle = 1.5707963267948966;
+  /// A stop is left (next leg) within arrival_radius once slower than this [m/s].
+  double stop_speed = 0.5;
 };
 
 /// Reads WaypointParams (keys as the field names); the caller calls finish().
@@ -35,9 +42,16 @@ class WaypointManager {
   /// Throws std::invalid_argument with fewer than 2 waypoints or a leg without horizontal length.
   WaypointManager(std::vector<Eigen::Vector3d> waypoints_W, const WaypointParams& params = {});
 
-  /// Advances the leg for the current position [m, world]; returns true if it switched.
-  /// Switches when within arrival_radius of the leg's end waypoint or past it along the leg.
-  bool update(const Eigen::Vector3d& p_W);
+  /// Advances the leg for the current position [m, world] and velocity [m/s, world]; returns
+  /// true if it switched. Switches when within arrival_radius of the leg's end waypoint or past
+  /// it along the leg; at a stop (stop_leg()) only once slower than stop_speed as well.
+  bool update(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W = Eigen::Vector3d::Zero());
+  /// The current leg ends at rest: the final leg with stop_at_goal, or a turn sharper than
+  /// stop_turn_angle (without a moving target).
+  bool stop_leg() const;
+  /// Within arrival_radius of the end of a stop leg (not yet switched): the planner holds the
+  /// trajectory that ends at rest there instead of solving again.
+  bool holding(const Eigen::Vector3d& p_W) const;
 
   int leg() const { return leg_; }  ///< current leg: from waypoint leg() to leg() + 1
   int num_legs() const { return static_cast<int>(wp_.size()) - 1; }
@@ -60,8 +74,8 @@ class WaypointManager {
   /// then exactly the last waypoint (even closer than min_horizon), else at least min_horizon.
   /// `p_W` is the current position.
   double terminal_x(const Eigen::Vector3d& p_W, double detected_obstacle_range) const;
-  /// True if a horizon ending at `x_final` (guidance frame) ends at the last waypoint and must
-  /// end there at rest (final leg, no moving target, stop_at_goal).
+  /// True if a horizon ending at `x_final` (guidance frame) ends at the leg's end waypoint and
+  /// must end there at rest (stop_leg()).
   bool terminal_at_goal(double x_final) const;
 
  private:
@@ -72,6 +86,7 @@ class WaypointManager {
   bool finished_ = false;
   GuidanceFrame frame_;
   double leg_length_ = 0.0;
+  bool stop_leg_ = false;
   bool moving_ = false;
   Eigen::Vector3d moving_p_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d moving_v_ = Eigen::Vector3d::Zero();

@@ -66,6 +66,24 @@ TEST(Waypoints, TerminalXFollowsEq87) {
   EXPECT_FALSE(through.terminal_at_goal(510.0));
 }
 
+TEST(Waypoints, SharpTurnIsAStopLeftOnlyWhenSlow) {
+  // Out and back (benchmark case 1): the turn point is a stop; a 90 deg corner is not.
+  WaypointManager wm({{0, 0, 10}, {100, 0, 10}, {0, 0, 10}});
+  EXPECT_TRUE(wm.stop_leg());
+  EXPECT_DOUBLE_EQ(wm.terminal_x({50, 0, 10}, -1.0), 100.0);  // capped at the stop
+  EXPECT_TRUE(wm.terminal_at_goal(100.0));
+  EXPECT_FALSE(wm.holding({80, 0, 10}));
+  EXPECT_TRUE(wm.holding({95, 0, 10}));
+  EXPECT_FALSE(wm.update({97, 0, 10}, {2.0, 0, 0}));  // arrived but still fast: no switch
+  EXPECT_EQ(wm.leg(), 0);
+  EXPECT_TRUE(wm.update({99.5, 0, 10}, {0.1, 0, 0}));
+  EXPECT_EQ(wm.leg(), 1);
+  EXPECT_TRUE(wm.stop_leg());  // the final leg, stop_at_goal
+  WaypointManager corner({{0, 0, 10}, {100, 0, 10}, {100, 100, 10}});
+  EXPECT_FALSE(corner.stop_leg());
+  EXPECT_TRUE(corner.update({97, 0, 10}, {5.0, 0, 0}));  // flown through at speed
+}
+
 TEST(Waypoints, MovingTargetReplacesWaypoint) {
   WaypointManager wm({{0, 0, 10}, {100, 0, 10}});
   wm.set_moving_target({50, 20, 15}, {3, 0, 0});

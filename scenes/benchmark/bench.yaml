@@ -1,0 +1,39 @@
+# The benchmark runs' common settings (issue 8; thesis §6.1, ../shared/docs/reproduction.md §1):
+# every run_caseN.yaml is this file plus the case's scene. `ofnsim bench` runs them; each can
+# also be run alone: `ofnsim run scenes/benchmark/run_case3.yaml --out DIR`.
+#
+# The benchmark's limits: horizontal speed 10 ft/s, vertical speed 5 ft/s, acceleration norm
+# 1.64 ft/s^2, clearance box 25 ft horizontal x 19.8 ft vertical (run.clearance's defaults).
+# They go into the receding-horizon problem as its bounds: u and the horizontal speed <= 10 ft/s,
+# |w| <= 5 ft/s, the acceleration ellipsoid a sphere of 1.64 ft/s^2; the vertical clearance
+# above the grid surface 19.8 ft.
+#
+# Horizontal clearance: the grid's safety boundary fills every cell within `safety_margin` of a
+# LIDAR hit. The Eq. 88 averaging window (7 x 7 cells of 2.5 ft) then lowers the surface within
+# (a + 1/2) cells = 8.75 ft (2.67 m) of the filled region's edge (measured in docs/perception.md:
+# "thin walls"), so the boundary is the clearance box's 25 ft plus that width: 33.75 ft
+# (10.29 m). Derived from the box and the filter, the same for every case; not tuned per case.
+run:
+  duration: 200 s
+  rates: {guidance: 2}
+sensors:
+  lidar: {max_range: 200 ft}
+guidance:
+  plugin: builtin:intoptoa
+  intoptoa:
+    horizon:
+      cost: tracking
+      clearance: 19.8 ft
+      u_min: 0 ft/s
+      u_max: 10 ft/s
+      v_min: -10 ft/s
+      v_max: 10 ft/s
+      w_min: -5 ft/s
+      w_max: 5 ft/s
+      speed_max_horizontal: 10 ft/s
+      speed_max: 11.2 ft/s
+      accel_max: [1.64 ft/s^2, 1.64 ft/s^2, 1.64 ft/s^2]
+    waypoints: {sensor_range: 200 ft}
+    climb_limit: {nominal_limit: 5 ft/s}
+  perception:
+    grid: {safety_margin: 33.75 ft}
