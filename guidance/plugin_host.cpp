@@ -24,6 +24,10 @@ nlohmann::json to_json(const core::ConfigNode& n) {
       if (!n.quoted()) {
         if (t == "true") return true;
         if (t == "false") return false;
+        // Integers stay integers (a double would print as "1.0", which integer keys refuse).
+        long long i = 0;
+        const auto ri = std::from_chars(t.data(), t.data() + t.size(), i);
+        if (ri.ec == std::errc() && ri.ptr == t.data() + t.size()) return i;
         double v = 0.0;
         const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
         if (r.ec == std::errc() && r.ptr == t.data() + t.size()) return v;

@@ -65,7 +65,8 @@ class GuidanceInstance {
 };
 
 /// Converts a configuration subtree to JSON (for library plug-ins): maps to objects, sequences
-/// to arrays, scalars to numbers when they parse as plain numbers, booleans, else strings.
+/// to arrays, scalars to numbers when they parse as plain numbers (integers as integers), booleans,
+/// else strings.
 nlohmann::json to_json(const core::ConfigNode& n);
 
 /// Fills a C navigation struct from the kernel's navigation solution.

@@ -348,6 +348,10 @@ core::StepStatus Lidar::set_runtime(std::string_view key, double value) {
     p_.faults.dropout_probability = value;
   } else if (key == "max_range_m" && value > p_.min_range) {
     p_.max_range = value;
+  } else if (key == "pollen_probability" && value >= 0.0 && value <= 1.0) {
+    p_.faults.pollen_probability = value;  // a burst of false returns near the sensor
+  } else if (key == "pollen_max_range_m" && value > p_.min_range) {
+    p_.faults.pollen_max_range = value;
   } else {
     return core::StepStatus::fail("lidar: unknown runtime key or bad value: " + std::string(key));
   }

@@ -123,7 +123,8 @@ class Lidar {
   bool poll(double t, core::LidarScan& out);
 
   /// Changes a parameter during the run: "latency_s" (applies to scans completed from now on;
-  /// delivery stays in order), "range_noise_sigma_m", "dropout_probability", "max_range_m".
+  /// delivery stays in order), "range_noise_sigma_m", "dropout_probability", "max_range_m",
+  /// "pollen_probability", "pollen_max_range_m".
   core::StepStatus set_runtime(std::string_view key, double value);
 
   const LidarParams& params() const { return p_; }

@@ -362,7 +362,14 @@ RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomi
       if (status == RunStatus::kError) break;
 
       // 1. sense
-      if (k % rp.rates.nav == 0) bus.nav = m.nav->measure(t, x);
+      if (k % rp.rates.nav == 0) {
+        bus.nav = m.nav->measure(t, x);
+        if (!bus.nav.p_W.allFinite() || !bus.nav.v_W.allFinite() || !bus.nav.a_W.allFinite() ||
+            !bus.nav.q_WB.coeffs().allFinite() || !bus.nav.w_B.allFinite()) {
+          fail("nav", "non-finite navigation solution");
+          break;
+        }
+      }
       if (m.lidar) {
         const sensors::Pose pose{x.p_W, x.q_WB};
         if (k > 0) {
@@ -424,6 +431,12 @@ RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomi
       // 3. control
       if (k % rp.rates.control == 0) {
         bus.command = m.guidance->sample(t);
+        const core::CommandSample& c = bus.command;
+        if (c.valid && !(c.p_W.allFinite() && c.v_W.allFinite() && c.a_W.allFinite() &&
+                         std::isfinite(c.yaw) && std::isfinite(c.yaw_rate))) {
+          fail("guidance", "non-finite command from guidance '" + m.guidance->name() + "'");
+          break;
+        }
         if (auto st = m.vehicle->control(t, bus.command, bus.nav); !st.ok) {
           fail("controller", st.what);
           break;
@@ -536,7 +549,7 @@ RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomi
     if (auto st = m.vehicle->integrate(h); !st.ok) {
       m.now_s = t + h;
       m.now_tick = k + 1;
-      fail("vehicle", st.what);
+      fail("dynamics", st.what);
       break;
     }
     if (rp.realtime)

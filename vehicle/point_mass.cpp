@@ -87,12 +87,14 @@ core::StepStatus PointMassVehicle::control(double, const core::CommandSample& cm
   // Acceleration limit on the norm.
   const double n = a_cmd_.norm();
   if (n > params_.max_accel) a_cmd_ *= params_.max_accel / n;
+  if (debug_nan_controller_) a_cmd_.x() = std::nan("");  // injected fault
   if (!a_cmd_.allFinite()) return core::StepStatus::fail("non-finite acceleration command");
   return core::StepStatus::good();
 }
 
 core::StepStatus PointMassVehicle::integrate(double h) {
   point_mass_propagate(params_.tau, a_cmd_, h, state_.p_W, state_.v_W, state_.a_W);
+  if (debug_nan_dynamics_) state_.a_W.x() = std::nan("");  // injected fault
 
   // Heading follows its command at a limited rate.
   double dyaw = std::remainder(yaw_cmd_ - yaw_, 2.0 * std::numbers::pi);
@@ -107,7 +109,8 @@ core::StepStatus PointMassVehicle::integrate(double h) {
 }
 
 std::vector<std::string> PointMassVehicle::runtime_keys() const {
-  return {"max_speed_horizontal", "max_climb_rate", "max_descent_rate", "max_accel"};
+  return {"max_speed_horizontal", "max_climb_rate",      "max_descent_rate", "max_accel",
+          "debug_nan_dynamics",   "debug_nan_controller"};
 }
 
 bool PointMassVehicle::set_runtime(const std::string& key, double value) {
@@ -119,6 +122,10 @@ bool PointMassVehicle::set_runtime(const std::string& key, double value) {
     params_.max_descent_rate = value;
   } else if (key == "max_accel") {
     params_.max_accel = value;
+  } else if (key == "debug_nan_dynamics") {
+    debug_nan_dynamics_ = value != 0.0;
+  } else if (key == "debug_nan_controller") {
+    debug_nan_controller_ = value != 0.0;
   } else {
     return false;
   }

@@ -55,6 +55,9 @@ class PointMassVehicle final : public Vehicle {
   Eigen::Vector3d a_cmd_ = Eigen::Vector3d::Zero();
   double yaw_ = 0.0;
   double yaw_cmd_ = 0.0;
+  // Fault injection for the numerical-guard tests (run-time keys debug_nan_*; docs/reliability.md).
+  bool debug_nan_dynamics_ = false;
+  bool debug_nan_controller_ = false;
 };
 
 }  // namespace ofn::vehicle

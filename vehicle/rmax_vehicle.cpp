@@ -86,7 +86,9 @@ core::StepStatus RmaxVehicle::control(double t_s, const core::CommandSample& cmd
                                       const core::NavState& nav) {
   const bool wow = model_.outputs().contacts > 0;
   RmaxControls c;
-  core::StepStatus st = ctrl_.update(t_s, cmd, nav, wow, model_.available_power_W(), c);
+  core::NavState nav_in = nav;
+  if (debug_nan_controller_) nav_in.v_W.x() = std::nan("");  // injected fault: a NaN input
+  core::StepStatus st = ctrl_.update(t_s, cmd, nav_in, wow, model_.available_power_W(), c);
   if (!st.ok) return st;
   if (cfg_.actuator_delay <= 0.0) {
     applied_ = c;
@@ -124,7 +126,9 @@ std::vector<std::string> RmaxVehicle::runtime_keys() const {
           "hover",
           "track",
           "nn_enabled",
-          "ground_height"};
+          "ground_height",
+          "debug_nan_dynamics",
+          "debug_nan_controller"};
 }
 
 bool RmaxVehicle::set_runtime(const std::string& key, double value) {
@@ -148,6 +152,11 @@ bool RmaxVehicle::set_runtime(const std::string& key, double value) {
     if (!std::isfinite(value)) return false;
     model_.set_ground_height(value);
     ctrl_.set_ground_height(value);
+  } else if (key == "debug_nan_dynamics") {
+    // Injected fault: a NaN wind enters the rotor and fuselage aerodynamics.
+    if (value != 0.0) model_.set_steady_wind({std::nan(""), 0.0, 0.0});
+  } else if (key == "debug_nan_controller") {
+    debug_nan_controller_ = value != 0.0;
   } else {
     return false;
   }

@@ -71,6 +71,8 @@ class RmaxVehicle final : public Vehicle {
   std::size_t head_ = 0, count_ = 0;
   RmaxControls applied_{};
   double t_ = 0.0;
+  // Fault injection for the numerical-guard tests (run-time keys debug_nan_*; docs/reliability.md).
+  bool debug_nan_controller_ = false;
 };
 
 }  // namespace ofn::vehicle
