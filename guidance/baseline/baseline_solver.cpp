@@ -152,6 +152,21 @@ BaselineSettings parse_baseline_settings(core::Section& s) {
   b.max_combination_obstacles =
       static_cast<int>(s.integer("max_combination_obstacles", b.max_combination_obstacles, 0, 6,
                                  "tall/wide guess combinations up to this many obstacles"));
+  if (const core::ConfigNode* g = s.raw("guesses",
+                                        "only these guesses (straight, path_shortest, "
+                                        "path_fastest, around, over, mixed_TW, ...)")) {
+    const auto bad = [&] { s.fail("guesses", "expected a list of guess names"); };
+    if (g->is_scalar()) {
+      b.guesses.push_back(g->text());
+    } else if (g->is_sequence()) {
+      for (const auto& it : g->items()) {
+        if (!it.is_scalar()) bad();
+        b.guesses.push_back(it.text());
+      }
+    } else if (!g->is_null()) {
+      bad();
+    }
+  }
   b.output_step = s.number("output_step", b.output_step, Dim::kTime, Range::positive(),
                            "sampling step of trajectory.csv [s]");
   s.finish();
@@ -242,7 +257,18 @@ std::vector<Guess> make_guesses(const Eigen::Vector3d& start_W, const Eigen::Vec
     }
     out.push_back({std::move(name), std::move(path)});
   };
-  add("straight", {start_W, goal_W});
+  // The straight line, unless it runs through an obstacle (then Ipopt spends its iterations
+  // getting out of the solid; the global paths below cover that case).
+  const auto hits = [&](const Obstacle& o) {
+    const int n = std::max(2, static_cast<int>(std::ceil((goal_W - start_W).norm() / 0.25)));
+    for (int i = 0; i <= n; ++i) {
+      const Eigen::Vector3d p = start_W + (goal_W - start_W) * (static_cast<double>(i) / n);
+      if (p.z() >= o.z_min && p.z() <= o.z_max && footprint_distance(o, p.head<2>(), nullptr) < 0)
+        return true;
+    }
+    return false;
+  };
+  if (std::none_of(obstacles.begin(), obstacles.end(), hits)) add("straight", {start_W, goal_W});
   if (obstacles.empty()) return out;
 
   const Eigen::Vector3d d = goal_W - start_W;
@@ -343,6 +369,9 @@ BaselineResult solve_baseline(const scenes::SceneDesc& scene, const BaselineSett
     const std::vector<Guess> guesses = make_guesses(a, b, obs, settings, ground);
     int best = -1;
     for (const Guess& g : guesses) {
+      if (!settings.guesses.empty() && std::find(settings.guesses.begin(), settings.guesses.end(),
+                                                 g.name) == settings.guesses.end())
+        continue;
       Attempt at;
       at.leg = static_cast<int>(leg);
       at.guess = g.name;

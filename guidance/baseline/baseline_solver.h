@@ -1,9 +1,9 @@
 // The offline time-optimal baseline of a scene (reproduction.md §1): obstacles from the scene's
-// true objects, several initial guesses (straight line; global paths over the true cuboids,
-// guidance/intoptoa/perception/global_path.h, with every obstacle as it is, made tall so the
-// path goes around, or made wide so it goes over, and each tall/wide combination for up to
-// `max_combination_obstacles` obstacles), one Ipopt solve of BaselineProblem per guess, the
-// fastest feasible kept. A mission with a turn point (case 1) is flown as rest-to-rest legs.
+// true objects, several initial guesses (the straight line if it meets no obstacle; global paths
+// over the true cuboids, guidance/intoptoa/perception/global_path.h, with every obstacle as it is,
+// made tall so the path goes around, or made wide so it goes over, and each tall/wide combination
+// for up to `max_combination_obstacles` obstacles), one Ipopt solve of BaselineProblem per guess,
+// the fastest feasible kept. A mission with a turn point (case 1) is flown as rest-to-rest legs.
 //
 // The independent check (check_trajectory) re-samples the returned trajectory on a fine grid
 // and tests the limits and the clearance box with SceneWorld::inside_clearance_box: it does not
@@ -38,6 +38,8 @@ struct BaselineSettings {
   double corridor = 60.0;             ///< obstacles within this of a leg are modelled [m]
   int max_combination_obstacles = 3;  ///< tall/wide combinations up to this many obstacles
   double output_step = 0.1;           ///< CSV sampling step [s]
+  /// Only the guesses with these names (empty: all); for studying one route, not for results.
+  std::vector<std::string> guesses;
   BaselineSettings();
 };
 

@@ -13,8 +13,10 @@
 # Units: the thesis's feet, stored in SI.
 # Offline baseline (benchmark issue, `build/ofnsim baseline scenes/benchmark/case5.yaml`, the
 # same solver settings for all six cases): 41.392 s, -0.74 % from the published 41.7 s, OVER both
-# walls (peak ~112 ft); the slalom around both ends costs 49.0 s. Nothing was adjusted (spacing
-# and reach as first chosen).
+# walls (peak ~112 ft). The guesses that start around the walls end either over both (the same
+# 41.392 s) or around wall A's far end (y = -125 ft) and over B (49.0 s); the slalom past both
+# open ends (a 130 ft swing in 110 ft) is slower still. Nothing was adjusted (spacing and reach
+# as first chosen).
 name: benchmark_case5_wall_baffle
 description: Two staggered 66 ft walls from opposite sides, each across the line.
 ground: {height: 0 m}
