@@ -4,6 +4,7 @@
 // the `error` event in events.jsonl name the module and the tick.
 #include <gtest/gtest.h>
 
+#include "sim/simulation.h"
 #include "tests/reliability/faults_util.h"
 
 namespace {
@@ -109,6 +110,71 @@ TEST(NumericalGuards, DebugKeysAreOrdinaryRunTimeKeysAndUnknownOnesAreRejectedAt
       run_scenario("nan_bad_key", waypoint_flight("point_mass", "vehicle.debug_nan_x"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(r.summary.is_null());
+}
+
+// A plug-in whose command turns NaN at t >= 1 s: the kernel's own check of every valid command
+// (for plug-ins built out of tree, which the host cannot trust) stops the run.
+void* nan_create(const char*, const ofn_guidance_host*, char*, size_t) {
+  static int instance = 0;
+  return &instance;
+}
+int nan_step(void*, const ofn_guidance_inputs*) {
+  return OFN_GUIDANCE_OK;
+}
+int nan_sample(void*, double t, ofn_command_sample* out) {
+  *out = {};
+  out->p_W[2] = t >= 1.0 ? std::nan("") : 10.0;
+  out->valid = 1;
+  return 0;
+}
+int nan_set(void*, const char*, double) {
+  return 1;
+}
+size_t nan_count(void*) {
+  return 0;
+}
+const char* nan_name(void*, size_t) {
+  return "";
+}
+void nan_values(void*, double*) {}
+const char* nan_text(void*) {
+  return "";
+}
+void nan_destroy(void*) {}
+const ofn_guidance_api kNanApi = {OFN_GUIDANCE_ABI_VERSION,
+                                  "nan_command",
+                                  nan_create,
+                                  nan_step,
+                                  nan_sample,
+                                  nan_set,
+                                  nan_count,
+                                  nan_name,
+                                  nan_values,
+                                  nan_text,
+                                  nan_text,
+                                  nan_destroy};
+
+TEST(NumericalGuards, NonFiniteCommandFromAPlugInStopsTheRunNamingGuidance) {
+  const fs::path dir = fresh_dir("faults_nan_command");
+  write_text(dir / "scenario.yaml",
+             "scene: {ground: {height: 0 m}}\n"
+             "vehicle: {model: point_mass}\n"
+             "mission: {start: [0, 0, 10], waypoints: [[60, 0, 10]]}\n"
+             "guidance: {plugin: builtin:nan_command}\n"
+             "run: {duration: 5 s, record_wall_time: false}\n");
+  auto builtins = ofn::app::builtin_guidance();
+  builtins.push_back({"nan_command", &kNanApi,
+                      [](ofn::core::Section&) { return nlohmann::json::object(); }, "test"});
+  ofn::sim::Simulation sim(ofn::sim::load_scenario(dir / "scenario.yaml", {}, std::nullopt, false),
+                           builtins);
+  const auto res = sim.run(dir / "out", nullptr);
+  EXPECT_EQ(res.status, ofn::sim::RunStatus::kError);
+  const json s = json::parse(read_text(dir / "out" / "summary.json"));
+  EXPECT_EQ(s["error"]["module"], "guidance");
+  EXPECT_EQ(s["error"]["tick"], 100);  // the first control tick at t = 1 s
+  EXPECT_EQ(s["error"]["message"], "non-finite command from guidance 'nan_command'");
+  EXPECT_NE(read_text(dir / "out" / "events.jsonl").find("\"module\":\"guidance\""),
+            std::string::npos);
 }
 
 }  // namespace
