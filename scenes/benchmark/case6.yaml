@@ -19,6 +19,9 @@
 # 40 ft cubes cost almost nothing whatever the intrusion: faces at 0 ft 39.464 s, 5 ft 39.437 s).
 # Measured (side / face distance): 45 ft / 10 ft 39.751 s, 50 ft / 10 ft 39.826 s, 50 ft / 5 ft
 # 40.177 s, 56 ft / 10 ft 39.931 s; 50 ft / 10 ft is the closest.
+# Caveat: this case has several local optima of nearly equal time (39.83, 39.99, 40.25 s);
+# with 100 or 120 spline intervals the solver reaches 39.989 s and 40.254 s instead (all within
+# the rule; docs/benchmark.md). 39.826 s is verified feasible by the 1 ms check.
 name: benchmark_case6_cube_baffle
 description: Two 50 ft cubes staggered on opposite sides, each 15 ft into the corridor.
 ground: {height: 0 m}
