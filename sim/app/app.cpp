@@ -229,11 +229,14 @@ int main_with_args(int argc, char** argv) {
       if (val_file.empty()) throw CLI::RequiredError("FILE");
       sim::Scenario sc = sim::load_scenario(val_file, val_sets, std::nullopt, false);
       sim::Simulation simulation(std::move(sc), builtin_guidance());
+      // The model as the vehicle factory reads it (default rmax).
+      std::string model = "rmax";
+      if (const core::ConfigNode* v = simulation.scenario().root.find("vehicle"))
+        if (const core::ConfigNode* m = v->find("model")) model = m->text();
       std::printf("%s: valid (%zu waypoint(s), %lld ticks of %.4g s, vehicle %s)\n",
                   val_file.c_str(), simulation.mission().waypoints.size(),
                   static_cast<long long>(simulation.scenario().run.n_ticks),
-                  simulation.scenario().run.h,
-                  simulation.scenario().root.find("vehicle") ? "as configured" : "point_mass");
+                  simulation.scenario().run.h, model.c_str());
       return kExitOk;
     });
   }

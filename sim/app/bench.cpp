@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -53,9 +56,63 @@ std::string data_dir() {
 
 namespace {
 
+// The benchmark's limits (reproduction.md §1) [SI].
+constexpr double kFt = 0.3048;
+constexpr double kLimitHSpeed = 10.0 * kFt;  // horizontal speed
+constexpr double kLimitVSpeed = 5.0 * kFt;   // vertical speed, up and down
+constexpr double kLimitAccel = 1.64 * kFt;   // acceleration norm
+constexpr double kLimitTolerance = 0.01;     // "over the limit": more than 1 % above it
+
+// Exceedance of the benchmark's limits, from the run's timeseries.csv (log rate).
+struct LimitStats {
+  double max_hspeed = 0.0, max_vspeed = 0.0, max_accel = 0.0;  // [m/s], [m/s], [m/s^2]
+  double over_hspeed_s = 0.0, over_vspeed_s = 0.0, over_accel_s = 0.0;
+  bool ok = false;
+};
+
+LimitStats limit_stats(const std::string& csv_path) {
+  LimitStats L;
+  std::ifstream in(csv_path);
+  std::string line;
+  if (!std::getline(in, line)) return L;
+  std::vector<std::string> head;
+  {
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) head.push_back(c);
+  }
+  auto col = [&](const char* name) {
+    const auto it = std::find(head.begin(), head.end(), name);
+    return it == head.end() ? -1 : static_cast<int>(it - head.begin());
+  };
+  const int ct = col("t_s"), ch = col("hspeed_mps"), cv = col("vz_mps"), ca = col("accel_mps2");
+  if (ct < 0 || ch < 0 || cv < 0 || ca < 0) return L;
+  double t_prev = 0.0;
+  bool first = true;
+  std::vector<double> v;
+  while (std::getline(in, line)) {
+    v.clear();
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(std::strtod(c.c_str(), nullptr));
+    if (static_cast<int>(v.size()) < static_cast<int>(head.size())) continue;
+    const double t = v[ct], dt = first ? 0.0 : t - t_prev;
+    first = false;
+    t_prev = t;
+    const double hs = v[ch], vs = std::abs(v[cv]), a = v[ca];
+    L.max_hspeed = std::max(L.max_hspeed, hs);
+    L.max_vspeed = std::max(L.max_vspeed, vs);
+    L.max_accel = std::max(L.max_accel, a);
+    if (hs > kLimitHSpeed * (1 + kLimitTolerance)) L.over_hspeed_s += dt;
+    if (vs > kLimitVSpeed * (1 + kLimitTolerance)) L.over_vspeed_s += dt;
+    if (a > kLimitAccel * (1 + kLimitTolerance)) L.over_accel_s += dt;
+  }
+  L.ok = true;
+  return L;
+}
+
 struct CaseResult {
   int number = 0;
   bool ok = false;
+  std::optional<double> offline_baseline_s;  ///< from the scene file (ofnsim baseline)
   std::string error;
   nlohmann::json summary;
   double wall_s = 0.0;
@@ -95,10 +152,12 @@ int run_bench(const BenchOptions& opt, const std::vector<guidance::BuiltinGuidan
       try {
         std::vector<std::string> sets = opt.sets;
         if (!opt.vehicle.empty()) sets.push_back("vehicle.model=" + opt.vehicle);
-        if (!opt.guidance.empty()) sets.push_back("guidance.plugin=" + opt.guidance);
+        // Another plug-in replaces the whole guidance section (the files' keys are INTOPTOA's).
+        if (!opt.guidance.empty()) sets.push_back("guidance={plugin: '" + opt.guidance + "'}");
         const std::string file =
-            data_dir() + "/scenes/benchmark/case" + std::to_string(r.number) + ".yaml";
+            data_dir() + "/scenes/benchmark/run_case" + std::to_string(r.number) + ".yaml";
         sim::Simulation s(sim::load_scenario(file, sets, std::nullopt, false), builtins);
+        if (s.scene().benchmark) r.offline_baseline_s = s.scene().benchmark->offline_baseline_s;
         r.summary = s.run(opt.out_dir + "/case" + std::to_string(r.number), interrupt).summary;
         r.ok = true;
       } catch (const std::exception& e) {
@@ -148,19 +207,37 @@ int run_bench(const BenchOptions& opt, const std::vector<guidance::BuiltinGuidan
   report["jobs"] = jobs;
   report["wall_time_s"] = wall;
   report["units"] = "SI: seconds, metres, metres per second";
+  report["limits"] = {{"horizontal_speed_mps", kLimitHSpeed},
+                      {"vertical_speed_mps", kLimitVSpeed},
+                      {"accel_mps2", kLimitAccel},
+                      {"over_limit_tolerance", kLimitTolerance}};
   nlohmann::json rows = nlohmann::json::array();
   std::string md =
       "# ofnsim benchmark report\n\nCases 1-6 of thesis §6.1-6.3 (after Mettler et al. 2010), "
-      "run headless by `ofnsim bench`. Times in seconds, distances in metres.\n"
-      "Published columns are the thesis's Table 4; `vs published` is ofnsim's time to goal "
-      "divided by the published time-optimal baseline.\n\n"
-      "| case | obstacle | status | time to goal [s] | published baseline [s] | vs published | "
-      "INTOPTOA (thesis) [s] | MPA+RHC [s] | min clearance [m] | in clearance box [s] | "
-      "collisions | max speed [m/s] | max climb [m/s] | max accel [m/s^2] | wall [s] | "
-      "realtime factor |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  std::printf("%-5s %-13s %-10s %9s %9s %7s %9s %9s %7s\n", "case", "obstacle", "status",
-              "t_goal_s", "publ_s", "ratio", "min_clr_m", "in_box_s", "wall_s");
+      "run headless by `ofnsim bench`: each `scenes/benchmark/run_caseN.yaml` (the settings of "
+      "`bench.yaml` over the case's scene). Times in seconds, distances in metres, speeds in m/s.\n"
+      "`ofnsim baseline` is ofnsim's offline time-optimal baseline on the same scene (recorded in "
+      "the scene file); the published columns are the thesis's Table 4. Ratios are ofnsim's time "
+      "to goal divided by a baseline.\n\n"
+      "| case | obstacle | status | time to goal [s] | ofnsim baseline [s] | vs ofnsim baseline | "
+      "published baseline [s] | vs published | INTOPTOA (thesis) [s] | MPA+RHC [s] | "
+      "min clearance [m] | in clearance box [s] | collisions |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string md2 =
+      "\n## Limits, solver, speed\n\nThe benchmark's limits: horizontal speed " +
+      fmt(kLimitHSpeed, 3) + " m/s (10 ft/s), vertical " + fmt(kLimitVSpeed, 3) +
+      " m/s (5 ft/s), acceleration norm " + fmt(kLimitAccel, 3) +
+      " m/s^2 (1.64 ft/s^2), measured on the flown vehicle from `timeseries.csv` (log rate); "
+      "`over` is the time more than 1 % above a limit. Solver times are CPU time per solve.\n\n"
+      "| case | max h-speed [m/s] | over [s] | max v-speed [m/s] | over [s] | max accel [m/s^2] | "
+      "over [s] | solves | failures | iterations | median [ms] | p95 [ms] | max [ms] | wall [s] "
+      "| realtime factor |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::printf("%-5s %-13s %-8s %8s %8s %6s %8s %6s %8s %8s %6s\n", "case", "obstacle", "status",
+              "t_goal_s", "base_s", "ratio", "publ_s", "ratio", "min_clr_m", "in_box_s", "wall_s");
   int exit_code = kExitOk;
+  auto num = [](const nlohmann::json& j, int prec) {
+    return j.is_number() ? fmt(j.get<double>(), prec) : std::string("-");
+  };
   for (const auto& r : results) {
     const PublishedCase* pc = nullptr;
     for (const auto& c : published_cases())
@@ -171,13 +248,15 @@ int run_bench(const BenchOptions& opt, const std::vector<guidance::BuiltinGuidan
                           {"published_intoptoa_s", pc->intoptoa_s},
                           {"published_mpa_rhc_s", pc->mpa_rhc_s},
                           {"wall_time_s", r.wall_s}};
+    row["offline_baseline_s"] =
+        r.offline_baseline_s ? nlohmann::json(*r.offline_baseline_s) : nlohmann::json(nullptr);
     if (!r.ok) {
       row["status"] = "error";
       row["error"] = r.error;
       exit_code = kExitBadInput;
-      std::printf("%-5d %-13s %-10s %s\n", r.number, pc->name, "error", r.error.c_str());
+      std::printf("%-5d %-13s %-8s %s\n", r.number, pc->name, "error", r.error.c_str());
       md += "| " + std::to_string(r.number) + " | " + pc->name + " | error: " + r.error +
-            " |||||||||||||\n";
+            " ||||||||||\n";
       rows.push_back(row);
       continue;
     }
@@ -189,26 +268,50 @@ int run_bench(const BenchOptions& opt, const std::vector<guidance::BuiltinGuidan
     row["time_to_goal_s"] = s["time_to_goal_s"];
     row["ratio_to_published_baseline"] =
         arrived ? nlohmann::json(tg / pc->baseline_s) : nlohmann::json(nullptr);
+    const bool have_base = arrived && r.offline_baseline_s;
+    row["ratio_to_offline_baseline"] =
+        have_base ? nlohmann::json(tg / *r.offline_baseline_s) : nlohmann::json(nullptr);
+    const LimitStats L =
+        limit_stats(opt.out_dir + "/case" + std::to_string(r.number) + "/timeseries.csv");
+    if (L.ok) {
+      row["limits"] = {{"max_horizontal_speed_mps", L.max_hspeed},
+                       {"max_vertical_speed_mps", L.max_vspeed},
+                       {"max_accel_mps2", L.max_accel},
+                       {"over_horizontal_speed_s", L.over_hspeed_s},
+                       {"over_vertical_speed_s", L.over_vspeed_s},
+                       {"over_accel_s", L.over_accel_s}};
+    }
     rows.push_back(row);
     const std::string tgs = arrived ? fmt(tg) : "-";
     const std::string ratio = arrived ? fmt(tg / pc->baseline_s, 3) : "-";
-    std::printf("%-5d %-13s %-10s %9s %9.1f %7s %9.2f %9.2f %7.2f\n", r.number, pc->name,
-                s["status"].get<std::string>().c_str(), tgs.c_str(), pc->baseline_s, ratio.c_str(),
-                s["min_clearance_m"].get<double>(), s["clearance_violation_s"].get<double>(),
-                r.wall_s);
+    const std::string base = r.offline_baseline_s ? fmt(*r.offline_baseline_s) : "-";
+    const std::string bratio = have_base ? fmt(tg / *r.offline_baseline_s, 3) : "-";
+    std::printf("%-5d %-13s %-8s %8s %8s %6s %8.1f %6s %8.2f %8.2f %6.1f\n", r.number, pc->name,
+                s["status"].get<std::string>().c_str(), tgs.c_str(), base.c_str(), bratio.c_str(),
+                pc->baseline_s, ratio.c_str(), s["min_clearance_m"].get<double>(),
+                s["clearance_violation_s"].get<double>(), r.wall_s);
     const std::string rtf =
-        s["realtime_factor"].is_null() ? "-" : fmt(s["realtime_factor"].get<double>(), 0);
+        s["realtime_factor"].is_null() ? "-" : fmt(s["realtime_factor"].get<double>(), 1);
     md += "| " + std::to_string(r.number) + " | " + pc->name + " | " +
-          s["status"].get<std::string>() + " | " + tgs + " | " + fmt(pc->baseline_s) + " | " +
-          ratio + " | " + fmt(pc->intoptoa_s) + " | " + fmt(pc->mpa_rhc_s) + " | " +
-          fmt(s["min_clearance_m"].get<double>(), 2) + " | " +
+          s["status"].get<std::string>() + " | " + tgs + " | " + base + " | " + bratio + " | " +
+          fmt(pc->baseline_s) + " | " + ratio + " | " + fmt(pc->intoptoa_s) + " | " +
+          fmt(pc->mpa_rhc_s) + " | " + fmt(s["min_clearance_m"].get<double>(), 2) + " | " +
           fmt(s["clearance_violation_s"].get<double>(), 2) + " | " +
-          std::to_string(s["collisions"].get<int>()) + " | " +
-          fmt(s["max_speed_mps"].get<double>(), 2) + " | " +
-          fmt(s["max_climb_rate_mps"].get<double>(), 2) + " | " +
-          fmt(s["max_accel_mps2"].get<double>(), 2) + " | " + fmt(r.wall_s, 2) + " | " + rtf +
-          " |\n";
+          std::to_string(s["collisions"].get<int>()) + " |\n";
+    const nlohmann::json solver = s.contains("solver") ? s["solver"] : nlohmann::json::object();
+    auto sv = [&](const char* k, int prec) {
+      return solver.contains(k) ? num(solver[k], prec) : std::string("-");
+    };
+    md2 += "| " + std::to_string(r.number) + " | " +
+           (L.ok ? fmt(L.max_hspeed, 2) + " | " + fmt(L.over_hspeed_s, 1) + " | " +
+                       fmt(L.max_vspeed, 2) + " | " + fmt(L.over_vspeed_s, 1) + " | " +
+                       fmt(L.max_accel, 2) + " | " + fmt(L.over_accel_s, 1)
+                 : std::string("- | - | - | - | - | -")) +
+           " | " + sv("solves", 0) + " | " + sv("failures", 0) + " | " + sv("mean_iterations", 1) +
+           " | " + sv("median_ms", 1) + " | " + sv("p95_ms", 1) + " | " + sv("max_ms", 1) + " | " +
+           fmt(r.wall_s, 1) + " | " + rtf + " |\n";
   }
+  md += md2;
   report["cases"] = rows;
   if (opt.images) {
     md +=

@@ -41,13 +41,16 @@ TEST(Determinism, BenchmarkCaseTwiceIsByteIdentical) {
 TEST(Determinism, BenchOneWorkerEqualsTwoWorkers) {
   const fs::path dir = fresh_dir("determinism_bench");
   for (const char* jobs : {"1", "2"}) {
-    Child c({ofnsim_binary(), "bench", "--jobs", jobs, "--no-images", "--out",
-             (dir / jobs).string(), "--set", "run.record_wall_time=false"},
+    // INTOPTOA on two cases (the point-mass vehicle keeps it short under ASan): two workers
+    // solve at the same time (their Ipopt calls take turns, ipopt_solver.cpp) and must give the
+    // same bytes as one.
+    Child c({ofnsim_binary(), "bench", "--cases", "2,3", "--jobs", jobs, "--no-images", "--vehicle",
+             "point_mass", "--out", (dir / jobs).string(), "--set", "run.record_wall_time=false"},
             dir);
     ASSERT_TRUE(c.wait(600s));
     ASSERT_EQ(c.exit_code(), 0) << c.err();
   }
-  for (int k = 1; k <= 6; ++k) {
+  for (int k = 2; k <= 3; ++k) {
     const std::string name = "case" + std::to_string(k);
     SCOPED_TRACE(name);
     expect_same_tree(dir / "1" / name, dir / "2" / name);

@@ -21,8 +21,8 @@ TEST(Threads, BenchTwoWorkersMatchesOneWorker) {
   const fs::path dir = fresh_dir("threads_bench");
   for (const char* jobs : {"2", "1"})
     ASSERT_EQ(ofnsim({"bench", "--cases", "1,2,3,4", "--jobs", jobs, "--no-images", "--vehicle",
-                      "point_mass", "--out", (dir / jobs).string(), "--set",
-                      "run.record_wall_time=false"}),
+                      "point_mass", "--guidance", "builtin:waypoints", "--out",
+                      (dir / jobs).string(), "--set", "run.record_wall_time=false"}),
               0);
   for (int k = 1; k <= 4; ++k) {
     const std::string name = "case" + std::to_string(k);

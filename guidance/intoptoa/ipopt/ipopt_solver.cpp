@@ -8,6 +8,8 @@
 #include <stdexcept>
 
 #include "IpIpoptApplication.hpp"
+
+#include <mutex>
 #include "IpTNLP.hpp"
 
 namespace ofn::intoptoa {
@@ -149,7 +151,20 @@ struct IpoptSolver::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
 };
 
+namespace {
+// Debian's Ipopt 3.11 uses the sequential MUMPS, whose fake-MPI layer keeps process-wide state:
+// two solves in two threads at once abort the process ("PB allocation in DMUMPS_LOAD_INIT",
+// MPI_ABORT; seen with `ofnsim bench --jobs 2`). Every call into Ipopt (creation, solve,
+// destruction) holds this lock, so simulations may run in parallel threads; their solves take
+// turns. Results do not depend on the order (each solver has its own state).
+std::mutex& ipopt_mutex() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace
+
 IpoptSolver::IpoptSolver(const SolverOptions& o) : options_(o), impl_(std::make_unique<Impl>()) {
+  std::lock_guard<std::mutex> lock(ipopt_mutex());
   // No console journal: Ipopt writes nothing anywhere.
   impl_->app = new Ipopt::IpoptApplication(o.console);
   Ipopt::OptionsList& opt = *impl_->app->Options();
@@ -193,10 +208,14 @@ IpoptSolver::IpoptSolver(const SolverOptions& o) : options_(o), impl_(std::make_
   }
 }
 
-IpoptSolver::~IpoptSolver() = default;
+IpoptSolver::~IpoptSolver() {
+  std::lock_guard<std::mutex> lock(ipopt_mutex());
+  impl_.reset();
+}
 
 SolveResult IpoptSolver::solve(const SparseNlp& nlp, const std::vector<double>& x0) {
   SolveResult res;
+  std::lock_guard<std::mutex> lock(ipopt_mutex());
   Ipopt::SmartPtr<TnlpAdapter> tnlp = new TnlpAdapter(nlp, x0);
   const double t0 = thread_cpu_seconds();
   Ipopt::ApplicationReturnStatus st;

@@ -1,0 +1,54 @@
+// The benchmark's closed loop, end to end: every case arrives with no collision, and the report
+// carries the ratios, the limit exceedances and the solver statistics (issue 8 item 3).
+//
+// What is checked is the safety and completeness of the run, not the issue's time target
+// (<= 1.02 x ofnsim's own baseline), which ofnsim does not meet yet (1.06-1.11, docs/benchmark.md):
+// a test that passed at today's ratios would only record them. The time inside the clearance
+// box is bounded at 3 s per case, the tolerance docs/benchmark.md states (measured 0-2.3 s).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/app/app.h"
+#include "test_support.h"
+
+namespace {
+
+using ofn::test::fresh_dir;
+using ofn::test::read_text;
+
+int ofnsim(std::vector<std::string> args) {
+  args.insert(args.begin(), "ofnsim");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  return ofn::app::main_with_args(static_cast<int>(argv.size()), argv.data());
+}
+
+TEST(BenchmarkE2E, EveryCaseArrivesWithoutCollisionAndTheReportIsComplete) {
+  const auto out = fresh_dir("benchmark_e2e");
+  ASSERT_EQ(ofnsim({"bench", "--jobs", "2", "--no-images", "--out", out.string()}), 0);
+  const auto report = nlohmann::json::parse(read_text(out / "bench.json"));
+  ASSERT_EQ(report["cases"].size(), 6u);
+  for (const auto& c : report["cases"]) {
+    SCOPED_TRACE("case " + std::to_string(c["case"].get<int>()));
+    const auto& s = c["summary"];
+    EXPECT_EQ(c["status"], "arrived");
+    EXPECT_EQ(s["collisions"].get<int>(), 0);
+    EXPECT_LE(s["clearance_violation_s"].get<double>(), 3.0);
+    EXPECT_EQ(s["vehicle"], "rmax");
+    // Ratios against both baselines, and the solver's statistics.
+    ASSERT_TRUE(c["ratio_to_offline_baseline"].is_number());
+    ASSERT_TRUE(c["ratio_to_published_baseline"].is_number());
+    EXPECT_GE(c["ratio_to_offline_baseline"].get<double>(), 0.98);  // no faster than optimal
+    EXPECT_GT(s["solver"]["solves"].get<int>(), 20);
+    EXPECT_TRUE(s["solver"]["median_ms"].is_number());
+    // The measured limits: the vehicle cannot beat the optimal time by breaking them much.
+    EXPECT_LT(c["limits"]["max_horizontal_speed_mps"].get<double>(), 1.15 * 3.048);
+    EXPECT_LT(c["limits"]["max_vertical_speed_mps"].get<double>(), 1.15 * 1.524);
+  }
+  const std::string md = read_text(out / "bench.md");
+  EXPECT_NE(md.find("vs ofnsim baseline"), std::string::npos);
+  EXPECT_NE(md.find("median [ms]"), std::string::npos);
+}
+
+}  // namespace
