@@ -239,6 +239,9 @@ RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomi
   std::error_code ec;
   for (const char* f : {"summary.json", "timeseries.csv", "events.jsonl", "lidar_hits.csv"})
     std::filesystem::remove(out_dir / f, ec);
+  // The guidance plug-in's folder too (grid.csv, cuboids.*, global_path.csv of INTOPTOA): a run
+  // with another plug-in would otherwise leave the old ones for `ofnsim render` to draw.
+  std::filesystem::remove_all(out_dir / "guidance", ec);
   core::write_file_atomic(out_dir / "scenario.resolved.yaml", resolved_yaml_);
   m.guidance_dir = out_dir / "guidance";
   m.guidance_dir_str = m.guidance_dir.string();

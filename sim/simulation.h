@@ -68,8 +68,9 @@ class Simulation {
   /// Runs to the end and writes the run outputs into `out_dir` (created if needed):
   /// scenario.resolved.yaml, timeseries.csv, events.jsonl, lidar_hits.csv (if a LIDAR is
   /// fitted) and summary.json last, each atomically. `interrupt` (may be null) is polled every
-  /// tick; when it becomes non-zero the run stops with status `interrupted`. Throws
-  /// core::OutputError if the folder cannot be written.
+  /// tick; when it becomes non-zero the run stops with status `interrupted`. The outputs of an
+  /// earlier run in the folder (those files and the plug-in's `guidance/` folder) are removed
+  /// first. Throws core::OutputError if the folder cannot be written.
   RunResult run(const std::filesystem::path& out_dir, const std::atomic<int>* interrupt);
 
   /// The whole configuration after includes and overrides, as YAML.

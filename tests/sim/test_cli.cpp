@@ -89,6 +89,18 @@ TEST(CliValidation, EachClassOfBadInputExitsTwoWithLocationAndWritesNothing) {
   }
 }
 
+TEST(CliRun, ARunRemovesTheOutputsOfAnEarlierRunInItsFolder) {
+  // Stale perception logs of an earlier INTOPTOA run would be drawn by `ofnsim render`.
+  const fs::path dir = fresh_dir("stale_outputs");
+  write_text(dir / "s.yaml", kGood);
+  fs::create_directories(dir / "out" / "guidance");
+  write_text(dir / "out" / "guidance" / "cuboids.csv", "stale\n");
+  write_text(dir / "out" / "events.jsonl", "stale\n");
+  ASSERT_EQ(ofnsim({"run", (dir / "s.yaml").string(), "--out", (dir / "out").string(), "-q"}), 0);
+  EXPECT_FALSE(fs::exists(dir / "out" / "guidance" / "cuboids.csv"));
+  EXPECT_EQ(read_text(dir / "out" / "events.jsonl").find("stale"), std::string::npos);
+}
+
 TEST(CliValidation, BadOverrideAndBadOptionExitTwo) {
   const fs::path dir = fresh_dir("bad_set");
   write_text(dir / "s.yaml", kGood);
