@@ -1,5 +1,12 @@
 # test_studies: the chapter-3 study modes (guidance/studies).
 file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# test_closed_loop_*.cpp fly study scenarios through the simulator (ofn::app): own executable.
+list(FILTER tests EXCLUDE REGEX "test_closed_loop_[^/]*\\.cpp$")
+if(TARGET ofn_app AND TARGET ofn_intoptoa)
+  ofn_test(test_studies_closed_loop
+           SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_closed_loop_climb_limit.cpp
+           LIBS ofn::app LABELS slow TIMEOUT 900)
+endif()
 if(tests AND TARGET ofn_studies)
   ofn_test(test_studies SOURCES ${tests} LIBS ofn::studies)
 endif()
