@@ -192,6 +192,10 @@ PlannerParams parse_planner_params(core::Section& s) {
   }
   p.latency_steps = static_cast<int>(s.integer("latency_steps", p.latency_steps, 0, 1000,
                                                "guidance steps from a solve's start to its use"));
+  p.blocking = s.choice("execution", "async", {"async", "blocking"},
+                        "async: the previous trajectory is flown while a solve is pending; "
+                        "blocking: the command is frozen until the solve's result is active "
+                        "(the single-threaded case, thesis Fig. 63)") == "blocking";
   const std::string g = s.choice("initial_guess", "straight", {"straight", "shifted", "path"},
                                  "initial guess of each solve");
   p.guess = g == "shifted" ? GuessKind::kShifted

@@ -141,6 +141,8 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
     } else {
       x0 = cold_guess();
     }
+    // Blocking: what the vehicle is commanded until this solve's result is active.
+    const core::CommandSample at_start = command(t_s);
     SolveResult res = solver_.solve(problem_, x0);
     double cpu = res.cpu_time_s;
     int iters = res.iterations;
@@ -164,6 +166,7 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
       pending_rest_ = in.terminal_rest;
       pending_tick_ = tick;
       has_pending_ = true;
+      frozen_ = at_start;
       if (params_.latency_steps == 0) {
         active_ = pending_;
         active_rest_ = pending_rest_;
@@ -208,6 +211,7 @@ void Planner::update_climb_limit(double dt, const core::CommandSample& cmd,
 }
 
 core::CommandSample Planner::command(double t_s) const {
+  if (params_.blocking && has_pending_ && frozen_.valid) return frozen_;
   if (fallback_) return fallback_->sample(t_s);
   if (active_.valid()) return active_.sample(t_s).to_command();
   return {};

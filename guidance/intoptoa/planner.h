@@ -6,7 +6,9 @@
 // previous trajectory; when the vehicle runs out of a valid trajectory a fallback takes over
 // (decelerate to hover, climb if the map says the clearance is violated) and an event is logged.
 //
-// Not here yet: the real-time (threaded) and blocking execution modes of the issue.
+// Execution (§5.6): async (default: the previous trajectory is flown while a solve is pending)
+// or blocking (the command is frozen while a solve is pending, Fig. 63); both deterministic.
+// Not here yet: a real-time mode with the solve in its own thread.
 #pragma once
 
 #include <Eigen/Core>
@@ -43,6 +45,10 @@ struct PlannerParams {
   WaypointParams waypoints;
   ClimbLimitParams climb;
   int latency_steps = 1;  ///< a solve started at step k is active from step k + latency
+  /// Blocking execution (thesis §5.6, Fig. 63): while a solve is pending the command is frozen
+  /// at its value when the solve started (the single-threaded onboard software, whose guidance
+  /// loop stops while it solves); false: the previous trajectory keeps being flown (async).
+  bool blocking = false;
   GuessKind guess = GuessKind::kStraight;  // measured most robust (docs/intoptoa.md)
   bool retry_cold = true;  ///< after a failed warm solve, retry once from path/straight
   /// Use the final iterate of a solve stopped by max_iter / max_cpu_time if its worst bound
@@ -139,6 +145,7 @@ class Planner {
   bool pending_rest_ = false;  ///< the pending trajectory ends at rest on the last waypoint
   bool active_rest_ = false;   ///< the active one does
   std::optional<FallbackPlan> fallback_;
+  core::CommandSample frozen_;  ///< blocking: the command while a solve is pending
   SolveResult last_;
   std::vector<double> solve_ms_;
   std::vector<int> solve_iterations_;

@@ -81,6 +81,38 @@ TEST(Planner, FliesOverWallWithLatencyAndKeepsClearance) {
   EXPECT_GE(r.stats.p95_ms, r.stats.median_ms);
 }
 
+TEST(Planner, BlockingExecutionFreezesTheCommandWhileASolveIsPending) {
+  // Latency 3 steps (1.5 s at 2 Hz): async flies the previous trajectory meanwhile, blocking
+  // holds the command it had when the solve started (thesis Fig. 63, single-threaded).
+  FlatMap ground(0.0);
+  PlannerParams pp;
+  pp.latency_steps = 3;
+  for (bool blocking : {false, true}) {
+    pp.blocking = blocking;
+    Planner planner(pp, {{0, 0, 10}, {400, 0, 10}});
+    core::NavState nav;
+    nav.p_W = {0, 0, 10};
+    nav.v_W = {5, 0, 0};
+    int frozen_steps = 0, moving_steps = 0;
+    for (int k = 0; k < 12; ++k) {
+      const double t = 0.5 * k;
+      planner.step(k, t, nav, &ground, {}, -1.0);
+      const core::CommandSample a = planner.command(t + 0.1), b = planner.command(t + 0.4);
+      if (a.valid && b.valid) ((a.p_W - b.p_W).norm() == 0.0 ? frozen_steps : moving_steps)++;
+      if (b.valid)
+        nav = nav_from(planner.command(t + 0.5), t + 0.5);
+      else
+        nav.p_W += nav.v_W * 0.5;
+    }
+    if (blocking) {
+      EXPECT_GT(frozen_steps, 4) << "the command did not freeze while solving";
+    } else {
+      EXPECT_EQ(frozen_steps, 0);
+      EXPECT_GT(moving_steps, 6);
+    }
+  }
+}
+
 TEST(Planner, RunsAreDeterministic) {
   BumpMap wall(25.0, 120.0, 0.0, 10.0, 1e4);
   PlannerParams pp;
