@@ -1,5 +1,7 @@
 #include "guidance/intoptoa/planner.h"
 
+#include <chrono>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -90,6 +92,62 @@ void Planner::start_fallback(core::Tick tick, double t_s, const core::NavState& 
   events_.push_back({tick, "fallback", why});
 }
 
+std::vector<double> Planner::cold_guess(const std::vector<Eigen::Vector3d>& path) const {
+  return path.empty() ? problem_.straight_guess() : path_guess(problem_, path, params_.path_speed);
+}
+
+Planner::SolveOutcome Planner::run_solve(std::vector<double> x0, bool warm,
+                                         const std::vector<Eigen::Vector3d>& path) {
+  SolveOutcome o;
+  o.res = solver_.solve(problem_, x0);
+  o.cpu_s = o.res.cpu_time_s;
+  o.iterations = o.res.iterations;
+  if (!o.res.usable() && warm && params_.retry_cold) {
+    SolveResult retry = solver_.solve(problem_, cold_guess(path));
+    o.cpu_s += retry.cpu_time_s;
+    o.iterations += retry.iterations;
+    o.res = std::move(retry);
+  }
+  return o;
+}
+
+void Planner::finish_solve(const SolveJob& job, SolveOutcome o, core::Tick now) {
+  SolveResult& res = o.res;
+  solve_ms_.push_back(1e3 * o.cpu_s);
+  solve_iterations_.push_back(o.iterations);
+  const bool stopped_early =
+      res.status == SolveStatus::kMaxIterations || res.status == SolveStatus::kMaxCpuTime;
+  const bool feasible_iterate =
+      stopped_early && params_.accept_feasible_violation >= 0.0 &&
+      res.x.size() == static_cast<std::size_t>(problem_.num_variables()) &&
+      res.constraint_violation <= params_.accept_feasible_violation;
+  if (feasible_iterate) ++accepted_unconverged_;
+  if (res.usable() || feasible_iterate) {
+    pending_ = make_trajectory(problem_, res.x, job.t_s, YawPolicy{});
+    pending_rest_ = job.rest;
+    pending_tick_ = job.tick;
+    has_pending_ = true;
+    frozen_ = job.at_start;
+    if (params_.latency_steps == 0 || params_.threaded) {
+      active_ = pending_;
+      active_rest_ = pending_rest_;
+      has_pending_ = false;
+      if (fallback_) {
+        fallback_.reset();
+        events_.push_back({now, "fallback_end", "new trajectory"});
+      }
+    }
+  } else {
+    ++failures_;
+    events_.push_back({now, "solve_failed", to_string(res.status)});
+  }
+  last_ = std::move(res);
+}
+
+Planner::~Planner() {
+  if (in_flight_) future_.wait();
+}
+
 void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const HeightMap* map,
                    const std::vector<Eigen::Vector3d>& global_path_W,
                    double detected_obstacle_range) {
@@ -107,10 +165,15 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
   if (waypoints_.update(nav.p_W, nav.v_W)) {
     events_.push_back({tick, "leg_switch", "leg " + std::to_string(waypoints_.leg())});
   }
-  // 3. Start a solve unless one is pending, the mission is finished, or the vehicle is near a
-  // stop whose trajectory (ending at rest there) is active.
+  // 3. Threaded: collect a finished solve (it becomes active at once).
+  if (in_flight_ && future_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+    in_flight_ = false;
+    finish_solve(job_, future_.get(), tick);
+  }
+  // Start a solve unless one is pending or running, the mission is finished, or the vehicle is
+  // near a stop whose trajectory (ending at rest there) is active.
   const bool at_stop = waypoints_.holding(nav.p_W) && active_.valid() && active_rest_;
-  if (!has_pending_ && !waypoints_.finished() && !at_stop) {
+  if (!has_pending_ && !in_flight_ && !waypoints_.finished() && !at_stop) {
     const GuidanceFrame& F = waypoints_.frame();
     HorizonInput in;
     in.frame = F;
@@ -125,62 +188,32 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
     in.w_max = climb_cap_ > 0.0 ? std::min(climb_.limit(), climb_cap_) : climb_.limit();
     in.map = map;
     problem_.set_input(in);
-    auto cold_guess = [&]() {
-      return global_path_W.empty() ? problem_.straight_guess()
-                                   : path_guess(problem_, global_path_W, params_.path_speed);
-    };
     std::vector<double> x0;
     bool warm = false;
     if (params_.guess == GuessKind::kStraight) {
       x0 = problem_.straight_guess();
     } else if (params_.guess == GuessKind::kPath && !global_path_W.empty()) {
-      x0 = cold_guess();
+      x0 = cold_guess(global_path_W);
     } else if (active_.valid()) {
       x0 = shifted_guess(problem_, active_, t_s);
       warm = true;
     } else {
-      x0 = cold_guess();
+      x0 = cold_guess(global_path_W);
     }
     // Blocking: what the vehicle is commanded until this solve's result is active.
-    const core::CommandSample at_start = command(t_s);
-    SolveResult res = solver_.solve(problem_, x0);
-    double cpu = res.cpu_time_s;
-    int iters = res.iterations;
-    if (!res.usable() && warm && params_.retry_cold) {
-      SolveResult retry = solver_.solve(problem_, cold_guess());
-      cpu += retry.cpu_time_s;
-      iters += retry.iterations;
-      res = std::move(retry);
-    }
-    solve_ms_.push_back(1e3 * cpu);
-    solve_iterations_.push_back(iters);
-    const bool stopped_early =
-        res.status == SolveStatus::kMaxIterations || res.status == SolveStatus::kMaxCpuTime;
-    const bool feasible_iterate =
-        stopped_early && params_.accept_feasible_violation >= 0.0 &&
-        res.x.size() == static_cast<std::size_t>(problem_.num_variables()) &&
-        res.constraint_violation <= params_.accept_feasible_violation;
-    if (feasible_iterate) ++accepted_unconverged_;
-    if (res.usable() || feasible_iterate) {
-      pending_ = make_trajectory(problem_, res.x, t_s, YawPolicy{});
-      pending_rest_ = in.terminal_rest;
-      pending_tick_ = tick;
-      has_pending_ = true;
-      frozen_ = at_start;
-      if (params_.latency_steps == 0) {
-        active_ = pending_;
-        active_rest_ = pending_rest_;
-        has_pending_ = false;
-        if (fallback_) {
-          fallback_.reset();
-          events_.push_back({tick, "fallback_end", "new trajectory"});
-        }
-      }
+    SolveJob job{tick, t_s, in.terminal_rest, command(t_s)};
+    if (params_.threaded) {
+      // The solve runs in its own thread on problem_ and solver_, which nothing else touches
+      // until it is collected (no new solve starts meanwhile); `map` must stay unchanged too.
+      job_ = job;
+      in_flight_ = true;
+      future_ = std::async(std::launch::async,
+                           [this, x0 = std::move(x0), warm, path = global_path_W]() mutable {
+                             return run_solve(std::move(x0), warm, path);
+                           });
     } else {
-      ++failures_;
-      events_.push_back({tick, "solve_failed", to_string(res.status)});
+      finish_solve(job, run_solve(std::move(x0), warm, global_path_W), tick);
     }
-    last_ = std::move(res);
   }
   // 4. Out of a valid trajectory: fallback. Not when the mission is finished and the active
   // trajectory ends at rest on the last waypoint: it is held there (hover at the goal).
@@ -188,7 +221,7 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
       (waypoints_.finished() || waypoints_.holding(nav.p_W)) && active_.valid() && active_rest_;
   if (!fallback_ && !holding_goal &&
       (!active_.valid() || t_s > active_.t_end() - params_.min_remaining)) {
-    if (!has_pending_) {
+    if (!has_pending_ && !in_flight_) {
       start_fallback(tick, t_s, nav, map,
                      active_.valid() ? "trajectory ran out" : "no trajectory yet");
     }

@@ -8,10 +8,12 @@
 //
 // Execution (§5.6): async (default: the previous trajectory is flown while a solve is pending)
 // or blocking (the command is frozen while a solve is pending, Fig. 63); both deterministic.
-// Not here yet: a real-time mode with the solve in its own thread.
+// With `threaded` (real time) each solve runs in its own thread instead (not deterministic).
 #pragma once
 
 #include <Eigen/Core>
+#include <chrono>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -49,6 +51,10 @@ struct PlannerParams {
   /// at its value when the solve started (the single-threaded onboard software, whose guidance
   /// loop stops while it solves); false: the previous trajectory keeps being flown (async).
   bool blocking = false;
+  /// Real time (thesis §5.6, with `--realtime`): each solve runs in its own thread while the
+  /// loop keeps flying the previous trajectory; its result is active at the first step after
+  /// it finished (wall-clock dependent, so not deterministic). latency_steps is then unused.
+  bool threaded = false;
   GuessKind guess = GuessKind::kStraight;  // measured most robust (docs/intoptoa.md)
   bool retry_cold = true;  ///< after a failed warm solve, retry once from path/straight
   /// Use the final iterate of a solve stopped by max_iter / max_cpu_time if its worst bound
@@ -102,6 +108,18 @@ class Planner {
  public:
   /// Throws std::invalid_argument on inconsistent params or waypoints.
   Planner(const PlannerParams& params, std::vector<Eigen::Vector3d> waypoints_W);
+  /// Waits for a solve still running in its thread (threaded mode).
+  ~Planner();
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+
+  /// Threaded mode: a solve is running (its result is taken by the next step() once this is
+  /// false); the HeightMap given to the step that started it must stay valid and unchanged
+  /// until then.
+  bool solving() const {
+    return in_flight_ && future_.wait_for(std::chrono::seconds(0)) != std::future_status::ready;
+  }
+  bool params_threaded() const { return params_.threaded; }
 
   /// One guidance step at `tick` (time t_s): promotes a pending solution whose latency has
   /// elapsed, updates the leg, and starts a new solve (if none is pending) from `nav` over `map`.
@@ -132,6 +150,22 @@ class Planner {
  private:
   void start_fallback(core::Tick tick, double t_s, const core::NavState& nav, const HeightMap* map,
                       const std::string& why);
+  struct SolveJob {  // what a solve needs when its result is taken
+    core::Tick tick = 0;
+    double t_s = 0.0;
+    bool rest = false;
+    core::CommandSample at_start;
+  };
+  struct SolveOutcome {
+    SolveResult res;
+    double cpu_s = 0.0;
+    int iterations = 0;
+  };
+  std::vector<double> cold_guess(const std::vector<Eigen::Vector3d>& path) const;
+  /// The solve (and a cold retry after a failed warm start); touches only problem_, solver_.
+  SolveOutcome run_solve(std::vector<double> x0, bool warm,
+                         const std::vector<Eigen::Vector3d>& path);
+  void finish_solve(const SolveJob& job, SolveOutcome o, core::Tick now);
 
   PlannerParams params_;
   HorizonProblem problem_;
@@ -146,6 +180,9 @@ class Planner {
   bool active_rest_ = false;   ///< the active one does
   std::optional<FallbackPlan> fallback_;
   core::CommandSample frozen_;  ///< blocking: the command while a solve is pending
+  bool in_flight_ = false;      ///< threaded: a solve is running
+  SolveJob job_;
+  std::future<SolveOutcome> future_;
   SolveResult last_;
   std::vector<double> solve_ms_;
   std::vector<int> solve_iterations_;

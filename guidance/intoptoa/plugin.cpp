@@ -126,6 +126,7 @@ struct Instance {
   bool debug_nan_grid = false;  ///< inject one absurd LIDAR return (1e308 m high) once
   bool debug_nan_optimiser = false;  ///< the horizon problem sees NaN surface heights
   NanHeightMap nan_map;
+  std::optional<perception::ObstacleGrid> grid_snapshot;  ///< threaded mode: the solve's map
 };
 
 void copy_err(char* err, std::size_t n, const std::string& msg) {
@@ -139,7 +140,11 @@ void* create(const char* config_json, const ofn_guidance_host* host, char* err, 
     const auto cfg = nlohmann::json::parse(config_json);
     const core::ConfigNode g = to_node(cfg.at("guidance"));
     core::Section s(&g, "guidance");
-    const Config c = read_config(s);
+    Config c = read_config(s);
+    // A real-time run (--realtime) solves in a thread while the previous trajectory is flown
+    // (thesis §5.6); the blocking mode stays synchronous (its command is frozen meanwhile).
+    if (cfg.contains("run") && cfg.at("run").value("realtime", false))
+      c.planner.threaded = !c.planner.blocking;
     std::vector<Eigen::Vector3d> wps;
     const auto& m = cfg.at("mission");
     for (const auto& w : m.at("waypoints")) {
@@ -272,6 +277,11 @@ int step(void* self, const ofn_guidance_inputs* in) {
   I->planner.set_climb_limit_cap(in->climb_limit_hint_mps);
   I->planner.update_climb_limit(I->period_s, I->planner.command(in->t_s), nav);
   const HeightMap* map = &I->perception.height_map();
+  if (I->planner.params_threaded()) {
+    // The solve thread reads its own copy of the grid, replaced only between solves.
+    if (!I->planner.solving()) I->grid_snapshot = I->perception.grid();
+    map = &*I->grid_snapshot;
+  }
   if (I->debug_nan_optimiser) map = &I->nan_map;
   I->planner.step(tick, in->t_s, nav, map, path, I->obstacle_range);
   // Forward new planner events to the run's event log. A solve that ended on a non-finite

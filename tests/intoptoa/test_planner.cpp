@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <thread>
 #include <vector>
 
 #include "guidance/intoptoa/planner.h"
@@ -111,6 +113,42 @@ TEST(Planner, BlockingExecutionFreezesTheCommandWhileASolveIsPending) {
       EXPECT_GT(moving_steps, 6);
     }
   }
+}
+
+TEST(Planner, ThreadedSolvesRunBesideTheLoopAndFlyOverTheWall) {
+  // Real-time mode: each solve in its own thread; the loop keeps flying the previous
+  // trajectory. Steps are 0.5 s of simulated time, with a short wall-clock pause so that most
+  // solves finish between steps (the result order is timing-dependent, so only the outcome is
+  // checked).
+  BumpMap wall(25.0, 120.0, 0.0, 10.0, 1e4);
+  PlannerParams pp;
+  pp.horizon.w_max = 4.0;
+  pp.threaded = true;
+  Planner planner(pp, {{0, 0, 10}, {400, 0, 10}});
+  core::NavState nav;
+  nav.p_W = {0, 0, 10};
+  nav.v_W = {5, 0, 0};
+  double min_clearance = 1e9;
+  bool saw_solving = false;
+  for (int k = 0; k < 60; ++k) {
+    const double t = 0.5 * k;
+    planner.step(k, t, nav, &wall, {}, -1.0);
+    saw_solving = saw_solving || planner.solving();
+    for (int w = 0; w < 200 && planner.solving(); ++w)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const core::CommandSample c = planner.command(t + 0.5);
+    if (c.valid) {
+      nav = nav_from(c, t + 0.5);
+    } else {
+      nav.p_W += nav.v_W * 0.5;
+    }
+    min_clearance = std::min(min_clearance, nav.p_W.z() - wall.sample(nav.p_W.x(), 0).h);
+  }
+  EXPECT_TRUE(saw_solving);
+  EXPECT_GT(planner.stats().solves, 20);
+  EXPECT_EQ(planner.stats().failures, 0);
+  EXPECT_GT(min_clearance, 6.0 - 0.3);
+  EXPECT_GT(nav.p_W.x(), 160.0);
 }
 
 TEST(Planner, RunsAreDeterministic) {
