@@ -38,7 +38,7 @@ def img(fig, name):
     md.append("")
 
 
-for d in sorted(glob.glob(os.path.join(out, "study_*"))):
+for d in sorted(p for p in glob.glob(os.path.join(out, "study_*")) if os.path.isdir(p)):
     res = json.load(open(os.path.join(d, "result.json")))
     sub = os.path.basename(d)
     md += [f"## {res['title']}", "", f"Scenario `scenes/studies/{res['file']}`.", "",
@@ -348,24 +348,30 @@ def smooth(t, y, window):
     return np.convolve(pad, k, mode="valid")
 
 
-lat_runs = [("latency_level", 0.0), ("latency_level_0s5", 0.5), ("latency_level_1s", 1.0)]
+lat_runs = [("latency_level", 0.0, "async"), ("latency_level_0s1", 0.1, "async"),
+            ("latency_level_0s5", 0.5, "async"), ("latency_level_1s", 1.0, "async"),
+            ("latency_level_blocking_0s1", 0.1, "blocking"),
+            ("latency_level_blocking_0s5", 0.5, "blocking"),
+            ("latency_level_blocking_1s", 1.0, "blocking")]
 have = [r for r in lat_runs if os.path.isfile(os.path.join(out, "run_" + r[0], "summary.json"))]
 if have:
-    md += ["## Solve latency, asynchronous execution (thesis §5.6, Fig. 63-64)", "",
+    md += ["## Solve latency: blocking versus asynchronous execution (thesis §5.6, Fig. 63-64)", "",
            "Level flight at 50 ft and 30 ft/s over a 66 ft wall (`scenes/studies/latency_level*.yaml`) "
-           "with a modelled solve latency (`guidance.intoptoa.latency_steps` at 10 Hz): the command "
-           "keeps following the previous solution while a solve runs, as the thesis's "
-           "multi-threaded optimiser (Fig. 64). Oscillation = RMS of the flown path minus its 4 s "
-           "moving average (z, y) after the first 8 s; command jump = the largest step of the "
+           "with a modelled solve latency (`guidance.intoptoa.latency_steps` at 10 Hz). "
+           "`async` (`execution: async`, the thesis's multi-threaded optimiser, Fig. 64): the "
+           "command keeps following the previous solution while a solve runs. `blocking` "
+           "(`execution: blocking`, the single-threaded one, Fig. 63): the command is frozen at "
+           "its value when the solve started until the solution is active. Oscillation = RMS of the flown path minus its 4 s "
+           "moving average (z, y) after the first 8 s; level-flight deviation = RMS of z minus the 50 ft of the leg where the vehicle is more than 300 ft from the wall; command jump = the largest step of the "
            "position command between 0.1 s log rows beyond its velocity times 0.1 s (a new "
            "solution that starts from a stale state). The blocking mode of Fig. 63 is not "
            "reproduced (the planner has no blocking execution yet).", "",
-           "| latency [s] | status | time to goal [s] | min clearance [ft] | max z [ft] | "
-           "z oscillation RMS [ft] | y RMS / peak-to-peak [ft] | vz oscillation RMS [ft/s] | "
+           "| mode | latency [s] | status | time to goal [s] | min clearance [ft] | max z [ft] | "
+           "z - 50 ft RMS away from the wall [ft] | z oscillation RMS [ft] | y RMS / peak-to-peak [ft] | vz oscillation RMS [ft/s] | "
            "max command jump [ft] | solves (failures) | fallbacks |",
-           "|---|---|---|---|---|---|---|---|---|---|---|"]
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     fig, ax = plt.subplots(3, 1, figsize=(8, 8))
-    for name, lat in have:
+    for name, lat, mode in have:
         d = os.path.join(out, "run_" + name)
         s, ev, sc = run_info(d)
         ts = series(d)
@@ -380,18 +386,25 @@ if have:
         jmax = np.nanmax(np.maximum(jump, jy)[m[1:]])
         tg = s.get("time_to_goal_s")
         tgs = f"{tg:.1f}" if tg is not None else "-"
-        md.append(f"| {lat:.1f} | {s['status']} | {tgs} | "
+        # Level-flight deviation: away from the wall (more than 300 ft from it), after 8 s.
+        xw = np.mean([0.5 * (b[1] + b[2]) for b in blocks(sc)]) if blocks(sc) else 1e9
+        z0 = num(sc["mission"]["start"][2])
+        lv = m & (np.abs(ts["x_m"] - xw) > 300 * FT)
+        zdev = np.sqrt(np.mean((ts["z_m"][lv] - z0) ** 2)) if lv.any() else float("nan")
+        md.append(f"| {mode} | {lat:.1f} | {s['status']} | {tgs} | "
                   f"{s['min_clearance_m'] / FT:.1f} | {np.max(ts['z_m']) / FT:.1f} | "
-                  f"{np.sqrt(np.mean(hz[m] ** 2)) / FT:.2f} | "
+                  f"{zdev / FT:.2f} | {np.sqrt(np.mean(hz[m] ** 2)) / FT:.2f} | "
                   f"{np.sqrt(np.mean(ts['y_m'][m] ** 2)) / FT:.2f} / {np.ptp(ts['y_m'][m]) / FT:.2f} | "
                   f"{np.sqrt(np.mean(hw[m] ** 2)) / FT:.2f} | {jmax / FT:.2f} | "
                   f"{s['solver']['solves']} ({s['solver']['failures']}) | {s['intoptoa']['fallbacks']} |")
-        ax[0].plot(ts["x_m"] / FT, ts["z_m"] / FT, label=f"latency {lat:.1f} s")
-        ax[1].plot(ts["x_m"] / FT, ts["y_m"] / FT, label=f"latency {lat:.1f} s")
-        ax[2].plot(t, ts["vz_mps"] / FT, lw=0.8, label=f"latency {lat:.1f} s")
+        ls = "-" if mode == "async" else "--"
+        lab = f"{mode} {lat:.1f} s"
+        ax[0].plot(ts["x_m"] / FT, ts["z_m"] / FT, ls, label=lab)
+        ax[1].plot(ts["x_m"] / FT, ts["y_m"] / FT, ls, label=lab)
+        ax[2].plot(t, ts["vz_mps"] / FT, ls, lw=0.8, label=lab)
     for (bn, x0, x1, h) in blocks(sc):
         ax[0].fill_between([x0 / FT, x1 / FT], [h / FT, h / FT], color="0.5")
-    ax[0].set(xlabel="x [ft]", ylabel="z [ft]", title="Fig. 64 (asynchronous), solve latency")
+    ax[0].set(xlabel="x [ft]", ylabel="z [ft]", title="Fig. 63 (blocking, dashed) / 64 (async, solid): solve latency")
     ax[1].set(xlabel="x [ft]", ylabel="y [ft]")
     ax[2].set(xlabel="t [s]", ylabel="climb rate [ft/s]")
     for a in ax:
@@ -400,11 +413,12 @@ if have:
     md.append("")
     img(fig, "latency.png")
     md.append("Per-run figures: " + ", ".join(
-        f"[{n}](run_{n}/plots/history.png)" for n, _ in have) + ".")
+        f"[{n}](run_{n}/plots/history.png)" for n, _, _ in have) + ".")
     md.append("")
 
 md += ["## Not reproduced here", "",
-       "- Fig. 63 (blocking, single-threaded optimisation freezing the command while it solves): "
-       "ofnsim's planner only models an asynchronous latency (see docs/studies.md).", ""]
+       "- The thesis's solve times are wall-clock and vary per solve; ofnsim's latency is a fixed "
+       "number of guidance steps (deterministic), so Fig. 63-64 are reproduced at 0.1, 0.5 and "
+       "1 s fixed latencies, not with the measured solve times (see docs/studies.md).", ""]
 with open(os.path.join(out, "studies.md"), "w") as f:
     f.write("\n".join(md))

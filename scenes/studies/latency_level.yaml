@@ -3,9 +3,10 @@
 # last solution while a solve runs, and the new solution is used when it finishes).
 # ofnsim models the latency in guidance steps (guidance.intoptoa.latency_steps: a solve started at
 # step k is active from step k + latency_steps; docs/intoptoa.md). At 10 Hz guidance: 0 steps
-# (instant), 5 (0.5 s) and 10 (1 s, the thesis's "up to a second"); variants
-# latency_level_0s5.yaml and latency_level_1s.yaml.
-# The blocking (single-threaded) mode of Fig. 63 is not in ofnsim yet (see docs/studies.md).
+# (instant), 1 (0.1 s), 5 (0.5 s) and 10 (1 s, the thesis's "up to a second"); variants
+# latency_level_0s1.yaml, latency_level_0s5.yaml and latency_level_1s.yaml.
+# Fig. 63, blocking (single-threaded: the command is frozen while a solve is pending):
+# latency_level_blocking_{0s1,0s5,1s}.yaml (guidance.intoptoa.execution: blocking).
 # Flight (ours; the thesis gives no numbers): RMAX at full power, 50 ft, 30 ft/s, 1200 ft leg
 # with a 66 ft tall, 3 ft thick, 600 ft wide wall at 600 ft (the case-3 wall, wider), so the
 # solutions change while the vehicle flies; LIDAR 400 ft; the climb-limit detector on.
