@@ -49,15 +49,32 @@ from collections import Counter
 
 out = sys.argv[1]
 FT = 0.3048
-print("| run | status | legs done | time [s] | min distance [ft] | in 50 ft box [s] | min height over ground [ft] | max horiz. speed [ft/s] | collisions | solver fallbacks / failures | events |")
-print("|---|---|---|---|---|---|---|---|---|---|---|")
+# The two avoidance targets (scenes/village.yaml): the 50 ft primary tree (crown radius 30 ft)
+# and the four trees of the secondary group (22-28 ft, crowns 8-12 ft).
+PRIMARY = (-250 * FT, -300 * FT)
+GROUP = [(400 * FT, 180 * FT), (385 * FT, 210 * FT), (420 * FT, 225 * FT), (395 * FT, 245 * FT)]
+
+
+def nearest(rows, trunks):
+    """Horizontal distance [ft] to the nearest trunk axis and the height [ft] there."""
+    best = None
+    for r in rows:
+        x, y = float(r["x_m"]), float(r["y_m"])
+        d = min(((x - a) ** 2 + (y - b) ** 2) ** 0.5 for a, b in trunks)
+        if best is None or d < best[0]:
+            best = (d, float(r["z_m"]))
+    return f"{best[0] / FT:.0f} ft, {best[1] / FT:.0f} ft"
+
+
+print("| run | status | legs done | time [s] | min distance [ft] | in 50 ft box [s] | min height over ground [ft] | max horiz. speed [ft/s] | primary tree: nearest axis, height | group: nearest axis, height | collisions | solver fallbacks / failures | events |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for name in sorted(os.listdir(out)):
     p = os.path.join(out, name)
     if not os.path.isfile(os.path.join(p, "summary.json")):
         continue
     s = json.load(open(os.path.join(p, "summary.json")))
     rows = list(csv.DictReader(open(os.path.join(p, "timeseries.csv"))))
-    agl = min(float(r["z_m"]) - float(r["ground_height_m"]) for r in rows[200:]) / FT
+    agl = min(float(r["z_m"]) - float(r["ground_height_m"]) for r in rows) / FT
     hs = max(float(r["hspeed_mps"]) for r in rows) / FT
     legs = max(int(float(r["guidance_intoptoa_leg"])) for r in rows)
     legs = 4 if s["status"] == "arrived" else legs
@@ -73,7 +90,8 @@ for name in sorted(os.listdir(out)):
     t = f"{t:.1f}" if t is not None else f"- ({s['sim_time_s']:.0f} flown)"
     sol = s.get("solver", {})
     print(f"| {name} | {s['status']} | {legs}/4 | {t} | {s['min_clearance_m'] / FT:.1f} "
-          f"| {s['clearance_violation_s']:.2f} | {agl:.1f} | {hs:.1f} | {s['collisions']} "
+          f"| {s['clearance_violation_s']:.2f} | {agl:.1f} | {hs:.1f} "
+          f"| {nearest(rows, [PRIMARY])} | {nearest(rows, GROUP)} | {s['collisions']} "
           f"| {s.get('intoptoa', {}).get('fallbacks', 0)} / {sol.get('failures', 0)} "
           f"| {', '.join(f'{k}: {n}' for k, n in sorted(ev.items()))} |")
 EOF
