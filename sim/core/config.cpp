@@ -6,6 +6,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <numbers>
@@ -293,7 +294,9 @@ struct Converter {
         ConfigNode m = ConfigNode::map(l);
         for (const auto& kv : y) {
           if (!kv.first.IsScalar())
-            throw ConfigError(loc(kv.first.Mark()), "", "map keys must be plain strings");
+            throw ConfigError(loc(kv.first.Mark()), "",
+                              "map keys must be plain strings (null, Null, NULL and ~ read as "
+                              "null: quote them)");
           const std::string key = kv.first.Scalar();
           if (m.find(key))
             throw ConfigError(loc(kv.first.Mark()), key, "duplicate key in the same map");
@@ -463,8 +466,26 @@ ConfigNode load_yaml_file(const std::filesystem::path& path) {
 // ---------------------------------------------------------------------------------------------
 // Overrides
 
+namespace {
+// `text` with control characters written as \xNN, for error messages.
+std::string printable(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+}  // namespace
+
 void apply_override(ConfigNode& root, std::string_view assignment) {
-  const SourceLoc loc{"--set " + std::string(assignment), 0, 0};
+  const SourceLoc loc{"--set " + printable(assignment), 0, 0};
   const auto eq = assignment.find('=');
   if (eq == std::string_view::npos || eq == 0)
     throw ConfigError(loc, "", "expected KEY=VALUE (e.g. guidance.sensor_range=60)");
@@ -480,8 +501,20 @@ void apply_override(ConfigNode& root, std::string_view assignment) {
       start = dot + 1;
     }
   }
-  for (const auto& p : parts)
+  for (const auto& p : parts) {
     if (p.empty()) throw ConfigError(loc, key, "empty component in dotted key");
+    // Scenario keys are identifiers (and list indices); anything else (a control character, a
+    // quote, a YAML indicator) could not be written back into scenario.resolved.yaml as a plain
+    // key (found by fuzz_override's round trip).
+    if (p == "null" || p == "Null" || p == "NULL")
+      throw ConfigError(loc, key,
+                        "key component '" + p + "' reads as YAML null, not as a key name");
+    for (const char c : p)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'))
+        throw ConfigError(loc, printable(key),
+                          "key component '" + printable(p) +
+                              "' may only hold letters, digits, '_' and '-' (scenario keys)");
+  }
   ConfigNode parsed;
   try {
     parsed = parse_yaml(value, "--set " + key);

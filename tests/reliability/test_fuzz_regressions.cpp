@@ -99,4 +99,29 @@ TEST(FuzzRegressions, QuestionMarkInAFlowSequenceRoundTrips) {
   EXPECT_EQ(again.find("k")->items()[1].text(), "y ?");
 }
 
+TEST(FuzzRegressions, OverrideKeyThatIsNotAnIdentifierIsRejected) {
+  // Was (tests/fuzz/known_failures/override_roundtrip_map_key.txt): `--set` accepted any key,
+  // and to_yaml() then wrote a map key parse_yaml rejects (the key NULL), so the resolved
+  // scenario could not be re-run. Keys are now identifiers that are not YAML's null.
+  ofn::core::ConfigNode root = ofn::core::parse_yaml("a: 1\n", "t.yaml");
+  for (const std::string& bad : {std::string("\0NULL=1", 7), std::string("a.b c=1"),
+                                 std::string("a.\"q\"=1"), std::string("x:y=2")}) {
+    try {
+      ofn::core::apply_override(root, bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const ofn::core::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("may only hold letters"), std::string::npos) << e.what();
+    }
+  }
+  // The fuzzer's input (corpus/override/regress_override_key_null.txt): the key NULL, which
+  // YAML reads as null, so the resolved file had a null map key.
+  EXPECT_THROW(ofn::core::apply_override(root, "NULL==[[0,0,10]0]"), ofn::core::ConfigError);
+  EXPECT_THROW(ofn::core::apply_override(root, "a.null=1"), ofn::core::ConfigError);
+  ofn::core::apply_override(root, "run.rates.guidance=2");
+  ofn::core::apply_override(root, "events.0.t=3");
+  ofn::core::apply_override(root, "guidance.intoptoa.solver.ipopt.mu-oracle=quality");
+  const std::string once = root.to_yaml();
+  EXPECT_EQ(ofn::core::parse_yaml(once, "resolved.yaml").to_yaml(), once);
+}
+
 }  // namespace
