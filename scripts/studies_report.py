@@ -160,8 +160,40 @@ for d in sorted(p for p in glob.glob(os.path.join(out, "study_*")) if os.path.is
 
 
 # --- Closed-loop runs (ofnsim run): thesis §4.2-4.3 (Fig. 42, 47, 48) and §5.6 (Fig. 63-64) ---
+import re  # noqa: E402
+
 import numpy as np  # noqa: E402
-import yaml  # noqa: E402
+
+try:
+    import yaml  # python3-yaml; optional (a block-mapping reader below stands in)
+except ImportError:  # pragma: no cover - depends on the machine
+    yaml = None
+
+
+def read_block_yaml(text):
+    """The block mappings of an ofnsim scenario.resolved.yaml (`key: value` by indentation;
+    flow lists [a, b] split on commas; `- ` list items skipped). Enough for the keys used here."""
+    root, stack = {}, [(-1, None)]
+    stack[0] = (-1, root)
+    for line in text.splitlines():
+        if not line.strip() or line.lstrip().startswith(("#", "- ")):
+            continue
+        ind = len(line) - len(line.lstrip())
+        m = re.match(r"\s*([^:]+):\s*(.*)$", line)
+        if not m:
+            continue
+        while stack[-1][0] >= ind:
+            stack.pop()
+        key, val = m.group(1).strip(), m.group(2).strip().strip('"')
+        parent = stack[-1][1]
+        if val == "":
+            parent[key] = {}
+            stack.append((ind, parent[key]))
+        elif val.startswith("[") and val.endswith("]"):
+            parent[key] = [v.strip() for v in val[1:-1].split(",")]
+        else:
+            parent[key] = val
+    return root
 
 LBF_FT_S = 1.3558179483  # W per lbf ft/s
 
@@ -179,7 +211,14 @@ def series(run_dir):
 def run_info(run_dir):
     s = json.load(open(os.path.join(run_dir, "summary.json")))
     ev = [json.loads(line) for line in open(os.path.join(run_dir, "events.jsonl"))]
-    sc = yaml.safe_load(open(os.path.join(run_dir, "scenario.resolved.yaml")))
+    text = open(os.path.join(run_dir, "scenario.resolved.yaml")).read()
+    sc = yaml.safe_load(text) if yaml else read_block_yaml(text)
+    sc["_outline"] = None
+    for o in (os.path.join(run_dir, "render", "scene_outline.json"),
+              os.path.join(run_dir, "scene_outline.json")):
+        if os.path.isfile(o):
+            sc["_outline"] = json.load(open(o))
+            break
     return s, ev, sc
 
 
@@ -214,8 +253,20 @@ def num(v):
 
 
 def blocks(sc):
+    """(name, x_min, x_max, height) of each obstacle along x: from the scene outline that
+    `ofnsim render` writes (RUN/render/scene_outline.json), else the resolved scenario."""
     res = []
-    for o in (sc.get("scene") or {}).get("objects", []):
+    if sc.get("_outline"):
+        for o in sc["_outline"].get("objects", []):
+            xs = [p[0] for p in o["footprint_m"]]
+            res.append((o["name"], min(xs), max(xs),
+                        o["z_max_m"] - sc["_outline"].get("ground_z_m", 0.0)))
+        return res
+    scene = sc.get("scene") or {}
+    objs = scene.get("objects", []) if isinstance(scene, dict) else []
+    for o in objs if isinstance(objs, list) else []:
+        if not isinstance(o, dict):
+            continue
         if o.get("shape") == "box":
             b, sz = o["base"], o["size"]
             res.append((o["name"], num(b[0]) - num(sz[0]) / 2, num(b[0]) + num(sz[0]) / 2,
@@ -387,8 +438,10 @@ if have:
         tg = s.get("time_to_goal_s")
         tgs = f"{tg:.1f}" if tg is not None else "-"
         # Level-flight deviation: away from the wall (more than 300 ft from it), after 8 s.
-        xw = np.mean([0.5 * (b[1] + b[2]) for b in blocks(sc)]) if blocks(sc) else 1e9
-        z0 = num(sc["mission"]["start"][2])
+        # (nan without the scene outline of `ofnsim render`: the wall's position is unknown.)
+        bl = blocks(sc)
+        xw = np.mean([0.5 * (b[1] + b[2]) for b in bl]) if bl else float("nan")
+        z0 = ts["z_m"][0]  # the mission's start height (level flight at it)
         lv = m & (np.abs(ts["x_m"] - xw) > 300 * FT)
         zdev = np.sqrt(np.mean((ts["z_m"][lv] - z0) ** 2)) if lv.any() else float("nan")
         md.append(f"| {mode} | {lat:.1f} | {s['status']} | {tgs} | "
