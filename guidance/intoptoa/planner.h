@@ -120,6 +120,11 @@ class Planner {
     return in_flight_ && future_.wait_for(std::chrono::seconds(0)) != std::future_status::ready;
   }
   bool params_threaded() const { return params_.threaded; }
+  /// Threaded mode: blocks until a running solve has finished (its result is still taken by
+  /// the next step()). Call before destroying the map the solve reads.
+  void wait_idle() const {
+    if (in_flight_) future_.wait();
+  }
 
   /// One guidance step at `tick` (time t_s): promotes a pending solution whose latency has
   /// elapsed, updates the leg, and starts a new solve (if none is pending) from `nav` over `map`.

@@ -101,6 +101,11 @@ struct Instance {
   Instance(const Config& c, std::vector<Eigen::Vector3d> wps, double period,
            const ofn_guidance_host* h)
       : planner(c.planner, std::move(wps)), perception(c.perception), period_s(period), host(h) {}
+  // A solve still running in its thread reads grid_snapshot, which is destroyed before the
+  // planner (members go in reverse order): wait for it first (found by UBSan's vptr check).
+  ~Instance() { planner.wait_idle(); }
+  Instance(const Instance&) = delete;
+  Instance& operator=(const Instance&) = delete;
   Planner planner;
   perception::Perception perception;
   double period_s;
