@@ -7,13 +7,9 @@
 # Usage: scripts/village_course.sh [OUT_DIR]   (env: OFNSIM, JOBS (<= 2))
 set -euo pipefail
 cd "$(dirname "$0")/.."
-OFNSIM=${OFNSIM:-build/ofnsim}
-# Build ofnsim (Release, build/) if it is not there: a fresh clone works as it is.
-if [[ ! -x "$OFNSIM" ]]; then
-  [[ -f build/build.ninja ]] || cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build build --target ofnsim -j "${OFN_JOBS:-2}"
-  OFNSIM=build/ofnsim
-fi
+# The sweep scripts' shared lookup of the binary (OFNSIM overrides; default build/ofnsim).
+source scripts/sweeps/common.sh
+OFNSIM=$ofnsim
 OUT=${1:-out/village_course}
 JOBS=${JOBS:-2}
 mkdir -p "$OUT"

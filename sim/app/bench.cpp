@@ -16,6 +16,7 @@
 #include "sim/app/app.h"
 #include "sim/core/atomic_file.h"
 #include "sim/core/version.h"
+#include "sim/render/csv_table.h"
 #include "sim/render/run_replay.h"
 #include "sim/simulation.h"
 
@@ -72,38 +73,21 @@ struct LimitStats {
 
 LimitStats limit_stats(const std::string& csv_path) {
   LimitStats L;
-  std::ifstream in(csv_path);
-  std::string line;
-  if (!std::getline(in, line)) return L;
-  std::vector<std::string> head;
-  {
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) head.push_back(c);
-  }
-  auto col = [&](const char* name) {
-    const auto it = std::find(head.begin(), head.end(), name);
-    return it == head.end() ? -1 : static_cast<int>(it - head.begin());
-  };
-  const int ct = col("t_s"), ch = col("hspeed_mps"), cv = col("vz_mps"), ca = col("accel_mps2");
-  if (ct < 0 || ch < 0 || cv < 0 || ca < 0) return L;
-  double t_prev = 0.0;
-  bool first = true;
-  std::vector<double> v;
-  while (std::getline(in, line)) {
-    v.clear();
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) v.push_back(std::strtod(c.c_str(), nullptr));
-    if (static_cast<int>(v.size()) < static_cast<int>(head.size())) continue;
-    const double t = v[ct], dt = first ? 0.0 : t - t_prev;
-    first = false;
-    t_prev = t;
-    const double hs = v[ch], vs = std::abs(v[cv]), a = v[ca];
-    L.max_hspeed = std::max(L.max_hspeed, hs);
-    L.max_vspeed = std::max(L.max_vspeed, vs);
-    L.max_accel = std::max(L.max_accel, a);
-    if (hs > kLimitHSpeed * (1 + kLimitTolerance)) L.over_hspeed_s += dt;
-    if (vs > kLimitVSpeed * (1 + kLimitTolerance)) L.over_vspeed_s += dt;
-    if (a > kLimitAccel * (1 + kLimitTolerance)) L.over_accel_s += dt;
+  render::CsvTable csv;
+  std::string err;
+  if (!csv.load(csv_path, &err)) return L;
+  const auto t = csv.numbers("t_s", &err), hs = csv.numbers("hspeed_mps", &err),
+             vz = csv.numbers("vz_mps", &err), a = csv.numbers("accel_mps2", &err);
+  if (!t || !hs || !vz || !a) return L;
+  for (std::size_t i = 0; i < t->size(); ++i) {
+    const double dt = i == 0 ? 0.0 : (*t)[i] - (*t)[i - 1];
+    const double v = std::abs((*vz)[i]);
+    L.max_hspeed = std::max(L.max_hspeed, (*hs)[i]);
+    L.max_vspeed = std::max(L.max_vspeed, v);
+    L.max_accel = std::max(L.max_accel, (*a)[i]);
+    if ((*hs)[i] > kLimitHSpeed * (1 + kLimitTolerance)) L.over_hspeed_s += dt;
+    if (v > kLimitVSpeed * (1 + kLimitTolerance)) L.over_vspeed_s += dt;
+    if ((*a)[i] > kLimitAccel * (1 + kLimitTolerance)) L.over_accel_s += dt;
   }
   L.ok = true;
   return L;
