@@ -92,6 +92,10 @@ void Planner::start_fallback(core::Tick tick, double t_s, const core::NavState& 
   events_.push_back({tick, "fallback", why});
 }
 
+bool Planner::holding_at_rest(const Eigen::Vector3d& p_W) const {
+  return (waypoints_.finished() || waypoints_.holding(p_W)) && active_.valid() && active_rest_;
+}
+
 std::vector<double> Planner::cold_guess(const std::vector<Eigen::Vector3d>& path) const {
   return path.empty() ? problem_.straight_guess() : path_guess(problem_, path, params_.path_speed);
 }
@@ -172,8 +176,7 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
   }
   // Start a solve unless one is pending or running, the mission is finished, or the vehicle is
   // near a stop whose trajectory (ending at rest there) is active.
-  const bool at_stop = waypoints_.holding(nav.p_W) && active_.valid() && active_rest_;
-  if (!has_pending_ && !in_flight_ && !waypoints_.finished() && !at_stop) {
+  if (!has_pending_ && !in_flight_ && !waypoints_.finished() && !holding_at_rest(nav.p_W)) {
     const GuidanceFrame& F = waypoints_.frame();
     HorizonInput in;
     in.frame = F;
@@ -217,9 +220,7 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
   }
   // 4. Out of a valid trajectory: fallback. Not when the mission is finished and the active
   // trajectory ends at rest on the last waypoint: it is held there (hover at the goal).
-  const bool holding_goal =
-      (waypoints_.finished() || waypoints_.holding(nav.p_W)) && active_.valid() && active_rest_;
-  if (!fallback_ && !holding_goal &&
+  if (!fallback_ && !holding_at_rest(nav.p_W) &&
       (!active_.valid() || t_s > active_.t_end() - params_.min_remaining)) {
     if (!has_pending_ && !in_flight_) {
       start_fallback(tick, t_s, nav, map,

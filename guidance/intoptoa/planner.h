@@ -166,6 +166,9 @@ class Planner {
     double cpu_s = 0.0;
     int iterations = 0;
   };
+  /// Finished, or near a stop, with the active trajectory ending at rest there: it is held (no
+  /// new solve, no fallback when it runs out).
+  bool holding_at_rest(const Eigen::Vector3d& p_W) const;
   std::vector<double> cold_guess(const std::vector<Eigen::Vector3d>& path) const;
   /// The solve (and a cold retry after a failed warm start); touches only problem_, solver_.
   SolveOutcome run_solve(std::vector<double> x0, bool warm,
