@@ -1,13 +1,10 @@
 #include "sim/render/renderer.h"
 
-#include <GL/gl.h>
-#include <GL/glext.h>
-#include <GL/osmesa.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
+#include "sim/render/gl_api.h"
 #include "sim/render/text_overlay.h"
 
 namespace ofn::render {
@@ -148,17 +145,17 @@ void main() {
 )";
 
 GLuint compile(GLenum type, const char* src, std::string* log) {
-  GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &src, nullptr);
-  glCompileShader(s);
+  GLuint s = gl::fns().glCreateShader(type);
+  gl::fns().glShaderSource(s, 1, &src, nullptr);
+  gl::fns().glCompileShader(s);
   GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  gl::fns().glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
   if (!ok) {
     char buf[2048];
     GLsizei n = 0;
-    glGetShaderInfoLog(s, sizeof(buf), &n, buf);
+    gl::fns().glGetShaderInfoLog(s, sizeof(buf), &n, buf);
     *log = std::string(buf, static_cast<std::size_t>(n));
-    glDeleteShader(s);
+    gl::fns().glDeleteShader(s);
     return 0;
   }
   return s;
@@ -170,27 +167,27 @@ GLuint link(const char* vs, const char* gs, const char* fs, std::string* error) 
   GLuint g = (v && gs) ? compile(GL_GEOMETRY_SHADER, gs, &log) : 0;
   GLuint f = (v && (g || !gs)) ? compile(GL_FRAGMENT_SHADER, fs, &log) : 0;
   if (!v || (gs && !g) || !f) {
-    if (v) glDeleteShader(v);
-    if (g) glDeleteShader(g);
+    if (v) gl::fns().glDeleteShader(v);
+    if (g) gl::fns().glDeleteShader(g);
     *error = "shader compilation failed: " + log;
     return 0;
   }
-  GLuint p = glCreateProgram();
-  glAttachShader(p, v);
-  if (g) glAttachShader(p, g);
-  glAttachShader(p, f);
-  glLinkProgram(p);
-  glDeleteShader(v);
-  if (g) glDeleteShader(g);
-  glDeleteShader(f);
+  GLuint p = gl::fns().glCreateProgram();
+  gl::fns().glAttachShader(p, v);
+  if (g) gl::fns().glAttachShader(p, g);
+  gl::fns().glAttachShader(p, f);
+  gl::fns().glLinkProgram(p);
+  gl::fns().glDeleteShader(v);
+  if (g) gl::fns().glDeleteShader(g);
+  gl::fns().glDeleteShader(f);
   GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  gl::fns().glGetProgramiv(p, GL_LINK_STATUS, &ok);
   if (!ok) {
     char buf[2048];
     GLsizei n = 0;
-    glGetProgramInfoLog(p, sizeof(buf), &n, buf);
+    gl::fns().glGetProgramInfoLog(p, sizeof(buf), &n, buf);
     *error = "shader link failed: " + std::string(buf, static_cast<std::size_t>(n));
-    glDeleteProgram(p);
+    gl::fns().glDeleteProgram(p);
     return 0;
   }
   return p;
@@ -250,41 +247,42 @@ void fill_vertices(const Mesh& m, std::vector<MeshVertex>* out) {
 }
 
 void set_mesh_attribs() {
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex), nullptr);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex),
-                        reinterpret_cast<void*>(offsetof(MeshVertex, n)));
-  glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(MeshVertex),
-                        reinterpret_cast<void*>(offsetof(MeshVertex, c)));
+  gl::fns().glEnableVertexAttribArray(0);
+  gl::fns().glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex), nullptr);
+  gl::fns().glEnableVertexAttribArray(1);
+  gl::fns().glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex),
+                                  reinterpret_cast<void*>(offsetof(MeshVertex, n)));
+  gl::fns().glEnableVertexAttribArray(2);
+  gl::fns().glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(MeshVertex),
+                                  reinterpret_cast<void*>(offsetof(MeshVertex, c)));
 }
 
 GpuMesh upload(const Mesh& m, std::vector<MeshVertex>* scratch) {
   GpuMesh g;
   fill_vertices(m, scratch);
-  glGenVertexArrays(1, &g.vao);
-  glBindVertexArray(g.vao);
-  glGenBuffers(1, &g.vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch->size() * sizeof(MeshVertex)),
-               scratch->data(), GL_STATIC_DRAW);
-  glGenBuffers(1, &g.ebo);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-               static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)), m.indices.data(),
-               GL_STATIC_DRAW);
+  gl::fns().glGenVertexArrays(1, &g.vao);
+  gl::fns().glBindVertexArray(g.vao);
+  gl::fns().glGenBuffers(1, &g.vbo);
+  gl::fns().glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  gl::fns().glBufferData(GL_ARRAY_BUFFER,
+                         static_cast<GLsizeiptr>(scratch->size() * sizeof(MeshVertex)),
+                         scratch->data(), GL_STATIC_DRAW);
+  gl::fns().glGenBuffers(1, &g.ebo);
+  gl::fns().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
+  gl::fns().glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                         static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)),
+                         m.indices.data(), GL_STATIC_DRAW);
   set_mesh_attribs();
-  glBindVertexArray(0);
+  gl::fns().glBindVertexArray(0);
   g.count = static_cast<GLsizei>(m.indices.size());
   g.vcol = !m.colors.empty();
   return g;
 }
 
 void free_mesh(GpuMesh& g) {
-  if (g.vao) glDeleteVertexArrays(1, &g.vao);
-  if (g.vbo) glDeleteBuffers(1, &g.vbo);
-  if (g.ebo) glDeleteBuffers(1, &g.ebo);
+  if (g.vao) gl::fns().glDeleteVertexArrays(1, &g.vao);
+  if (g.vbo) gl::fns().glDeleteBuffers(1, &g.vbo);
+  if (g.ebo) gl::fns().glDeleteBuffers(1, &g.ebo);
   g = GpuMesh{};
 }
 
@@ -319,7 +317,7 @@ struct Renderer::Impl {
   std::vector<std::uint8_t> readback;
 
   bool make_current(int w, int h) {
-    return OSMesaMakeCurrent(ctx, color_buffer.data(), GL_UNSIGNED_BYTE, w, h) == GL_TRUE;
+    return gl::fns().OSMesaMakeCurrent(ctx, color_buffer.data(), GL_UNSIGNED_BYTE, w, h) == GL_TRUE;
   }
 
   ~Impl() {
@@ -329,16 +327,16 @@ struct Renderer::Impl {
     free_mesh(heli_rotor);
     free_mesh(ground_quad);
     GLuint bufs[] = {line_vbo, point_vbo, surf_vbo, surf_ebo};
-    glDeleteBuffers(4, bufs);
+    gl::fns().glDeleteBuffers(4, bufs);
     GLuint vaos[] = {line_vao, point_vao, surf_vao};
-    glDeleteVertexArrays(3, vaos);
-    if (msaa_fbo) glDeleteFramebuffers(1, &msaa_fbo);
+    gl::fns().glDeleteVertexArrays(3, vaos);
+    if (msaa_fbo) gl::fns().glDeleteFramebuffers(1, &msaa_fbo);
     GLuint rbs[] = {msaa_color, msaa_depth};
-    glDeleteRenderbuffers(2, rbs);
-    if (mesh_prog) glDeleteProgram(mesh_prog);
-    if (line_prog) glDeleteProgram(line_prog);
-    if (point_prog) glDeleteProgram(point_prog);
-    OSMesaDestroyContext(ctx);
+    gl::fns().glDeleteRenderbuffers(2, rbs);
+    if (mesh_prog) gl::fns().glDeleteProgram(mesh_prog);
+    if (line_prog) gl::fns().glDeleteProgram(line_prog);
+    if (point_prog) gl::fns().glDeleteProgram(point_prog);
+    gl::fns().OSMesaDestroyContext(ctx);
   }
 };
 
@@ -359,6 +357,8 @@ std::unique_ptr<Renderer> Renderer::create(int width, int height, std::string* e
                 " out of range (1.." + std::to_string(kMaxImageSide) + " each side)");
   if (msaa_samples < 0 || msaa_samples > 16)
     return fail("msaa_samples " + std::to_string(msaa_samples) + " out of range (0..16)");
+  std::string load_error;
+  if (!gl::load(&load_error)) return fail(load_error);
   std::unique_ptr<Renderer> r(new Renderer(width, height));
   Impl& I = *r->impl_;
   const int attribs[] = {OSMESA_FORMAT,
@@ -376,17 +376,16 @@ std::unique_ptr<Renderer> Renderer::create(int width, int height, std::string* e
                          OSMESA_CONTEXT_MINOR_VERSION,
                          3,
                          0};
-  I.ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  I.ctx = gl::fns().OSMesaCreateContextAttribs(attribs, nullptr);
   if (!I.ctx)
     return fail(
         "OSMesaCreateContextAttribs failed (no GL 3.3 core profile from libOSMesa; is Mesa's "
-        "libosmesa6 installed, and is libGL linked before libOSMesa?)");
+        "libosmesa6 installed?)");
   I.color_buffer.assign(static_cast<std::size_t>(width) * height * 4, 0);
   if (!I.make_current(width, height)) return fail("OSMesaMakeCurrent failed");
-  const auto* renderer_str = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-  const auto* version_str = reinterpret_cast<const char*>(glGetString(GL_VERSION));
-  if (!renderer_str || !version_str)
-    return fail("glGetString returned NULL (libGL linked before libOSMesa?)");
+  const auto* renderer_str = reinterpret_cast<const char*>(gl::fns().glGetString(GL_RENDERER));
+  const auto* version_str = reinterpret_cast<const char*>(gl::fns().glGetString(GL_VERSION));
+  if (!renderer_str || !version_str) return fail("glGetString returned NULL");
   r->gl_info_ = std::string(renderer_str) + "; " + version_str;
 
   std::string err;
@@ -396,71 +395,73 @@ std::unique_ptr<Renderer> Renderer::create(int width, int height, std::string* e
   if (!I.line_prog) return fail("line " + err);
   I.point_prog = link(kPointVs, nullptr, kPointFs, &err);
   if (!I.point_prog) return fail("point " + err);
-  I.m_vp = glGetUniformLocation(I.mesh_prog, "u_vp");
-  I.m_model = glGetUniformLocation(I.mesh_prog, "u_model");
-  I.m_nrm = glGetUniformLocation(I.mesh_prog, "u_nrm_mat");
-  I.m_color = glGetUniformLocation(I.mesh_prog, "u_color");
-  I.m_vcol = glGetUniformLocation(I.mesh_prog, "u_use_vcol");
-  I.m_light = glGetUniformLocation(I.mesh_prog, "u_light");
-  I.m_grid = glGetUniformLocation(I.mesh_prog, "u_grid");
-  I.l_vp = glGetUniformLocation(I.line_prog, "u_vp");
-  I.l_viewport = glGetUniformLocation(I.line_prog, "u_viewport");
-  I.l_width = glGetUniformLocation(I.line_prog, "u_width");
-  I.l_color = glGetUniformLocation(I.line_prog, "u_color");
-  I.l_dash = glGetUniformLocation(I.line_prog, "u_dash");
-  I.p_vp = glGetUniformLocation(I.point_prog, "u_vp");
-  I.p_size = glGetUniformLocation(I.point_prog, "u_size");
+  I.m_vp = gl::fns().glGetUniformLocation(I.mesh_prog, "u_vp");
+  I.m_model = gl::fns().glGetUniformLocation(I.mesh_prog, "u_model");
+  I.m_nrm = gl::fns().glGetUniformLocation(I.mesh_prog, "u_nrm_mat");
+  I.m_color = gl::fns().glGetUniformLocation(I.mesh_prog, "u_color");
+  I.m_vcol = gl::fns().glGetUniformLocation(I.mesh_prog, "u_use_vcol");
+  I.m_light = gl::fns().glGetUniformLocation(I.mesh_prog, "u_light");
+  I.m_grid = gl::fns().glGetUniformLocation(I.mesh_prog, "u_grid");
+  I.l_vp = gl::fns().glGetUniformLocation(I.line_prog, "u_vp");
+  I.l_viewport = gl::fns().glGetUniformLocation(I.line_prog, "u_viewport");
+  I.l_width = gl::fns().glGetUniformLocation(I.line_prog, "u_width");
+  I.l_color = gl::fns().glGetUniformLocation(I.line_prog, "u_color");
+  I.l_dash = gl::fns().glGetUniformLocation(I.line_prog, "u_dash");
+  I.p_vp = gl::fns().glGetUniformLocation(I.point_prog, "u_vp");
+  I.p_size = gl::fns().glGetUniformLocation(I.point_prog, "u_size");
 
   // Multisampled target, resolved into OSMesa's buffer after drawing.
   if (msaa_samples > 0) {
     GLint max_samples = 0;
-    glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    gl::fns().glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
     I.samples = std::min(msaa_samples, static_cast<int>(max_samples));
   }
   if (I.samples > 0) {
-    glGenFramebuffers(1, &I.msaa_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, I.msaa_fbo);
-    glGenRenderbuffers(1, &I.msaa_color);
-    glBindRenderbuffer(GL_RENDERBUFFER, I.msaa_color);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, I.samples, GL_RGBA8, width, height);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, I.msaa_color);
-    glGenRenderbuffers(1, &I.msaa_depth);
-    glBindRenderbuffer(GL_RENDERBUFFER, I.msaa_depth);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, I.samples, GL_DEPTH_COMPONENT24, width,
-                                     height);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, I.msaa_depth);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    gl::fns().glGenFramebuffers(1, &I.msaa_fbo);
+    gl::fns().glBindFramebuffer(GL_FRAMEBUFFER, I.msaa_fbo);
+    gl::fns().glGenRenderbuffers(1, &I.msaa_color);
+    gl::fns().glBindRenderbuffer(GL_RENDERBUFFER, I.msaa_color);
+    gl::fns().glRenderbufferStorageMultisample(GL_RENDERBUFFER, I.samples, GL_RGBA8, width, height);
+    gl::fns().glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                        I.msaa_color);
+    gl::fns().glGenRenderbuffers(1, &I.msaa_depth);
+    gl::fns().glBindRenderbuffer(GL_RENDERBUFFER, I.msaa_depth);
+    gl::fns().glRenderbufferStorageMultisample(GL_RENDERBUFFER, I.samples, GL_DEPTH_COMPONENT24,
+                                               width, height);
+    gl::fns().glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                        I.msaa_depth);
+    if (gl::fns().glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       return fail("multisampled framebuffer incomplete (try msaa_samples = 0)");
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl::fns().glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
 
   // Streaming buffers.
-  glGenVertexArrays(1, &I.line_vao);
-  glBindVertexArray(I.line_vao);
-  glGenBuffers(1, &I.line_vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, I.line_vbo);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 4 * sizeof(float),
-                        reinterpret_cast<void*>(3 * sizeof(float)));
-  glGenVertexArrays(1, &I.point_vao);
-  glBindVertexArray(I.point_vao);
-  glGenBuffers(1, &I.point_vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, I.point_vbo);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Impl::PointVertex), nullptr);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Impl::PointVertex),
-                        reinterpret_cast<void*>(offsetof(Impl::PointVertex, c)));
-  glGenVertexArrays(1, &I.surf_vao);
-  glBindVertexArray(I.surf_vao);
-  glGenBuffers(1, &I.surf_vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, I.surf_vbo);
-  glGenBuffers(1, &I.surf_ebo);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, I.surf_ebo);
+  gl::fns().glGenVertexArrays(1, &I.line_vao);
+  gl::fns().glBindVertexArray(I.line_vao);
+  gl::fns().glGenBuffers(1, &I.line_vbo);
+  gl::fns().glBindBuffer(GL_ARRAY_BUFFER, I.line_vbo);
+  gl::fns().glEnableVertexAttribArray(0);
+  gl::fns().glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+  gl::fns().glEnableVertexAttribArray(1);
+  gl::fns().glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 4 * sizeof(float),
+                                  reinterpret_cast<void*>(3 * sizeof(float)));
+  gl::fns().glGenVertexArrays(1, &I.point_vao);
+  gl::fns().glBindVertexArray(I.point_vao);
+  gl::fns().glGenBuffers(1, &I.point_vbo);
+  gl::fns().glBindBuffer(GL_ARRAY_BUFFER, I.point_vbo);
+  gl::fns().glEnableVertexAttribArray(0);
+  gl::fns().glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Impl::PointVertex), nullptr);
+  gl::fns().glEnableVertexAttribArray(1);
+  gl::fns().glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Impl::PointVertex),
+                                  reinterpret_cast<void*>(offsetof(Impl::PointVertex, c)));
+  gl::fns().glGenVertexArrays(1, &I.surf_vao);
+  gl::fns().glBindVertexArray(I.surf_vao);
+  gl::fns().glGenBuffers(1, &I.surf_vbo);
+  gl::fns().glBindBuffer(GL_ARRAY_BUFFER, I.surf_vbo);
+  gl::fns().glGenBuffers(1, &I.surf_ebo);
+  gl::fns().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, I.surf_ebo);
   set_mesh_attribs();
-  glBindVertexArray(0);
+  gl::fns().glBindVertexArray(0);
 
   // Built-in meshes: helicopter and a unit ground quad (scaled per frame).
   const HelicopterModel heli = make_helicopter();
@@ -472,7 +473,7 @@ std::unique_ptr<Renderer> Renderer::create(int width, int height, std::string* e
   quad.indices = {0, 1, 2, 0, 2, 3};
   I.ground_quad = upload(quad, &I.scratch);
 
-  const GLenum e = glGetError();
+  const GLenum e = gl::fns().glGetError();
   if (e != GL_NO_ERROR) return fail(std::string("GL setup error ") + gl_error_name(e));
   return r;
 }
@@ -497,7 +498,7 @@ bool Renderer::render(const Frame& frame, const Camera& camera, Image* out, std:
     return false;
   };
   if (!I.make_current(width_, height_)) return fail("OSMesaMakeCurrent failed");
-  while (glGetError() != GL_NO_ERROR) {
+  while (gl::fns().glGetError() != GL_NO_ERROR) {
   }
   stats_ = RenderStats{};
   const auto on = [&](std::uint32_t layer) { return (frame.layers & layer) != 0; };
@@ -506,29 +507,29 @@ bool Renderer::render(const Frame& frame, const Camera& camera, Image* out, std:
   const Eigen::Matrix4f vp = (camera.projection(aspect) * camera.view()).cast<float>();
   const Eigen::Vector3f light = kLightDirW;
 
-  glBindFramebuffer(GL_FRAMEBUFFER, I.samples > 0 ? I.msaa_fbo : 0);
-  glViewport(0, 0, width_, height_);
+  gl::fns().glBindFramebuffer(GL_FRAMEBUFFER, I.samples > 0 ? I.msaa_fbo : 0);
+  gl::fns().glViewport(0, 0, width_, height_);
   const Eigen::Vector4f bg = to_vec4(frame.background);
-  glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
-  glDepthMask(GL_TRUE);
+  gl::fns().glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
+  gl::fns().glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  gl::fns().glEnable(GL_DEPTH_TEST);
+  gl::fns().glDepthFunc(GL_LEQUAL);
+  gl::fns().glDisable(GL_CULL_FACE);
+  gl::fns().glDisable(GL_BLEND);
+  gl::fns().glDepthMask(GL_TRUE);
 
-  glUseProgram(I.mesh_prog);
-  glUniformMatrix4fv(I.m_vp, 1, GL_FALSE, vp.data());
-  glUniform3fv(I.m_light, 1, light.data());
+  gl::fns().glUseProgram(I.mesh_prog);
+  gl::fns().glUniformMatrix4fv(I.m_vp, 1, GL_FALSE, vp.data());
+  gl::fns().glUniform3fv(I.m_light, 1, light.data());
   auto draw_mesh = [&](const GpuMesh& g, const Eigen::Matrix4f& model, Rgba color, float grid) {
     const Eigen::Matrix3f nrm = model.block<3, 3>(0, 0).inverse().transpose();
-    glUniformMatrix4fv(I.m_model, 1, GL_FALSE, model.data());
-    glUniformMatrix3fv(I.m_nrm, 1, GL_FALSE, nrm.data());
-    glUniform4fv(I.m_color, 1, to_vec4(color).data());
-    glUniform1i(I.m_vcol, g.vcol ? 1 : 0);
-    glUniform1f(I.m_grid, grid);
-    glBindVertexArray(g.vao);
-    glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+    gl::fns().glUniformMatrix4fv(I.m_model, 1, GL_FALSE, model.data());
+    gl::fns().glUniformMatrix3fv(I.m_nrm, 1, GL_FALSE, nrm.data());
+    gl::fns().glUniform4fv(I.m_color, 1, to_vec4(color).data());
+    gl::fns().glUniform1i(I.m_vcol, g.vcol ? 1 : 0);
+    gl::fns().glUniform1f(I.m_grid, grid);
+    gl::fns().glBindVertexArray(g.vao);
+    gl::fns().glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
     stats_.triangles += static_cast<std::size_t>(g.count / 3);
   };
   for (const auto& d : frame.meshes)
@@ -544,10 +545,10 @@ bool Renderer::render(const Frame& frame, const Camera& camera, Image* out, std:
     model(1, 3) = gp.center.y();
     model(2, 3) = gp.z;
     // Pull the ground slightly back in depth so that lines and objects on it win.
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(1.0f, 2.0f);
+    gl::fns().glEnable(GL_POLYGON_OFFSET_FILL);
+    gl::fns().glPolygonOffset(1.0f, 2.0f);
     draw_mesh(I.ground_quad, model, gp.color, gp.grid_m);
-    glDisable(GL_POLYGON_OFFSET_FILL);
+    gl::fns().glDisable(GL_POLYGON_OFFSET_FILL);
   }
   for (const auto& d : frame.meshes)
     if (on(d.layer) && d.color.a == 255) draw_mesh(I.meshes[d.mesh], d.model, d.color, 0.0f);
@@ -562,9 +563,9 @@ bool Renderer::render(const Frame& frame, const Camera& camera, Image* out, std:
   }
 
   // Lines.
-  glUseProgram(I.line_prog);
-  glUniformMatrix4fv(I.l_vp, 1, GL_FALSE, vp.data());
-  glUniform2f(I.l_viewport, static_cast<float>(width_), static_cast<float>(height_));
+  gl::fns().glUseProgram(I.line_prog);
+  gl::fns().glUniformMatrix4fv(I.l_vp, 1, GL_FALSE, vp.data());
+  gl::fns().glUniform2f(I.l_viewport, static_cast<float>(width_), static_cast<float>(height_));
   I.line_data.clear();
   for (const auto& l : frame.lines) {
     if (!on(l.layer)) continue;
@@ -576,30 +577,31 @@ bool Renderer::render(const Frame& frame, const Camera& camera, Image* out, std:
     }
   }
   if (!I.line_data.empty()) {
-    glBindVertexArray(I.line_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, I.line_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(I.line_data.size() * sizeof(float)),
-                 I.line_data.data(), GL_STREAM_DRAW);
+    gl::fns().glBindVertexArray(I.line_vao);
+    gl::fns().glBindBuffer(GL_ARRAY_BUFFER, I.line_vbo);
+    gl::fns().glBufferData(GL_ARRAY_BUFFER,
+                           static_cast<GLsizeiptr>(I.line_data.size() * sizeof(float)),
+                           I.line_data.data(), GL_STREAM_DRAW);
     GLint first = 0;
     for (const auto& l : frame.lines) {
       if (!on(l.layer)) continue;
       const auto n = static_cast<GLsizei>(l.points.size());
       if (n >= 2) {
-        glUniform1f(I.l_width, l.width_px);
-        glUniform1f(I.l_dash, l.dash_m);
-        glUniform4fv(I.l_color, 1, to_vec4(l.color).data());
+        gl::fns().glUniform1f(I.l_width, l.width_px);
+        gl::fns().glUniform1f(I.l_dash, l.dash_m);
+        gl::fns().glUniform4fv(I.l_color, 1, to_vec4(l.color).data());
         const bool blend = l.color.a < 255;
         // Translucent lines write no depth, so an opaque line drawn along them later (the
         // flown part over the faint whole track) is not broken by depth ties.
         if (blend) {
-          glEnable(GL_BLEND);
-          glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-          glDepthMask(GL_FALSE);
+          gl::fns().glEnable(GL_BLEND);
+          gl::fns().glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+          gl::fns().glDepthMask(GL_FALSE);
         }
-        glDrawArrays(l.segments ? GL_LINES : GL_LINE_STRIP, first, n);
+        gl::fns().glDrawArrays(l.segments ? GL_LINES : GL_LINE_STRIP, first, n);
         if (blend) {
-          glDisable(GL_BLEND);
-          glDepthMask(GL_TRUE);
+          gl::fns().glDisable(GL_BLEND);
+          gl::fns().glDepthMask(GL_TRUE);
         }
       }
       first += n;
@@ -608,9 +610,9 @@ bool Renderer::render(const Frame& frame, const Camera& camera, Image* out, std:
   }
 
   // Points.
-  glUseProgram(I.point_prog);
-  glEnable(GL_PROGRAM_POINT_SIZE);
-  glUniformMatrix4fv(I.p_vp, 1, GL_FALSE, vp.data());
+  gl::fns().glUseProgram(I.point_prog);
+  gl::fns().glEnable(GL_PROGRAM_POINT_SIZE);
+  gl::fns().glUniformMatrix4fv(I.p_vp, 1, GL_FALSE, vp.data());
   I.point_data.clear();
   for (const auto& pc : frame.points) {
     if (!on(pc.layer)) continue;
@@ -621,40 +623,41 @@ bool Renderer::render(const Frame& frame, const Camera& camera, Image* out, std:
     }
   }
   if (!I.point_data.empty()) {
-    glBindVertexArray(I.point_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, I.point_vbo);
-    glBufferData(GL_ARRAY_BUFFER,
-                 static_cast<GLsizeiptr>(I.point_data.size() * sizeof(Impl::PointVertex)),
-                 I.point_data.data(), GL_STREAM_DRAW);
+    gl::fns().glBindVertexArray(I.point_vao);
+    gl::fns().glBindBuffer(GL_ARRAY_BUFFER, I.point_vbo);
+    gl::fns().glBufferData(GL_ARRAY_BUFFER,
+                           static_cast<GLsizeiptr>(I.point_data.size() * sizeof(Impl::PointVertex)),
+                           I.point_data.data(), GL_STREAM_DRAW);
     GLint first = 0;
     for (const auto& pc : frame.points) {
       if (!on(pc.layer)) continue;
       const auto n = static_cast<GLsizei>(pc.points.size());
-      glUniform1f(I.p_size, pc.size_px);
-      glDrawArrays(GL_POINTS, first, n);
+      gl::fns().glUniform1f(I.p_size, pc.size_px);
+      gl::fns().glDrawArrays(GL_POINTS, first, n);
       first += n;
       stats_.points += static_cast<std::size_t>(n);
     }
   }
 
   // Translucent pass: translucent static meshes, per-frame surfaces, rotor discs; no depth writes.
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glDepthMask(GL_FALSE);
-  glUseProgram(I.mesh_prog);
+  gl::fns().glEnable(GL_BLEND);
+  gl::fns().glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  gl::fns().glDepthMask(GL_FALSE);
+  gl::fns().glUseProgram(I.mesh_prog);
   for (const auto& d : frame.meshes)
     if (on(d.layer) && d.color.a < 255) draw_mesh(I.meshes[d.mesh], d.model, d.color, 0.0f);
   for (const auto& s : frame.surfaces) {
     if (!on(s.layer) || !mesh_consistent(s.mesh)) continue;
     fill_vertices(s.mesh, &I.scratch);
-    glBindVertexArray(I.surf_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, I.surf_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(I.scratch.size() * sizeof(MeshVertex)),
-                 I.scratch.data(), GL_STREAM_DRAW);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, I.surf_ebo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-                 static_cast<GLsizeiptr>(s.mesh.indices.size() * sizeof(std::uint32_t)),
-                 s.mesh.indices.data(), GL_STREAM_DRAW);
+    gl::fns().glBindVertexArray(I.surf_vao);
+    gl::fns().glBindBuffer(GL_ARRAY_BUFFER, I.surf_vbo);
+    gl::fns().glBufferData(GL_ARRAY_BUFFER,
+                           static_cast<GLsizeiptr>(I.scratch.size() * sizeof(MeshVertex)),
+                           I.scratch.data(), GL_STREAM_DRAW);
+    gl::fns().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, I.surf_ebo);
+    gl::fns().glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                           static_cast<GLsizeiptr>(s.mesh.indices.size() * sizeof(std::uint32_t)),
+                           s.mesh.indices.data(), GL_STREAM_DRAW);
     GpuMesh g;
     g.vao = I.surf_vao;
     g.count = static_cast<GLsizei>(s.mesh.indices.size());
@@ -665,22 +668,22 @@ bool Renderer::render(const Frame& frame, const Camera& camera, Image* out, std:
     Rgba rotor{60, 60, 60, 110};
     draw_mesh(I.heli_rotor, heli_model, rotor, 0.0f);
   }
-  glDepthMask(GL_TRUE);
-  glDisable(GL_BLEND);
-  glBindVertexArray(0);
+  gl::fns().glDepthMask(GL_TRUE);
+  gl::fns().glDisable(GL_BLEND);
+  gl::fns().glBindVertexArray(0);
 
   // Resolve and read back (GL rows are bottom-up; the image is top-down).
   if (I.samples > 0) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, I.msaa_fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
-                      GL_NEAREST);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl::fns().glBindFramebuffer(GL_READ_FRAMEBUFFER, I.msaa_fbo);
+    gl::fns().glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    gl::fns().glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
+                                GL_NEAREST);
+    gl::fns().glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
   I.readback.resize(static_cast<std::size_t>(width_) * height_ * 4);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, I.readback.data());
-  const GLenum e = glGetError();
+  gl::fns().glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl::fns().glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, I.readback.data());
+  const GLenum e = gl::fns().glGetError();
   if (e != GL_NO_ERROR) return fail(std::string("GL error ") + gl_error_name(e));
 
   if (out->width != width_ || out->height != height_) *out = Image(width_, height_);
