@@ -51,4 +51,22 @@ TEST(BenchmarkE2E, EveryCaseArrivesWithoutCollisionAndTheReportIsComplete) {
   EXPECT_NE(md.find("median [ms]"), std::string::npos);
 }
 
+// The images of the report: one case flown with images on; bench.md links the still and the
+// three trajectory figures, and each link points at a PNG that exists and is not empty.
+TEST(BenchmarkE2E, ImagesAreMadeAndLinkedFromTheReport) {
+  const auto out = fresh_dir("benchmark_images");
+  ASSERT_EQ(ofnsim({"bench", "--cases", "2", "--out", out.string()}), 0);
+  const std::string md = read_text(out / "bench.md");
+  for (const char* rel : {"case2/render/still_iso.png", "case2/plots/top.png",
+                          "case2/plots/side.png", "case2/plots/history.png"}) {
+    SCOPED_TRACE(rel);
+    EXPECT_NE(md.find(std::string("(") + rel + ")"), std::string::npos) << md;
+    const std::string png = read_text(out / rel);
+    ASSERT_GT(png.size(), 10000u);  // a real figure, not an empty or truncated file
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+  }
+  EXPECT_EQ(md.find("no still"), std::string::npos);
+  EXPECT_EQ(md.find("figures failed"), std::string::npos);
+}
+
 }  // namespace
