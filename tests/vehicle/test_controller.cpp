@@ -331,13 +331,9 @@ double rms_tracking(const RmaxVehicleConfig& cfg, double* rms_cmd) {
   return f.rms_e_outer;
 }
 
-}  // namespace
-
-// Robustness: the flown vehicle differs from the design model; the tracking error (to the
-// hedged reference model and to the command, RMS over 20-60 s after learning) with the network
-// on and off.
-TEST(ControllerRobustness, NetworkReducesTrackingErrorUnderModelErrors) {
-  const std::vector<Perturbation> cases = {
+/// The robustness cases: the flown vehicle differs from the design model.
+std::vector<Perturbation> robustness_cases() {
+  return {
       {"nominal", [](RmaxVehicleConfig&) {}},
       {"mass +20%", [](RmaxVehicleConfig& c) { c.flown.mass *= 1.2; }},
       {"mass -20%", [](RmaxVehicleConfig& c) { c.flown.mass *= 0.8; }},
@@ -346,6 +342,15 @@ TEST(ControllerRobustness, NetworkReducesTrackingErrorUnderModelErrors) {
       {"fuselage drag x2", [](RmaxVehicleConfig& c) { c.flown.fuselage_drag_area *= 2.0; }},
       {"actuator delay +80 ms", [](RmaxVehicleConfig& c) { c.actuator_delay = 0.08; }},
   };
+}
+
+}  // namespace
+
+// Robustness: the flown vehicle differs from the design model; the tracking error (to the
+// hedged reference model and to the command, RMS over 20-60 s after learning) with the network
+// on and off.
+TEST(ControllerRobustness, NetworkReducesTrackingErrorUnderModelErrors) {
+  const std::vector<Perturbation> cases = robustness_cases();
   int improved = 0;
   for (const auto& pc : cases) {
     RmaxVehicleConfig on = base_config();
@@ -364,6 +369,164 @@ TEST(ControllerRobustness, NetworkReducesTrackingErrorUnderModelErrors) {
   }
   // The network must help in the majority of the cases (it is measured, not assumed).
   EXPECT_GE(improved, 4);
+}
+
+// The robustifying term of the network, v_r = -K_r (|Z|_F + Zbar) r with Z = blockdiag(W, V)
+// (Johnson & Kannan 2005), against its analytic form: value, sign, scaling with K_r, zero at
+// K_r = 0, independent of the network input.
+TEST(ControllerNn, RobustifyingTermMatchesItsAnalyticForm) {
+  NnParams p;
+  p.robust_gain = 0.3;
+  p.z_bar = 7.0;
+  NnParams p2 = p;
+  p2.robust_gain = 0.6;
+  NnParams p0 = p;
+  p0.robust_gain = 0.0;
+  AdaptiveNetwork a(5, 3, p), b(5, 3, p2), c(5, 3, p0);
+  Eigen::VectorXd x(5), target(3), r(3), out_a(3), out_b(3), out_c(3);
+  x << 0.3, -0.2, 0.5, 0.1, -0.4;
+  target << 0.5, -1.0, 0.25;
+  // Train the three identically (K_r does not enter the update laws) so that W != 0.
+  for (int k = 0; k < 100; ++k) {
+    a.adapt(a.evaluate(x) - target, 0.1, 0.01);
+    b.adapt(b.evaluate(x) - target, 0.1, 0.01);
+    c.adapt(c.evaluate(x) - target, 0.1, 0.01);
+  }
+  ASSERT_GT(a.w_norm(), 0.01);
+  EXPECT_EQ(a.W(), b.W());
+  EXPECT_EQ(a.V(), b.V());
+  r << 0.4, -0.2, 0.1;
+  a.robust_term(r, out_a);
+  b.robust_term(r, out_b);
+  c.robust_term(r, out_c);
+  const double z = std::sqrt(a.W().squaredNorm() + a.V().squaredNorm());
+  EXPECT_NEAR(z, std::hypot(a.w_norm(), a.v_norm()), 1e-12);
+  const Eigen::VectorXd expected = -0.3 * (z + 7.0) * r;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(out_a[i], expected[i], 1e-12 * expected.norm());
+  // Sign: anti-parallel to the training signal. nu_ad is subtracted from the pseudo-control
+  // (a_des = a_rm + a_pd - a_ad), so the term adds +K_r (|Z| + Zbar) r to a_des: it pushes
+  // along r = p12 e + p22 e_dot, e = reference - vehicle, i.e. against the tracking error.
+  EXPECT_LT(out_a.dot(r), 0.0);
+  EXPECT_NEAR(out_a.normalized().dot(r.normalized()), -1.0, 1e-12);
+  // Linear in K_r, exactly zero at K_r = 0.
+  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(out_b[i], 2.0 * out_a[i]);
+  EXPECT_EQ(out_c.norm(), 0.0);
+  // Linear in r, and independent of the last input: another forward pass changes nothing.
+  Eigen::VectorXd out_2r(3);
+  a.evaluate(-x);
+  a.robust_term(2.0 * r, out_2r);
+  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(out_2r[i], 2.0 * out_a[i]);
+  // Grows with the weights: at reset W = 0 and only |V| + Zbar remains.
+  a.reset();
+  a.robust_term(r, out_a);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(out_a[i], -0.3 * (a.v_norm() + 7.0) * r[i], 1e-12);
+}
+
+// Closed loop: the term is in the pseudo-control. Two vehicles (mass +20 %), K_r = 0 and
+// K_r = 0.5, fly the same manoeuvre; while their states are still identical, the first update
+// with a non-zero training signal must differ in the logged network output by exactly
+// R_H (-K_r (|Z| + Zbar) r_outer) and in a_des by its negative; then both must stay stable.
+TEST(ControllerRobustness, RobustifyingTermIsWiredIntoThePseudoControl) {
+  RmaxVehicleConfig c0 = base_config();
+  c0.flown.mass *= 1.2;
+  RmaxVehicleConfig ck = c0;
+  c0.controller.nn.robust_gain = 0.0;
+  ck.controller.nn.robust_gain = 0.5;
+  RmaxVehicle v0(c0, 1), vk(ck, 1);
+  InitialCondition ic;
+  ic.p_W = Vector3d(0, 0, 30);
+  ASSERT_TRUE(v0.reset(ic).ok);
+  ASSERT_TRUE(vk.reset(ic).ok);
+  const ControllerParams& cp = c0.controller;
+  Vector3d p12, p22;
+  for (int i = 0; i < 3; ++i) {
+    const double wn = cp.pd_wn_outer[i];
+    const Vector3d P =
+        lyapunov_2x2(wn * wn, 2.0 * cp.pd_zeta_outer * wn, cp.lyap_q_e, cp.lyap_q_edot);
+    p12[i] = P[1];
+    p22[i] = P[2];
+  }
+  bool checked = false;
+  double max_diff = 0.0, se0 = 0.0, sek = 0.0, max_wk = 0.0;
+  long n = 0;
+  const long steps = std::lround(60.0 / kH);
+  for (long k = 0; k < steps; ++k) {
+    const double t = k * kH;
+    const core::CommandSample cmd = manoeuvre(t, ic.p_W);
+    core::NavState n0 = v0.truth_nav(), nk = vk.truth_nav();
+    n0.t_s = nk.t_s = t;
+    // Expected outer robust term from the state before this update (valid while identical).
+    const ControllerSignals before = v0.controller().signals();
+    const double zf =
+        std::hypot(v0.controller().network().w_norm(), v0.controller().network().v_norm());
+    const Eigen::Matrix3d R_H =
+        Eigen::AngleAxisd(core::yaw_of(n0.q_WB), Vector3d::UnitZ()).toRotationMatrix();
+    const Vector3d e_H = R_H.transpose() * (before.p_rm - n0.p_W);
+    const Vector3d ed_H = R_H.transpose() * (before.v_rm - n0.v_W);
+    const Vector3d r_o = p12.cwiseProduct(e_H) + p22.cwiseProduct(ed_H);
+    auto s0 = v0.control(t, cmd, n0);
+    auto sk = vk.control(t, cmd, nk);
+    ASSERT_TRUE(s0.ok) << s0.what;
+    ASSERT_TRUE(sk.ok) << sk.what;
+    const ControllerSignals& g0 = v0.controller().signals();
+    const ControllerSignals& gk = vk.controller().signals();
+    const Vector3d d_ad = gk.a_ad - g0.a_ad;
+    if (!checked && k >= 1 && r_o.norm() > 1e-9) {
+      // First update with r != 0 (at k = 0 the reference starts at the state: r = 0).
+      const Vector3d expected = R_H * (-0.5 * (zf + ck.controller.nn.z_bar) * r_o);
+      EXPECT_GT(expected.norm(), 0.0);
+      EXPECT_LT((d_ad - expected).norm(), 1e-9 * expected.norm() + 1e-15) << "k=" << k;
+      EXPECT_LT((gk.a_des - g0.a_des + expected).norm(), 1e-9 * expected.norm() + 1e-15);
+      // The inner loop gets its share too (its r is non-zero once the attitude moves).
+      checked = true;
+    }
+    max_diff = std::max(max_diff, d_ad.norm() + (gk.al_ad - g0.al_ad).norm());
+    s0 = v0.integrate(kH);
+    sk = vk.integrate(kH);
+    ASSERT_TRUE(s0.ok) << s0.what;
+    ASSERT_TRUE(sk.ok) << sk.what;
+    max_wk = std::max(max_wk, gk.w_norm);
+    if (t > 20.0) {
+      se0 += g0.e_outer * g0.e_outer;
+      sek += gk.e_outer * gk.e_outer;
+      ++n;
+    }
+  }
+  EXPECT_TRUE(checked);
+  const double rms0 = std::sqrt(se0 / n), rmsk = std::sqrt(sek / n);
+  std::printf(
+      "[robust term wired] mass +20%%: rms |p_rm-p| K_r=0 %.4f m, K_r=0.5 %.4f m; max "
+      "|a_ad diff| + |al_ad diff| %.3f; max |W| (K_r=0.5) %.3f\n",
+      rms0, rmsk, max_diff, max_wk);
+  EXPECT_GT(max_diff, 1e-2);  // the logged network output differs
+  EXPECT_LT(rmsk, 1.0);       // stable, bounded tracking
+  EXPECT_LT(max_wk, 10.0);    // bounded weights
+}
+
+// The robustifying gain on the robustness cases: RMS tracking error (to the hedged reference
+// and to the command, 20-60 s) at K_r = 0 and at the values measured for docs/controller.md.
+TEST(ControllerRobustness, RobustifyingGainOnTheRobustnessCases) {
+  const double k_default = NnParams{}.robust_gain;
+  const double gains[] = {0.0, 0.05, 0.1, 0.2};
+  for (const auto& pc : robustness_cases()) {
+    double e0 = 0.0, e_def = -1.0;
+    for (double g : gains) {
+      RmaxVehicleConfig cfg = base_config();
+      pc.apply(cfg);
+      cfg.controller.nn.robust_gain = g;
+      double cmd = 0.0;
+      const double e = rms_tracking(cfg, &cmd);
+      std::printf("[robust gain] %-26s K_r %.2f: rms |p_rm-p| %.4f m, rms |p_c-p| %.4f m\n",
+                  pc.name, g, e, cmd);
+      EXPECT_LT(e, 1.0) << pc.name << " K_r " << g;
+      if (g == 0.0) e0 = e;
+      if (g == k_default) e_def = e;
+    }
+    // The default gain must not degrade the tracking of any case.
+    if (e_def >= 0.0) {
+      EXPECT_LE(e_def, 1.02 * e0) << pc.name;
+    }
+  }
 }
 
 namespace {
