@@ -126,7 +126,7 @@ struct ControllerSignals {
   Eigen::Vector3d v_rm = Eigen::Vector3d::Zero();     ///< [m/s]
   Eigen::Vector3d a_rm = Eigen::Vector3d::Zero();     ///< reference-model output [m/s^2]
   Eigen::Vector3d a_pd = Eigen::Vector3d::Zero();     ///< PD output [m/s^2]
-  Eigen::Vector3d a_ad = Eigen::Vector3d::Zero();     ///< network output (W) [m/s^2]
+  Eigen::Vector3d a_ad = Eigen::Vector3d::Zero();     ///< network output + robust term [m/s^2]
   Eigen::Vector3d a_h = Eigen::Vector3d::Zero();      ///< hedge [m/s^2]
   Eigen::Vector3d a_des = Eigen::Vector3d::Zero();    ///< pseudo-control [m/s^2]
   Eigen::Vector3d att_rm = Eigen::Vector3d::Zero();   ///< inner reference roll, pitch, yaw [rad]

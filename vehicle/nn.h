@@ -24,9 +24,11 @@ struct NnParams {
   double gamma_w = 2.0;          ///< output-layer learning rate [-]
   double gamma_v = 1.0;          ///< input-layer learning rate [-]
   double e_mod = 0.5;            ///< e-modification gain kappa [-]
-  double robust_gain = 0.0;      ///< K_r of the robustifying term [-]
-  double z_bar = 10.0;           ///< bound on the ideal weights' norm in the robust term [-]
-  double weight_limit = 1e3;     ///< |Z|_F above this is a failure (divergence guard) [-]
+  /// K_r of the robustifying term [-]. On by default (it is part of the cited law); 0.1 from the
+  /// robustness cases of docs/controller.md (0.05-0.2 all reduce the reference error slightly).
+  double robust_gain = 0.1;
+  double z_bar = 10.0;        ///< bound on the ideal weights' norm in the robust term [-]
+  double weight_limit = 1e3;  ///< |Z|_F above this is a failure (divergence guard) [-]
 };
 
 /// The network: fixed input and output sizes, no allocation after construction.
