@@ -130,22 +130,29 @@ void Planner::finish_solve(const SolveJob& job, SolveOutcome o, core::Tick now) 
     pending_ = make_trajectory(problem_, res.x, job.t_s, YawPolicy{});
     pending_rest_ = job.rest;
     pending_tick_ = job.tick;
+    pending_index_ = static_cast<int>(solve_ms_.size()) - 1;
+    pending_status_ = res.status;
     has_pending_ = true;
     frozen_ = job.at_start;
-    if (params_.latency_steps == 0 || params_.threaded) {
-      active_ = pending_;
-      active_rest_ = pending_rest_;
-      has_pending_ = false;
-      if (fallback_) {
-        fallback_.reset();
-        events_.push_back({now, "fallback_end", "new trajectory"});
-      }
-    }
+    if (params_.latency_steps == 0 || params_.threaded) promote(now);
   } else {
     ++failures_;
     events_.push_back({now, "solve_failed", to_string(res.status)});
   }
   last_ = std::move(res);
+}
+
+void Planner::promote(core::Tick now) {
+  active_ = pending_;
+  active_rest_ = pending_rest_;
+  active_index_ = pending_index_;
+  active_status_ = pending_status_;
+  ++activations_;
+  has_pending_ = false;
+  if (fallback_) {
+    fallback_.reset();
+    events_.push_back({now, "fallback_end", "new trajectory"});
+  }
 }
 
 Planner::~Planner() {
@@ -156,15 +163,7 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
                    const std::vector<Eigen::Vector3d>& global_path_W,
                    double detected_obstacle_range) {
   // 1. A pending solution whose latency has elapsed becomes active.
-  if (has_pending_ && tick >= pending_tick_ + params_.latency_steps) {
-    active_ = pending_;
-    active_rest_ = pending_rest_;
-    has_pending_ = false;
-    if (fallback_) {
-      fallback_.reset();
-      events_.push_back({tick, "fallback_end", "new trajectory"});
-    }
-  }
+  if (has_pending_ && tick >= pending_tick_ + params_.latency_steps) promote(tick);
   // 2. Leg switching.
   if (waypoints_.update(nav.p_W, nav.v_W)) {
     events_.push_back({tick, "leg_switch", "leg " + std::to_string(waypoints_.leg())});

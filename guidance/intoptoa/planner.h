@@ -149,6 +149,13 @@ class Planner {
   SolverStats stats() const;
   /// The last solve's result (status, iterations, ...).
   const SolveResult& last_result() const { return last_; }
+  /// Accepted solves: how many trajectories have become active (the command) so far, and of the
+  /// active one its solve number (0-based, counting every solve run, failed ones too; -1 before
+  /// the first) and solver status (an unconverged iterate accepted by
+  /// accept_feasible_violation keeps its max_iterations / max_cpu_time status).
+  long long activations() const { return activations_; }
+  int active_solve_index() const { return active_index_; }
+  SolveStatus active_status() const { return active_status_; }
   /// The input of the last solve (for feasibility checks and logs).
   const HorizonInput& last_input() const { return problem_.input(); }
 
@@ -174,6 +181,8 @@ class Planner {
   SolveOutcome run_solve(std::vector<double> x0, bool warm,
                          const std::vector<Eigen::Vector3d>& path);
   void finish_solve(const SolveJob& job, SolveOutcome o, core::Tick now);
+  /// The pending trajectory becomes the active one (ends a fallback).
+  void promote(core::Tick now);
 
   PlannerParams params_;
   HorizonProblem problem_;
@@ -186,6 +195,9 @@ class Planner {
   bool has_pending_ = false;
   bool pending_rest_ = false;  ///< the pending trajectory ends at rest on the last waypoint
   bool active_rest_ = false;   ///< the active one does
+  int pending_index_ = -1, active_index_ = -1;  ///< solve numbers (active_solve_index())
+  SolveStatus pending_status_ = SolveStatus::kFailed, active_status_ = SolveStatus::kFailed;
+  long long activations_ = 0;
   std::optional<FallbackPlan> fallback_;
   core::CommandSample frozen_;  ///< blocking: the command while a solve is pending
   bool in_flight_ = false;      ///< threaded: a solve is running

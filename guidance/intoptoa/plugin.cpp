@@ -14,6 +14,7 @@
 #include "guidance/intoptoa/perception/perception.h"
 #include "guidance/intoptoa/perception/perception_params.h"
 #include "guidance/intoptoa/planner.h"
+#include "guidance/intoptoa/solve_log.h"
 #include "guidance/waypoint_follower.h"
 #include "sim/core/config.h"
 
@@ -42,6 +43,7 @@ core::ConfigNode to_node(const nlohmann::json& j) {
 
 struct Config {
   PlannerParams planner;
+  SolveLogParams solve_log;  ///< intoptoa.log_solves: guidance/solves.csv
   perception::PerceptionParams perception;
   bool perception_only = false;       ///< fly the waypoint follower; perception runs and logs
   guidance::WaypointParams follower;  ///< its limits (as builtin:waypoints)
@@ -51,6 +53,10 @@ Config read_config(core::Section& s) {
   Config c;
   core::Section a = s.section("intoptoa", "receding-horizon planner (docs/intoptoa.md)");
   c.planner = parse_planner_params(a);
+  core::Section l =
+      a.section("log_solves", "the accepted command trajectories in guidance/solves.csv");
+  c.solve_log = parse_solve_log_params(l);
+  l.finish();
   a.finish();
   core::Section p = s.section("perception", "obstacle grid, cuboids, global path");
   c.perception = perception::parse_perception_params(p);
@@ -100,7 +106,11 @@ struct NanHeightMap final : HeightMap {
 struct Instance {
   Instance(const Config& c, std::vector<Eigen::Vector3d> wps, double period,
            const ofn_guidance_host* h)
-      : planner(c.planner, std::move(wps)), perception(c.perception), period_s(period), host(h) {}
+      : planner(c.planner, std::move(wps)),
+        perception(c.perception),
+        solve_log_params(c.solve_log),
+        period_s(period),
+        host(h) {}
   // A solve still running in its thread reads grid_snapshot, which is destroyed before the
   // planner (members go in reverse order): wait for it first (found by UBSan's vptr check).
   ~Instance() { planner.wait_idle(); }
@@ -108,6 +118,7 @@ struct Instance {
   Instance& operator=(const Instance&) = delete;
   Planner planner;
   perception::Perception perception;
+  SolveLogParams solve_log_params;
   double period_s;
   const ofn_guidance_host* host;
   // The mission's arrival criterion (ARRIVED only at the last waypoint, slow enough).
@@ -115,7 +126,10 @@ struct Instance {
   double arrival_speed = 0.3;      // [m/s]
   // Perception log (run folder; opened at the first step, when the host has set output_dir)
   // and the perception-only mode (waypoint follower, legs of the mission).
+  // The accepted command trajectories (guidance/solves.csv; not in perception-only mode).
   std::unique_ptr<perception::PerceptionLog> log;
+  std::unique_ptr<SolveLog> solve_log;
+  long long activations_seen = 0;  ///< planner.activations() at the last step
   bool log_opened = false;
   std::optional<guidance::WaypointFollower> follower;
   Eigen::Vector3d mission_start = Eigen::Vector3d::Zero();
@@ -246,6 +260,8 @@ int step(void* self, const ofn_guidance_inputs* in) {
       I->log_opened = true;
       I->log = std::make_unique<perception::PerceptionLog>(I->host->output_dir,
                                                            I->perception.params().grid);
+      if (!I->follower && I->solve_log_params.enabled)
+        I->solve_log = std::make_unique<SolveLog>(I->host->output_dir, I->solve_log_params);
     }
     if (I->log) I->log->record(I->perception, info, in->t_s);
   } catch (const std::exception& e) {
@@ -289,6 +305,18 @@ int step(void* self, const ofn_guidance_inputs* in) {
   }
   if (I->debug_nan_optimiser) map = &I->nan_map;
   I->planner.step(tick, in->t_s, nav, map, path, I->obstacle_range);
+  // A trajectory that became the command in this step (at most one per step) is logged.
+  if (I->planner.activations() != I->activations_seen) {
+    I->activations_seen = I->planner.activations();
+    try {
+      if (I->solve_log)
+        I->solve_log->record(I->planner.active(), I->planner.active_solve_index(),
+                             to_string(I->planner.active_status()), in->t_s);
+    } catch (const std::exception& e) {
+      I->error = std::string("solves log: ") + e.what();
+      return OFN_GUIDANCE_ERROR;
+    }
+  }
   // Forward new planner events to the run's event log. A solve that ended on a non-finite
   // value of the horizon problem (Ipopt's invalid_number: a NaN or infinity at a point it could
   // not step back from) is a numerical error, not a solver failure to fly through: the run
@@ -397,6 +425,7 @@ const char* summary_json(void* self) {
   std::string log_error;
   try {
     if (I->log) I->log->finish(I->perception);
+    if (I->solve_log) I->solve_log->finish();
   } catch (const std::exception& e) {
     log_error = e.what();
   }
@@ -405,6 +434,7 @@ const char* summary_json(void* self) {
       {"path_status", perception::path_status_name(I->perception.global_path().status)},
       {"dropped_beams", I->perception.dropped_beams()},
       {"perception_only", I->follower.has_value()}};
+  if (I->solve_log) out["intoptoa"]["solves_logged"] = I->solve_log->written();
   if (!log_error.empty()) out["perception"]["log_error"] = log_error;
   I->summary = out.dump();
   return I->summary.c_str();

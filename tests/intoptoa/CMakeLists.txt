@@ -1,7 +1,13 @@
 # test_intoptoa: every test_*.cpp here; bench_intoptoa: every bench_*.cpp here.
+# test_solves_run.cpp flies a scene through the simulator (ofn::app) and reads the run back with
+# the renderer's loader: its own executable, test_intoptoa_run.
 file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(FILTER tests EXCLUDE REGEX "test_solves_run\\.cpp$")
 if(tests AND TARGET ofn_intoptoa)
   ofn_test(test_intoptoa SOURCES ${tests} LIBS ofn::intoptoa)
+endif()
+if(TARGET ofn_app AND TARGET ofn_intoptoa)
+  ofn_test(test_intoptoa_run SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_solves_run.cpp LIBS ofn::app)
 endif()
 file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 if(benches AND TARGET ofn_intoptoa)
