@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   # toolchain
   g++ cmake ninja-build pkg-config make git
-  # libraries (see docs/dependencies.md)
+  # libraries (README.md, "Dependencies")
   libeigen3-dev libsundials-dev libbullet-dev coinor-libipopt-dev libosmesa6-dev libassimp-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpng-dev
   # tests and benchmarks
