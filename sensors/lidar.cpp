@@ -54,19 +54,24 @@ int LidarParams::steps() const {
   return static_cast<int>(std::floor(fov / resolution + 1e-9)) + 1;
 }
 
-void parse_lidar_mount(core::Section& m, LidarParams& p) {
-  p.p_BS = m.vec3("position", Eigen::Vector3d::Zero(), Dim::kLength,
-                  "sensor origin in the body frame [m]");
-  const double yaw = m.number("yaw_deg", 0.0, Dim::kNone, Range::closed(-360, 360), "[deg]");
-  const double pitch = m.number("pitch_deg", 0.0, Dim::kNone, Range::closed(-360, 360),
-                                "[deg]; + turns the boresight down (about body y, left)");
-  const double roll = m.number("roll_deg", 0.0, Dim::kNone, Range::closed(-360, 360),
-                               "[deg]; 90 makes the scan plane horizontal");
-  p.q_BS = scenes::rotation_from_ypr(yaw * kDeg, pitch * kDeg, roll * kDeg);
-  m.finish();
+Eigen::Quaterniond LidarMount::attitude() const {
+  return scenes::rotation_from_ypr(yaw_deg * kDeg, pitch_deg * kDeg, roll_deg * kDeg);
 }
 
-LidarParams parse_lidar(core::Section& s) {
+LidarMount parse_lidar_mount(core::Section& m, const LidarMount& d) {
+  LidarMount out;
+  out.position =
+      m.vec3("position", d.position, Dim::kLength, "sensor origin in the body frame [m]");
+  out.yaw_deg = m.number("yaw_deg", d.yaw_deg, Dim::kNone, Range::closed(-360, 360), "[deg]");
+  out.pitch_deg = m.number("pitch_deg", d.pitch_deg, Dim::kNone, Range::closed(-360, 360),
+                           "[deg]; + turns the boresight down (about body y, left)");
+  out.roll_deg = m.number("roll_deg", d.roll_deg, Dim::kNone, Range::closed(-360, 360),
+                          "[deg]; 90 makes the scan plane horizontal");
+  m.finish();
+  return out;
+}
+
+LidarParams parse_lidar(core::Section& s, const LidarMount& mount) {
   LidarParams p;
   p.rate_hz = s.number("rate", p.rate_hz, Dim::kFrequency, Range::closed(0.1, 1000),
                        "scans per second [Hz] (LD-MRS: 12.5)");
@@ -92,8 +97,10 @@ LidarParams parse_lidar(core::Section& s) {
   p.latency = s.number("latency", 0.0, Dim::kTime, Range::closed(0.0, 60.0),
                        "delivery delay after a scan's last beam [s] (thesis case 3: 0.2 s)");
   {
-    core::Section m = s.section("mount", "mount pose on the body");
-    parse_lidar_mount(m, p);
+    core::Section m = s.section("mount", "mount pose on the body (over the vehicle file's)");
+    const LidarMount lm = parse_lidar_mount(m, mount);
+    p.p_BS = lm.position;
+    p.q_BS = lm.attitude();
   }
   {
     core::Section f = s.section("faults", "fault and imperfection models, all off by default");

@@ -98,12 +98,25 @@ struct LidarParams {
   int steps() const;
 };
 
-/// Reads LidarParams from a section (keys documented in docs/sensors.md; calls s.finish()).
-LidarParams parse_lidar(core::Section& s);
+/// A mount pose as written in a configuration: position of the sensor origin in the body frame
+/// [m] and the mount attitude as yaw, pitch, roll in degrees (Rz·Ry·Rx). All zero: S = B.
+struct LidarMount {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double yaw_deg = 0.0;
+  double pitch_deg = 0.0;
+  double roll_deg = 0.0;
+  /// q_BS of this mount.
+  Eigen::Quaterniond attitude() const;
+};
 
-/// Reads a mount map {position, yaw_deg, pitch_deg, roll_deg} into p.p_BS / p.q_BS and calls
-/// m.finish(); for a mount kept in the vehicle file rather than under the sensor's keys.
-void parse_lidar_mount(core::Section& m, LidarParams& p);
+/// Reads a mount map {position, yaw_deg, pitch_deg, roll_deg} and calls m.finish(). A key that
+/// is absent keeps its value in `defaults`, so a second map overrides a first one key by key
+/// (the kernel reads the vehicle file's `lidar_mount`, then the scenario's `sensors.lidar.mount`).
+LidarMount parse_lidar_mount(core::Section& m, const LidarMount& defaults = {});
+
+/// Reads LidarParams from a section (keys documented in docs/sensors.md; calls s.finish()).
+/// The section's `mount` map is read over `mount` (see parse_lidar_mount).
+LidarParams parse_lidar(core::Section& s, const LidarMount& mount = {});
 
 /// The scanner's state: beam schedule, current scan, latency queue, fault generators.
 class Lidar {

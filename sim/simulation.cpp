@@ -154,6 +154,10 @@ Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>
 
   // Vehicle.
   core::Section veh_sec = root.section("vehicle", "the vehicle model and its parameters");
+  // The vehicle file may give the LIDAR mount; read here (the vehicle model does not use it),
+  // overridden key by key by sensors.lidar.mount (docs/sensors.md).
+  core::Section mount_sec = veh_sec.section("lidar_mount", "LIDAR mount pose on the body");
+  const sensors::LidarMount mount = sensors::parse_lidar_mount(mount_sec);
   impl_->vehicle = vehicle::make_vehicle(veh_sec, sc_.run.seed);
   impl_->vehicle_runtime_keys = impl_->vehicle->runtime_keys();
 
@@ -164,7 +168,7 @@ Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>
     impl_->nav = std::make_unique<sensors::NavSensor>(sensors::parse_nav(nav_sec), sc_.run.seed);
     if (sens_sec.has("lidar")) {
       core::Section l_sec = sens_sec.section("lidar", "2D scanning LIDAR (docs/sensors.md)");
-      impl_->lidar_params = sensors::parse_lidar(l_sec);
+      impl_->lidar_params = sensors::parse_lidar(l_sec, mount);
       impl_->lidar = std::make_unique<sensors::Lidar>(impl_->lidar_params, impl_->world->classes(),
                                                       sc_.run.seed);
     }

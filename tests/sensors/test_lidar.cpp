@@ -484,6 +484,37 @@ TEST(LidarConfig, ParsesUnitsAndRejectsBadKeys) {
   EXPECT_NE(keys.find("lidar.mount.pitch_deg\n"), std::string::npos);
 }
 
+TEST(LidarConfig, MountOverridesAnEarlierMountKeyByKey) {
+  // The vehicle file's mount, then the sensor's: absent keys keep the earlier value.
+  const core::ConfigNode veh = core::parse_yaml("{position: [1, 0, -2], roll_deg: 90}", "v.yaml");
+  core::Section vs(&veh, "vehicle.lidar_mount");
+  const LidarMount base = parse_lidar_mount(vs);
+  EXPECT_EQ(base.position, Eigen::Vector3d(1, 0, -2));
+  EXPECT_EQ(base.roll_deg, 90.0);
+  const core::ConfigNode root = core::parse_yaml("{mount: {position: [0, 0, -1]}}", "l.yaml");
+  core::Section s(&root, "");
+  const LidarParams p = parse_lidar(s, base);
+  EXPECT_EQ(p.p_BS, Eigen::Vector3d(0, 0, -1));
+  EXPECT_TRUE(p.q_BS.isApprox(base.attitude(), 1e-15));
+  EXPECT_NEAR(std::abs(p.q_BS.dot(
+                  Eigen::Quaterniond(Eigen::AngleAxisd(90 * kDeg, Eigen::Vector3d::UnitX())))),
+              1.0, 1e-12);
+  // No mount anywhere: S = B, exactly.
+  const LidarParams d = lidar_params("{}");
+  EXPECT_EQ(d.p_BS, Eigen::Vector3d::Zero());
+  EXPECT_EQ(d.q_BS.coeffs(), Eigen::Quaterniond::Identity().coeffs());
+  // A bad value names the file, line and key of the earlier map.
+  const core::ConfigNode bad = core::parse_yaml("position: [0, 0, 0]\npitch_deg: 720\n", "v.yaml");
+  core::Section bs(&bad, "vehicle.lidar_mount");
+  try {
+    parse_lidar_mount(bs);
+    ADD_FAILURE() << "no error";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("v.yaml:2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("vehicle.lidar_mount.pitch_deg"), std::string::npos);
+  }
+}
+
 TEST(LidarScan, LayersFanSidewaysAndNonFinitePoseFails) {
   const scenes::SceneDesc d = scene(kWallAt20);
   const scenes::SceneWorld w(d);

@@ -136,5 +136,18 @@ appendix_a:
   tail_fraction: 0.05     # thesis Appendix A: tail rotor 3-5 % of main rotor power
   airplane_speed: 15 ft/s # thesis Appendix A: speed above which climb power is W v_c
 
+# LIDAR mount (sensors.lidar; docs/sensors.md "Mount pose"): the kernel reads `lidar_mount` of the
+# vehicle section, and a scenario's sensors.lidar.mount overrides it key by key. Thesis 3.1 and
+# Fig. 8: the Sick LD-MRS is fitted at the front of the vehicle and scans vertically, boresight
+# forward: zero angles (scan plane = body x-z plane). The thesis gives no offset from the c.g., so
+# the position is the sensor default (the c.g.) and a run with this file equals one without it.
+# Commented out: vehicle::load_rmax_params (ofnsim trim, tests/vehicle) rejects keys the RMAX
+# parser does not list; uncomment once parse_rmax_params marks `lidar_mount` known.
+# lidar_mount:
+#   position: [0.0, 0.0, 0.0]  # no public figure (see above)
+#   yaw_deg: 0                 # boresight forward (thesis Fig. 8)
+#   pitch_deg: 0               # level
+#   roll_deg: 0                # vertical scan plane (thesis 3.1)
+
 aerodynamics: true
 collision_radius: 1.9     # half the 3.63 m length plus margin
