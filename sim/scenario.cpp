@@ -175,6 +175,22 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
   for (const auto& a : sets) core::apply_override(sc.root, a);
   if (seed) core::apply_override(sc.root, "run.seed=" + std::to_string(*seed));
   if (realtime) core::apply_override(sc.root, "run.realtime=true");
+  // `vehicle.file: PATH` (relative to the file that names it) is the vehicle's parameter file:
+  // it is loaded as the base of the section and the section's own keys (overrides included)
+  // merge over it. It is inlined like the scene, so the resolved scenario holds every value.
+  if (ConfigNode* veh = sc.root.find("vehicle"); veh && veh->is_map() && veh->find("file")) {
+    core::Section vs(veh, "vehicle");
+    const auto path = vs.file_path("file", true, "the vehicle's parameter file");
+    ConfigNode base = core::load_yaml_file(path);
+    if (const ConfigNode* inner = base.find("vehicle"); inner && inner->is_map()) base = *inner;
+    if (!base.is_map())
+      throw ConfigError(base.loc(), "vehicle.file",
+                        "expected a vehicle file (a map of parameters) in " + path.string());
+    ConfigNode own = *veh;
+    own.erase("file");
+    base.merge_from(own);
+    *veh = std::move(base);
+  }
 
   core::Section root(&sc.root, "");
   for (const auto& k : scenario_keys()) root.known(k);

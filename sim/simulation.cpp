@@ -4,6 +4,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <thread>
 
@@ -202,7 +203,15 @@ Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>
   impl_->guidance = guidance::GuidanceInstance::open(spec, g_sec, builtins, ctx, &impl_->host);
   g_sec.finish();
 
-  // Events must name run-time keys of the modules present.
+  // Events must name run-time keys of the modules present, with values they accept: checked
+  // here, so that a bad event is bad input (exit 2, nothing written), not a failed run.
+  std::unique_ptr<guidance::GuidanceInstance> scratch_guidance;
+  ofn_guidance_host scratch_host{nullptr, [](void*, const char*) {}, ""};
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return std::string(b);
+  };
   for (const auto& ev : sc_.events) {
     if (ev.module == "vehicle" &&
         std::find(impl_->vehicle_runtime_keys.begin(), impl_->vehicle_runtime_keys.end(), ev.key) ==
@@ -212,6 +221,23 @@ Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>
       throw ConfigError(ev.loc, "events.set." + ev.target,
                         "vehicle model '" + impl_->vehicle->model() + "' has no run-time key '" +
                             ev.key + "'; run-time keys: " + keys);
+    }
+    if (ev.module == "vehicle")
+      if (const std::string want = impl_->vehicle->check_runtime(ev.key, ev.value); !want.empty())
+        throw ConfigError(ev.loc, "events.set." + ev.target,
+                          "value " + num(ev.value) + " refused; expected " + want);
+    if (ev.module == "guidance") {
+      // Try the key on a scratch instance of the plug-in with the same parameters (the plug-in
+      // ABI has no separate check), so the flown instance is untouched.
+      if (!scratch_guidance) {
+        core::Section g2(sc_.root.find("guidance"), "guidance");
+        scratch_guidance = guidance::GuidanceInstance::open(spec, g2, builtins, ctx, &scratch_host);
+      }
+      if (!scratch_guidance->set_runtime(ev.key, ev.value))
+        throw ConfigError(ev.loc, "events.set." + ev.target,
+                          "guidance '" + spec + "' refused run-time key '" + ev.key +
+                              "' with value " + num(ev.value) +
+                              " (not one of its run-time keys, or a value out of its range)");
     }
     if (ev.module == "sensors.lidar") {
       if (!impl_->lidar)

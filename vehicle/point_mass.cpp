@@ -113,7 +113,17 @@ std::vector<std::string> PointMassVehicle::runtime_keys() const {
           "debug_nan_dynamics",   "debug_nan_controller"};
 }
 
+std::string PointMassVehicle::check_runtime(const std::string& key, double value) const {
+  const auto keys = runtime_keys();
+  if (std::find(keys.begin(), keys.end(), key) == keys.end()) return "a run-time key";
+  if (!std::isfinite(value)) return "a finite number";
+  // The limits have the same range as in the scenario's vehicle section: positive.
+  if (key.rfind("max_", 0) == 0 && !(value > 0.0)) return "a limit > 0 (SI: m/s or m/s^2)";
+  return "";
+}
+
 bool PointMassVehicle::set_runtime(const std::string& key, double value) {
+  if (!check_runtime(key, value).empty()) return false;
   if (key == "max_speed_horizontal") {
     params_.max_speed_horizontal = value;
   } else if (key == "max_climb_rate") {

@@ -55,7 +55,13 @@ void parse_actuator(core::Section s, ActuatorParams& a) {
 RmaxParams parse_rmax_params(core::Section& s) {
   RmaxParams p;
   s.known("model");
-  s.known("file");
+  s.known("lidar_mount");  // read by the kernel for the LIDAR (docs/sensors.md "Mount pose")
+  // `file` is inlined by the scenario loader (sim/scenario.cpp) before this runs; listed here so
+  // the schema documents it.
+  if (s.schema_mode())
+    s.file_path("file", false,
+                "vehicle parameter file (YAML, e.g. vehicle/data/rmax.yaml), loaded first; this "
+                "section's keys override it");
   {
     auto m = s.section("mass_properties", "mass, inertia");
     p.mass = m.number("mass", p.mass, Dim::kMass, Range::positive(), "flight mass");

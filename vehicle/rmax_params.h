@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -57,7 +58,7 @@ struct TurbulenceParams {
 /// Every parameter of the RMAX-class model.
 struct RmaxParams {
   // Mass properties.
-  double mass = 90.718;                           ///< [kg] (200 lb)
+  double mass = 200.0 * 0.45359237;               ///< [kg] (200 lb, exactly as the file's "200 lb")
   Eigen::Vector3d inertia_diag{7.0, 13.0, 11.0};  ///< Ixx, Iyy, Izz [kg m^2]
   double ixz = 0.0;                               ///< product of inertia [kg m^2]
   double gravity = 9.80665;                       ///< [m/s^2]
@@ -65,7 +66,8 @@ struct RmaxParams {
 
   // Main rotor.
   RotorParams main_rotor{};
-  double rotor_speed = 89.01;               ///< nominal (governed) rotor speed Omega [rad/s]
+  /// nominal (governed) rotor speed Omega [rad/s] (850 rpm)
+  double rotor_speed = 850.0 * 2.0 * std::numbers::pi / 60.0;
   Eigen::Vector3d r_hub_B{0.0, 0.0, 0.48};  ///< hub position [m]
   double hub_stiffness = 300.0;             ///< K_beta, hub moment per TPP tilt [N m/rad]
   double flap_time_constant = 0.10;         ///< tau_f of the TPP flapping [s]
@@ -92,7 +94,7 @@ struct RmaxParams {
   double surface_cd90 = 1.2;                  ///< normal-force coefficient of stab/fin at 90 deg
 
   // Engine, governor, drive train.
-  double rated_power_W = 15591.9;  ///< maximum available power at 100 % [W] (11,500 lbf ft/s)
+  double rated_power_W = 11500.0 * 1.3558179483314;  ///< at 100 % [W] (11,500 lbf ft/s)
   double available_power_fraction = 1.0;  ///< initial fraction of rated power available [-]
   double available_power_W = -1.0;        ///< if >= 0: available power [W], overrides the fraction
   double rotor_inertia = 3.0;  ///< drive train inertia referred to the main rotor [kg m^2]

@@ -1,5 +1,6 @@
 #include "vehicle/rmax_vehicle.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "vehicle/trim.h"
@@ -131,12 +132,22 @@ std::vector<std::string> RmaxVehicle::runtime_keys() const {
           "debug_nan_controller"};
 }
 
+std::string RmaxVehicle::check_runtime(const std::string& key, double value) const {
+  const auto keys = runtime_keys();
+  if (std::find(keys.begin(), keys.end(), key) == keys.end()) return "a run-time key";
+  if (!std::isfinite(value)) return "a finite number";
+  // The same range as the scenario's engine.available_power_fraction.
+  if (key == "available_power_fraction" && !(value >= 0.0 && value <= 2.0))
+    return "a fraction of rated power in [0, 2]";
+  if (key == "available_power" && !(value >= 0.0)) return "a power >= 0 W";
+  return "";
+}
+
 bool RmaxVehicle::set_runtime(const std::string& key, double value) {
+  if (!check_runtime(key, value).empty()) return false;
   if (key == "available_power_fraction") {
-    if (!(value >= 0.0) || !std::isfinite(value)) return false;
     model_.set_available_power_fraction(value);
   } else if (key == "available_power") {
-    if (!(value >= 0.0) || !std::isfinite(value)) return false;
     model_.set_available_power_W(value);
   } else if (key == "takeoff") {
     ctrl_.request_takeoff();
@@ -149,7 +160,6 @@ bool RmaxVehicle::set_runtime(const std::string& key, double value) {
   } else if (key == "nn_enabled") {
     ctrl_.set_nn_enabled(value != 0.0);
   } else if (key == "ground_height") {
-    if (!std::isfinite(value)) return false;
     model_.set_ground_height(value);
     ctrl_.set_ground_height(value);
   } else if (key == "debug_nan_dynamics") {

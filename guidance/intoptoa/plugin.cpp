@@ -131,6 +131,8 @@ struct Instance {
   std::unique_ptr<SolveLog> solve_log;
   long long activations_seen = 0;  ///< planner.activations() at the last step
   bool log_opened = false;
+  bool any_points = false;  // a LIDAR return (hit or not) has arrived
+  bool warned_blind = false;
   std::optional<guidance::WaypointFollower> follower;
   Eigen::Vector3d mission_start = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> mission_wps;
@@ -219,10 +221,30 @@ core::NavState to_nav(const ofn_nav_state& n) {
   return s;
 }
 
+// Time without any LIDAR return after which the plug-in warns that it flies blind [s].
+constexpr double kBlindWarningS = 2.0;
+
 int step(void* self, const ofn_guidance_inputs* in) {
   auto* I = static_cast<Instance*>(self);
   const core::NavState nav = to_nav(in->nav);
-  if (in->points && in->n_points) I->perception.add_points({in->points, in->n_points});
+  if (in->points && in->n_points) {
+    I->any_points = true;
+    I->perception.add_points({in->points, in->n_points});
+  }
+  // Flying blind is allowed (a study may want it) but never silent: the kernel passes every
+  // beam, hit or not, so no return at all for kBlindWarningS means no LIDAR, a LIDAR delayed
+  // beyond that, or one blacked out from the start.
+  if (!I->any_points && !I->warned_blind && in->t_s >= kBlindWarningS && I->host &&
+      I->host->event) {
+    I->warned_blind = true;
+    const nlohmann::json j = {
+        {"type", "warning"},
+        {"detail", "intoptoa: no LIDAR return in the first " +
+                       std::to_string(static_cast<int>(kBlindWarningS)) +
+                       " s; the obstacle grid stays empty and obstacles are not avoided (is "
+                       "sensors.lidar set?)"}};
+    I->host->event(I->host->ctx, j.dump().c_str());
+  }
   if (I->debug_nan_grid) {
     // A return 1e308 m high, 5 m ahead: finite, so the grid maps it, and its filter overflows.
     I->debug_nan_grid = false;

@@ -23,9 +23,9 @@ std::filesystem::path rmax_file() {
 TEST(RmaxParams, FileEqualsInClassDefaults) {
   const RmaxParams f = load_rmax_params(rmax_file());
   const RmaxParams d;
-  EXPECT_NEAR(f.mass, d.mass, 1e-3);
-  EXPECT_NEAR(f.rotor_speed, d.rotor_speed, 1e-2);
-  EXPECT_NEAR(f.rated_power_W, d.rated_power_W, 0.1);
+  EXPECT_DOUBLE_EQ(f.mass, d.mass);
+  EXPECT_DOUBLE_EQ(f.rotor_speed, d.rotor_speed);
+  EXPECT_DOUBLE_EQ(f.rated_power_W, d.rated_power_W);
   EXPECT_EQ(f.inertia_diag, d.inertia_diag);
   EXPECT_DOUBLE_EQ(f.main_rotor.radius, d.main_rotor.radius);
   EXPECT_DOUBLE_EQ(f.main_rotor.chord, d.main_rotor.chord);

@@ -4,13 +4,14 @@
 # K. Kang's thesis (2012), Table 6 and Sections 4.1-4.2; "Gavrilets" values are the X-Cell 60
 # data of Gavrilets, Mettler & Feron (AIAA GNC 2001) scaled to RMAX size; the rest is engineering
 # judgement, stated beside each number. Frames: body x forward, y left, z up, origin at the c.g.
-# All values SI unless a unit is written (the loader converts "200 lb", "850 rpm", ...).
+# All values SI; where the source gives another unit it is written beside the value. (The loader
+# also takes values with units, "200 lb", "850 rpm", as a scenario override may.)
 # docs/vehicle.md explains the calibration (max climb 30 ft/s at 200 lb and 11,500 lbf ft/s).
 model: rmax
 
 mass_properties:
   # Thesis 4.1: "typical flight ~200 lb" (GTMax empty 166 lb; Table 6 lists ~95 kg / 209 lb).
-  mass: 200 lb
+  mass: 90.718474      # 200 lb (x 0.45359237 kg/lb)
   # Froude scaling of the X-Cell (0.18, 0.34, 0.28 kg m^2 at 8.2 kg) with length ratio ~2.0-2.2
   # gives Ixx 6-8, Iyy 11-15, Izz 9-13 kg m^2 at 70-90 kg; the middle of each range.
   inertia: [7.0, 13.0, 11.0]
@@ -23,7 +24,7 @@ atmosphere:
 main_rotor:
   # About 850 rpm is the commonly cited RMAX (and R-50) rotor speed; not verified. Tip speed
   # 138.6 m/s with R = 1.5575 m.
-  rotor_speed: 850 rpm
+  rotor_speed: 89.0117918517108  # 850 rpm (x 2 pi / 60)
   # Hub 0.48 m above the c.g.: X-Cell 0.235 m times the length ratio ~2.0; consistent with the
   # 1.22 m overall height (skids 0.62 m below the c.g., hub head ~0.1 m).
   hub_position: [0.0, 0.0, 0.48]
@@ -91,7 +92,7 @@ engine:
   # Thesis 4.2: maximum available power in the thesis's simulation model, 11,500 lbf ft/s
   # (15.6 kW, ~21 hp). Thesis 4.1 quotes 21 hp uninstalled and ~18 hp installed (15 % loss);
   # the 11,500 figure is the one tied to the 30 ft/s climb limit used in the thesis.
-  rated_power: 11500 lbf*ft/s
+  rated_power: 15591.906405811098  # 11,500 lbf ft/s (x 1.3558179483314 W per lbf ft/s)
   available_power_fraction: 1.0
   # Drive train inertia referred to the main rotor: 2 blades of ~2 kg (I_b = m R^2 / 3 = 1.6 kg m^2
   # each would be 3.2); taken 3.0 kg m^2 with the flybar, tail rotor and engine referred.
@@ -134,20 +135,18 @@ wind:
 
 appendix_a:
   tail_fraction: 0.05     # thesis Appendix A: tail rotor 3-5 % of main rotor power
-  airplane_speed: 15 ft/s # thesis Appendix A: speed above which climb power is W v_c
+  airplane_speed: 4.572  # 15 ft/s; thesis Appendix A: speed above which climb power is W v_c
 
 # LIDAR mount (sensors.lidar; docs/sensors.md "Mount pose"): the kernel reads `lidar_mount` of the
 # vehicle section, and a scenario's sensors.lidar.mount overrides it key by key. Thesis 3.1 and
 # Fig. 8: the Sick LD-MRS is fitted at the front of the vehicle and scans vertically, boresight
 # forward: zero angles (scan plane = body x-z plane). The thesis gives no offset from the c.g., so
 # the position is the sensor default (the c.g.) and a run with this file equals one without it.
-# Commented out: vehicle::load_rmax_params (ofnsim trim, tests/vehicle) rejects keys the RMAX
-# parser does not list; uncomment once parse_rmax_params marks `lidar_mount` known.
-# lidar_mount:
-#   position: [0.0, 0.0, 0.0]  # no public figure (see above)
-#   yaw_deg: 0                 # boresight forward (thesis Fig. 8)
-#   pitch_deg: 0               # level
-#   roll_deg: 0                # vertical scan plane (thesis 3.1)
+lidar_mount:
+  position: [0.0, 0.0, 0.0]  # no public figure (see above)
+  yaw_deg: 0                 # boresight forward (thesis Fig. 8)
+  pitch_deg: 0               # level
+  roll_deg: 0                # vertical scan plane (thesis 3.1)
 
 aerodynamics: true
 collision_radius: 1.9     # half the 3.63 m length plus margin
