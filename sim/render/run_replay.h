@@ -7,7 +7,8 @@
 //   scenario.resolved.yaml  `scene:` a scene file path or an inline scene map;
 //                           `mission: waypoints:` (optional)
 //   summary.json            "status": the run's final status (shown at the last sample)
-//   lidar_hits.csv          t_s, x_m, y_m, z_m [, class]
+//   lidar_hits.csv          t_s, x_m, y_m, z_m read by name (the kernel also writes scan,
+//                           angle_rad, layer, range_m, class_index: docs/sensors.md)
 //   guidance/solves.csv     solve, t_solve_s, x_m, y_m, z_m      (command trajectory samples)
 //   guidance/global_path.csv plan, t_s, x_m, y_m, z_m
 //   guidance/cuboids.csv    t_s, id, cx_m, cy_m, hx_m, hy_m, yaw_rad, z_min_m, z_max_m
