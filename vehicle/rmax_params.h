@@ -13,7 +13,6 @@
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
-#include <numbers>
 #include <string>
 #include <vector>
 
@@ -58,7 +57,7 @@ struct TurbulenceParams {
 /// Every parameter of the RMAX-class model.
 struct RmaxParams {
   // Mass properties.
-  double mass = 200.0 * 0.45359237;               ///< [kg] (200 lb, exactly as the file's "200 lb")
+  double mass = 90.718;               ///< [kg] (200 lb = 90.718474 kg, to the gram)
   Eigen::Vector3d inertia_diag{7.0, 13.0, 11.0};  ///< Ixx, Iyy, Izz [kg m^2]
   double ixz = 0.0;                               ///< product of inertia [kg m^2]
   double gravity = 9.80665;                       ///< [m/s^2]
@@ -66,8 +65,8 @@ struct RmaxParams {
 
   // Main rotor.
   RotorParams main_rotor{};
-  /// nominal (governed) rotor speed Omega [rad/s] (850 rpm)
-  double rotor_speed = 850.0 * 2.0 * std::numbers::pi / 60.0;
+  /// nominal (governed) rotor speed Omega [rad/s] (850 rpm = 89.0118 rad/s, to 0.01)
+  double rotor_speed = 89.01;
   Eigen::Vector3d r_hub_B{0.0, 0.0, 0.48};  ///< hub position [m]
   double hub_stiffness = 300.0;             ///< K_beta, hub moment per TPP tilt [N m/rad]
   double flap_time_constant = 0.10;         ///< tau_f of the TPP flapping [s]
@@ -94,7 +93,7 @@ struct RmaxParams {
   double surface_cd90 = 1.2;                  ///< normal-force coefficient of stab/fin at 90 deg
 
   // Engine, governor, drive train.
-  double rated_power_W = 11500.0 * 1.3558179483314;  ///< at 100 % [W] (11,500 lbf ft/s)
+  double rated_power_W = 15591.9;  ///< at 100 % [W] (11,500 lbf ft/s = 15591.906 W, to 0.1 W)
   double available_power_fraction = 1.0;  ///< initial fraction of rated power available [-]
   double available_power_W = -1.0;        ///< if >= 0: available power [W], overrides the fraction
   double rotor_inertia = 3.0;  ///< drive train inertia referred to the main rotor [kg m^2]

@@ -83,7 +83,7 @@ TEST(VehicleFile, FileIsTheBaseOfTheSectionAndTheResolvedScenarioRepeatsIt) {
   // The section's own keys override the file.
   write_text(
       dir / "over_s.yaml",
-      std::string(kScenario) + "vehicle: {file: heavy.yaml, mass_properties: {mass: 200 lb}}\n");
+      std::string(kScenario) + "vehicle: {file: heavy.yaml, mass_properties: {mass: 90.718}}\n");
   const auto run = [&](const std::string& f, const std::string& out) {
     auto s = make(dir / f);
     EXPECT_EQ(s.run(dir / out, nullptr).summary["status"], "timeout");
@@ -92,12 +92,13 @@ TEST(VehicleFile, FileIsTheBaseOfTheSectionAndTheResolvedScenarioRepeatsIt) {
   const std::string def = run("default.yaml", "o_def");
   const std::string heavy = run("heavy_s.yaml", "o_heavy");
   const std::string over = run("over_s.yaml", "o_over");
-  EXPECT_NE(heavy, def);  // 250 lb flies differently from 200 lb
-  EXPECT_EQ(over, def);   // ... and 200 lb over the file is the default again
+  // (EXPECT_TRUE, not EXPECT_EQ: a failure would print two whole time series.)
+  EXPECT_TRUE(heavy != def);  // 250 lb flies differently from 200 lb
+  EXPECT_TRUE(over == def);   // ... and the default mass (90.718 kg) over the file is the default
   const std::string resolved = read_text(dir / "o_heavy" / "scenario.resolved.yaml");
   EXPECT_EQ(resolved.find("file:"), std::string::npos) << "the file is inlined";
   EXPECT_NE(resolved.find("250 lb"), std::string::npos);
-  EXPECT_EQ(run("o_heavy/scenario.resolved.yaml", "o_again"), heavy);
+  EXPECT_TRUE(run("o_heavy/scenario.resolved.yaml", "o_again") == heavy);
 }
 
 TEST(VehicleFile, MissingFileNamesTheKey) {

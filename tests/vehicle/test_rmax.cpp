@@ -52,9 +52,9 @@ TEST(RmaxParams, FileEqualsInClassDefaults) {
   EXPECT_DOUBLE_EQ(f.friction_speed, d.friction_speed);
   EXPECT_DOUBLE_EQ(f.ground_stiffness, d.ground_stiffness);
   EXPECT_DOUBLE_EQ(f.ground_damping, d.ground_damping);
-  // 200 lb and 850 rpm with units in the file.
-  EXPECT_NEAR(f.mass, 200 * 0.45359237, 1e-9);
-  EXPECT_NEAR(f.rotor_speed, 850 * 2 * std::numbers::pi / 60, 1e-9);
+  // The file's SI values are the published 200 lb and 850 rpm, rounded as its comments say.
+  EXPECT_NEAR(f.mass, 200 * 0.45359237, 0.5e-3);
+  EXPECT_NEAR(f.rotor_speed, 850 * 2 * std::numbers::pi / 60, 0.5e-2);
 }
 
 TEST(RmaxParams, OverridesUnitsAndUnknownKeys) {

@@ -11,7 +11,7 @@ model: rmax
 
 mass_properties:
   # Thesis 4.1: "typical flight ~200 lb" (GTMax empty 166 lb; Table 6 lists ~95 kg / 209 lb).
-  mass: 90.718474      # 200 lb (x 0.45359237 kg/lb)
+  mass: 90.718         # 200 lb = 90.718474 kg, to the gram
   # Froude scaling of the X-Cell (0.18, 0.34, 0.28 kg m^2 at 8.2 kg) with length ratio ~2.0-2.2
   # gives Ixx 6-8, Iyy 11-15, Izz 9-13 kg m^2 at 70-90 kg; the middle of each range.
   inertia: [7.0, 13.0, 11.0]
@@ -24,7 +24,7 @@ atmosphere:
 main_rotor:
   # About 850 rpm is the commonly cited RMAX (and R-50) rotor speed; not verified. Tip speed
   # 138.6 m/s with R = 1.5575 m.
-  rotor_speed: 89.0117918517108  # 850 rpm (x 2 pi / 60)
+  rotor_speed: 89.01   # 850 rpm = 89.0118 rad/s, to 0.01
   # Hub 0.48 m above the c.g.: X-Cell 0.235 m times the length ratio ~2.0; consistent with the
   # 1.22 m overall height (skids 0.62 m below the c.g., hub head ~0.1 m).
   hub_position: [0.0, 0.0, 0.48]
@@ -92,7 +92,7 @@ engine:
   # Thesis 4.2: maximum available power in the thesis's simulation model, 11,500 lbf ft/s
   # (15.6 kW, ~21 hp). Thesis 4.1 quotes 21 hp uninstalled and ~18 hp installed (15 % loss);
   # the 11,500 figure is the one tied to the 30 ft/s climb limit used in the thesis.
-  rated_power: 15591.906405811098  # 11,500 lbf ft/s (x 1.3558179483314 W per lbf ft/s)
+  rated_power: 15591.9  # 11,500 lbf ft/s = 15591.906 W, to 0.1 W
   available_power_fraction: 1.0
   # Drive train inertia referred to the main rotor: 2 blades of ~2 kg (I_b = m R^2 / 3 = 1.6 kg m^2
   # each would be 3.2); taken 3.0 kg m^2 with the flybar, tail rotor and engine referred.
