@@ -57,7 +57,7 @@ struct TurbulenceParams {
 /// Every parameter of the RMAX-class model.
 struct RmaxParams {
   // Mass properties.
-  double mass = 90.718;               ///< [kg] (200 lb = 90.718474 kg, to the gram)
+  double mass = 90.718;                           ///< [kg] (200 lb = 90.718474 kg, to the gram)
   Eigen::Vector3d inertia_diag{7.0, 13.0, 11.0};  ///< Ixx, Iyy, Izz [kg m^2]
   double ixz = 0.0;                               ///< product of inertia [kg m^2]
   double gravity = 9.80665;                       ///< [m/s^2]
