@@ -189,11 +189,13 @@ int main_with_args(int argc, char** argv) {
   double r_fps = 10.0;
   rend->add_option("RUN_DIR", r_run, "run folder written by `ofnsim run`");
   rend->add_option("--scene", r_scene, "render this scene (or scenario) file alone");
-  rend->add_option("--view", r_view, "iso | top | side | chase | follow");
+  rend->add_option("--view", r_view, "iso | top | side | chase | follow")->capture_default_str();
   rend->add_option("--time", r_time, "still at this run time [s] (default: the last sample)");
   rend->add_flag("--frames", r_frames, "numbered PNG frames over the run (and an MP4 if ffmpeg)");
-  rend->add_option("--fps", r_fps, "frame rate of --frames [1/s]")->check(CLI::Range(0.1, 120.0));
-  rend->add_option("--size", r_size, "image size WxH in pixels");
+  rend->add_option("--fps", r_fps, "frame rate of --frames [1/s]")
+      ->check(CLI::Range(0.1, 120.0))
+      ->capture_default_str();
+  rend->add_option("--size", r_size, "image size WxH in pixels")->capture_default_str();
   rend->add_option("--out", r_out, "output folder (default RUN_DIR/render, or . with --scene)");
   rend->add_option("--layers", r_layers,
                    "switch layers, e.g. -lidar,-grid (scene, vehicle, trajectory, commands, "
