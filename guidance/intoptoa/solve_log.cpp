@@ -31,16 +31,15 @@ SolveLogParams parse_solve_log_params(core::Section& s) {
 }
 
 SolveLog::SolveLog(const std::filesystem::path& dir, const SolveLogParams& params)
-    : path_(dir / "solves.csv"), params_(params) {
+    : params_(params) {
   core::ensure_writable_dir(dir);
-  out_.open(path_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw core::OutputError("cannot write " + path_.string());
-  out_ << "solve,t_solve_s,x_m,y_m,z_m,t_s,t_active_s,status\n";
+  out_.emplace(dir / "solves.csv");
+  out_->write("solve,t_solve_s,x_m,y_m,z_m,t_s,t_active_s,status\n");
 }
 
 void SolveLog::record(const Trajectory& traj, int solve_index, std::string_view status,
                       double t_active_s) {
-  if (!traj.valid()) return;
+  if (!traj.valid() || !out_) return;
   const double t0 = traj.t_start();
   if (params_.interval > 0.0) {
     if (t0 < next_ - 1e-9) return;
@@ -56,17 +55,19 @@ void SolveLog::record(const Trajectory& traj, int solve_index, std::string_view 
   auto row = [&](double t) {
     const Eigen::Vector3d p = traj.sample(t).p_W;
     std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f,%.3f,", mm(p.x()), mm(p.y()), mm(p.z()), t);
-    out_ << head << buf << tail;
+    out_->write(head);
+    out_->write(buf);
+    out_->write(tail);
   };
   for (long long k = 0; k <= n; ++k) row(t0 + static_cast<double>(k) * params_.spacing);
   if (static_cast<double>(n) * params_.spacing < T - 1e-6) row(t0 + T);
   ++written_;
-  if (!out_) throw core::OutputError("write failed: " + path_.string());
 }
 
 void SolveLog::finish() {
-  if (out_.is_open()) out_.flush();
-  if (!out_) throw core::OutputError("write failed: " + path_.string());
+  if (!out_) return;
+  out_->commit();
+  out_.reset();
 }
 
 }  // namespace ofn::intoptoa

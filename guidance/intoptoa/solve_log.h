@@ -5,10 +5,11 @@
 #pragma once
 
 #include <filesystem>
-#include <fstream>
+#include <optional>
 #include <string_view>
 
 #include "guidance/intoptoa/trajectory.h"
+#include "sim/core/atomic_file.h"
 
 namespace ofn::core {
 class Section;
@@ -33,22 +34,22 @@ SolveLogParams parse_solve_log_params(core::Section& s);
 /// increasing t_s. solve = the solve's number in the run (0-based, failed solves counted),
 /// t_solve_s = its start time (the trajectory's t = 0, the nav state it starts from), t_s = the
 /// sample's time, t_active_s = when it became the command, status = the solver status.
-/// Fixed-precision numbers: the same inputs give byte-identical files. Throws core::OutputError
-/// if the folder is unwritable or a write fails.
+/// Fixed-precision numbers: the same inputs give byte-identical files. Written through
+/// core::AtomicFile: the file appears at finish() (a run that never gets there leaves none).
+/// Throws core::OutputError if the folder is unwritable or a write fails.
 class SolveLog {
  public:
   SolveLog(const std::filesystem::path& dir, const SolveLogParams& params);
   /// A trajectory that became the command at t_active_s; written if the decimation lets it.
   void record(const Trajectory& traj, int solve_index, std::string_view status, double t_active_s);
-  /// Flushes the file.
+  /// Renames the file into place (once; later calls do nothing).
   void finish();
   long long written() const { return written_; }
 
  private:
-  std::filesystem::path path_;
   SolveLogParams params_;
-  std::ofstream out_;
-  double next_ = 0.0;  ///< the next decimation instant [s]
+  std::optional<core::AtomicFile> out_;  ///< empty once finished
+  double next_ = 0.0;                    ///< the next decimation instant [s]
   long long written_ = 0;
 };
 

@@ -2,10 +2,10 @@
 //
 // Why not link libOSMesa: it brings Mesa's llvmpipe and with it libLLVM, and the dynamic loader
 // spent ~70 ms relocating them at the start of every ofnsim process, whether it rendered or not
-// (`perf record ofnsim --help`: 44 % of the time in _dl_relocate_object). A sweep of short runs
-// paid that per run. Now only a process that creates a Renderer loads the library (dlopen), and
-// the renderer calls GL through the table below. The headers give the prototypes, so each entry
-// has exactly the type of the function it stands for.
+// (`perf record ofnsim --help`: 44 % of the samples in ld.so, 28 % in _dl_relocate_object alone). A
+// sweep of short runs paid that per run. Now only a process that creates a Renderer loads the
+// library (dlopen), and the renderer calls GL through the table below. The headers give the
+// prototypes, so each entry has exactly the type of the function it stands for.
 #pragma once
 
 #include <GL/gl.h>
