@@ -1,4 +1,5 @@
 #include "scenes/png_io.h"
+#include "sim/core/read_file.h"
 
 #include <png.h>
 
@@ -97,6 +98,10 @@ bool write_rows(std::FILE* fp, int width, int height, const std::vector<unsigned
 }  // namespace
 
 bool read_png_gray(const std::filesystem::path& path, GrayImage& out, std::string& error) {
+  if (std::string why; !core::is_readable_regular_file(path, &why)) {
+    error = "cannot open PNG file " + path.string() + ": " + why;
+    return false;
+  }
   std::unique_ptr<std::FILE, FileCloser> fp(std::fopen(path.c_str(), "rb"));
   if (!fp) {
     error = "cannot open PNG file " + path.string();

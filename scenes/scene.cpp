@@ -3,6 +3,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <assimp/DefaultIOSystem.h>
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cerrno>
@@ -19,6 +20,8 @@
 #include <sstream>
 
 #include "scenes/png_io.h"
+#include "sim/core/interrupt.h"
+#include "sim/core/read_file.h"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -85,7 +88,8 @@ Eigen::Vector3d read_center(core::Section& s, const Eigen::Quaterniond& q, doubl
 int class_of(core::Section& s, const std::string& key, const std::string& cls, const SceneDesc& d) {
   if (s.schema_mode()) return 0;
   const int i = d.class_index(cls);
-  if (i < 0) s.fail(key, "expected a known class (" + join(d.classes) + "), got '" + cls + "'");
+  if (i < 0)
+    s.fail(key, "expected a known class (" + join(d.classes) + "), got " + core::quote_value(cls));
   return i;
 }
 
@@ -443,9 +447,25 @@ struct MeshReadError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// assimp's file access, limited to regular files: a material library (OBJ `mtllib`) or an
+// external buffer naming a FIFO or a device would block the import, or never end. assimp then
+// treats the file as missing (an OBJ's materials are optional).
+class RegularFilesOnly : public Assimp::DefaultIOSystem {
+ public:
+  // DefaultIOSystem::Exists fopen()s the file, which blocks on a FIFO as well.
+  bool Exists(const char* file) const override {
+    return file && core::is_readable_regular_file(file, nullptr);
+  }
+  Assimp::IOStream* Open(const char* file, const char* mode = "rb") override {
+    if (!file || !core::is_readable_regular_file(file, nullptr)) return nullptr;
+    return Assimp::DefaultIOSystem::Open(file, mode);
+  }
+};
+
 // The assimp part of load_mesh_file; throws MeshReadError with the reason.
 MeshData import_with_assimp(const std::filesystem::path& path) {
   Assimp::Importer imp;
+  imp.SetIOHandler(new RegularFilesOnly);  // the importer owns and deletes it
   imp.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // Read, check the faces, then post-process: assimp 5.2's post-processing asserts (aborts) on
   // faces an importer left malformed (found by fuzz_mesh: an OFF file with a bad index).
@@ -579,10 +599,12 @@ bool read_all(int fd, std::string& out, double timeout_s) {
                           deadline - std::chrono::steady_clock::now())
                           .count();
     if (left <= 0) return false;
+    // Wake at least every 0.2 s to honour an interrupt (the caller kills the child).
+    if (core::interrupt_flag().load() != 0) return false;
     pollfd p{fd, POLLIN, 0};
-    const int r = ::poll(&p, 1, static_cast<int>(std::min<long long>(left, 1 << 30)));
-    if (r < 0 && errno == EINTR) continue;
-    if (r <= 0) return r < 0;  // error: treat like EOF (the status tells); 0: timeout
+    const int r = ::poll(&p, 1, static_cast<int>(std::min<long long>(left, 200)));
+    if (r == 0 || (r < 0 && errno == EINTR)) continue;  // the deadline is checked above
+    if (r < 0) return true;                             // error: treat like EOF (the status tells)
     const ssize_t n = ::read(fd, buf, sizeof buf);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) return true;
@@ -614,6 +636,7 @@ MeshData import_isolated(const std::filesystem::path& path) {
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
+  core::throw_if_interrupted("reading a mesh file");
   const std::string what = "cannot read mesh file " + path.string() + ": ";
   if (!finished)
     throw MeshReadError(what + "the mesh reader (assimp) did not finish in " +
@@ -668,8 +691,10 @@ MeshImportLimits mesh_import_limits() {
 MeshData load_mesh_file(const std::filesystem::path& path, const core::SourceLoc& where,
                         const std::string& key) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw core::ConfigError(where, key, "mesh file not found: " + path.string());
+  if (std::string why; !core::is_readable_regular_file(path, &why))
+    throw core::ConfigError(
+        where, key,
+        (why == "not found" ? "mesh file not found" : "mesh file: " + why) + ": " + path.string());
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec || size > kMaxMeshFileBytes)
     throw core::ConfigError(where, key,
@@ -719,7 +744,9 @@ SceneDesc parse_scene(core::Section& s) {
 
   MeshCache cache;
   std::set<std::string> names;
+  std::size_t parsed = 0;
   for (core::Section& o : s.sections("objects", "the solid objects of the scene")) {
+    if (++parsed % 256 == 0) core::throw_if_interrupted("loading the scene");
     parse_object(o, d, cache, names);
     if (d.objects.size() > kMaxObjects)
       o.fail("name", "too many objects (limit " + std::to_string(kMaxObjects) + ")");

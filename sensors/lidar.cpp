@@ -71,6 +71,14 @@ LidarMount parse_lidar_mount(core::Section& m, const LidarMount& d) {
   return out;
 }
 
+namespace {
+// Ranges shared by the file keys and their run-time keys. A delay of up to a minute; ranges up
+// to 10 km (the longest airborne LIDARs reach a few km); range noise up to 100 m.
+const Range kLatencyRange = Range::closed(0.0, 60.0);
+const Range kRangeRange = {0.0, 1e4, true, false};
+const Range kNoiseRange = Range::closed(0.0, 100.0);
+}  // namespace
+
 LidarParams parse_lidar(core::Section& s, const LidarMount& mount) {
   LidarParams p;
   p.rate_hz = s.number("rate", p.rate_hz, Dim::kFrequency, Range::closed(0.1, 1000),
@@ -87,14 +95,14 @@ LidarParams parse_lidar(core::Section& s, const LidarMount& mount) {
                              "elevation between layers");
   p.min_range = s.number("min_range", p.min_range, Dim::kLength, Range::non_negative(),
                          "nearer hits give no return [m]");
-  p.max_range = s.number("max_range", p.max_range, Dim::kLength, Range::positive(),
+  p.max_range = s.number("max_range", p.max_range, Dim::kLength, kRangeRange,
                          "maximum range [m] (thesis nominal 200 ft)");
   const auto sweep = s.number_opt("sweep_fraction", Dim::kFraction, Range{0.0, 1.0, true, false},
                                   "part of the scan period the beams take (default fov/360 deg, "
                                   "a rotating mirror)");
   p.sweep_fraction = sweep ? *sweep : std::min(1.0, p.fov / (2 * std::numbers::pi));
   p.phase = s.number("phase", 0.0, Dim::kTime, Range::non_negative(), "first scan start [s]");
-  p.latency = s.number("latency", 0.0, Dim::kTime, Range::closed(0.0, 60.0),
+  p.latency = s.number("latency", 0.0, Dim::kTime, kLatencyRange,
                        "delivery delay after a scan's last beam [s] (thesis case 3: 0.2 s)");
   {
     core::Section m = s.section("mount", "mount pose on the body (over the vehicle file's)");
@@ -105,7 +113,7 @@ LidarParams parse_lidar(core::Section& s, const LidarMount& mount) {
   {
     core::Section f = s.section("faults", "fault and imperfection models, all off by default");
     LidarFaults& q = p.faults;
-    q.range_noise_sigma = f.number("range_noise_sigma", 0.0, Dim::kLength, Range::non_negative(),
+    q.range_noise_sigma = f.number("range_noise_sigma", 0.0, Dim::kLength, kNoiseRange,
                                    "Gaussian range noise, standard deviation [m]");
     q.dropout_probability = f.number("dropout_probability", 0.0, Dim::kFraction, Range::unit(),
                                      "probability that a return is lost");
@@ -120,7 +128,7 @@ LidarParams parse_lidar(core::Section& s, const LidarMount& mount) {
                  "probability a hit in the sparse top is missed");
     q.pollen_probability = f.number("pollen_probability", 0.0, Dim::kFraction, Range::unit(),
                                     "per beam, probability of a near-field false return");
-    q.pollen_max_range = f.number("pollen_max_range", 3.0, Dim::kLength, Range::positive(),
+    q.pollen_max_range = f.number("pollen_max_range", 3.0, Dim::kLength, kRangeRange,
                                   "false pollen returns lie in [min_range, this] [m]");
     q.sun_probability = f.number("sun_probability", 0.0, Dim::kFraction, Range::unit(),
                                  "per beam inside the sun cone, probability of a false return");
@@ -167,8 +175,9 @@ Lidar::Lidar(const LidarParams& params, const std::vector<std::string>& classes,
       if (classes[i] == c.name) return class_flags_[i];
     std::string known;
     for (const auto& k : classes) known += (known.empty() ? "" : ", ") + k;
-    throw core::ConfigError(c.loc, c.key,
-                            "expected a class of the scene (" + known + "), got '" + c.name + "'");
+    throw core::ConfigError(
+        c.loc, c.key,
+        "expected a class of the scene (" + known + "), got " + core::quote_value(c.name));
   };
   for (const auto& c : p_.faults.class_max_range) lookup(c).max_range = c.value;
   for (const auto& c : p_.faults.sparse_classes) lookup(c).sparse = true;
@@ -344,23 +353,40 @@ bool Lidar::poll(double t, core::LidarScan& out) {
   return true;
 }
 
+const std::vector<core::RuntimeKey>& lidar_runtime_keys() {
+  // The ranges of the file keys they stand for (parse_lidar); max_range_m and
+  // pollen_max_range_m must also stay above min_range (checked in set_runtime).
+  static const std::vector<core::RuntimeKey> k = {
+      {"latency_s", kLatencyRange, "s", "delivery delay, as sensors.lidar.latency"},
+      {"range_noise_sigma_m", kNoiseRange, "m", "as sensors.lidar.faults.range_noise_sigma"},
+      {"dropout_probability", Range::unit(), "", "as sensors.lidar.faults.dropout_probability"},
+      {"max_range_m", kRangeRange, "m", "as sensors.lidar.max_range"},
+      {"pollen_probability", Range::unit(), "", "as sensors.lidar.faults.pollen_probability"},
+      {"pollen_max_range_m", kRangeRange, "m", "as sensors.lidar.faults.pollen_max_range"},
+  };
+  return k;
+}
+
 core::StepStatus Lidar::set_runtime(std::string_view key, double value) {
-  if (!std::isfinite(value))
-    return core::StepStatus::fail("lidar: non-finite value for " + std::string(key));
-  if (key == "latency_s" && value >= 0.0) {
+  if (const std::string want = core::check_runtime_value(lidar_runtime_keys(), key, value);
+      !want.empty())
+    return core::StepStatus::fail("lidar: run-time key " + std::string(key) + ": expected " + want);
+  if ((key == "max_range_m" || key == "pollen_max_range_m") && !(value > p_.min_range))
+    return core::StepStatus::fail("lidar: run-time key " + std::string(key) +
+                                  ": expected a range above min_range (" +
+                                  std::to_string(p_.min_range) + " m)");
+  if (key == "latency_s") {
     p_.latency = value;
-  } else if (key == "range_noise_sigma_m" && value >= 0.0) {
+  } else if (key == "range_noise_sigma_m") {
     p_.faults.range_noise_sigma = value;
-  } else if (key == "dropout_probability" && value >= 0.0 && value <= 1.0) {
+  } else if (key == "dropout_probability") {
     p_.faults.dropout_probability = value;
-  } else if (key == "max_range_m" && value > p_.min_range) {
+  } else if (key == "max_range_m") {
     p_.max_range = value;
-  } else if (key == "pollen_probability" && value >= 0.0 && value <= 1.0) {
+  } else if (key == "pollen_probability") {
     p_.faults.pollen_probability = value;  // a burst of false returns near the sensor
-  } else if (key == "pollen_max_range_m" && value > p_.min_range) {
+  } else if (key == "pollen_max_range_m") {
     p_.faults.pollen_max_range = value;
-  } else {
-    return core::StepStatus::fail("lidar: unknown runtime key or bad value: " + std::string(key));
   }
   return core::StepStatus::good();
 }

@@ -138,6 +138,8 @@ class Lidar {
   /// Changes a parameter during the run: "latency_s" (applies to scans completed from now on;
   /// delivery stays in order), "range_noise_sigma_m", "dropout_probability", "max_range_m",
   /// "pollen_probability", "pollen_max_range_m".
+  /// Applies a timed event's value to a run-time key (lidar_runtime_keys(): the same ranges as
+  /// the file keys); fails, changing nothing, on an unknown key or a value out of range.
   core::StepStatus set_runtime(std::string_view key, double value);
 
   const LidarParams& params() const { return p_; }
@@ -183,5 +185,8 @@ const char* lidar_points_csv_header();
 /// Appends one row per return of `scan`: sequence, t_s, angle_rad, layer, range_m, hit,
 /// x_m, y_m, z_m, class (hit point in W; x, y, z empty for no-hit rows).
 void append_points_csv(const core::LidarScan& scan, std::string& out);
+
+/// The LIDAR's run-time keys (events `sensors.lidar.KEY`), with units and ranges.
+const std::vector<core::RuntimeKey>& lidar_runtime_keys();
 
 }  // namespace ofn::sensors

@@ -24,11 +24,18 @@ bool NavParams::perfect() const {
          heading_bias == 0.0 && latency == 0.0;
 }
 
+namespace {
+// Ranges shared by the file keys and their run-time keys: a delay up to a minute, noise up to
+// 100 m (m/s).
+const Range kNavLatencyRange = Range::closed(0.0, 60.0);
+const Range kNavNoiseRange = Range::closed(0.0, 100.0);
+}  // namespace
+
 NavParams parse_nav(core::Section& s) {
   NavParams p;
-  p.position_noise_sigma = s.number("position_noise_sigma", 0.0, Dim::kLength,
-                                    Range::non_negative(), "white noise per axis [m]");
-  p.velocity_noise_sigma = s.number("velocity_noise_sigma", 0.0, Dim::kSpeed, Range::non_negative(),
+  p.position_noise_sigma = s.number("position_noise_sigma", 0.0, Dim::kLength, kNavNoiseRange,
+                                    "white noise per axis [m]");
+  p.velocity_noise_sigma = s.number("velocity_noise_sigma", 0.0, Dim::kSpeed, kNavNoiseRange,
                                     "white noise per axis [m/s]");
   p.acceleration_noise_sigma = s.number("acceleration_noise_sigma", 0.0, Dim::kAccel,
                                         Range::non_negative(), "white noise per axis [m/s^2]");
@@ -42,7 +49,7 @@ NavParams parse_nav(core::Section& s) {
                            "constant velocity error, world frame [m/s]");
   p.heading_bias = s.number("heading_bias", 0.0, Dim::kAngle, Range::closed(-3.1416, 3.1416),
                             "constant heading error about world z");
-  p.latency = s.number("latency", 0.0, Dim::kTime, Range::closed(0.0, 60.0),
+  p.latency = s.number("latency", 0.0, Dim::kTime, kNavLatencyRange,
                        "the output is the truth this long ago [s]");
   s.finish();
   return p;
@@ -95,17 +102,25 @@ core::NavState NavSensor::measure(double t, const core::VehicleState& truth) {
   return out;
 }
 
+const std::vector<core::RuntimeKey>& nav_runtime_keys() {
+  static const std::vector<core::RuntimeKey> k = {
+      {"latency_s", kNavLatencyRange, "s", "as sensors.nav.latency"},
+      {"position_noise_sigma_m", kNavNoiseRange, "m", "as sensors.nav.position_noise_sigma"},
+      {"velocity_noise_sigma_mps", kNavNoiseRange, "m/s", "as sensors.nav.velocity_noise_sigma"},
+  };
+  return k;
+}
+
 core::StepStatus NavSensor::set_runtime(std::string_view key, double value) {
-  if (!std::isfinite(value) || value < 0.0)
-    return core::StepStatus::fail("nav: bad value for " + std::string(key));
+  if (const std::string want = core::check_runtime_value(nav_runtime_keys(), key, value);
+      !want.empty())
+    return core::StepStatus::fail("nav: run-time key " + std::string(key) + ": expected " + want);
   if (key == "latency_s") {
     p_.latency = value;
   } else if (key == "position_noise_sigma_m") {
     p_.position_noise_sigma = value;
   } else if (key == "velocity_noise_sigma_mps") {
     p_.velocity_noise_sigma = value;
-  } else {
-    return core::StepStatus::fail("nav: unknown runtime key " + std::string(key));
   }
   return core::StepStatus::good();
 }

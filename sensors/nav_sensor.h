@@ -62,4 +62,7 @@ class NavSensor {
   core::Rng rng_p_, rng_v_, rng_a_, rng_q_, rng_w_;
 };
 
+/// The navigation sensor's run-time keys (events `sensors.nav.KEY`), with units and ranges.
+const std::vector<core::RuntimeKey>& nav_runtime_keys();
+
 }  // namespace ofn::sensors

@@ -6,11 +6,13 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <thread>
 
 #include "sensors/lidar.h"
 #include "sensors/nav_sensor.h"
 #include "sim/core/atomic_file.h"
+#include "sim/core/output_dir.h"
 #include "sim/core/sha256.h"
 #include "sim/core/version.h"
 
@@ -84,6 +86,37 @@ MissionParams parse_mission(core::Section& s, const scenes::SceneDesc& scene) {
 }
 
 namespace {
+
+// A temporary file of core::AtomicFile (".NAME.XXXXXXXX.tmp"), not an output.
+bool is_temporary(const std::filesystem::path& p) {
+  const std::string n = p.filename().string();
+  return n.size() > 5 && n.front() == '.' && n.ends_with(".tmp");
+}
+
+// Regular files under `dir` (recursively, symlinks not followed), sorted; none if it is missing.
+std::vector<std::filesystem::path> regular_files_under(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (auto it = std::filesystem::recursive_directory_iterator(dir, ec);
+       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec))
+    if (it->is_regular_file(ec) && !it->is_symlink(ec) && !is_temporary(it->path()))
+      files.push_back(it->path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Lists in the manifest the files a plug-in wrote under `sub` during the run: those there now
+// that were not there before it.
+void record_new_files(core::OutputDir& out, const std::string& sub, bool existed,
+                      const std::vector<std::filesystem::path>& before) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(out.path() / sub, ec)) return;
+  if (!existed) out.record_dir(sub);
+  for (const auto& f : regular_files_under(out.path() / sub))
+    if (!std::binary_search(before.begin(), before.end(), f))
+      out.record(std::filesystem::relative(f, out.path()).generic_string(), false);
+  out.flush();
+}
 
 // Shortest round-trip text of a double: deterministic and exact.
 void append_number(std::string& out, double v) {
@@ -260,24 +293,28 @@ Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>
 
 Simulation::~Simulation() = default;
 
-RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomic<int>* interrupt) {
+RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomic<int>* interrupt,
+                          bool force_out) {
   Impl& m = *impl_;
   const RunParams& rp = sc_.run;
   const double h = rp.h;
-  core::ensure_writable_dir(out_dir);
-  // Outputs of an earlier run in this folder must not outlive a failed or killed new run.
+  core::OutputDir out = core::OutputDir::open(
+      out_dir, "run",
+      force_out ? core::OutputDir::Foreign::kAllow : core::OutputDir::Foreign::kRefuse);
+  // Outputs of an earlier run in this folder (as its manifest lists them, the plug-in's files
+  // under guidance/ included) must not outlive a failed or killed new run, nor be drawn by
+  // `ofnsim render` for a run with another plug-in.
+  out.remove_previous();
   std::error_code ec;
-  for (const char* f : {"summary.json", "timeseries.csv", "events.jsonl", "lidar_hits.csv"})
-    std::filesystem::remove(out_dir / f, ec);
-  // The guidance plug-in's folder too (grid.csv, cuboids.*, global_path.csv of INTOPTOA): a run
-  // with another plug-in would otherwise leave the old ones for `ofnsim render` to draw.
-  std::filesystem::remove_all(out_dir / "guidance", ec);
-  core::write_file_atomic(out_dir / "scenario.resolved.yaml", resolved_yaml_);
+  const bool guidance_existed = std::filesystem::exists(out_dir / "guidance", ec);
+  const std::vector<std::filesystem::path> guidance_before =
+      regular_files_under(out_dir / "guidance");
+  out.write("scenario.resolved.yaml", resolved_yaml_);
   m.guidance_dir = out_dir / "guidance";
   m.guidance_dir_str = m.guidance_dir.string();
   m.host.output_dir = m.guidance_dir_str.c_str();
 
-  core::AtomicFile ts(out_dir / "timeseries.csv");
+  core::OutputFile ts = out.create("timeseries.csv");
   const std::vector<std::string> base_cols = {"t_s",
                                               "x_m",
                                               "y_m",
@@ -352,9 +389,9 @@ RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomi
   sensors::Pose prev_pose{m.vehicle->state().p_W, m.vehicle->state().q_WB};
   core::LidarScan scan;
   std::string lidar_row;
-  std::unique_ptr<core::AtomicFile> lidar_log;
+  std::optional<core::OutputFile> lidar_log;
   if (m.lidar && rp.log_lidar) {
-    lidar_log = std::make_unique<core::AtomicFile>(out_dir / "lidar_hits.csv");
+    lidar_log.emplace(out.create("lidar_hits.csv"));
     lidar_log->write("scan,t_s,angle_rad,layer,range_m,x_m,y_m,z_m,class_index\n");
   }
   double min_clearance = std::numeric_limits<double>::infinity();
@@ -626,8 +663,9 @@ RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomi
   if (m.lidar) s["lidar"] = {{"scans", bus.scans_delivered}};
   std::string events;
   for (const auto& l : m.event_lines) events += l + "\n";
-  core::write_file_atomic(out_dir / "events.jsonl", events);
-  core::write_file_atomic(out_dir / "summary.json", s.dump(2) + "\n");
+  out.write("events.jsonl", events);
+  record_new_files(out, "guidance", guidance_existed, guidance_before);
+  out.write("summary.json", s.dump(2) + "\n");
   return {status, s};
 }
 

@@ -67,11 +67,15 @@ class Simulation {
 
   /// Runs to the end and writes the run outputs into `out_dir` (created if needed):
   /// scenario.resolved.yaml, timeseries.csv, events.jsonl, lidar_hits.csv (if a LIDAR is
-  /// fitted) and summary.json last, each atomically. `interrupt` (may be null) is polled every
-  /// tick; when it becomes non-zero the run stops with status `interrupted`. The outputs of an
-  /// earlier run in the folder (those files and the plug-in's `guidance/` folder) are removed
-  /// first. Throws core::OutputError if the folder cannot be written.
-  RunResult run(const std::filesystem::path& out_dir, const std::atomic<int>* interrupt);
+  /// fitted) and summary.json last, each atomically, and lists them (with the plug-in's files
+  /// under `guidance/`) in the folder's manifest (core::OutputDir). `interrupt` (may be null) is
+  /// polled every tick; when it becomes non-zero the run stops with status `interrupted`. The
+  /// files an earlier run listed in the folder's manifest are removed first, and nothing else.
+  /// A non-empty folder without a manifest is refused (core::ConfigError, nothing written)
+  /// unless `force_out`; even then no file there is removed or replaced. Throws
+  /// core::OutputError if the folder cannot be written.
+  RunResult run(const std::filesystem::path& out_dir, const std::atomic<int>* interrupt,
+                bool force_out = false);
 
   /// The whole configuration after includes and overrides, as YAML.
   std::string resolved_yaml() const { return resolved_yaml_; }

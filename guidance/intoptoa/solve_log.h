@@ -1,6 +1,6 @@
 // The receding-horizon command trajectories of a run (thesis Fig. 65) as `guidance/solves.csv`
 // in the run folder, the file `ofnsim render` draws as its dashed "commands" layer
-// (docs/rendering.md). Written by the INTOPTOA plug-in like the perception files (an ofstream
+// (docs/rendering.md). Written by the INTOPTOA plug-in like the perception files (an AtomicFile
 // opened at the first guidance step, flushed at the end of the run); format in docs/intoptoa.md.
 #pragma once
 

@@ -7,6 +7,7 @@
 #include "guidance/studies/terrain.h"
 #include "sim/core/atomic_file.h"
 #include "sim/core/config.h"
+#include "sim/core/output_dir.h"
 
 namespace ofn::studies {
 namespace {
@@ -84,6 +85,13 @@ Common parse_common(Section& root) {
   return c;
 }
 
+// Writes `file` atomically and lists it in its folder's manifest as the studies' (an earlier
+// study run's file of that name is replaced; a file ofnsim did not write is not).
+void write_output(const std::filesystem::path& file, std::string_view data) {
+  core::OutputDir::open(file.parent_path(), "studies", core::OutputDir::Foreign::kAllow)
+      .write(file.filename().string(), data);
+}
+
 void write_csv(const std::filesystem::path& file, const Solution& s) {
   std::ostringstream o;
   o.precision(9);
@@ -91,7 +99,7 @@ void write_csv(const std::filesystem::path& file, const Solution& s) {
   for (const auto& r : s.samples) {
     for (int i = 0; i < 10; ++i) o << r[i] << (i == 9 ? '\n' : ',');
   }
-  core::write_file_atomic(file, o.str());
+  write_output(file, o.str());
 }
 
 json solution_json(const Solution& s) {
@@ -437,12 +445,12 @@ json run_terrain(Section& root, const Common& c, const std::filesystem::path& ou
     for (const auto& s : r.series) {
       for (int i = 0; i < 9; ++i) o << s[i] << (i == 8 ? '\n' : ',');
     }
-    core::write_file_atomic(out / (name + ".csv"), o.str());
+    write_output(out / (name + ".csv"), o.str());
     std::ostringstream pl;
     pl.precision(8);
     pl << "plan,t_s,x_m,z_m\n";
     for (const auto& s : r.plans) pl << s[0] << ',' << s[1] << ',' << s[2] << ',' << s[3] << '\n';
-    core::write_file_atomic(out / (name + "_plans.csv"), pl.str());
+    write_output(out / (name + "_plans.csv"), pl.str());
     runs.push_back(j);
   }
   std::ostringstream o;
@@ -450,7 +458,7 @@ json run_terrain(Section& root, const Common& c, const std::filesystem::path& ou
   for (double x = -10; x <= base.course_end + sensor.range; x += 0.5) {
     o << x << ',' << terrain.height(x) << '\n';
   }
-  core::write_file_atomic(out / "terrain.csv", o.str());
+  write_output(out / "terrain.csv", o.str());
   return {{"runs", runs}};
 }
 
@@ -475,7 +483,7 @@ json run_study_file(const std::filesystem::path& file, const std::filesystem::pa
   if (type == "terrain_following") j.update(run_terrain(root, c, out_dir));
   root.finish();
   (void)kG;
-  core::write_file_atomic(out_dir / "result.json", j.dump(2) + "\n");
+  write_output(out_dir / "result.json", j.dump(2) + "\n");
   return j;
 }
 

@@ -16,6 +16,7 @@
 #include "sim/app/bench.h"
 #include "sim/app/sweep.h"
 #include "sim/core/atomic_file.h"
+#include "sim/core/interrupt.h"
 #include "sim/core/version.h"
 #include "sim/render/run_replay.h"
 #include "sim/simulation.h"
@@ -26,8 +27,7 @@
 namespace ofn::app {
 
 std::atomic<int>& interrupt_flag() {
-  static std::atomic<int> flag{0};
-  return flag;
+  return core::interrupt_flag();
 }
 
 std::vector<guidance::BuiltinGuidance> builtin_guidance() {
@@ -49,6 +49,8 @@ void install_signal_handlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // Closing the terminal: the same orderly stop, with an `interrupted` summary.
+  sigaction(SIGHUP, &sa, nullptr);
 }
 
 // Runs `f`, mapping exceptions to exit statuses with a one-line message on stderr.
@@ -62,6 +64,9 @@ int guarded(F f) {
   } catch (const core::OutputError& e) {
     std::fprintf(stderr, "ofnsim: error: %s\n", e.what());
     return kExitInternal;
+  } catch (const core::Interrupted& e) {
+    std::fprintf(stderr, "ofnsim: %s\n", e.what());
+    return kExitInterrupted;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ofnsim: internal error: %s\n", e.what());
     return kExitInternal;
@@ -119,15 +124,19 @@ int main_with_args(int argc, char** argv) {
   std::string run_file, run_out;
   std::vector<std::string> run_sets;
   std::optional<std::uint64_t> run_seed;
-  bool run_realtime = false, run_quiet = false;
+  bool run_realtime = false, run_quiet = false, run_force_out = false;
   run->add_option("FILE", run_file, "scenario (or scene) YAML file")->required();
   run->add_option("--set", run_sets, "override a key: --set guidance.cruise_speed=10ft/s")
       ->type_name("KEY=VALUE");
   run->add_option("--seed", run_seed, "seed of every random process (overrides run.seed)");
   run->add_option("--out", run_out,
                   "output folder: summary.json, timeseries.csv, events.jsonl, "
-                  "scenario.resolved.yaml")
+                  "scenario.resolved.yaml; new, empty, or an earlier ofnsim run's (whose files, "
+                  "as its .ofnsim-manifest.json lists them, are replaced)")
       ->required();
+  run->add_flag("--force-out", run_force_out,
+                "write into a non-empty folder that ofnsim did not write (nothing in it is "
+                "removed or replaced; a clash of names is an error)");
   run->add_flag("--realtime", run_realtime, "pace the simulation to the wall clock");
   run->add_flag("--quiet,-q", run_quiet, "print nothing on success");
 
@@ -147,7 +156,11 @@ int main_with_args(int argc, char** argv) {
   bench->add_option("--cases", cases_text, "comma-separated case numbers (default 1,2,3,4,5,6)");
   bench->add_option("--jobs,-j", bo.jobs, "parallel runs (default: number of cores)")
       ->check(CLI::Range(1, 256));
-  bench->add_option("--out", bo.out_dir, "report folder (default bench-out)");
+  bench->add_option("--out", bo.out_dir,
+                    "report folder (default bench-out): new, empty, or an earlier bench's");
+  bench->add_flag("--force-out", bo.force_out,
+                  "write into a non-empty folder that ofnsim did not write (nothing in it is "
+                  "removed or replaced)");
   bench->add_option("--set", bo.sets, "override a key in every case")->type_name("KEY=VALUE");
   bench->add_option("--vehicle", bo.vehicle, "vehicle model for every case (point_mass, ...)");
   bench->add_option("--guidance", bo.guidance, "guidance plug-in for every case");
@@ -213,7 +226,7 @@ int main_with_args(int argc, char** argv) {
       install_signal_handlers();
       sim::Scenario sc = sim::load_scenario(run_file, run_sets, run_seed, run_realtime);
       sim::Simulation simulation(std::move(sc), builtin_guidance());
-      const sim::RunResult r = simulation.run(run_out, &interrupt_flag());
+      const sim::RunResult r = simulation.run(run_out, &interrupt_flag(), run_force_out);
       if (!run_quiet) {
         const auto& s = r.summary;
         std::printf("%s: %s", run_file.c_str(), s["status"].get<std::string>().c_str());

@@ -13,6 +13,10 @@ namespace ofn::app {
 inline constexpr int kExitOk = 0;        ///< completed (whatever the run's status)
 inline constexpr int kExitInternal = 1;  ///< internal error (e.g. an output folder unwritable)
 inline constexpr int kExitBadInput = 2;  ///< bad input: scenario, scene, mesh, option value
+/// interrupted (SIGINT, SIGTERM, SIGHUP) before a run started, e.g. while loading a large scene;
+/// nothing was written (128 + SIGINT, as a shell reports it). A run interrupted in its step
+/// loop completes with status `interrupted` and exit 0.
+inline constexpr int kExitInterrupted = 130;
 
 /// The built-in guidance plug-ins of this executable.
 std::vector<guidance::BuiltinGuidance> builtin_guidance();

@@ -9,6 +9,7 @@
 #include "guidance/baseline/baseline_solver.h"
 #include "sim/app/app.h"
 #include "sim/core/atomic_file.h"
+#include "sim/core/output_dir.h"
 #include "sim/core/version.h"
 
 namespace ofn::app {
@@ -152,12 +153,13 @@ int run_baseline(const BaselineOptions& opt) {
   j["wall_time_s"] = wall;
 
   if (!opt.out_dir.empty()) {
-    const std::filesystem::path dir(opt.out_dir);
-    core::ensure_writable_dir(dir);
+    // New, empty, or an earlier baseline's folder (whose files are replaced); never another's.
+    core::OutputDir dir =
+        core::OutputDir::open(opt.out_dir, "baseline", core::OutputDir::Foreign::kRefuse);
+    dir.remove_previous();
     if (r.ok)
-      core::write_file_atomic(dir / "trajectory.csv",
-                              baseline::trajectory_csv(r.trajectory, settings.output_step));
-    core::write_file_atomic(dir / "baseline.json", j.dump(2) + "\n");
+      dir.write("trajectory.csv", baseline::trajectory_csv(r.trajectory, settings.output_step));
+    dir.write("baseline.json", j.dump(2) + "\n");
   }
 
   if (!opt.quiet) {

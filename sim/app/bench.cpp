@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -15,6 +17,8 @@
 
 #include "sim/app/app.h"
 #include "sim/core/atomic_file.h"
+#include "sim/core/output_dir.h"
+#include "sim/core/process.h"
 #include "sim/core/version.h"
 #include "sim/render/csv_table.h"
 #include "sim/render/run_replay.h"
@@ -42,8 +46,9 @@ std::vector<int> parse_case_list(const std::string& text) {
     char* end = nullptr;
     const long v = std::strtol(item.c_str(), &end, 10);
     if (item.empty() || *end != '\0' || v < 1 || v > 6)
-      throw core::ConfigError({"--cases " + text, 0, 0}, "cases",
-                              "expected case numbers 1-6 separated by commas, got '" + item + "'");
+      throw core::ConfigError(
+          {"--cases " + text, 0, 0}, "cases",
+          "expected case numbers 1-6 separated by commas, got " + core::quote_value(item));
     if (std::find(out.begin(), out.end(), static_cast<int>(v)) == out.end())
       out.push_back(static_cast<int>(v));
   }
@@ -102,10 +107,44 @@ struct CaseResult {
   double wall_s = 0.0;
 };
 
+// A YAML single-quoted scalar: any text, quotes doubled.
+std::string yaml_quote(const std::string& v) {
+  std::string q = "'";
+  for (const char c : v) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
 std::string fmt(double v, int prec = 1) {
   char b[32];
   std::snprintf(b, sizeof b, "%.*f", prec, v);
   return b;
+}
+
+// Draws a case's figures with scripts/plot_run.py (RUN/plots/{top,side,history}.png, its output
+// in RUN/plots.log) and lists them in the run folder's manifest as the bench's. True on success.
+bool plot_figures(const std::filesystem::path& run_dir) {
+  core::OutputDir dir = core::OutputDir::open(run_dir, "bench", core::OutputDir::Foreign::kAllow);
+  std::error_code ec;
+  const bool plots_existed = std::filesystem::exists(run_dir / "plots", ec);
+  core::OutputFile log = dir.create("plots.log");
+  int rc = -1;
+  try {
+    std::fflush(log.stream());
+    const int fd = fileno(log.stream());
+    core::ProcessOptions po;
+    po.stdout_fd = fd;
+    po.stderr_fd = fd;
+    rc = core::run_process(
+        {"/usr/bin/python3", data_dir() + "/scripts/plot_run.py", run_dir.string()}, po);
+  } catch (const core::SpawnError& e) {
+    log.write(std::string(e.what()) + "\n");
+  }
+  log.commit();
+  if (!plots_existed) dir.record_dir("plots");
+  for (const char* f : {"top", "side", "history"})
+    dir.record(std::string("plots/") + f + ".png", false);
+  dir.flush();
+  return rc == 0;
 }
 
 }  // namespace
@@ -118,8 +157,35 @@ int run_bench(const BenchOptions& opt, const std::vector<guidance::BuiltinGuidan
                        opt.jobs > 0
                            ? opt.jobs
                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))));
-  core::ensure_writable_dir(opt.out_dir);
+  // Every case is loaded and checked before anything is written: bad input (a --set, --vehicle
+  // or --guidance value) is exit 2 with its file, line and key, and no report.
+  std::vector<std::string> sets = opt.sets;
+  if (!opt.vehicle.empty()) sets.push_back("vehicle.model=" + opt.vehicle);
+  // Another plug-in replaces the whole guidance section (the files' keys are INTOPTOA's).
+  if (!opt.guidance.empty()) sets.push_back("guidance={plugin: " + yaml_quote(opt.guidance) + "}");
   std::vector<CaseResult> results(cases.size());
+  std::vector<std::unique_ptr<sim::Simulation>> sims(cases.size());
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const std::string file =
+        data_dir() + "/scenes/benchmark/run_case" + std::to_string(cases[i]) + ".yaml";
+    sims[i] = std::make_unique<sim::Simulation>(sim::load_scenario(file, sets, std::nullopt, false),
+                                                builtins);
+    results[i].number = cases[i];
+    if (sims[i]->scene().benchmark)
+      results[i].offline_baseline_s = sims[i]->scene().benchmark->offline_baseline_s;
+  }
+  core::OutputDir out = core::OutputDir::open(
+      opt.out_dir, "bench",
+      opt.force_out ? core::OutputDir::Foreign::kAllow : core::OutputDir::Foreign::kRefuse);
+  out.remove_previous();
+  for (const int c : cases) {
+    const std::string sub = "case" + std::to_string(c);
+    const bool ours = out.listed(sub + "/");
+    out.make_subdir(sub);
+    // The figures an earlier bench drew into the case's folder.
+    if (ours)
+      core::OutputDir::open(out / sub, "bench", core::OutputDir::Foreign::kAllow).remove_previous();
+  }
   std::mutex mu;
   std::size_t next = 0;
   auto worker = [&] {
@@ -131,22 +197,16 @@ int run_bench(const BenchOptions& opt, const std::vector<guidance::BuiltinGuidan
         i = next++;
       }
       CaseResult& r = results[i];
-      r.number = cases[i];
       const auto t0 = std::chrono::steady_clock::now();
       try {
-        std::vector<std::string> sets = opt.sets;
-        if (!opt.vehicle.empty()) sets.push_back("vehicle.model=" + opt.vehicle);
-        // Another plug-in replaces the whole guidance section (the files' keys are INTOPTOA's).
-        if (!opt.guidance.empty()) sets.push_back("guidance={plugin: '" + opt.guidance + "'}");
-        const std::string file =
-            data_dir() + "/scenes/benchmark/run_case" + std::to_string(r.number) + ".yaml";
-        sim::Simulation s(sim::load_scenario(file, sets, std::nullopt, false), builtins);
-        if (s.scene().benchmark) r.offline_baseline_s = s.scene().benchmark->offline_baseline_s;
-        r.summary = s.run(opt.out_dir + "/case" + std::to_string(r.number), interrupt).summary;
+        r.summary = sims[i]
+                        ->run(out / ("case" + std::to_string(r.number)), interrupt, opt.force_out)
+                        .summary;
         r.ok = true;
       } catch (const std::exception& e) {
         r.error = e.what();
       }
+      sims[i].reset();
       r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
   };
@@ -163,7 +223,7 @@ int run_bench(const BenchOptions& opt, const std::vector<guidance::BuiltinGuidan
     for (std::size_t i = 0; i < results.size(); ++i) {
       const CaseResult& r = results[i];
       if (!r.ok) continue;
-      const std::string dir = opt.out_dir + "/case" + std::to_string(r.number);
+      const std::filesystem::path dir = out / ("case" + std::to_string(r.number));
       render::RenderOptions ro;
       ro.run_dir = dir;
       std::string err;
@@ -173,9 +233,7 @@ int run_bench(const BenchOptions& opt, const std::vector<guidance::BuiltinGuidan
                  "/render/still_iso.png)";
       else
         links += "(no still: " + err + ")";
-      const std::string cmd = "/usr/bin/python3 '" + data_dir() + "/scripts/plot_run.py' '" + dir +
-                              "' > '" + dir + "/plots.log' 2>&1";
-      if (std::system(cmd.c_str()) == 0) {
+      if (plot_figures(dir)) {
         for (const char* f : {"top", "side", "history"})
           links +=
               " [" + std::string(f) + "](case" + std::to_string(r.number) + "/plots/" + f + ".png)";
@@ -237,7 +295,7 @@ int run_bench(const BenchOptions& opt, const std::vector<guidance::BuiltinGuidan
     if (!r.ok) {
       row["status"] = "error";
       row["error"] = r.error;
-      exit_code = kExitBadInput;
+      exit_code = kExitInternal;
       std::printf("%-5d %-13s %-8s %s\n", r.number, pc->name, "error", r.error.c_str());
       md += "| " + std::to_string(r.number) + " | " + pc->name + " | error: " + r.error +
             " ||||||||||\n";
@@ -307,8 +365,8 @@ int run_bench(const BenchOptions& opt, const std::vector<guidance::BuiltinGuidan
   }
   md += "\nTotal wall time " + fmt(wall, 2) + " s with " + std::to_string(jobs) +
         " parallel run(s). Each case's outputs are in `caseN/`.\n";
-  core::write_file_atomic(opt.out_dir + "/bench.json", report.dump(2) + "\n");
-  core::write_file_atomic(opt.out_dir + "/bench.md", md);
+  out.write("bench.json", report.dump(2) + "\n");
+  out.write("bench.md", md);
   std::printf("wrote %s/bench.json and %s/bench.md (%.2f s wall, %d job(s))\n", opt.out_dir.c_str(),
               opt.out_dir.c_str(), wall, jobs);
   return exit_code;

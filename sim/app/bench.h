@@ -18,6 +18,7 @@ struct BenchOptions {
   std::string vehicle;            ///< override vehicle.model when non-empty
   std::string guidance;           ///< override guidance.plugin when non-empty
   bool images = true;             ///< render an iso still and the figures of every case
+  bool force_out = false;         ///< accept a non-empty folder ofnsim did not write
 };
 
 /// Published times of the thesis's Table 4 (reproduction.md §1) [s].

@@ -29,6 +29,9 @@
 
 #include "sim/app/app.h"
 #include "sim/core/atomic_file.h"
+#include "sim/core/output_dir.h"
+#include "sim/core/process.h"
+#include "sim/core/read_file.h"
 #include "sim/core/version.h"
 
 namespace ofn::app {
@@ -52,16 +55,10 @@ const char* to_string(SweepRunState s) {
 
 namespace {
 
+// The file's text, or "" if it is missing, not a regular file (never waits on a FIFO) or larger
+// than `max_bytes`.
 std::string read_file(const fs::path& p, std::size_t max_bytes = 64u << 20) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) return {};
-  std::string s;
-  char buf[65536];
-  while (in && s.size() < max_bytes) {
-    in.read(buf, sizeof buf);
-    s.append(buf, static_cast<std::size_t>(in.gcount()));
-  }
-  return s;
+  return core::read_regular_file(p, max_bytes, nullptr).value_or(std::string());
 }
 
 // The last line of a run's log that says what went wrong (ofnsim prints "ofnsim: error: ...").
@@ -79,6 +76,11 @@ std::string error_from_log(const fs::path& log) {
       return m.substr(0, 1000);
     }
   return lines.empty() ? std::string("no message") : lines.back().substr(0, 1000);
+}
+
+// Writes `rel` under `dir` atomically and lists it as the sweep's (core::OutputDir).
+void write_owned(const fs::path& dir, const std::string& rel, std::string_view data) {
+  core::OutputDir::open(dir, "sweep", core::OutputDir::Foreign::kAllow).write(rel, data);
 }
 
 fs::path run_dir(const fs::path& out, const SweepRun& r) {
@@ -215,8 +217,9 @@ SweepCounts write_table(const SweepPlan& plan, const fs::path& out,
     line["summary"] = r.state == SweepRunState::kDone ? ojson(r.summary) : ojson(nullptr);
     jsonl += line.dump() + "\n";
   }
-  core::write_file_atomic(out / "runs.csv", csv);
-  core::write_file_atomic(out / "runs.jsonl", jsonl);
+  core::OutputDir dir = core::OutputDir::open(out, "sweep", core::OutputDir::Foreign::kAllow);
+  dir.write("runs.csv", csv);
+  dir.write("runs.jsonl", jsonl);
   return c;
 }
 
@@ -236,47 +239,46 @@ struct Child {
   std::size_t run = 0;
   int attempt = 1;
   Clock::time_point start;
+  // The run's folder and its run.log, written by the child under a temporary name and renamed
+  // into place when it has ended (finish_log).
+  std::unique_ptr<core::OutputDir> dir;
+  std::unique_ptr<core::OutputFile> log;
 };
 
 // Starts `exe run BASE --set ... --out DIR --quiet` with stdout and stderr in DIR/run.log.
-// `child_mask` is the signal mask the child starts with.
-pid_t spawn_run(const std::string& exe, const SweepPlan& plan, const SweepRun& run,
-                const fs::path& dir, const sigset_t& child_mask) {
-  fs::create_directories(dir);
-  std::error_code ec;
-  fs::remove(dir / "failure.json", ec);
+// `child_mask` is the signal mask the child starts with. The sweep's earlier files in DIR
+// (run.log, failure.json) are removed first; the run removes its own.
+void spawn_run(const std::string& exe, const SweepPlan& plan, const SweepRun& run,
+               const fs::path& dir, const sigset_t& child_mask, Child& c) {
+  c.dir = std::make_unique<core::OutputDir>(
+      core::OutputDir::open(dir, "sweep", core::OutputDir::Foreign::kRefuse, "sweep run folder"));
+  c.dir->remove_previous();
   std::vector<std::string> args = {exe, "run", plan.base.string()};
   for (const auto& s : run.sets) {
     args.push_back("--set");
     args.push_back(s);
   }
   args.insert(args.end(), {"--out", dir.string(), "--quiet"});
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const std::string log = (dir / "run.log").string();
-  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw core::OutputError("cannot write " + log + ": " + std::strerror(errno));
-  const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    // Child: only async-signal-safe calls until exec.
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) ::_exit(127);
-    ::sigprocmask(SIG_SETMASK, &child_mask, nullptr);
-    if (null_fd >= 0) ::dup2(null_fd, 0);
-    ::dup2(fd, 1);
-    ::dup2(fd, 2);
-    ::execv(argv[0], argv.data());
-    static const char msg[] = "ofnsim: error: sweep could not start the run program\n";
-    [[maybe_unused]] const auto n = ::write(2, msg, sizeof msg - 1);
-    ::_exit(127);
+  c.log = std::make_unique<core::OutputFile>(c.dir->create("run.log"));
+  const int fd = fileno(c.log->stream());
+  core::ProcessOptions po;
+  po.stdout_fd = fd;
+  po.stderr_fd = fd;
+  po.signal_mask = &child_mask;
+  po.die_with_parent = true;
+  try {
+    c.pid = core::start_process(args, po);
+  } catch (const core::SpawnError& e) {
+    c.log.reset();
+    throw core::OutputError(std::string("sweep could not start the run program: ") + e.what());
   }
-  ::close(fd);
-  if (null_fd >= 0) ::close(null_fd);
-  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
-  return pid;
+}
+
+// Puts the ended child's run.log in place.
+void finish_log(Child& c) {
+  if (c.log) c.log->commit();
+  c.log.reset();
+  c.dir.reset();
 }
 
 // How a run's process ended, classified from its wait status and its folder.
@@ -323,7 +325,7 @@ Outcome classify(int status, const fs::path& dir, int attempt) {
 }
 
 void write_failure(const fs::path& dir, const json& failure) {
-  core::write_file_atomic(dir / "failure.json", failure.dump(2) + "\n");
+  write_owned(dir, "failure.json", failure.dump(2) + "\n");
 }
 
 // Blocks SIGCHLD for the lifetime of the object (restoring the previous mask afterwards).
@@ -435,9 +437,9 @@ bool run_children(const SweepPlan& plan, const fs::path& out, const std::string&
       c.run = i;
       c.attempt = ++attempts[i];
       c.start = Clock::now();
-      c.pid = spawn_run(exe, plan, plan.runs[i], run_dir(out, plan.runs[i]), sig.old_mask());
+      spawn_run(exe, plan, plan.runs[i], run_dir(out, plan.runs[i]), sig.old_mask(), c);
       recs[i] = RunRecord{};  // its old failure.json is gone: pending while it runs
-      running.push_back(c);
+      running.push_back(std::move(c));
     }
     on_change(running.size(), finished);
     if (running.empty()) break;
@@ -449,8 +451,9 @@ bool run_children(const SweepPlan& plan, const fs::path& out, const std::string&
         ++k;
         continue;
       }
-      const Child c = running[k];
+      Child c = std::move(running[k]);
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
+      finish_log(c);
       const fs::path dir = run_dir(out, plan.runs[c.run]);
       Outcome o = classify(status, dir, c.attempt);
       if (o.retry && !stopping && c.attempt <= retries) {
@@ -479,7 +482,7 @@ SweepPlan load_plan_file(const fs::path& out) {
 
 // Writes DIR/plan.json, or checks that the one there is the same sweep.
 void establish_plan(const SweepPlan& plan, const fs::path& out) {
-  core::ensure_writable_dir(out);
+  core::OutputDir dir = core::OutputDir::open(out, "sweep", core::OutputDir::Foreign::kRefuse);
   const fs::path p = out / "plan.json";
   const ojson j = plan_to_json(plan);
   const std::string text = read_file(p);
@@ -494,7 +497,8 @@ void establish_plan(const SweepPlan& plan, const fs::path& out) {
             " holds another sweep (its plan.json has other runs or another base); expected a "
             "new --out folder, or the spec that made this one");
   }
-  core::write_file_atomic(p, j.dump(1) + "\n");
+  dir.write("plan.json", j.dump(1) + "\n");
+  dir.make_subdir("runs");
 }
 
 std::vector<RunRecord> read_records(const SweepPlan& plan, const fs::path& out) {
@@ -584,26 +588,21 @@ int sweep_local(const SweepPlan& plan, const fs::path& out, const SweepOptions& 
 // Runs a program with `args`, capturing its stdout and stderr; polls `tick` every 0.5 s.
 template <typename Tick>
 int run_program(const std::vector<std::string>& args, std::string* out_text, Tick tick) {
-  std::vector<std::string> a = args;
-  std::vector<char*> argv;
-  for (auto& s : a) argv.push_back(s.data());
-  argv.push_back(nullptr);
   char tmpl[] = "/tmp/ofnsim_sweep_outXXXXXX";
   const int fd = ::mkstemp(tmpl);
   if (fd < 0) throw std::runtime_error("cannot create a temporary file");
   ::unlink(tmpl);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::dup2(fd, 1);
-    ::dup2(fd, 2);
-    ::execvp(argv[0], argv.data());
-    static const char msg[] = "could not start the program (is it installed and on PATH?)\n";
-    [[maybe_unused]] const auto n = ::write(2, msg, sizeof msg - 1);
-    ::_exit(127);
-  }
-  if (pid < 0) {
+  core::ProcessOptions po;
+  po.stdout_fd = fd;
+  po.stderr_fd = fd;
+  po.search_path = true;
+  pid_t pid = -1;
+  try {
+    pid = core::start_process(args, po);
+  } catch (const core::SpawnError& e) {
     ::close(fd);
-    throw std::runtime_error("fork failed");
+    if (out_text) *out_text = std::string(e.what()) + " (is it installed and on PATH?)";
+    return 127;
   }
   int status = 0;
   while (true) {
@@ -620,8 +619,7 @@ int run_program(const std::vector<std::string>& args, std::string* out_text, Tic
     text.append(buf, static_cast<std::size_t>(n));
   ::close(fd);
   if (out_text) *out_text = text;
-  return WIFEXITED(status) ? WEXITSTATUS(status)
-                           : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  return core::exit_code_of(status);
 }
 
 std::string trim(std::string s) {
@@ -644,8 +642,10 @@ int sweep_slurm(const SweepPlan& plan, const fs::path& out, const SweepOptions& 
   }
   const std::size_t chunk = static_cast<std::size_t>(std::max(1, opt.array_chunk));
   const std::size_t n_tasks = (todo.size() + chunk - 1) / chunk;
-  const fs::path sdir = out / "slurm";
-  core::ensure_writable_dir(sdir);
+  const fs::path sdir =
+      core::OutputDir::open(out, "sweep", core::OutputDir::Foreign::kAllow).make_subdir("slurm");
+  core::OutputDir slurm_dir =
+      core::OutputDir::open(sdir, "sweep", core::OutputDir::Foreign::kAllow);
   int sub = 1;
   while (fs::exists(sdir / ("sub-" + std::to_string(sub) + ".tasks"))) ++sub;
   const std::string stem = "sub-" + std::to_string(sub);
@@ -656,15 +656,17 @@ int sweep_slurm(const SweepPlan& plan, const fs::path& out, const SweepOptions& 
     tasks += "\n";
   }
   const fs::path task_list = fs::absolute(sdir / (stem + ".tasks"));
-  core::write_file_atomic(task_list, tasks);
+  slurm_dir.write(stem + ".tasks", tasks);
   const fs::path script = fs::absolute(sdir / (stem + ".sbatch"));
-  core::write_file_atomic(
-      script, sbatch_script(plan, fs::absolute(out), exe, task_list, n_tasks, opt.partition));
-  ::chmod(script.c_str(), 0755);
+  {
+    core::OutputFile f = slurm_dir.create(stem + ".sbatch");
+    f.write(sbatch_script(plan, fs::absolute(out), exe, task_list));
+    ::fchmod(fileno(f.stream()), 0755);
+    f.commit();
+  }
 
-  std::vector<std::string> args = {opt.sbatch, "--parsable"};
-  if (opt.wait) args.push_back("--wait");
-  args.push_back(script.string());
+  const std::vector<std::string> args = sbatch_arguments(plan, fs::absolute(out), opt.sbatch,
+                                                         script, n_tasks, opt.partition, opt.wait);
   const bool tty = !opt.quiet && ::isatty(STDOUT_FILENO);
   Progress progress(tty, plan.runs.size());
   std::size_t base_done = 0;
@@ -778,28 +780,49 @@ SweepCounts write_sweep_table(const SweepPlan& plan, const fs::path& out_dir) {
 }
 
 std::string sbatch_script(const SweepPlan& plan, const fs::path& out_dir, const std::string& exe,
-                          const fs::path& task_list, std::size_t task_count,
-                          const std::string& partition) {
-  std::string name = plan.name;
-  for (char& ch : name)
-    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_') ch = '_';
-  const std::string stem = task_list.stem().string();
+                          const fs::path& task_list) {
+  // Comments carry the user's text only after a check for control characters (a newline there
+  // would start a shell line): names and folders are refused with them at load.
+  auto comment = [](std::string v) {
+    for (char& c : v)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) c = '?';
+    return v;
+  };
   std::string s = "#!/bin/sh\n";
-  s += "# Slurm array job of the ofnsim sweep '" + plan.name +
-       "', written by `ofnsim sweep --slurm`.\n";
-  s +=
-      "# Task i runs the run ids on line i of " + task_list.string() + ", one `ofnsim run` each;\n";
-  s += "# outputs go to " + (out_dir / "runs").string() +
-       "/ID. Aggregate with: ofnsim sweep --collect " + out_dir.string() + "\n";
-  s += "#SBATCH --job-name=ofnsim-" + name + "\n";
-  s += "#SBATCH --array=0-" + std::to_string(task_count == 0 ? 0 : task_count - 1) + "\n";
+  s += "# Slurm array job of the ofnsim sweep " + comment(plan.name) +
+       ", written and submitted by `ofnsim sweep --slurm`\n";
+  s += "# (the job name, array range, working folder, log files and partition are on the sbatch\n";
+  s += "# command line; see the sweep's docs). Task i runs the run ids on line i of\n";
+  s += "# " + comment(task_list.string()) + ", one `ofnsim run` each, into\n";
+  s += "# " + comment((out_dir / "runs").string()) +
+       "/ID. Aggregate with `ofnsim sweep --collect`.\n";
   s += "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n";
-  s += "#SBATCH --chdir=" + out_dir.string() + "\n";
-  s += "#SBATCH --output=" + (out_dir / "slurm" / (stem + "-task-%a.log")).string() + "\n";
-  if (!partition.empty()) s += "#SBATCH --partition=" + partition + "\n";
   s += "exec " + shell_quote(exe) + " sweep --out " + shell_quote(out_dir.string()) + " --worker " +
        shell_quote(task_list.string()) + " --task \"${SLURM_ARRAY_TASK_ID}\"\n";
   return s;
+}
+
+std::vector<std::string> sbatch_arguments(const SweepPlan& plan, const fs::path& out_dir,
+                                          const std::string& sbatch, const fs::path& script,
+                                          std::size_t task_count, const std::string& partition,
+                                          bool wait) {
+  std::string name = plan.name;
+  for (char& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_') ch = '_';
+  // sbatch expands %a, %j, ... in --output; a '%' of the folder's name is written %%.
+  std::string log;
+  for (const char c : (out_dir / "slurm" / (script.stem().string() + "-task-")).string())
+    log += c == '%' ? std::string("%%") : std::string(1, c);
+  log += "%a.log";
+  std::vector<std::string> a = {sbatch, "--parsable"};
+  if (wait) a.push_back("--wait");
+  a.push_back("--job-name=ofnsim-" + name);
+  a.push_back("--array=0-" + std::to_string(task_count == 0 ? 0 : task_count - 1));
+  a.push_back("--chdir=" + out_dir.string());
+  a.push_back("--output=" + log);
+  if (!partition.empty()) a.push_back("--partition=" + partition);
+  a.push_back(script.string());
+  return a;
 }
 
 int run_sweep(const SweepOptions& opt, const std::atomic<int>* interrupt) {
@@ -812,8 +835,18 @@ int run_sweep(const SweepOptions& opt, const std::atomic<int>* interrupt) {
     throw core::ConfigError(cli, "SPEC", "expected a sweep spec file (or --collect DIR)");
   const SweepPlan plan = load_sweep_spec(opt.spec);
   const fs::path out = opt.out_dir;
+  // Everything that reaches the Slurm script or a table is plain text: no control characters.
+  auto check_text = [&](const std::string& what, const std::string& v) {
+    for (const char c : v)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
+        throw core::ConfigError({what + " " + core::quote_value(v), 0, 0}, what,
+                                "expected text without control characters (newline, tab, ...)");
+  };
+  check_text("--out", opt.out_dir);
+  check_text("--partition", opt.partition);
+  check_text("--sbatch", opt.sbatch);
+  check_text("exe", opt.exe);
   establish_plan(plan, out);
-  core::ensure_writable_dir(out / "runs");
   if (opt.slurm) return sweep_slurm(plan, out, opt, interrupt);
   return sweep_local(plan, out, opt, interrupt);
 }

@@ -109,9 +109,19 @@ void add_sweep_options(CLI::App& sub, SweepOptions& o);
 /// Reads every run's state from DIR and writes DIR/runs.csv and DIR/runs.jsonl atomically.
 SweepCounts write_sweep_table(const SweepPlan& plan, const std::filesystem::path& out_dir);
 
-/// Text of the sbatch array script for `task_count` tasks reading `task_list`.
+/// Text of the sbatch array script for tasks reading `task_list`. Its #SBATCH lines hold only
+/// fixed values; every value that comes from the user (the sweep's name, folders, partition) is
+/// either shell-quoted on the exec line or passed by sbatch_arguments, never as script text.
 std::string sbatch_script(const SweepPlan& plan, const std::filesystem::path& out_dir,
-                          const std::string& exe, const std::filesystem::path& task_list,
-                          std::size_t task_count, const std::string& partition);
+                          const std::string& exe, const std::filesystem::path& task_list);
+
+/// The sbatch command line (an argument vector, no shell) that submits `script` as an array of
+/// `task_count` tasks: job name, array, working folder, log pattern ('%' escaped), partition.
+std::vector<std::string> sbatch_arguments(const SweepPlan& plan,
+                                          const std::filesystem::path& out_dir,
+                                          const std::string& sbatch,
+                                          const std::filesystem::path& script,
+                                          std::size_t task_count, const std::string& partition,
+                                          bool wait);
 
 }  // namespace ofn::app

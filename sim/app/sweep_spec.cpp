@@ -136,13 +136,15 @@ struct ParamReader {
     std::string t = n.text();
     unsigned m = dims_of(t);
     if (m == 0)
-      fail(n.loc(), "expected a number (optionally with a unit) for " + what + ", got '" + t + "'");
+      fail(n.loc(), "expected a number (optionally with a unit) for " + what + ", got " +
+                        core::quote_value(t));
     if (m == kAllDims && !unit.empty()) {
       t += " " + unit;
       m = dims_of(t);
     }
     if ((mask & m) == 0)
-      fail(n.loc(), "'" + n.text() + "' has another dimension than the parameter's other values");
+      fail(n.loc(), core::quote_value(n.text()) +
+                        " has another dimension than the parameter's other values");
     mask &= m;
     for (std::size_t i = 0; i < std::size(kDims); ++i)
       if (m & (1u << i)) return *core::parse_quantity(t, kDims[i]);
@@ -197,8 +199,8 @@ ParamReader begin_param(Section& p, const std::string& source, std::set<std::str
   r.key = p.string_req("key", "scenario key to vary, e.g. guidance.cruise_speed");
   if (r.key.empty() || r.key.find('=') != std::string::npos || r.key.front() == '.' ||
       r.key.back() == '.' || r.key.find("..") != std::string::npos)
-    p.fail("key",
-           "expected a dotted scenario key such as guidance.cruise_speed, got '" + r.key + "'");
+    p.fail("key", "expected a dotted scenario key such as guidance.cruise_speed, got " +
+                      core::quote_value(r.key));
   if (!seen.insert(r.key).second) p.fail("key", "parameter '" + r.key + "' is given twice");
   r.unit = p.string("unit", "", "unit of the numbers given without one (e.g. ft/s)");
   if (!r.unit.empty() && (dims_of("1 " + r.unit) & ~1u) == 0)
@@ -313,7 +315,8 @@ void read_distribution(Section& p, ParamReader& r) {
       char* end = nullptr;
       const long long v = n.is_scalar() ? std::strtoll(n.text().c_str(), &end, 10) : 0;
       if (!n.is_scalar() || n.text().empty() || *end != '\0')
-        throw ConfigError(n.loc(), where, "expected an integer, got '" + to_flow(n) + "'");
+        throw ConfigError(n.loc(), where,
+                          "expected an integer, got " + core::quote_value(to_flow(n)));
       return static_cast<double>(v);
     };
     r.a = integer(n0);

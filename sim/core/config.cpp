@@ -1,14 +1,19 @@
 #include "sim/core/config.h"
 
+#include "sim/core/read_file.h"
+
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -27,11 +32,40 @@ std::string SourceLoc::str() const {
   return s;
 }
 
+std::string quote_value(std::string_view text, std::size_t max_bytes) {
+  std::size_t n = std::min(text.size(), max_bytes);
+  // Do not cut a UTF-8 character in two.
+  while (n > 0 && n < text.size() && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;
+  std::string q = "'";
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      q += "\\n";
+    } else if (c == '\t') {
+      q += "\\t";
+    } else if (c < 0x20 || c == 0x7F) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02X", c);
+      q += b;
+    } else {
+      q += static_cast<char>(c);
+    }
+  }
+  q += "'";
+  if (n < text.size()) q += "... (" + std::to_string(text.size()) + " bytes)";
+  return q;
+}
+
 namespace {
 std::string make_message(const SourceLoc& loc, const std::string& key, const std::string& msg) {
+  // Values in messages are quoted short (quote_value); this bounds what is left (a list of
+  // every valid key, a long path).
+  constexpr std::size_t kMaxMessage = 4096;
   std::string s = loc.str() + ": ";
-  if (!key.empty()) s += "key '" + key + "': ";
-  return s + msg;
+  if (!key.empty()) s += "key " + quote_value(key) + ": ";
+  s += msg;
+  if (s.size() > kMaxMessage) s = s.substr(0, kMaxMessage) + "... (message cut)";
+  return s;
 }
 }  // namespace
 
@@ -274,8 +308,7 @@ struct Converter {
   ConfigNode convert(const YAML::Node& y, int depth) {
     if (++nodes > kMaxNodes)
       throw ConfigError({file, 0, 0}, "",
-                        "document too large: more than " + std::to_string(kMaxNodes) +
-                            " nodes (aliases expanding?)");
+                        "document too large: more than " + std::to_string(kMaxNodes) + " nodes");
     const SourceLoc l = loc(y.Mark());
     if (depth > kMaxNodeDepth)
       throw ConfigError(l, "", "nesting deeper than " + std::to_string(kMaxNodeDepth) + " levels");
@@ -345,6 +378,120 @@ void check_flow_depth(std::string_view text, const std::string& file) {
   }
 }
 
+// Whether `s` is well-formed UTF-8 (no overlong forms, no surrogates, at most U+10FFFF).
+bool valid_utf8(std::string_view s, std::size_t* bad_at) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = 0;
+    std::uint32_t cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      n = 1, cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      n = 2, cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      n = 3, cp = c & 0x07;
+    } else {
+      *bad_at = i;
+      return false;
+    }
+    for (std::size_t k = 1; k <= n; ++k) {
+      if (i + k >= s.size() || (static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) {
+        *bad_at = i;
+        return false;
+      }
+      cp = (cp << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
+    }
+    static constexpr std::uint32_t kMin[4] = {0, 0x80, 0x800, 0x10000};
+    if (cp < kMin[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) {
+      *bad_at = i;
+      return false;
+    }
+    i += n + 1;
+  }
+  return true;
+}
+
+// A pass over yaml-cpp's events, before any tree is built: counts the nodes the document will
+// expand to (an alias counts its anchor's whole subtree), so an oversized document or an alias
+// bomb is refused in bounded memory and time, and refuses a second document.
+class NodeCounter : public YAML::EventHandler {
+ public:
+  explicit NodeCounter(const std::string& file) : file_(file) {}
+  void OnDocumentStart(const YAML::Mark& m) override {
+    if (++documents_ > 1)
+      throw ConfigError({file_, m.line + 1, m.column + 1}, "",
+                        "a second YAML document (after '---'): expected one document per file");
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t a) override { leaf(m, a); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t a) override {
+    has_alias_ = true;
+    const auto it = sizes_.find(a);
+    add(m, it == sizes_.end() ? 1 : it->second);
+  }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                const std::string&) override {
+    leaf(m, a);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                       YAML::EmitterStyle::value) override {
+    open(m, a);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                  YAML::EmitterStyle::value) override {
+    open(m, a);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  void add(const YAML::Mark& m, std::uint64_t n) {
+    count_ = count_ + n < count_ ? UINT64_MAX : count_ + n;
+    if (count_ > kMaxNodes)
+      throw ConfigError({file_, m.line + 1, m.column + 1}, "",
+                        "document too large: more than " + std::to_string(kMaxNodes) + " nodes" +
+                            std::string(has_alias_ ? " once its aliases are expanded" : ""));
+  }
+  void leaf(const YAML::Mark& m, YAML::anchor_t a) {
+    add(m, 1);
+    if (a != YAML::NullAnchor) sizes_[a] = 1;
+  }
+  void open(const YAML::Mark& m, YAML::anchor_t a) {
+    add(m, 1);
+    stack_.push_back({a, count_ - 1});
+  }
+  void close() {
+    if (stack_.empty()) return;
+    const auto [a, start] = stack_.back();
+    stack_.pop_back();
+    if (a != YAML::NullAnchor) sizes_[a] = count_ - start;
+  }
+  const std::string& file_;
+  int documents_ = 0;
+  bool has_alias_ = false;
+  std::uint64_t count_ = 0;
+  std::vector<std::pair<YAML::anchor_t, std::uint64_t>> stack_;
+  std::map<YAML::anchor_t, std::uint64_t> sizes_;
+};
+
+// Line and column (1-based) of byte `at` of `text`.
+SourceLoc loc_of_byte(std::string_view text, std::size_t at, const std::string& file) {
+  int line = 1, col = 1;
+  for (std::size_t i = 0; i < at && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return {file, line, col};
+}
+
 }  // namespace
 
 ConfigNode parse_yaml(std::string_view text, const std::string& file) {
@@ -353,8 +500,19 @@ ConfigNode parse_yaml(std::string_view text, const std::string& file) {
                       "file larger than " + std::to_string(kMaxConfigFileBytes) + " bytes");
   if (text.find('\0') != std::string_view::npos)
     throw ConfigError({file, 0, 0}, "", "not a text file (contains a NUL byte)");
+  if (std::size_t bad = 0; !valid_utf8(text, &bad))
+    throw ConfigError(loc_of_byte(text, bad, file), "",
+                      "not UTF-8 text (byte " + std::to_string(bad) +
+                          " starts no valid UTF-8 character): expected UTF-8");
   check_flow_depth(text, file);
   try {
+    {
+      std::stringstream in{std::string(text)};
+      YAML::Parser parser(in);
+      NodeCounter counter(file);
+      while (parser.HandleNextDocument(counter)) {
+      }
+    }
     const YAML::Node root = YAML::Load(std::string(text));
     Converter c{file};
     return c.convert(root, 0);
@@ -368,29 +526,14 @@ namespace {
 
 std::string read_file_text(const std::filesystem::path& path, const SourceLoc& from,
                            const std::string& key) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw ConfigError(from, key, "file not found: " + path.string());
-  if (std::filesystem::is_directory(path, ec))
-    throw ConfigError(from, key, "expected a file, got a directory: " + path.string());
-  const auto size = std::filesystem::file_size(path, ec);
-  if (!ec && size > kMaxConfigFileBytes)
-    throw ConfigError(
-        from, key,
-        "file larger than " + std::to_string(kMaxConfigFileBytes) + " bytes: " + path.string());
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(from, key, "cannot read file: " + path.string());
-  // Bounded read: a device or pipe (/dev/zero) has no size and must not be read forever.
-  std::string text;
-  char buf[65536];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    text.append(buf, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > kMaxConfigFileBytes)
-      throw ConfigError(
-          from, key,
-          "file larger than " + std::to_string(kMaxConfigFileBytes) + " bytes: " + path.string());
+  std::string why;
+  auto text = read_regular_file(path, kMaxConfigFileBytes, &why);
+  if (!text) {
+    if (why == "not found") throw ConfigError(from, key, "file not found: " + path.string());
+    if (why.rfind("larger", 0) == 0) why = "file " + why;
+    throw ConfigError(from, key, why + ": " + path.string());
   }
-  return text;
+  return std::move(*text);
 }
 
 struct Composer {
@@ -713,6 +856,21 @@ bool Range::contains(double v) const {
   return true;
 }
 
+std::string check_runtime_value(const std::vector<RuntimeKey>& keys, std::string_view key,
+                                double value) {
+  for (const RuntimeKey& k : keys) {
+    if (k.name != key) continue;
+    if (std::isfinite(value) && k.range.contains(value)) return "";
+    return "a value " + k.range.str() + (k.unit.empty() ? "" : " " + std::string(k.unit)) + " (" +
+           std::string(k.doc) + ")";
+  }
+  std::string list;
+  for (const RuntimeKey& k : keys)
+    list += (list.empty() ? "" : ", ") + std::string(k.name) + " " + k.range.str() +
+            (k.unit.empty() ? "" : " " + std::string(k.unit));
+  return "one of the run-time keys: " + list;
+}
+
 std::string Range::str() const {
   auto num = [](double x) {
     std::ostringstream s;
@@ -761,7 +919,7 @@ std::string type_name(const char* base, Dim d) {
   return base;
 }
 std::string got(const ConfigNode& n) {
-  if (n.is_scalar()) return "got '" + n.text() + "'";
+  if (n.is_scalar()) return "got " + quote_value(n.text());
   if (n.is_map()) return "got a map";
   if (n.is_sequence()) return "got a list";
   return "got nothing (null)";
@@ -901,13 +1059,26 @@ bool Section::boolean(std::string_view key, bool def, std::string_view doc) {
   throw ConfigError(n->loc(), child_path(key), "expected true or false, " + got(*n));
 }
 
+namespace {
+// Text values (names, paths) are written into CSV, JSON, shell scripts and messages: no control
+// characters.
+const std::string& checked_text(const ConfigNode& n, const std::string& path) {
+  for (const char c : n.text())
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
+      throw ConfigError(n.loc(), path,
+                        "expected text without control characters (newline, tab, ...), got " +
+                            quote_value(n.text()));
+  return n.text();
+}
+}  // namespace
+
 std::string Section::string(std::string_view key, std::string def, std::string_view doc) {
   record(key, "string", def, doc);
   const ConfigNode* n = get(key);
   if (!n) return def;
   if (!n->is_scalar())
     throw ConfigError(n->loc(), child_path(key), "expected a string, " + got(*n));
-  return n->text();
+  return checked_text(*n, child_path(key));
 }
 
 std::string Section::string_req(std::string_view key, std::string_view doc) {
@@ -917,7 +1088,7 @@ std::string Section::string_req(std::string_view key, std::string_view doc) {
   if (!n) fail(key, "required key is missing: expected a string");
   if (!n->is_scalar())
     throw ConfigError(n->loc(), child_path(key), "expected a string, " + got(*n));
-  return n->text();
+  return checked_text(*n, child_path(key));
 }
 
 std::string Section::choice(std::string_view key, std::string def,

@@ -26,6 +26,10 @@ struct SourceLoc {
   std::string str() const;  ///< "file:line:column" or "file".
 };
 
+/// A value quoted for a message: 'text', at most `max_bytes` of it (cut on a UTF-8 boundary, then
+/// "... (N bytes)"), with control characters escaped (\n, \t, \xNN).
+std::string quote_value(std::string_view text, std::size_t max_bytes = 80);
+
 /// Bad input. `what()` is the full message: "FILE:LINE:COL: key 'a.b': expected ..., got ...".
 class ConfigError : public std::runtime_error {
  public:
@@ -149,6 +153,22 @@ struct Range {
   bool contains(double v) const;
   std::string str() const;
 };
+
+/// A key that timed events may set during a run (`events: [{t, set: {module.key: value}}]`):
+/// its name, SI unit, range and meaning. A module keeps a table of them and checks a value with
+/// check_runtime_value, using the same Range as the file key it stands for, so an event cannot
+/// set what the scenario file could not.
+struct RuntimeKey {
+  std::string_view name;
+  Range range;
+  std::string_view unit;  ///< SI unit of the value ("s", "m", "" for dimensionless)
+  std::string_view doc;
+};
+
+/// "" if `key` is in `keys` and `value` is finite and in its range; else what was expected
+/// (for an unknown key, the list of the module's run-time keys with their ranges).
+std::string check_runtime_value(const std::vector<RuntimeKey>& keys, std::string_view key,
+                                double value);
 
 /// One documented key, as recorded by a Section in schema mode.
 struct SchemaEntry {

@@ -1,4 +1,5 @@
 #include "sim/render/csv_table.h"
+#include "sim/core/read_file.h"
 
 #include <charconv>
 #include <cmath>
@@ -49,6 +50,10 @@ bool CsvTable::load(const std::filesystem::path& path, std::string* error) {
   }
   if (size > kMaxCsvBytes) {
     if (error) *error = path.string() + ": larger than the CSV limit of 2 GiB";
+    return false;
+  }
+  if (std::string why; !core::is_readable_regular_file(path, &why)) {
+    if (error) *error = path.string() + ": " + why;
     return false;
   }
   std::ifstream in(path, std::ios::binary);

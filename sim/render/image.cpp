@@ -52,55 +52,45 @@ struct FileCloser {
 }  // namespace
 
 bool write_png(const std::filesystem::path& path, const Image& img, std::string* error,
-               int zlib_level) {
+               int zlib_level, core::Replace replace) {
   auto fail = [&](const std::string& m) {
     if (error) *error = "write_png " + path.string() + ": " + m;
     return false;
   };
   if (img.empty() || img.rgb.size() != static_cast<std::size_t>(img.width) * img.height * 3)
     return fail("image is empty or its buffer does not match its size");
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) return fail("cannot open " + tmp.string() + " for writing");
-  PngErr err;
-  png_structp png =
-      png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, on_png_error, on_png_warning);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info) {
+  try {
+    core::AtomicFile out(path, replace);
+    std::FILE* f = out.stream();
+    PngErr err;
+    png_structp png =
+        png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, on_png_error, on_png_warning);
+    png_infop info = png ? png_create_info_struct(png) : nullptr;
+    if (!png || !info) {
+      png_destroy_write_struct(&png, &info);
+      return fail("out of memory creating libpng structures");
+    }
+    std::vector<png_bytep> rows(img.height);
+    for (int y = 0; y < img.height; ++y)
+      rows[y] = const_cast<png_bytep>(img.rgb.data() + static_cast<std::size_t>(y) * img.width * 3);
+    if (setjmp(png_jmpbuf(png))) {
+      png_destroy_write_struct(&png, &info);
+      return fail(err.msg);
+    }
+    png_init_io(png, f);
+    png_set_compression_level(png, std::clamp(zlib_level, 0, 9));
+    // Sub and up filters: nearly the size of adaptive filtering at a fraction of the time.
+    png_set_filter(png, 0, PNG_FILTER_SUB | PNG_FILTER_UP);
+    png_set_IHDR(png, info, img.width, img.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    png_write_image(png, rows.data());
+    png_write_end(png, nullptr);
     png_destroy_write_struct(&png, &info);
-    std::fclose(f);
-    std::remove(tmp.c_str());
-    return fail("out of memory creating libpng structures");
-  }
-  std::vector<png_bytep> rows(img.height);
-  for (int y = 0; y < img.height; ++y)
-    rows[y] = const_cast<png_bytep>(img.rgb.data() + static_cast<std::size_t>(y) * img.width * 3);
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    std::fclose(f);
-    std::remove(tmp.c_str());
-    return fail(err.msg);
-  }
-  png_init_io(png, f);
-  png_set_compression_level(png, std::clamp(zlib_level, 0, 9));
-  // Sub and up filters: nearly the size of adaptive filtering at a fraction of the time.
-  png_set_filter(png, 0, PNG_FILTER_SUB | PNG_FILTER_UP);
-  png_set_IHDR(png, info, img.width, img.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  png_write_image(png, rows.data());
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  const bool write_ok = std::ferror(f) == 0;
-  if (std::fclose(f) != 0 || !write_ok) {
-    std::remove(tmp.c_str());
-    return fail("I/O error writing " + tmp.string());
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    return fail("cannot rename " + tmp.string() + ": " + ec.message());
+    if (std::ferror(f) != 0) return fail("I/O error writing the image");
+    out.commit();
+  } catch (const core::OutputError& e) {
+    return fail(e.what());
   }
   return true;
 }

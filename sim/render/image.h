@@ -1,6 +1,8 @@
 // An 8-bit RGB image in memory (rows top to bottom) and its PNG file input/output.
 #pragma once
 
+#include "sim/core/atomic_file.h"
+
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -37,11 +39,12 @@ struct Image {
   void blend(int x, int y, Rgba c);
 };
 
-/// Writes `img` as an 8-bit RGB PNG, atomically (to `path`.tmp, then rename). `zlib_level` 0..9
-/// trades size for speed (1 is about 3x faster than 6 on replay frames). Returns false and sets
+/// Writes `img` as an 8-bit RGB PNG, atomically (core::AtomicFile: a fresh temporary name, then
+/// rename). `zlib_level` 0..9 trades size for speed (1 is about 3x faster than 6 on replay
+/// frames). An existing `path` is replaced only with Replace::kAllowed. Returns false and sets
 /// `error` on failure (the temporary file is removed).
 bool write_png(const std::filesystem::path& path, const Image& img, std::string* error,
-               int zlib_level = 3);
+               int zlib_level = 3, core::Replace replace = core::Replace::kNever);
 
 /// Reads an 8-bit (or 16-bit, grey or palette, with or without alpha) PNG as RGB. Returns an
 /// empty image and sets `error` on failure.

@@ -4,17 +4,22 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <future>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "sim/core/config.h"
+#include "sim/core/output_dir.h"
+#include "sim/core/process.h"
 #include "sim/render/csv_table.h"
 #include "sim/render/renderer.h"
 
@@ -536,22 +541,6 @@ Frame build_frame(const RunData& run, const std::vector<MeshDraw>& scene_draws, 
 
 namespace {
 
-// Runs a program (no shell) and waits; returns its exit code, or -1 if it could not start.
-int run_program(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    ::execv(args[0], args.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  if (::waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 void note(const RenderOptions& opt, const std::string& m) {
   if (opt.log) *opt.log << "ofnsim render: " << m << "\n";
 }
@@ -613,9 +602,19 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
 
   const fs::path out_dir =
       !opt.out_dir.empty() ? opt.out_dir : (scene_only ? fs::path(".") : opt.run_dir / "render");
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec) return failed("cannot create " + out_dir.string() + ": " + ec.message());
+  // Render adds images to a folder (which may be the current one): it never removes or replaces
+  // what it did not write there (core::OutputDir).
+  std::optional<core::OutputDir> out;
+  try {
+    out.emplace(core::OutputDir::open(out_dir, "render", core::OutputDir::Foreign::kAllow));
+  } catch (const core::ConfigError& e) {
+    return bad(e.what());
+  } catch (const core::OutputError& e) {
+    return failed(e.what());
+  }
+  auto replace_for = [&](const std::string& rel) {
+    return out->listed(rel) ? core::Replace::kAllowed : core::Replace::kNever;
+  };
 
   const int msaa = opt.msaa_samples >= 0 ? opt.msaa_samples : (opt.frames ? 0 : 4);
   auto renderer = Renderer::create(opt.width, opt.height, &err, msaa);
@@ -624,14 +623,11 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
       run.scene ? upload_scene(*renderer, *run.scene) : std::vector<MeshDraw>{};
   if (!run.scene_outline.empty()) {
     sum.outline_json = out_dir / "scene_outline.json";
-    const fs::path tmp = out_dir / ".scene_outline.json.tmp";
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    const bool ok = f && std::fwrite(run.scene_outline.data(), 1, run.scene_outline.size(), f) ==
-                             run.scene_outline.size();
-    if (f) std::fclose(f);
-    if (!ok) return failed("cannot write " + tmp.string());
-    fs::rename(tmp, sum.outline_json, ec);
-    if (ec) return failed("cannot write " + sum.outline_json.string() + ": " + ec.message());
+    try {
+      out->write("scene_outline.json", run.scene_outline);
+    } catch (const core::OutputError& e) {
+      return failed(e.what());
+    }
   }
 
   FrameStyle style;
@@ -653,7 +649,9 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
     err = pending.get();
     return err.empty();
   };
-  auto render_at = [&](double t, const fs::path& path) -> bool {
+  // `rel` is the image's name relative to the output folder.
+  auto render_at = [&](double t, const std::string& rel) -> bool {
+    const fs::path path = out_dir / rel;
     Frame f = build_frame(run, draws, t, style);
     if (scene_only) {
       f.vehicle.reset();
@@ -663,14 +661,16 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
         run.track.t.empty() ? VehicleView{bounds.center(), {}, {}} : vehicle_at(run.track, t);
     const Camera cam = fit_camera(opt.view, bounds, aspect, veh);
     if (!renderer->render(f, cam, &img, &err)) return false;
+    const core::Replace replace = replace_for(rel);
     if (!opt.frames) {
-      if (!write_png(path, img, &err, 6)) return false;
+      if (!write_png(path, img, &err, 6, replace)) return false;
+      out->record(rel);
     } else {
       if (!finish_pending()) return false;
       std::swap(img, encoding);
-      pending = std::async(std::launch::async, [&encoding, path] {
+      pending = std::async(std::launch::async, [&encoding, path, replace] {
         std::string e;
-        return write_png(path, encoding, &e, 1) ? std::string() : e;
+        return write_png(path, encoding, &e, 1, replace) ? std::string() : e;
       });
     }
     sum.images.push_back(path);
@@ -682,32 +682,41 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
     std::string name = scene_only ? opt.scene_file.stem().string() + "_" + view_name(opt.view)
                                   : std::string("still_") + view_name(opt.view);
     if (opt.time_s) name += "_t" + time_tag(t);
-    if (!render_at(t, out_dir / (name + ".png"))) return failed(err);
+    if (!render_at(t, name + ".png")) return failed(err);
   } else {
     if (run.track.t.empty()) return bad("--frames needs a run with a time series");
-    const fs::path frames_dir = out_dir / (std::string("frames_") + view_name(opt.view));
-    fs::create_directories(frames_dir, ec);
-    if (ec) return failed("cannot create " + frames_dir.string() + ": " + ec.message());
-    // Old frames would be picked up by the video encoder: remove them first.
-    for (const auto& e : fs::directory_iterator(frames_dir, ec)) {
-      const std::string fn = e.path().filename().string();
-      if (fn.rfind("frame_", 0) == 0 && e.path().extension() == ".png") fs::remove(e.path(), ec);
+    const std::string frames_rel = std::string("frames_") + view_name(opt.view);
+    const fs::path frames_dir = out_dir / frames_rel;
+    // Old frames would be picked up by the video encoder: remove those an earlier render wrote
+    // (and only those; a frame name taken by another file is an error when it is written).
+    try {
+      out->remove_previous(frames_rel + "/");
+      out->make_subdir(frames_rel);
+    } catch (const core::OutputError& e) {
+      return failed(e.what());
     }
     const double t0 = run.track.t.front(), t1 = run.track.t.back();
     const auto n = static_cast<long long>(std::floor((t1 - t0) * opt.fps + 1e-9)) + 1;
+    std::string written;  // the frame whose encoding is pending
     for (long long i = 0; i < n; ++i) {
       const double t = t0 + static_cast<double>(i) / opt.fps;
       char name[32];
       std::snprintf(name, sizeof(name), "frame_%05lld.png", i);
-      if (!render_at(t, frames_dir / name)) {
+      const std::string rel = frames_rel + "/" + name;
+      if (!render_at(t, rel)) {
         const std::string first = err;
-        finish_pending();
+        if (finish_pending() && !written.empty()) out->record(written);
         return failed(first);
       }
+      // render_at waited for the previous frame's encoding: it is on disk now.
+      if (!written.empty()) out->record(written, (i % 100) == 0);
+      written = rel;
       if (opt.log && (i + 1) % 100 == 0)
         note(opt, std::to_string(i + 1) + "/" + std::to_string(n) + " frames");
     }
     if (!finish_pending()) return failed(err);
+    if (!written.empty()) out->record(written);
+    out->flush();
     if (opt.video) {
       const fs::path ffmpeg = find_on_path("ffmpeg");
       if (ffmpeg.empty()) {
@@ -715,35 +724,56 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
                             frames_dir.string() + ")");
         note(opt, sum.notes.back());
       } else {
-        const fs::path mp4 = out_dir / (std::string("replay_") + view_name(opt.view) + ".mp4");
-        const fs::path tmp = out_dir / (std::string(".replay_") + view_name(opt.view) + ".tmp.mp4");
-        const int rc = run_program({ffmpeg.string(),
-                                    "-nostdin",
-                                    "-y",
-                                    "-loglevel",
-                                    "error",
-                                    "-framerate",
-                                    fmt("%g", opt.fps),
-                                    "-i",
-                                    (frames_dir / "frame_%05d.png").string(),
-                                    "-c:v",
-                                    "libx264",
-                                    "-preset",
-                                    "ultrafast",
-                                    "-crf",
-                                    "20",
-                                    "-pix_fmt",
-                                    "yuv420p",
-                                    "-vf",
-                                    "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                                    tmp.string()});
-        if (rc != 0) {
-          fs::remove(tmp, ec);
-          return failed("ffmpeg failed (exit code " + std::to_string(rc) + ") making " +
-                        mp4.string());
+        const std::string mp4_rel = std::string("replay_") + view_name(opt.view) + ".mp4";
+        const fs::path mp4 = out_dir / mp4_rel;
+        // ffmpeg writes into a private folder of ours (mkdtemp: new, mode 0700), so it cannot be
+        // led to a planted file; the video is then renamed into place. Paths are absolute (a name
+        // starting with '-' or holding ':' is not an option or a protocol), and '%' in the
+        // folder's name is escaped for the image-sequence pattern.
+        std::string tmpl = (fs::absolute(out_dir) / ".replay.XXXXXX").string();
+        if (!::mkdtemp(tmpl.data()))
+          return failed("cannot create a temporary folder in " + out_dir.string() + ": " +
+                        std::strerror(errno));
+        const fs::path tmp_dir = tmpl;
+        const fs::path tmp = tmp_dir / "replay.mp4";
+        std::string pattern;
+        for (const char c : (fs::absolute(frames_dir) / "frame_").string())
+          pattern += c == '%' ? std::string("%%") : std::string(1, c);
+        pattern += "%05d.png";
+        int rc = -1;
+        std::string spawn_error;
+        try {
+          rc = core::run_process({ffmpeg.string(), "-nostdin", "-loglevel", "error", "-framerate",
+                                  fmt("%g", opt.fps), "-i", pattern, "-c:v", "libx264", "-preset",
+                                  "ultrafast", "-crf", "20", "-pix_fmt", "yuv420p", "-vf",
+                                  "pad=ceil(iw/2)*2:ceil(ih/2)*2", tmp.string()});
+        } catch (const core::SpawnError& e) {
+          spawn_error = e.what();
         }
-        fs::rename(tmp, mp4, ec);
-        if (ec) return failed("cannot rename " + tmp.string() + ": " + ec.message());
+        auto cleanup = [&] {
+          ::unlink(tmp.c_str());
+          ::rmdir(tmp_dir.c_str());
+        };
+        if (rc != 0) {
+          cleanup();
+          return failed(spawn_error.empty() ? "ffmpeg failed (exit code " + std::to_string(rc) +
+                                                  ") making " + mp4.string()
+                                            : spawn_error);
+        }
+        try {
+          if (out->listed(mp4_rel)) {
+            if (::rename(tmp.c_str(), mp4.c_str()) != 0)
+              throw core::OutputError("cannot rename " + tmp.string() + " to " + mp4.string() +
+                                      ": " + std::strerror(errno));
+          } else {
+            core::rename_no_replace(tmp, mp4);
+          }
+          out->record(mp4_rel);
+        } catch (const core::OutputError& e) {
+          cleanup();
+          return failed(e.what());
+        }
+        cleanup();
         sum.video = mp4;
       }
     }

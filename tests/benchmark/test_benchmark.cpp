@@ -69,4 +69,50 @@ TEST(BenchmarkE2E, ImagesAreMadeAndLinkedFromTheReport) {
   EXPECT_EQ(md.find("figures failed"), std::string::npos);
 }
 
+// Issue 16 defect 3: the figures went through std::system with the folder in single quotes, so
+// an apostrophe in --out ran a command. Now an argument vector: the folder is only a folder.
+// Point mass and waypoint follower keep it fast; the figures are drawn as in every bench.
+TEST(BenchmarkE2E, AnOutputFolderNameIsNeverRunAsACommand) {
+  const auto dir = fresh_dir("benchmark_injection");
+  const std::string marker = (dir / "PWNED").string();
+  const std::filesystem::path out = dir / ("b';touch " + marker + ";echo '");
+  ASSERT_EQ(ofnsim({"bench", "--cases", "1", "--vehicle", "point_mass", "--guidance",
+                    "builtin:waypoints", "--out", out.string()}),
+            0);
+  EXPECT_FALSE(std::filesystem::exists(marker));
+  EXPECT_FALSE(std::filesystem::exists("PWNED"));
+  const std::string md = read_text(out / "bench.md");
+  EXPECT_EQ(md.find("figures failed"), std::string::npos) << md;
+  EXPECT_GT(read_text(out / "case1" / "plots" / "top.png").size(), 10000u);
+  // A second bench into the same folder replaces its own report and figures.
+  ASSERT_EQ(ofnsim({"bench", "--cases", "1", "--vehicle", "point_mass", "--guidance",
+                    "builtin:waypoints", "--no-images", "--out", out.string()}),
+            0);
+  EXPECT_FALSE(std::filesystem::exists(out / "case1" / "plots" / "top.png"));
+}
+
+// Issue 16 defect 10: bad input to bench exited 2 but wrote bench.json and bench.md, with the
+// message in the stdout table. Every case is checked before anything is written.
+TEST(BenchmarkE2E, BadInputWritesNothingAndNamesTheKey) {
+  const auto dir = fresh_dir("benchmark_bad_input");
+  const std::vector<std::vector<std::string>> bad = {
+      {"--vehicle", "bogus"},
+      {"--guidance", "builtin:nothing"},
+      {"--set", "run.duration=-1"},
+  };
+  for (const auto& extra : bad) {
+    SCOPED_TRACE(extra[1]);
+    const auto out = dir / "out";
+    std::vector<std::string> args = {"bench", "--cases", "1", "--no-images", "--out", out.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    testing::internal::CaptureStderr();
+    const int rc = ofnsim(args);
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(rc, 2);
+    EXPECT_NE(err.find("ofnsim: error: "), std::string::npos) << err;
+    EXPECT_NE(err.find("key '"), std::string::npos) << err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << "written on bad input";
+  }
+}
+
 }  // namespace

@@ -221,6 +221,97 @@ TEST(AtomicFile, UncommittedFileLeavesNothing) {
   EXPECT_THROW(ofn::core::AtomicFile(d / "missing_dir" / "f"), ofn::core::OutputError);
 }
 
+TEST(AtomicFile, NeverReplacesUnlessAskedAndNamesTheRealError) {
+  const fs::path d = temp_dir("atomic_replace");
+  ofn::core::write_file_atomic(d / "a.txt", "first");
+  // A second write of the same name is refused unless the caller says it wrote the file.
+  try {
+    ofn::core::write_file_atomic(d / "a.txt", "second");
+    ADD_FAILURE() << "replaced without Replace::kAllowed";
+  } catch (const ofn::core::OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("refusing to replace"), std::string::npos) << e.what();
+  }
+  std::ifstream in(d / "a.txt");
+  std::string text;
+  std::getline(in, text);
+  EXPECT_EQ(text, "first");
+  ofn::core::write_file_atomic(d / "a.txt", "second", ofn::core::Replace::kAllowed);
+  // A rename that fails reports its own error, not "Success" (issue 16 defect 11).
+  fs::create_directories(d / "dir" / "x");
+  try {
+    ofn::core::write_file_atomic(d / "dir", "data", ofn::core::Replace::kAllowed);
+    ADD_FAILURE() << "renamed over a non-empty folder";
+  } catch (const ofn::core::OutputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.find("Success"), std::string::npos) << m;
+    EXPECT_NE(m.find("Is a directory"), std::string::npos) << m;
+  }
+  // No temporary file is left by either failure.
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_FALSE(e.path().filename().string().ends_with(".tmp")) << e.path();
+}
+
+#include "sim/core/output_dir.h"
+
+TEST(OutputDir, ListsWhatItWritesAndRemovesOnlyThat) {
+  using ofn::core::OutputDir;
+  const fs::path d = temp_dir("output_dir");
+  fs::remove_all(d);
+  {
+    OutputDir o = OutputDir::open(d, "run", OutputDir::Foreign::kRefuse);
+    o.remove_previous();
+    o.write("a.txt", "a");
+    o.make_subdir("sub");
+    o.write("sub/b.txt", "b");
+  }
+  std::ofstream(d / "mine.txt") << "user";
+  std::ofstream(d / "sub" / "mine.txt") << "user";
+  {
+    // Another tool's part of the manifest is kept when this one writes.
+    OutputDir r = OutputDir::open(d, "render", OutputDir::Foreign::kRefuse);
+    r.write("r.png", "png");
+  }
+  {
+    OutputDir o = OutputDir::open(d, "run", OutputDir::Foreign::kRefuse);
+    EXPECT_TRUE(o.listed("a.txt"));
+    EXPECT_TRUE(o.listed("r.png"));
+    o.remove_previous();
+    EXPECT_FALSE(fs::exists(d / "a.txt"));
+    EXPECT_FALSE(fs::exists(d / "sub" / "b.txt"));
+    EXPECT_TRUE(fs::exists(d / "sub" / "mine.txt"));  // so sub/ stays
+    EXPECT_TRUE(fs::exists(d / "mine.txt"));
+    EXPECT_TRUE(fs::exists(d / "r.png"));  // the render's, not the run's
+    // A name not listed is not replaced.
+    EXPECT_THROW(o.write("mine.txt", "x"), ofn::core::OutputError);
+  }
+  // A foreign non-empty folder is refused (bad input), an empty one is not.
+  const fs::path f = temp_dir("output_dir_foreign");
+  fs::remove_all(f);
+  fs::create_directories(f);
+  EXPECT_NO_THROW(OutputDir::open(f, "run", OutputDir::Foreign::kRefuse));
+  std::ofstream(f / "x") << "x";
+  fs::remove(f / OutputDir::kManifestName);
+  EXPECT_THROW(OutputDir::open(f, "run", OutputDir::Foreign::kRefuse), ofn::core::ConfigError);
+  EXPECT_NO_THROW(OutputDir::open(f, "run", OutputDir::Foreign::kAllow));
+  // Manifest entries that leave the folder are ignored.
+  EXPECT_FALSE(ofn::core::is_safe_relative("../x"));
+  EXPECT_FALSE(ofn::core::is_safe_relative("/etc/passwd"));
+  EXPECT_FALSE(ofn::core::is_safe_relative("a/../../x"));
+  EXPECT_FALSE(ofn::core::is_safe_relative("a//b"));
+  EXPECT_TRUE(ofn::core::is_safe_relative("guidance/grid.csv"));
+  EXPECT_TRUE(ofn::core::is_safe_relative("guidance/"));
+  std::ofstream(f / OutputDir::kManifestName)
+      << R"({"ofnsim_manifest": 1, "written": {"run": ["../outside", "x"]}})";
+  std::ofstream(f.parent_path() / "outside") << "keep";
+  {
+    OutputDir o = OutputDir::open(f, "run", OutputDir::Foreign::kRefuse);
+    o.remove_previous();
+  }
+  EXPECT_TRUE(fs::exists(f.parent_path() / "outside"));
+  EXPECT_FALSE(fs::exists(f / "x"));
+  fs::remove(f.parent_path() / "outside");
+}
+
 #include "sim/core/sha256.h"
 
 TEST(Sha256, MatchesFipsTestVectors) {

@@ -215,25 +215,32 @@ TEST(PerceptionPipeline, SameInputsGiveIdenticalResultsAndLogs) {
   std::filesystem::remove_all(dir);
   const char* files[] = {"grid.csv", "grid_snapshots.bin", "cuboids.csv", "global_path.csv",
                          "cuboids.json"};
+  // Each run writes its own folder (a run folder's earlier files are the kernel's to remove; the
+  // log refuses to replace a file it did not write).
+  auto run_dir = [&](int run) { return dir / ("run" + std::to_string(run)); };
+  int current = 0;
   auto read = [&](const char* name) {
-    std::ifstream in(dir / name, std::ios::binary);
+    std::ifstream in(run_dir(current) / name, std::ios::binary);
     std::stringstream ss;
     ss << in.rdbuf();
     return ss.str();
   };
   std::vector<std::string> first;
   for (int run = 0; run < 2; ++run) {
+    current = run;
     PerceptionParams params;
     params.grid.snapshot_binary = true;
     Perception perc{params};
-    PerceptionLog log(dir, params.grid);
+    PerceptionLog log(run_dir(run), params.grid);
     const FlightResult r = fly(perc, boxes, 6.0, &log);
+    // Until the end of the run the logs are temporary files: a killed run leaves none.
+    EXPECT_FALSE(std::filesystem::exists(run_dir(run) / "grid.csv"));
     log.finish(perc);
     EXPECT_EQ(r.snapshots, 7);
     // Whole-grid snapshots: 7 records of 8 + 12 + 24 + 100 * 100 * 9 bytes.
-    EXPECT_EQ(std::filesystem::file_size(dir / "grid_snapshots.bin"),
+    EXPECT_EQ(std::filesystem::file_size(run_dir(run) / "grid_snapshots.bin"),
               7u * (8u + 12u + 24u + 90000u));
-    const auto back = load_cuboids_file(dir / "cuboids.json");
+    const auto back = load_cuboids_file(run_dir(run) / "cuboids.json");
     EXPECT_EQ(back.size(), perc.cuboids().size());
     EXPECT_EQ(read("global_path.csv").rfind("plan,t_s,status,index,t_path_s,x_m,y_m,z_m\n", 0), 0u);
     EXPECT_EQ(read("cuboids.csv").rfind("t_s,id,cx_m,cy_m,hx_m,hy_m,yaw_rad,z_min_m,z_max_m,", 0),
@@ -254,11 +261,25 @@ TEST(PerceptionPipeline, SameInputsGiveIdenticalResultsAndLogs) {
       }
     }
   }
-  // Without snapshot_binary the whole-grid file is not written (and an old one is removed).
+  // Without snapshot_binary the whole-grid file is not written.
   {
     Perception perc{PerceptionParams{}};
-    PerceptionLog log(dir);
-    EXPECT_FALSE(std::filesystem::exists(dir / "grid_snapshots.bin"));
+    PerceptionLog log(dir / "plain");
+    log.finish(perc);
+    EXPECT_TRUE(std::filesystem::exists(dir / "plain" / "grid.csv"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "plain" / "grid_snapshots.bin"));
+  }
+  // A name taken by a file the log did not write is refused, and the file is kept.
+  {
+    std::filesystem::create_directories(dir / "taken");
+    std::ofstream(dir / "taken" / "grid.csv") << "mine\n";
+    Perception perc{PerceptionParams{}};
+    PerceptionLog log(dir / "taken");
+    EXPECT_THROW(log.finish(perc), core::OutputError);
+    std::ifstream in(dir / "taken" / "grid.csv");
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "mine");
   }
   std::filesystem::remove_all(dir);
 }

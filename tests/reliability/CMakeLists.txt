@@ -5,7 +5,7 @@
 # `ctest -L tsan` in a ThreadSanitizer build); a second executable because ctest labels are
 # per executable and the process tests need not run under TSan.
 ofn_test(test_reliability SOURCES test_process_faults.cpp test_determinism.cpp test_limits.cpp
-                                 test_fuzz_regressions.cpp
+                                 test_fuzz_regressions.cpp test_hostile_inputs.cpp
          LIBS ofn::app LABELS reliability)
 add_dependencies(test_reliability ofnsim)
 # test_numerical_guards: a NaN injected per module stops the run naming module and tick.

@@ -132,6 +132,23 @@ inline bool wait_for_file(const fs::path& p, std::chrono::milliseconds timeout) 
   return true;
 }
 
+/// Waits until `dir` holds the temporary file of core::AtomicFile for `name`
+/// (".NAME.XXXXXXXX.tmp"), at most `timeout`.
+inline bool wait_for_temp_file(const fs::path& dir, const std::string& name,
+                               std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  const std::string prefix = "." + name + ".";
+  while (true) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      const std::string n = e.path().filename().string();
+      if (n.rfind(prefix, 0) == 0 && n.ends_with(".tmp")) return true;
+    }
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
 /// Names of the entries of a folder, sorted.
 inline std::vector<std::string> entries(const fs::path& dir) {
   std::vector<std::string> v;

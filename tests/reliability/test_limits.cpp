@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include <sys/stat.h>
+
 #include "scenes/scene.h"
 #include "sim/core/config.h"
 #include "sim/scenario.h"
@@ -43,13 +45,52 @@ TEST(Limits, ConfigFileLargerThanTheLimit) {
                   "file larger than 16777216 bytes");
 }
 
-TEST(Limits, IncludeOfADeviceIsBoundedNotReadForever) {
+TEST(Limits, IncludeOfADeviceOrFifoIsRefusedNotRead) {
   // Regression (found while fuzzing the scenario loader): /dev/zero has no size, and was read
-  // until memory ran out.
+  // until memory ran out. Issue 16 defect 17: a FIFO as the scenario, an `extends:` target or a
+  // `scene:` file blocked forever in open(). Only regular files are read.
   const fs::path dir = fresh_dir("limits_dev");
   write_text(dir / "top.yaml", "extends: /dev/zero\n");
   EXPECT_CONTAINS(config_error([&] { ofn::core::load_yaml_file(dir / "top.yaml"); }),
-                  "file larger than 16777216 bytes: /dev/zero");
+                  "expected a regular file, got a character device: /dev/zero");
+  ASSERT_EQ(::mkfifo((dir / "fifo.yaml").c_str(), 0600), 0);
+  EXPECT_CONTAINS(config_error([&] { ofn::core::load_yaml_file(dir / "fifo.yaml"); }),
+                  "got a FIFO (named pipe)");
+  write_text(dir / "ext.yaml", "extends: fifo.yaml\n");
+  EXPECT_CONTAINS(config_error([&] { ofn::core::load_yaml_file(dir / "ext.yaml"); }),
+                  "got a FIFO (named pipe)");
+  write_text(dir / "scene.yaml", "scene: fifo.yaml\n");
+  EXPECT_CONTAINS(config_error([&] { ofn::sim::load_scenario(dir / "scene.yaml", {}, {}, false); }),
+                  "got a FIFO (named pipe)");
+  EXPECT_CONTAINS(config_error([&] { ofn::core::load_yaml_file(dir); }), "got a directory");
+}
+
+TEST(Limits, LargeDocumentIsRefusedBeforeItsTreeIsBuilt) {
+  // Issue 16 defect 7: a 16 MiB flow list of zeros reached 2.4-4.3 GB RSS and 12-23 s before the
+  // node limit refused it, because yaml-cpp's tree was built first. The nodes are now counted
+  // on yaml-cpp's event stream: refused within the time of a parse, in bounded memory. (Time and
+  // memory are checked by the fuzz campaign's figures, not here; this checks the message and
+  // that it is no longer about aliases.)
+  std::string t = "[0";
+  t.reserve(ofn::core::kMaxConfigFileBytes);
+  while (t.size() + 2 < ofn::core::kMaxConfigFileBytes - 1) t += ",0";
+  t += "]";
+  const std::string m = config_error([&] { ofn::core::parse_yaml(t, "zeros.yaml"); });
+  EXPECT_CONTAINS(m, "document too large: more than 2000000 nodes");
+  EXPECT_EQ(m.find("alias"), std::string::npos) << m;
+  EXPECT_CONTAINS(m, "zeros.yaml:1:");
+}
+
+TEST(Limits, SecondDocumentAndNonUtf8AreBadInput) {
+  // A second YAML document was silently ignored; non-UTF-8 text passed `validate`, then failed
+  // mid-run when written to JSON (issue 16 defect 6).
+  EXPECT_CONTAINS(config_error([&] { ofn::core::parse_yaml("a: 1\n---\nb: 2\n", "two.yaml"); }),
+                  "two.yaml:2:1: a second YAML document");
+  EXPECT_CONTAINS(config_error([&] { ofn::core::parse_yaml("name: b\xff\n", "bad.yaml"); }),
+                  "bad.yaml:1:8: not UTF-8 text");
+  EXPECT_CONTAINS(config_error([&] { ofn::core::parse_yaml("a: 1\nn: \xc0\xaf\n", "o.yaml"); }),
+                  "o.yaml:2:4: not UTF-8");  // an overlong form
+  EXPECT_NO_THROW(ofn::core::parse_yaml("name: caf\xc3\xa9 \xe2\x9c\x88\n", "ok.yaml"));
 }
 
 TEST(Limits, IncludeDepth) {

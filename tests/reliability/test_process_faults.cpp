@@ -43,7 +43,7 @@ void expect_interrupted_summary(int sig) {
   Child c(with_run(long_run_args(out)), dir);
   // The step loop has started once the timeseries file is open (the signal handlers are
   // installed before the scenario is loaded).
-  ASSERT_TRUE(wait_for_file(out / ".timeseries.csv.tmp", 60s)) << c.err();
+  ASSERT_TRUE(wait_for_temp_file(out, "timeseries.csv", 60s)) << c.err();
   std::this_thread::sleep_for(300ms);
   ASSERT_TRUE(c.running()) << "the run ended before it was signalled: " << c.err();
   c.signal(sig);
@@ -71,6 +71,31 @@ TEST(ProcessFaults, SigtermWritesAnInterruptedSummary) {
   expect_interrupted_summary(SIGTERM);
 }
 
+TEST(ProcessFaults, SighupWritesAnInterruptedSummary) {
+  // Issue 16: closing the terminal left .tmp files and no summary.
+  expect_interrupted_summary(SIGHUP);
+}
+
+TEST(ProcessFaults, Kill9MidRunLeavesNoPartialGuidanceFile) {
+  // Issue 16 defect 5: INTOPTOA's grid.csv, global_path.csv, cuboids.csv and grid_snapshots.bin
+  // were written under their final names; kill -9 mid-run left them partial.
+  const fs::path dir = fresh_dir("kill9_guidance");
+  const fs::path out = dir / "out";
+  Child c({ofnsim_binary(), "run", source_path("scenes/benchmark/run_case3.yaml"), "--out",
+           out.string(), "--set", "guidance.perception.grid.snapshot_binary=true", "--quiet"},
+          dir);
+  ASSERT_TRUE(wait_for_temp_file(out / "guidance", "grid.csv", 120s)) << c.err();
+  // Some guidance steps in, with rows written to the logs.
+  ASSERT_TRUE(wait_for_file(out / "guidance" / "cuboids.json", 120s)) << c.err();
+  ASSERT_TRUE(c.running()) << c.err();
+  c.signal(SIGKILL);
+  ASSERT_TRUE(c.wait(30s));
+  for (const char* f :
+       {"grid.csv", "global_path.csv", "cuboids.csv", "grid_snapshots.bin", "solves.csv"})
+    EXPECT_FALSE(fs::exists(out / "guidance" / f)) << f << " left by a killed run";
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
 TEST(ProcessFaults, Kill9LeavesNoFileClaimingCompleteness) {
   const fs::path dir = fresh_dir("kill9");
   const fs::path out = dir / "out";
@@ -86,7 +111,7 @@ TEST(ProcessFaults, Kill9LeavesNoFileClaimingCompleteness) {
   const fs::path out2 = dir / "out2";
   for (const fs::path& o : {out, out2}) {
     Child c(with_run(long_run_args(o)), dir);
-    ASSERT_TRUE(wait_for_file(o / ".timeseries.csv.tmp", 60s)) << c.err();
+    ASSERT_TRUE(wait_for_temp_file(o, "timeseries.csv", 60s)) << c.err();
     std::this_thread::sleep_for(300ms);
     ASSERT_TRUE(c.running());
     c.signal(SIGKILL);
@@ -94,20 +119,25 @@ TEST(ProcessFaults, Kill9LeavesNoFileClaimingCompleteness) {
     EXPECT_TRUE(c.killed_by(SIGKILL));
     EXPECT_FALSE(fs::exists(o / "summary.json")) << o;
   }
-  // In a fresh folder, only the resolved scenario (the input, written before the run) and
-  // temporary files may exist.
+  // In a fresh folder, only the resolved scenario (the input, written before the run), the
+  // manifest that lists it, and temporary files may exist.
   for (const auto& name : entries(out2))
-    EXPECT_TRUE(is_temporary(name) || name == "scenario.resolved.yaml") << name;
+    EXPECT_TRUE(is_temporary(name) || name == "scenario.resolved.yaml" ||
+                name == ".ofnsim-manifest.json")
+        << name;
   EXPECT_FALSE(fs::exists(out2 / "timeseries.csv"));
   EXPECT_FALSE(fs::exists(out2 / "events.jsonl"));
 }
 
-// Runs case 1 into `out` and expects exit status 1, an "ofnsim: error:" message containing
-// `what`, and no summary.json.
-void expect_output_error(const fs::path& out, const fs::path& log_dir, const std::string& what) {
-  Child c({ofnsim_binary(), "run", source_path("scenes/benchmark/case1.yaml"), "--out",
-           out.string(), "--quiet"},
-          log_dir);
+// Runs case 1 into `out` (with `extra` arguments) and expects exit status 1, an "ofnsim: error:"
+// message containing `what`, and no summary.json.
+void expect_output_error_with(const fs::path& out, const fs::path& log_dir, const std::string& what,
+                              const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {
+      ofnsim_binary(), "run",        source_path("scenes/benchmark/case1.yaml"),
+      "--out",         out.string(), "--quiet"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  Child c(args, log_dir);
   ASSERT_TRUE(c.wait(120s));
   EXPECT_EQ(c.exit_code(), 1) << c.err();
   const std::string err = c.err();
@@ -115,6 +145,10 @@ void expect_output_error(const fs::path& out, const fs::path& log_dir, const std
   EXPECT_NE(err.find(what), std::string::npos) << err;
   std::error_code ec;
   EXPECT_FALSE(fs::exists(out / "summary.json", ec));
+}
+
+void expect_output_error(const fs::path& out, const fs::path& log_dir, const std::string& what) {
+  expect_output_error_with(out, log_dir, what, {});
 }
 
 TEST(ProcessFaults, OutputFolderUnderARegularFileIsAClearError) {
@@ -168,24 +202,41 @@ TEST(ProcessFaults, FullFileSystemIsAClearError) {
   if (!m.ok())
     GTEST_SKIP() << "cannot mount a 64 KiB tmpfs here (" << m.error()
                  << "); needs root with CAP_SYS_ADMIN";
-  // Case 1 logs about 800 rows of ~40 columns: far more than 64 KiB.
+  // Case 1 logs about 800 rows of ~40 columns: far more than 64 KiB. The timeseries is written in
+  // 64 KiB blocks, so the disk fills mid-run, after the step loop has started.
   const fs::path out = dir / "small" / "out";
   expect_output_error(out, dir, "No space left on device");
   for (const auto& name : entries(out))
-    EXPECT_TRUE(name == "scenario.resolved.yaml") << name << " left in a full folder";
+    EXPECT_TRUE(name == "scenario.resolved.yaml" || name == ".ofnsim-manifest.json")
+        << name << " left in a full folder";
 }
 
-TEST(ProcessFaults, WriteErrorMidRunIsAClearError) {
-  // No mount needed: the timeseries' temporary name is made a link to /dev/full, so every
-  // write to it fails with ENOSPC exactly as on a full disk.
-  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
-  const fs::path dir = fresh_dir("dev_full");
+TEST(ProcessFaults, PlantedSymlinksAreNeverFollowed) {
+  // Issue 16 defect 2: the temporary name was predictable (DIR/.NAME.tmp) and opened with
+  // fopen("wb"), so a planted symlink there truncated its target. Every predictable name is
+  // planted here, old and new style, pointing at a victim file that must stay as it was.
+  const fs::path dir = fresh_dir("planted_symlinks");
   const fs::path out = dir / "out";
   fs::create_directories(out);
-  fs::create_symlink("/dev/full", out / ".timeseries.csv.tmp");
-  expect_output_error(out, dir, "No space left on device");
-  EXPECT_FALSE(fs::exists(out / "timeseries.csv"));
-  EXPECT_FALSE(fs::exists(out / "events.jsonl"));
+  write_text(dir / "victim", "precious\n");
+  for (const char* f : {"timeseries.csv", "events.jsonl", "summary.json", "scenario.resolved.yaml",
+                        ".ofnsim-manifest.json"})
+    fs::create_symlink(dir / "victim", out / (std::string(".") + f + ".tmp"));
+  Child c({ofnsim_binary(), "run", source_path("scenes/benchmark/case1.yaml"), "--out",
+           out.string(), "--force-out", "--set", "run.duration=2 s", "--quiet"},
+          dir);
+  ASSERT_TRUE(c.wait(120s));
+  EXPECT_EQ(c.exit_code(), 0) << c.err();
+  EXPECT_EQ(read_text(dir / "victim"), "precious\n");
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  // A symlink at a final name is not replaced either (it is not in the manifest): the run is an
+  // output error and the victim is untouched.
+  const fs::path out2 = dir / "out2";
+  fs::create_directories(out2);
+  fs::create_symlink(dir / "victim", out2 / "timeseries.csv");
+  expect_output_error_with(out2, dir, "refusing to replace", {"--force-out"});
+  EXPECT_EQ(read_text(dir / "victim"), "precious\n");
+  EXPECT_TRUE(fs::is_symlink(out2 / "timeseries.csv"));
 }
 
 }  // namespace

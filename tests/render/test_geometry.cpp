@@ -211,7 +211,13 @@ TEST(Image, PngRoundTripIsExactAndAtomic) {
   EXPECT_EQ(d.max_abs, 0);
   // Errors are reported, not thrown.
   EXPECT_FALSE(write_png(dir / "no_such_dir" / "b.png", img, &err));
-  EXPECT_NE(err.find("cannot open"), std::string::npos) << err;
+  EXPECT_NE(err.find("cannot create"), std::string::npos) << err;
+  // An existing file is replaced only when the caller says it wrote it.
+  EXPECT_FALSE(write_png(dir / "a.png", img, &err));
+  EXPECT_NE(err.find("refusing to replace"), std::string::npos) << err;
+  EXPECT_TRUE(write_png(dir / "a.png", img, &err, 3, core::Replace::kAllowed)) << err;
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_FALSE(e.path().filename().string().ends_with(".tmp")) << e.path();
   std::ofstream(dir / "junk.png") << "not a png";
   EXPECT_TRUE(read_png(dir / "junk.png", &err).empty());
   EXPECT_NE(err.find("not a PNG"), std::string::npos) << err;

@@ -222,14 +222,35 @@ TEST(RunReplay, FramesAreNumberedAndCountMatchesFps) {
   o.video = false;
   RenderSummary sum;
   std::string err;
-  // Stale frames from an earlier render are removed first.
-  write(d / "render/frames_chase/frame_00099.png", "old");
+  // A first render at 10 fps writes 41 frames; the 5 fps render after it removes the frames the
+  // first one wrote (listed in the folder's manifest) and keeps a file it did not write.
+  o.fps = 10.0;
+  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
+  ASSERT_EQ(sum.images.size(), 41u);
+  write(d / "render/frames_chase/notes.txt", "mine");
+  o.fps = 5.0;
+  sum = RenderSummary{};
   ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
   // 4 s at 5 fps: t = 0, 0.2, ..., 4.0 -> 21 frames.
   ASSERT_EQ(sum.images.size(), 21u);
   EXPECT_EQ(sum.images.back().filename(), "frame_00020.png");
-  EXPECT_FALSE(fs::exists(d / "render/frames_chase/frame_00099.png"));
+  EXPECT_TRUE(fs::exists(d / "render/frames_chase/frame_00020.png"));
+  EXPECT_FALSE(fs::exists(d / "render/frames_chase/frame_00021.png"));
+  EXPECT_FALSE(fs::exists(d / "render/frames_chase/frame_00040.png"));
+  EXPECT_TRUE(fs::exists(d / "render/frames_chase/notes.txt"));
   EXPECT_TRUE(sum.video.empty());
+  // A frame name taken by a file render did not write is an error, and the file is kept: at 4 fps
+  // (17 frames) the manifest forgets frame_00020, which is then planted.
+  o.fps = 4.0;
+  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
+  write(d / "render/frames_chase/frame_00020.png", "old");
+  o.fps = 5.0;
+  EXPECT_NE(render_run(o, &err, &sum), 0);
+  EXPECT_NE(err.find("refusing to replace"), std::string::npos) << err;
+  std::ifstream planted(d / "render/frames_chase/frame_00020.png");
+  std::string text;
+  std::getline(planted, text);
+  EXPECT_EQ(text, "old");
 }
 
 TEST(RunReplay, VideoIsMadeWhenFfmpegIsOnPathAndSkippedWithANoteOtherwise) {

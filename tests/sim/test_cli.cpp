@@ -90,15 +90,70 @@ TEST(CliValidation, EachClassOfBadInputExitsTwoWithLocationAndWritesNothing) {
 }
 
 TEST(CliRun, ARunRemovesTheOutputsOfAnEarlierRunInItsFolder) {
-  // Stale perception logs of an earlier INTOPTOA run would be drawn by `ofnsim render`.
+  // Stale perception logs of an earlier INTOPTOA run would be drawn by `ofnsim render`: a run
+  // removes what the earlier run listed in the folder's manifest, and nothing else.
   const fs::path dir = fresh_dir("stale_outputs");
   write_text(dir / "s.yaml", kGood);
-  fs::create_directories(dir / "out" / "guidance");
-  write_text(dir / "out" / "guidance" / "cuboids.csv", "stale\n");
-  write_text(dir / "out" / "events.jsonl", "stale\n");
-  ASSERT_EQ(ofnsim({"run", (dir / "s.yaml").string(), "--out", (dir / "out").string(), "-q"}), 0);
-  EXPECT_FALSE(fs::exists(dir / "out" / "guidance" / "cuboids.csv"));
-  EXPECT_EQ(read_text(dir / "out" / "events.jsonl").find("stale"), std::string::npos);
+  const fs::path out = dir / "out";
+  ASSERT_EQ(ofnsim({"run", (dir / "s.yaml").string(), "--out", out.string(), "-q"}), 0);
+  ASSERT_TRUE(fs::exists(out / ".ofnsim-manifest.json"));
+  // Pretend the earlier run was INTOPTOA's: a guidance file it listed, and a note of the user's.
+  fs::create_directories(out / "guidance");
+  write_text(out / "guidance" / "cuboids.csv", "stale\n");
+  write_text(out / "notes.txt", "mine\n");
+  {
+    auto m = nlohmann::json::parse(read_text(out / ".ofnsim-manifest.json"));
+    m["written"]["run"].push_back("guidance/");
+    m["written"]["run"].push_back("guidance/cuboids.csv");
+    write_text(out / ".ofnsim-manifest.json", m.dump());
+  }
+  write_text(out / "events.jsonl", "stale\n");
+  ASSERT_EQ(ofnsim({"run", (dir / "s.yaml").string(), "--out", out.string(), "-q"}), 0);
+  EXPECT_FALSE(fs::exists(out / "guidance" / "cuboids.csv"));
+  EXPECT_FALSE(fs::exists(out / "guidance"));
+  EXPECT_EQ(read_text(out / "events.jsonl").find("stale"), std::string::npos);
+  EXPECT_EQ(read_text(out / "notes.txt"), "mine\n");
+}
+
+TEST(CliRun, NeverDeletesWhatItDidNotWrite) {
+  // Issue 16 defect 1: `--out DIR` removed DIR/summary.json, timeseries.csv, events.jsonl,
+  // lidar_hits.csv and, recursively, DIR/guidance/, whatever the folder was (`--out .` in a
+  // clone deleted the guidance/ source tree).
+  const fs::path dir = fresh_dir("foreign_out");
+  write_text(dir / "s.yaml", kGood);
+  const fs::path out = dir / "x";
+  fs::create_directories(out / "guidance" / "src");
+  write_text(out / "guidance" / "src" / "notes.txt", "keep\n");
+  write_text(out / "summary.json", "my own summary\n");
+  const auto before = ofn::test::tree_of(out);
+  // A non-empty folder ofnsim did not write is refused: exit 2, nothing written or removed.
+  std::string err;
+  EXPECT_EQ(ofnsim({"run", (dir / "s.yaml").string(), "--out", out.string(), "-q"}, &err), 2);
+  EXPECT_NE(err.find("--force-out"), std::string::npos) << err;
+  EXPECT_EQ(ofn::test::tree_of(out), before);
+  // --force-out adds the run's files beside the user's, but a name taken by the user's file is
+  // not replaced: the run fails on that file (exit 1) and the user's files stay.
+  EXPECT_EQ(
+      ofnsim({"run", (dir / "s.yaml").string(), "--out", out.string(), "--force-out", "-q"}, &err),
+      1);
+  EXPECT_NE(err.find("refusing to replace"), std::string::npos) << err;
+  EXPECT_EQ(read_text(out / "summary.json"), "my own summary\n");
+  EXPECT_EQ(read_text(out / "guidance" / "src" / "notes.txt"), "keep\n");
+  // Without the clash it runs, and a second run (the folder now has a manifest) removes only
+  // the first run's files.
+  fs::remove(out / "summary.json");
+  ASSERT_EQ(
+      ofnsim({"run", (dir / "s.yaml").string(), "--out", out.string(), "--force-out", "-q"}, &err),
+      0)
+      << err;
+  ASSERT_EQ(ofnsim({"run", (dir / "s.yaml").string(), "--out", out.string(), "-q"}, &err), 0)
+      << err;
+  EXPECT_EQ(read_text(out / "guidance" / "src" / "notes.txt"), "keep\n");
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  // `--out` naming a file is bad input.
+  write_text(dir / "afile", "x\n");
+  EXPECT_EQ(ofnsim({"run", (dir / "s.yaml").string(), "--out", (dir / "afile").string()}, &err), 2);
+  EXPECT_EQ(read_text(dir / "afile"), "x\n");
 }
 
 TEST(CliValidation, BadOverrideAndBadOptionExitTwo) {
@@ -190,3 +245,44 @@ TEST(CliRunE2E, BenchmarkScenesWithTheWaypointFollower) {
     }
   }
 }
+
+namespace {
+
+// Issue 16 defect 11: a failed rename was reported as "Success" (the clean-up overwrote the
+// error code). Here summary.json of an earlier run has become a folder with a file in it.
+TEST(CliRun, AFailedRenameNamesTheRealError) {
+  const fs::path dir = fresh_dir("rename_error");
+  write_text(dir / "s.yaml", kGood);
+  const fs::path out = dir / "d";
+  ASSERT_EQ(ofnsim({"run", (dir / "s.yaml").string(), "--out", out.string(), "-q"}), 0);
+  fs::remove(out / "summary.json");
+  write_text(out / "summary.json" / "x", "a file in a folder\n");
+  std::string err;
+  EXPECT_EQ(ofnsim({"run", (dir / "s.yaml").string(), "--out", out.string(), "-q"}, &err), 1);
+  EXPECT_NE(err.find("summary.json"), std::string::npos) << err;
+  EXPECT_EQ(err.find("Success"), std::string::npos) << err;
+  // It is no longer a file the earlier run wrote: not removed, not replaced.
+  EXPECT_NE(err.find("refusing to replace"), std::string::npos) << err;
+  EXPECT_EQ(read_text(out / "summary.json" / "x"), "a file in a folder\n");
+}
+
+// Issue 16 defect 12: messages quoted whole values (`scene: /etc/passwd` printed the file; a
+// 2.6 MB line a 2.6 MB message). Quoted values are cut to about 80 bytes.
+TEST(CliValidation, MessagesQuoteValuesShort) {
+  const fs::path dir = fresh_dir("long_values");
+  write_text(dir / "s.yaml", std::string("scene: {ground: {height: 0 m}}\nrun: {duration: ") +
+                                 std::string(100000, '7') + "x}\n");
+  std::string err;
+  EXPECT_EQ(ofnsim({"validate", (dir / "s.yaml").string()}, &err), 2);
+  EXPECT_LT(err.size(), 600u) << err.substr(0, 600);
+  EXPECT_NE(err.find("bytes)"), std::string::npos) << err;
+  // A scalar file where a map is expected (like /etc/passwd as a scene) is quoted short too.
+  std::string lines;
+  for (int i = 0; i < 2000; ++i) lines += "root:x:0:0:root:/root:/bin/bash\n";
+  write_text(dir / "scene.txt", lines);
+  write_text(dir / "t.yaml", "scene: " + (dir / "scene.txt").string() + "\n");
+  EXPECT_EQ(ofnsim({"validate", (dir / "t.yaml").string()}, &err), 2);
+  EXPECT_LT(err.size(), 1000u) << err.substr(0, 1000);
+}
+
+}  // namespace

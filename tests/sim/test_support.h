@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -30,6 +31,15 @@ inline std::string read_text(const std::filesystem::path& p) {
 inline void write_text(const std::filesystem::path& p, const std::string& text) {
   std::filesystem::create_directories(p.parent_path());
   std::ofstream(p) << text;
+}
+
+/// Every entry below `dir` (relative path, and the contents of regular files), sorted.
+inline std::map<std::string, std::string> tree_of(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> t;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+    t[std::filesystem::relative(e.path(), dir).string()] =
+        e.is_regular_file() ? read_text(e.path()) : std::string("<dir>");
+  return t;
 }
 
 inline std::string source_path(const std::string& rel) {

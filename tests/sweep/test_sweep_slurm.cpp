@@ -210,7 +210,9 @@ TEST(SweepSlurm, ArrayJobRunsEveryRunResumesAndCollects) {
 parameters:
   - {key: guidance.cruise_speed, values: [3 m/s, 4 m/s, fast, 5 m/s, 6 m/s]}
 )");
-  const fs::path out = d / "out";
+  // A folder name with a space, a quote and a '%' (a log-pattern character for sbatch): the
+  // folders reach sbatch as arguments, not script text (issue 16 defect 4).
+  const fs::path out = d / "out dir's %j";
   ofn::app::SweepOptions o = ofn::test::local_options(spec, out);
   o.slurm = true;
   o.wait = true;
@@ -222,8 +224,9 @@ parameters:
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   std::printf("[ slurm ] 5 runs in 3 array tasks, submitted and waited: %.1f s\n", wall);
   const std::string script = read_text(out / "slurm" / "sub-1.sbatch");
-  EXPECT_NE(script.find("#SBATCH --array=0-2\n"), std::string::npos) << script;
-  EXPECT_NE(script.find("#SBATCH --partition=sweeptest\n"), std::string::npos) << script;
+  // The array range, partition and log pattern are on sbatch's command line, not in the script.
+  EXPECT_EQ(script.find("#SBATCH --array"), std::string::npos) << script;
+  EXPECT_EQ(script.find("#SBATCH --partition"), std::string::npos) << script;
   EXPECT_EQ(read_text(out / "slurm" / "sub-1.tasks"), "0000 0001\n0002 0003\n0004\n");
   for (int task = 0; task < 3; ++task)
     EXPECT_TRUE(fs::exists(out / "slurm" / ("sub-1-task-" + std::to_string(task) + ".log")));

@@ -2,8 +2,12 @@
 // spec error (file, line, key, what was expected). No processes are started here.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "sim/app/sweep.h"
 #include "sweep_test_support.h"
@@ -327,4 +331,76 @@ samples: {count: 2, parameters: [{key: a.b, uniform: [0, 1]}]}
   EXPECT_EQ(q.runs.size(), 4u);
   EXPECT_THROW(ofn::app::plan_from_json(nlohmann::ordered_json::object(), "x.json"),
                ofn::core::ConfigError);
+}
+
+// Issue 16 defect 4: a newline in a spec's name or in --out became a shell line of the sbatch
+// script, and later #SBATCH lines were ignored. Control characters are refused at load, and the
+// script holds no value from the user outside shell quotes: run by sh with a stand-in for
+// ofnsim, it passes exactly the folders given, however they are spelled.
+TEST(SweepSlurmScript, NoValueFromTheUserIsScriptText) {
+  const fs::path d = fresh_dir("slurm_script");
+  {
+    const fs::path spec = write_spec(d, "name: \"a\\nrm -rf x\"\n");
+    EXPECT_THROW(load_sweep_spec(spec), ofn::core::ConfigError);
+  }
+  const fs::path spec =
+      write_spec(d, "name: \"it's; $(touch PWNED) `x` \\\"q\\\" #\"\n", "hostile.yaml");
+  const SweepPlan plan = load_sweep_spec(spec);
+  const fs::path out = d / "out dir 'with' $(quotes) %a %%";
+  const fs::path tasks = out / "slurm" / "sub-1.tasks";
+  const fs::path args_file = d / "argv.txt";
+  // A stand-in for ofnsim that writes its arguments, one per line.
+  const fs::path fake = d / "fake ofnsim";
+  ofn::test::write_text(fake, "#!/bin/sh\nfor a in \"$@\"; do printf '%s\\n' \"$a\"; done > '" +
+                                  args_file.string() + "'\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  const std::string script = ofn::app::sbatch_script(plan, out, fake.string(), tasks);
+  // Every #SBATCH line is a fixed one, and every other line but the last is a comment.
+  std::stringstream ss(script);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(ss, l);) lines.push_back(l);
+  ASSERT_GE(lines.size(), 3u);
+  for (std::size_t i = 0; i + 1 < lines.size(); ++i) {
+    SCOPED_TRACE(lines[i]);
+    ASSERT_EQ(lines[i].front(), '#');
+    if (lines[i].rfind("#SBATCH", 0) == 0) {
+      EXPECT_TRUE(lines[i] == "#SBATCH --ntasks=1" || lines[i] == "#SBATCH --cpus-per-task=1");
+    }
+  }
+  ofn::test::write_text(d / "job.sh", script);
+  const std::string cmd = "cd '" + d.string() + "' && SLURM_ARRAY_TASK_ID=3 /bin/sh job.sh";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);  // the test's own fixed command, not user text
+  EXPECT_FALSE(fs::exists(d / "PWNED"));
+  std::ifstream in(args_file);
+  std::vector<std::string> argv;
+  for (std::string l; std::getline(in, l);) argv.push_back(l);
+  const std::vector<std::string> expected = {"sweep",        "--out",  out.string(), "--worker",
+                                             tasks.string(), "--task", "3"};
+  EXPECT_EQ(argv, expected);
+  // The sbatch command line: one argument each, the log pattern's '%' escaped.
+  const auto a = ofn::app::sbatch_arguments(plan, out, "sbatch", out / "slurm" / "sub-1.sbatch", 4,
+                                            "part x", true);
+  EXPECT_EQ(a.front(), "sbatch");
+  EXPECT_NE(std::find(a.begin(), a.end(), "--chdir=" + out.string()), a.end());
+  EXPECT_NE(std::find(a.begin(), a.end(), "--array=0-3"), a.end());
+  EXPECT_NE(std::find(a.begin(), a.end(), "--partition=part x"), a.end());
+  EXPECT_NE(std::find(a.begin(), a.end(), "--wait"), a.end());
+  const std::string log_opt =
+      "--output=" + (d / "out dir 'with' $(quotes) %%a %%%%").string() + "/slurm/sub-1-task-%a.log";
+  EXPECT_NE(std::find(a.begin(), a.end(), log_opt), a.end());
+  for (const auto& arg : a) {
+    if (arg.rfind("--job-name=", 0) == 0) {
+      EXPECT_EQ(arg.find_first_not_of(
+                    "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_=", 2),
+                std::string::npos)
+          << arg;
+    }
+  }
+  // --out and --partition with a newline are bad input before anything is written.
+  ofn::app::SweepOptions o;
+  o.spec = spec.string();
+  o.out_dir = (d / "bad\nout").string();
+  o.quiet = true;
+  EXPECT_THROW(ofn::app::run_sweep(o, nullptr), ofn::core::ConfigError);
+  EXPECT_FALSE(fs::exists(d / "bad\nout"));
 }

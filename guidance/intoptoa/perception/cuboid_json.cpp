@@ -1,5 +1,6 @@
 // Cuboid database JSON reader and writer (see cuboid_json.h).
 #include "guidance/intoptoa/perception/cuboid_json.h"
+#include "sim/core/read_file.h"
 
 #include <cmath>
 #include <fstream>
@@ -169,15 +170,16 @@ std::vector<Cuboid> load_cuboids_file(const std::filesystem::path& path) {
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) fail(path.string(), "", "expected a readable cuboid file: " + ec.message());
   if (size > kMaxCuboidFileBytes) fail(path.string(), "", "expected a file of at most 64 MiB");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path.string(), "", "expected a readable cuboid file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return cuboids_from_json(ss.str(), path.string(), "file");
+  std::string why;
+  const auto text = core::read_regular_file(path, kMaxCuboidFileBytes, &why);
+  if (!text) fail(path.string(), "", "expected a readable cuboid file: " + why);
+  return cuboids_from_json(*text, path.string(), "file");
 }
 
-void save_cuboids_file(const std::filesystem::path& path, const std::vector<Cuboid>& cuboids) {
-  core::write_file_atomic(path, cuboids_to_json(cuboids));
+void save_cuboids_file(const std::filesystem::path& path, const std::vector<Cuboid>& cuboids,
+                       bool replace) {
+  core::write_file_atomic(path, cuboids_to_json(cuboids),
+                          replace ? core::Replace::kAllowed : core::Replace::kNever);
 }
 
 }  // namespace ofn::perception

@@ -34,7 +34,9 @@ std::vector<Cuboid> cuboids_from_json(std::string_view text, const std::string& 
 
 /// Reads a file (at most 64 MiB) with cuboids_from_json; throws core::ConfigError.
 std::vector<Cuboid> load_cuboids_file(const std::filesystem::path& path);
-/// Writes the file atomically; throws core::OutputError.
-void save_cuboids_file(const std::filesystem::path& path, const std::vector<Cuboid>& cuboids);
+/// Writes the file atomically; throws core::OutputError. An existing file is replaced only if
+/// `replace` (the caller wrote it).
+void save_cuboids_file(const std::filesystem::path& path, const std::vector<Cuboid>& cuboids,
+                       bool replace = false);
 
 }  // namespace ofn::perception

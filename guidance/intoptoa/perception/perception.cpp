@@ -1,6 +1,8 @@
 // Perception schedule and run-folder outputs (see perception.h).
 #include "guidance/intoptoa/perception/perception.h"
 
+#include <sstream>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -124,10 +126,11 @@ void perception_log_values(const Perception& p, std::vector<double>& out) {
 PerceptionLog::PerceptionLog(const std::filesystem::path& dir, const GridParams& grid)
     : dir_(dir), grid_params_(grid) {
   core::ensure_writable_dir(dir_);
-  auto open = [&](std::ofstream& f, const char* name, const char* header) {
-    f.open(dir_ / name, std::ios::binary | std::ios::trunc);
-    if (!f) throw core::OutputError("cannot write " + (dir_ / name).string());
-    f << header;
+  // The kernel has removed an earlier run's files (the run folder's manifest lists them), so an
+  // existing name here is not ours: AtomicFile refuses to replace it.
+  auto open = [&](std::optional<core::AtomicFile>& f, const char* name, const char* header) {
+    f.emplace(dir_ / name);
+    f->write(header);
   };
   open(grid_csv_, "grid.csv", "t_s,x_m,y_m,h_m,raw_m,flags,cell_m,yaw_rad\n");
   open(cuboids_csv_, "cuboids.csv",
@@ -135,9 +138,6 @@ PerceptionLog::PerceptionLog(const std::filesystem::path& dir, const GridParams&
        "observations\n");
   open(paths_, "global_path.csv", "plan,t_s,status,index,t_path_s,x_m,y_m,z_m\n");
   if (grid_params_.snapshot_binary) open(grid_bin_, "grid_snapshots.bin", "");
-  // An earlier run's whole-grid snapshots must not pass for this run's.
-  std::error_code ec;
-  if (!grid_params_.snapshot_binary) std::filesystem::remove(dir_ / "grid_snapshots.bin", ec);
 }
 
 void PerceptionLog::record(const Perception& p, const PerceptionStepInfo& info, double t_s) {
@@ -152,10 +152,14 @@ void PerceptionLog::record(const Perception& p, const PerceptionStepInfo& info, 
         std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f,%.3f,%.3f,%u,%.6f,%.6f\n", t_s, c.x(), c.y(),
                       g.filtered(i, j), g.raw(i, j), static_cast<unsigned>(g.flags(i, j)),
                       g.cell_size(), g.leg_angle());
-        grid_csv_ << buf;
+        grid_csv_->write(buf);
       }
     }
-    if (grid_params_.snapshot_binary) write_grid_snapshot_binary(grid_bin_, g, t_s);
+    if (grid_params_.snapshot_binary) {
+      std::ostringstream bin;
+      write_grid_snapshot_binary(bin, g, t_s);
+      grid_bin_->write(bin.view());
+    }
   }
   if (info.path_updated) {
     const GlobalPath& g = p.global_path();
@@ -164,7 +168,7 @@ void PerceptionLog::record(const Perception& p, const PerceptionStepInfo& info, 
       const auto& s = g.samples[k];
       std::snprintf(buf, sizeof buf, "%lld,%.3f,%s,%zu,%.3f,%.3f,%.3f,%.3f\n", plan, t_s,
                     path_status_name(g.status), k, s.t_s, s.p_W.x(), s.p_W.y(), s.p_W.z());
-      paths_ << buf;
+      paths_->write(buf);
     }
   }
   if (info.cuboids_updated) {
@@ -181,23 +185,25 @@ void PerceptionLog::record(const Perception& p, const PerceptionStepInfo& info, 
       const std::string t = buf;
       for (std::size_t a = 0; a < rows.size();) {
         const std::size_t b = rows.find('\n', a) + 1;
-        cuboids_csv_ << t << std::string_view(rows).substr(a, b - a);
+        cuboids_csv_->write(t);
+        cuboids_csv_->write(std::string_view(rows).substr(a, b - a));
         a = b;
       }
       last_cuboids_ = std::move(rows);
-      save_cuboids_file(dir_ / "cuboids.json", p.cuboids().cuboids());
+      save_cuboids_file(dir_ / "cuboids.json", p.cuboids().cuboids(), cuboids_json_written_);
+      cuboids_json_written_ = true;
     }
   }
-  if (!grid_csv_ || !paths_ || !cuboids_csv_ || (grid_params_.snapshot_binary && !grid_bin_))
-    throw core::OutputError("write failed in " + dir_.string());
 }
 
 void PerceptionLog::finish(const Perception& p) {
-  for (std::ofstream* f : {&grid_csv_, &grid_bin_, &cuboids_csv_, &paths_})
-    if (f->is_open()) f->flush();
-  save_cuboids_file(dir_ / "cuboids.json", p.cuboids().cuboids());
-  if (!grid_csv_ || !paths_ || !cuboids_csv_ || (grid_params_.snapshot_binary && !grid_bin_))
-    throw core::OutputError("write failed in " + dir_.string());
+  save_cuboids_file(dir_ / "cuboids.json", p.cuboids().cuboids(), cuboids_json_written_);
+  cuboids_json_written_ = true;
+  for (auto* f : {&grid_csv_, &grid_bin_, &cuboids_csv_, &paths_})
+    if (*f) {
+      (*f)->commit();
+      f->reset();
+    }
 }
 
 }  // namespace ofn::perception

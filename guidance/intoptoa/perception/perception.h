@@ -7,9 +7,12 @@
 // grid snapshots, the global paths and the cuboid database into a run folder.
 #pragma once
 
+#include "sim/core/atomic_file.h"
+
 #include <Eigen/Core>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -114,15 +117,17 @@ class PerceptionLog {
   explicit PerceptionLog(const std::filesystem::path& dir, const GridParams& grid = GridParams{});
   /// Writes what `info` says was updated at t_s.
   void record(const Perception& p, const PerceptionStepInfo& info, double t_s);
-  /// Flushes the files and writes the final database (cuboids.json).
+  /// Writes the final database (cuboids.json) and puts the files in place. Until then they are
+  /// temporary files (core::AtomicFile): a run killed before it leaves none of them.
   void finish(const Perception& p);
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
   std::filesystem::path dir_;
   GridParams grid_params_;
-  std::ofstream grid_csv_, grid_bin_, cuboids_csv_, paths_;
-  std::string last_cuboids_;  // rows of the last cuboid snapshot, without their time
+  std::optional<core::AtomicFile> grid_csv_, grid_bin_, cuboids_csv_, paths_;
+  bool cuboids_json_written_ = false;  // cuboids.json is rewritten as the database changes
+  std::string last_cuboids_;           // rows of the last cuboid snapshot, without their time
   long long searches_ = 0;
 };
 
