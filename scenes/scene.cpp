@@ -74,11 +74,17 @@ Eigen::Quaterniond read_orientation(core::Section& s) {
 Eigen::Vector3d read_center(core::Section& s, const Eigen::Quaterniond& q, double half_z) {
   const bool hc = !s.schema_mode() && s.has("center");
   const bool hb = !s.schema_mode() && s.has("base");
-  const Eigen::Vector3d c =
-      s.vec3("center", Eigen::Vector3d::Zero(), Dim::kLength, "centre of the shape [m]");
-  const Eigen::Vector3d b = s.vec3("base", Eigen::Vector3d::Zero(), Dim::kLength,
-                                   "centre of the bottom face, instead of center [m]");
-  if (s.schema_mode()) return c;
+  // Only the key that is given is read (the other's default would be a second position in the
+  // resolved scenario).
+  const bool schema = s.schema_mode();
+  const Eigen::Vector3d c = schema || hc ? s.vec3("center", Eigen::Vector3d::Zero(), Dim::kLength,
+                                                  "centre of the shape [m]")
+                                         : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d b = schema || hb
+                                ? s.vec3("base", Eigen::Vector3d::Zero(), Dim::kLength,
+                                         "centre of the bottom face, instead of center [m]")
+                                : Eigen::Vector3d::Zero();
+  if (schema) return c;
   if (hc == hb) s.fail(hc ? "base" : "center", "exactly one of 'center' and 'base'");
   if (hc) return c;
   return b + q * Eigen::Vector3d(0, 0, half_z);

@@ -29,7 +29,9 @@ namespace {
 // Period in ticks of a rate in Hz; must be a whole number of base steps.
 core::Tick rate_divisor(core::Section& s, const char* key, double def_hz, double h,
                         const char* doc) {
-  const double hz = s.number(key, def_hz, Dim::kFrequency, Range::positive(), doc);
+  // From once in 1000 s to 100 kHz (the shortest base step is 10 us); a whole number of ticks
+  // is checked below.
+  const double hz = s.number(key, def_hz, Dim::kFrequency, Range::closed(1e-3, 1e5), doc);
   if (s.schema_mode()) return 1;
   const double ticks = 1.0 / (hz * h);
   const double r = std::round(ticks);
@@ -106,7 +108,7 @@ std::vector<TimedEvent> parse_events(core::Section& root, double h) {
     e.finish();
     if (e.schema_mode()) break;
     if (!set || !set->is_map() || set->entries().empty())
-      e.fail("set", "expected a map of KEY: VALUE pairs, e.g. {vehicle.available_power_W: 8000}");
+      e.fail("set", "expected a map of KEY: VALUE pairs, e.g. {vehicle.available_power: 8000 W}");
     for (const auto& [k, v] : set->entries()) {
       TimedEvent ev;
       ev.tick = static_cast<core::Tick>(std::llround(ticks));
@@ -163,6 +165,14 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
     loaded = std::move(wrapped);
   }
   sc.root = std::move(loaded);
+  // `--set scene=PATH` (or an inline map) replaces the scene before it is inlined; the other
+  // overrides apply after, so that --set scene.X=... edits the scene that is flown.
+  auto sets_scene = [](const std::string& a) {
+    const auto eq = a.find('=');
+    return eq != std::string::npos && a.substr(0, eq) == "scene";
+  };
+  for (const auto& a : sets)
+    if (sets_scene(a)) core::apply_override(sc.root, a);
   // A scene given as a file path is inlined, so that --set scene.X works and the resolved
   // scenario holds the whole scene.
   if (ConfigNode* scene = sc.root.find("scene"); scene && scene->is_scalar()) {
@@ -172,7 +182,8 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
     if (const ConfigNode* inner = s.find("scene"); inner && inner->is_map()) s = *inner;
     *scene = std::move(s);
   }
-  for (const auto& a : sets) core::apply_override(sc.root, a);
+  for (const auto& a : sets)
+    if (!sets_scene(a)) core::apply_override(sc.root, a);
   if (seed) core::apply_override(sc.root, "run.seed=" + std::to_string(*seed));
   if (realtime) core::apply_override(sc.root, "run.realtime=true");
   // `vehicle.file: PATH` (relative to the file that names it) is the vehicle's parameter file:
@@ -192,6 +203,7 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
     *veh = std::move(base);
   }
 
+  const core::DefaultsScope defaults(sc.defaults.get());
   core::Section root(&sc.root, "");
   for (const auto& k : scenario_keys()) root.known(k);
   root.finish();

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,9 @@ struct Scenario {
   std::filesystem::path file;  ///< the file given on the command line
   RunParams run;
   std::vector<TimedEvent> events;
+  /// The defaults every module took for the keys the files did not give (filled while the
+  /// scenario and the simulation are read); the resolved scenario writes them too.
+  std::shared_ptr<core::DefaultsRecorder> defaults = std::make_shared<core::DefaultsRecorder>();
 };
 
 /// Loads FILE, applies `--set` overrides (in order) and an optional seed, and parses `run` and

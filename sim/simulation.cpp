@@ -70,6 +70,11 @@ MissionParams parse_mission(core::Section& s, const scenes::SceneDesc& scene) {
     }
   }
   if (wps.empty() && !s.schema_mode()) s.fail("waypoints", "expected at least one waypoint");
+  // Waypoints given without a start: the scene's start, as the schema says (issue 16 defect 18:
+  // this was the origin, inside the ground of a benchmark scene).
+  if (!start && scene.benchmark) start = scene.benchmark->start_W;
+  if (!start && scene.course && !scene.course->waypoints_W.empty())
+    start = scene.course->waypoints_W.front();
   m.start = start.value_or(Eigen::Vector3d::Zero());
   m.waypoints = wps;
   const double default_yaw =
@@ -168,6 +173,8 @@ struct Simulation::Impl {
 
 Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>& builtins)
     : sc_(std::move(sc)), impl_(std::make_unique<Impl>()) {
+  // Every default a module takes is recorded for the resolved scenario.
+  const core::DefaultsScope defaults(sc_.defaults.get());
   core::Section root(&sc_.root, "");
   for (const auto& k : scenario_keys()) root.known(k);
 
@@ -288,7 +295,11 @@ Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>
     }
   }
   root.finish();
-  resolved_yaml_ = sc_.root.to_yaml();
+  // The whole configuration: the files' keys, then every default a module took (in SI, with
+  // units), so that the file alone repeats the run with this version.
+  core::ConfigNode resolved = sc_.root;
+  sc_.defaults->apply_to(resolved);
+  resolved_yaml_ = resolved.to_yaml();
 }
 
 Simulation::~Simulation() = default;

@@ -24,9 +24,11 @@ PointMassParams parse_point_mass(core::Section& s) {
                          "limit on the norm of the commanded acceleration");
   p.max_yaw_rate = s.number("max_yaw_rate", p.max_yaw_rate, Dim::kAngRate, Range::positive(),
                             "heading rate limit");
-  p.kp = s.number("kp", p.kp, Dim::kNone, Range::non_negative(),
+  // Gains up to a 100 rad/s (kp 1e4) loop: far beyond a helicopter's, and no overflow of the
+  // commanded acceleration for any position error inside the scene limits.
+  p.kp = s.number("kp", p.kp, Dim::kNone, Range::closed(0.0, 1e4),
                   "position error gain of the tracking law [1/s^2]");
-  p.kd = s.number("kd", p.kd, Dim::kNone, Range::non_negative(),
+  p.kd = s.number("kd", p.kd, Dim::kNone, Range::closed(0.0, 1e3),
                   "velocity error gain of the tracking law [1/s]");
   p.radius = s.number("radius", p.radius, Dim::kLength, Range::positive(),
                       "radius of the sphere used for collision checks");

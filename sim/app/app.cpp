@@ -3,9 +3,11 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "guidance/intoptoa/plugin.h"
@@ -128,7 +130,18 @@ int main_with_args(int argc, char** argv) {
   run->add_option("FILE", run_file, "scenario (or scene) YAML file")->required();
   run->add_option("--set", run_sets, "override a key: --set guidance.cruise_speed=10ft/s")
       ->type_name("KEY=VALUE");
-  run->add_option("--seed", run_seed, "seed of every random process (overrides run.seed)");
+  run->add_option("--seed", run_seed, "seed of every random process (overrides run.seed)")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            // The range of run.seed (integers exact in a double, as JSON readers keep them).
+            char* end = nullptr;
+            errno = 0;
+            const long long n = std::strtoll(v.c_str(), &end, 10);
+            if (v.empty() || *end != '\0' || errno != 0 || n < 0 || n > 9'007'199'254'740'991LL)
+              return "expected an integer in [0, 9007199254740991], got '" + v + "'";
+            return "";
+          },
+          "SEED"));
   run->add_option("--out", run_out,
                   "output folder: summary.json, timeseries.csv, events.jsonl, "
                   "scenario.resolved.yaml; new, empty, or an earlier ofnsim run's (whose files, "
@@ -144,10 +157,13 @@ int main_with_args(int argc, char** argv) {
   auto* val = app.add_subcommand("validate", "Check a scenario without running it");
   std::string val_file;
   std::vector<std::string> val_sets;
-  bool val_schema = false;
+  bool val_schema = false, val_resolved = false;
   val->add_option("FILE", val_file, "scenario (or scene) YAML file");
   val->add_option("--set", val_sets, "override a key before validating")->type_name("KEY=VALUE");
   val->add_flag("--schema", val_schema, "print the documented schema of scenario keys");
+  val->add_flag("--resolved", val_resolved,
+                "print the resolved scenario (every effective value, defaults included, in SI "
+                "with units): what `run` writes as scenario.resolved.yaml");
 
   // bench
   auto* bench = app.add_subcommand("bench", "Run the benchmark cases 1-6 and write a report");
@@ -214,6 +230,20 @@ int main_with_args(int argc, char** argv) {
                    "switch layers, e.g. -lidar,-grid (scene, vehicle, trajectory, commands, "
                    "lidar, grid, cuboids, path, text, ...)");
 
+  // An unknown subcommand is named (CLI11 would only say that one is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      known = known || sub->check_name(argv[1]);
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::fprintf(stderr, "ofnsim: error: unknown subcommand %s; expected one of: %s\n",
+                   core::quote_value(argv[1]).c_str(), names.c_str());
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -252,6 +282,10 @@ int main_with_args(int argc, char** argv) {
       if (val_file.empty()) throw CLI::RequiredError("FILE");
       sim::Scenario sc = sim::load_scenario(val_file, val_sets, std::nullopt, false);
       sim::Simulation simulation(std::move(sc), builtin_guidance());
+      if (val_resolved) {
+        std::fputs(simulation.resolved_yaml().c_str(), stdout);
+        return kExitOk;
+      }
       // The model as the vehicle factory reads it (default rmax).
       std::string model = "rmax";
       if (const core::ConfigNode* v = simulation.scenario().root.find("vehicle"))
@@ -265,20 +299,25 @@ int main_with_args(int argc, char** argv) {
   }
   if (trim->parsed()) {
     return guarded([&] {
-      auto qty = [](const std::string& opt, const std::string& text, core::Dim d) {
+      // Each value has a physical range (an RMAX-class helicopter: a flight mass up to a tonne,
+      // up to 1 MW of power, trims up to 100 m/s forward and 50 m/s vertical).
+      auto qty = [](const std::string& opt, const std::string& text, core::Dim d,
+                    core::Range range) {
         const auto v = core::parse_quantity(text, d);
-        if (!v || !std::isfinite(*v))
-          throw core::ConfigError(
-              {opt + " " + text, 0, 0}, opt.substr(2),
-              std::string("expected a number in ") + core::dim_si_unit(d) + " (a unit may follow)");
+        if (!v || !std::isfinite(*v) || !range.contains(*v))
+          throw core::ConfigError({opt + " " + core::quote_value(text), 0, 0}, opt.substr(2),
+                                  std::string("expected a number ") + range.str() + " " +
+                                      core::dim_si_unit(d) + " (a unit may follow)");
         return *v;
       };
       const std::string file =
           t_vehicle.empty() ? data_dir() + "/vehicle/data/rmax.yaml" : t_vehicle;
       const auto params = vehicle::load_rmax_params(file, t_sets);
       std::optional<double> mass, power;
-      if (!t_weight.empty()) mass = qty("--weight", t_weight, core::Dim::kMass);
-      if (!t_power.empty()) power = qty("--power", t_power, core::Dim::kPower);
+      if (!t_weight.empty())
+        mass = qty("--weight", t_weight, core::Dim::kMass, {0.0, 1000.0, true, false});
+      if (!t_power.empty())
+        power = qty("--power", t_power, core::Dim::kPower, {0.0, 1e6, true, false});
       nlohmann::json out;
       if (t_curve) {
         vehicle::CurveRequest c;
@@ -287,8 +326,8 @@ int main_with_args(int argc, char** argv) {
         out = vehicle::performance_json(params, c);
       } else {
         vehicle::TrimRequest r;
-        r.speed = qty("--speed", t_speed, core::Dim::kSpeed);
-        r.climb = qty("--climb", t_climb, core::Dim::kSpeed);
+        r.speed = qty("--speed", t_speed, core::Dim::kSpeed, core::Range::closed(0.0, 100.0));
+        r.climb = qty("--climb", t_climb, core::Dim::kSpeed, core::Range::closed(-50.0, 50.0));
         r.mass = mass;
         r.available_power_W = power;
         out = vehicle::trim_json(params, r);
@@ -318,6 +357,9 @@ int main_with_args(int argc, char** argv) {
                                 "expected WxH with 16 <= W, H <= 8192, e.g. 1280x720");
       ro.width = w;
       ro.height = hgt;
+      if (r_time && !(std::isfinite(*r_time) && *r_time >= 0.0 && *r_time <= 1e7))
+        throw core::ConfigError({"--time " + std::to_string(*r_time), 0, 0}, "time",
+                                "expected a run time in [0, 1e7] s");
       ro.time_s = r_time;
       ro.frames = r_frames;
       ro.fps = r_fps;

@@ -544,8 +544,14 @@ struct Composer {
     std::error_code ec;
     std::filesystem::path canon = std::filesystem::weakly_canonical(path, ec);
     if (ec) canon = path;
-    if (std::find(stack.begin(), stack.end(), canon) != stack.end())
-      throw ConfigError(from, key, "include cycle: " + canon.string() + " includes itself");
+    if (auto it = std::find(stack.begin(), stack.end(), canon); it != stack.end()) {
+      // Name the whole cycle: A includes B includes A.
+      std::string chain;
+      for (; it != stack.end(); ++it) chain += it->string() + " includes ";
+      throw ConfigError(
+          from, key,
+          "include cycle: " + chain + canon.string() + (stack.back() == canon ? " (itself)" : ""));
+    }
     if (static_cast<int>(stack.size()) >= kMaxIncludeDepth)
       throw ConfigError(from, key,
                         "includes nested deeper than " + std::to_string(kMaxIncludeDepth));
@@ -913,6 +919,18 @@ std::string fmt_num(double v) {
   s << v;
   return s.str();
 }
+// A number as the resolved scenario writes it: shortest exact form, with its SI unit.
+ConfigNode quantity_node(double v, Dim d) {
+  char buf[40];
+  if (v == 0.0) v = 0.0;  // no "-0"
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  std::string t(buf, r.ptr);
+  if (d != Dim::kNone && d != Dim::kFraction) t += std::string(" ") + dim_si_unit(d);
+  return ConfigNode::scalar(t, {});
+}
+
+thread_local DefaultsRecorder* t_defaults = nullptr;
+
 std::string type_name(const char* base, Dim d) {
   const char* u = dim_si_unit(d);
   if (*u) return std::string(base) + " [" + u + "]";
@@ -952,6 +970,57 @@ Section Section::schema(SchemaRecorder* rec, std::string path) {
   return s;
 }
 
+void Section::note_default(std::string_view key, ConfigNode value) const {
+  if (!rec_ && t_defaults) t_defaults->add(child_path(key), std::move(value));
+}
+
+void DefaultsRecorder::add(const std::string& path, ConfigNode value) {
+  if (seen_.insert(path).second) entries_.emplace_back(path, std::move(value));
+}
+
+void DefaultsRecorder::apply_to(ConfigNode& root) const {
+  for (const auto& [path, value] : entries_) {
+    ConfigNode* n = &root;
+    std::size_t start = 0;
+    bool ok = true;
+    while (ok) {
+      const std::size_t dot = path.find('.', start);
+      const std::string part = path.substr(start, dot == std::string::npos ? dot : dot - start);
+      const bool last = dot == std::string::npos;
+      if (n->is_null()) *n = ConfigNode::map({});
+      if (n->is_sequence()) {
+        // A list item: the component is its index.
+        char* end = nullptr;
+        const unsigned long i = std::strtoul(part.c_str(), &end, 10);
+        if (part.empty() || *end != '\0' || i >= n->items().size() || last) {
+          ok = false;
+          break;
+        }
+        n = &n->items()[i];
+      } else if (n->is_map()) {
+        ConfigNode* child = n->find(part);
+        if (last) {
+          if (!child) n->set(part, value);
+          break;
+        }
+        if (!child) child = &n->set(part, ConfigNode::map({}));
+        n = child;
+      } else {
+        ok = false;  // a scalar where the path goes on: not this tree's shape
+      }
+      start = dot + 1;
+    }
+  }
+}
+
+DefaultsScope::DefaultsScope(DefaultsRecorder* rec) : prev_(t_defaults) {
+  t_defaults = rec;
+}
+
+DefaultsScope::~DefaultsScope() {
+  t_defaults = prev_;
+}
+
 std::string Section::child_path(std::string_view key) const {
   return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
 }
@@ -986,7 +1055,47 @@ void Section::record(std::string_view key, std::string type, std::string def,
   if (rec_) rec_->add({child_path(key), std::move(type), std::move(def), std::string(doc)});
 }
 
+Range physical_bound(Dim d) {
+  switch (d) {
+    case Dim::kLength:
+      return Range::closed(-1e6, 1e6);  // 1000 km: beyond any scene
+    case Dim::kSpeed:
+      return Range::closed(-1e3, 1e3);  // three times the speed of sound
+    case Dim::kAccel:
+      return Range::closed(-1e4, 1e4);  // 1000 g
+    case Dim::kTime:
+      return Range::closed(-1e7, 1e7);  // four months
+    case Dim::kAngle:
+      return Range::closed(-1e3, 1e3);  // 160 turns
+    case Dim::kAngRate:
+      return Range::closed(-1e4, 1e4);
+    case Dim::kMass:
+      return Range::closed(-1e5, 1e5);  // 100 t
+    case Dim::kForce:
+      return Range::closed(-1e7, 1e7);
+    case Dim::kPower:
+      return Range::closed(-1e8, 1e8);  // 100 MW
+    case Dim::kFrequency:
+      return Range::closed(-1e6, 1e6);
+    case Dim::kInertia:
+      return Range::closed(-1e7, 1e7);
+    case Dim::kArea:
+      return Range::closed(-1e6, 1e6);
+    case Dim::kDensity:
+      return Range::closed(-1e5, 1e5);
+    case Dim::kNone:
+    case Dim::kFraction:
+      break;
+  }
+  return Range::any();
+}
+
 double Section::to_number(const ConfigNode& n, std::string_view key, Dim dim, Range r) const {
+  // A key's own range, within the physical bound of its dimension: no absurd value (a wind of
+  // 1e6 m/s, a rate of 1e-300 Hz) reaches a model as a number it would overflow on.
+  const Range b = physical_bound(dim);
+  if (r.lo < b.lo) r.lo = b.lo, r.lo_open = false;
+  if (r.hi > b.hi) r.hi = b.hi, r.hi_open = false;
   const std::string units = unit_list(dim);
   const std::string expect =
       std::string("expected a number") +
@@ -1007,7 +1116,10 @@ double Section::to_number(const ConfigNode& n, std::string_view key, Dim dim, Ra
 double Section::number(std::string_view key, double def, Dim dim, Range r, std::string_view doc) {
   record(key, type_name("number", dim), fmt_num(def), doc);
   const ConfigNode* n = get(key);
-  if (!n) return def;
+  if (!n) {
+    note_default(key, quantity_node(def, dim));
+    return def;
+  }
   return to_number(*n, key, dim, r);
 }
 
@@ -1031,7 +1143,10 @@ long long Section::integer(std::string_view key, long long def, long long lo, lo
                            std::string_view doc) {
   record(key, "integer", std::to_string(def), doc);
   const ConfigNode* n = get(key);
-  if (!n) return def;
+  if (!n) {
+    note_default(key, ConfigNode::scalar(std::to_string(def), {}));
+    return def;
+  }
   const std::string expect =
       "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   if (!n->is_scalar()) throw ConfigError(n->loc(), child_path(key), expect + ", " + got(*n));
@@ -1050,11 +1165,31 @@ long long Section::integer(std::string_view key, long long def, long long lo, lo
 bool Section::boolean(std::string_view key, bool def, std::string_view doc) {
   record(key, "bool", def ? "true" : "false", doc);
   const ConfigNode* n = get(key);
-  if (!n) return def;
-  if (n->is_scalar() && !n->quoted()) {
+  if (!n) {
+    note_default(key, ConfigNode::scalar(def ? "true" : "false", {}));
+    return def;
+  }
+  // YAML's spellings: true/True/TRUE (and the YAML 1.1 yes/no, on/off in the same cases).
+  auto is_one_of = [](const std::string& t, std::initializer_list<const char*> words) {
+    for (const char* w : words) {
+      std::string cap = w, up = w;
+      cap[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(cap[0])));
+      for (char& c : up) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+      if (t == w || t == cap || t == up) return true;
+    }
+    return false;
+  };
+  if (n->is_scalar()) {
     const std::string& t = n->text();
-    if (t == "true" || t == "True" || t == "yes" || t == "on") return true;
-    if (t == "false" || t == "False" || t == "no" || t == "off") return false;
+    const bool yes = is_one_of(t, {"true", "yes", "on"}), no = is_one_of(t, {"false", "no", "off"});
+    if (!n->quoted()) {
+      if (yes) return true;
+      if (no) return false;
+    } else if (yes || no) {
+      throw ConfigError(n->loc(), child_path(key),
+                        "expected true or false, got the quoted text " + quote_value(t) +
+                            " (a string): write it without quotes");
+    }
   }
   throw ConfigError(n->loc(), child_path(key), "expected true or false, " + got(*n));
 }
@@ -1075,7 +1210,10 @@ const std::string& checked_text(const ConfigNode& n, const std::string& path) {
 std::string Section::string(std::string_view key, std::string def, std::string_view doc) {
   record(key, "string", def, doc);
   const ConfigNode* n = get(key);
-  if (!n) return def;
+  if (!n) {
+    note_default(key, ConfigNode::scalar(def, {}, true));
+    return def;
+  }
   if (!n->is_scalar())
     throw ConfigError(n->loc(), child_path(key), "expected a string, " + got(*n));
   return checked_text(*n, child_path(key));
@@ -1097,7 +1235,10 @@ std::string Section::choice(std::string_view key, std::string def,
   for (const auto& c : choices) alts += (alts.empty() ? "" : " | ") + c;
   record(key, "one of " + alts, def, doc);
   const ConfigNode* n = get(key);
-  if (!n) return def;
+  if (!n) {
+    note_default(key, ConfigNode::scalar(def, {}));
+    return def;
+  }
   if (n->is_scalar())
     for (const auto& c : choices)
       if (n->text() == c) return c;
@@ -1109,7 +1250,12 @@ Eigen::Vector3d Section::vec3(std::string_view key, const Eigen::Vector3d& def, 
   record(key, type_name("vec3", dim),
          "[" + fmt_num(def.x()) + ", " + fmt_num(def.y()) + ", " + fmt_num(def.z()) + "]", doc);
   const ConfigNode* n = get(key);
-  if (!n) return def;
+  if (!n) {
+    ConfigNode v = ConfigNode::sequence({});
+    for (int i = 0; i < 3; ++i) v.push_back(quantity_node(def[i], dim));
+    note_default(key, std::move(v));
+    return def;
+  }
   if (!n->is_sequence() || n->items().size() != 3)
     throw ConfigError(n->loc(), child_path(key),
                       std::string("expected a list of 3 numbers [x, y, z]") +
@@ -1137,7 +1283,15 @@ std::vector<double> Section::numbers(std::string_view key, const std::vector<dou
   for (std::size_t i = 0; i < def.size(); ++i) d += (i ? ", " : "") + fmt_num(def[i]);
   record(key, type_name("list of numbers", dim), d + "]", doc);
   const ConfigNode* n = get(key);
-  if (!n) return def;
+  if (!n) {
+    // An empty default means "not given" (e.g. an optional quaternion): nothing to write.
+    if (!def.empty()) {
+      ConfigNode v = ConfigNode::sequence({});
+      for (const double x : def) v.push_back(quantity_node(x, dim));
+      note_default(key, std::move(v));
+    }
+    return def;
+  }
   const std::string expect =
       "expected a list of " + std::to_string(min_n) + " to " + std::to_string(max_n) + " numbers";
   if (!n->is_sequence()) throw ConfigError(n->loc(), child_path(key), expect + ", " + got(*n));

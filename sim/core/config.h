@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -170,6 +171,11 @@ struct RuntimeKey {
 std::string check_runtime_value(const std::vector<RuntimeKey>& keys, std::string_view key,
                                 double value);
 
+/// The physical bound of a dimension (|length| <= 1000 km, |speed| <= 1000 m/s, |time| <= 1e7 s,
+/// ...; none for dimensionless numbers). Every number read from a file lies within its key's
+/// range and this bound.
+Range physical_bound(Dim d);
+
 /// One documented key, as recorded by a Section in schema mode.
 struct SchemaEntry {
   std::string key;   ///< dotted path
@@ -188,6 +194,36 @@ class SchemaRecorder {
  private:
   std::vector<SchemaEntry> entries_;
   std::map<std::string, std::size_t> index_;
+};
+
+/// The defaults that Sections return for absent keys, recorded while a DefaultsScope is active on
+/// this thread, so that a resolved scenario holds every effective value (not only the keys the
+/// files gave). Numbers are written in SI with their unit ("3.048 m/s"), in their shortest exact
+/// form, so the resolved file reads back to the same values.
+class DefaultsRecorder {
+ public:
+  /// Records `value` for the dotted `path` (a numeric component indexes a list).
+  void add(const std::string& path, ConfigNode value);
+  /// Writes every recorded default into `root` where the key is absent (maps are created as
+  /// needed; a path that does not fit the tree is skipped).
+  void apply_to(ConfigNode& root) const;
+  bool empty() const { return entries_.empty(); }
+
+ private:
+  std::vector<std::pair<std::string, ConfigNode>> entries_;
+  std::set<std::string> seen_;
+};
+
+/// Makes `rec` the recorder of this thread for its lifetime (nesting restores the outer one).
+class DefaultsScope {
+ public:
+  explicit DefaultsScope(DefaultsRecorder* rec);
+  ~DefaultsScope();
+  DefaultsScope(const DefaultsScope&) = delete;
+  DefaultsScope& operator=(const DefaultsScope&) = delete;
+
+ private:
+  DefaultsRecorder* prev_;
 };
 
 /// Typed, validating view of one map in the tree. Every getter marks its key as known;
@@ -252,6 +288,8 @@ class Section {
   const ConfigNode* get(std::string_view key) const;
   std::string child_path(std::string_view key) const;
   void record(std::string_view key, std::string type, std::string def, std::string_view doc);
+  /// Records the default returned for the absent `key` (DefaultsRecorder), outside schema mode.
+  void note_default(std::string_view key, ConfigNode value) const;
   double to_number(const ConfigNode& n, std::string_view key, Dim dim, Range r) const;
 
   const ConfigNode* node_ = nullptr;

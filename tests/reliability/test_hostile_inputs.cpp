@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <future>
+#include <sstream>
 
 #include "scenes/scene.h"
 #include "sim/app/app.h"
@@ -116,6 +117,80 @@ TEST(HostileInputs, AnInterruptStopsALongLoad) {
   EXPECT_EQ(rc, ofn::app::kExitInterrupted) << err;
   EXPECT_NE(err.find("interrupted while loading the scene"), std::string::npos) << err;
   EXPECT_EQ(ofnsim({"validate", (d / "s.yaml").string()}, &err), 0) << err;
+}
+
+TEST(HostileInputs, AbsurdValuesAndWeakSpotsAreClearErrors) {
+  const fs::path d = fresh_dir("hostile_weak_spots");
+  write_text(d / "s.yaml", kScene);
+  const std::string s = (d / "s.yaml").string();
+  struct Case {
+    std::vector<std::string> args;
+    int rc;
+    const char* expected;
+  };
+  const Case cases[] = {
+      // Defect 13: trim accepted a negative, zero or absurd weight, power and speed.
+      {{"trim", "--weight", "-5"}, 2, "--weight"},
+      {{"trim", "--weight", "0"}, 2, "(0, 1000] kg"},
+      {{"trim", "--power", "0"}, 2, "--power"},
+      {{"trim", "--speed", "1e300"}, 2, "[0, 100] m/s"},
+      // Defect 16: kp = 1e300 overflowed the command norm and the vehicle never moved.
+      {{"validate", s, "--set", "vehicle={model: point_mass, kp: 1e300}"}, 2, "[0, 10000]"},
+      // Absurd numbers: a wind of 1e6 m/s, a rate of 1e-300 Hz.
+      {{"validate", s, "--set", "vehicle.wind.steady=[1e6, 0, 0]"}, 2, "[-1000, 1000]"},
+      {{"validate", s, "--set", "run.rates.log=1e-300"}, 2, "[0.001, 100000]"},
+      // Messages: --seed -1 was 18446744073709551615; an unknown subcommand was not named;
+      // a quoted 'true' was "expected true or false, got 'true'".
+      {{"run", s, "--seed", "-1", "--out", (d / "o").string()}, 2, "got '-1'"},
+      {{"frobnicate"}, 2, "unknown subcommand 'frobnicate'"},
+      {{"validate", s, "--set", "run.realtime='true'"}, 2, "quoted text 'true'"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args[0] + " " + (c.args.size() > 1 ? c.args.back() : ""));
+    std::string err;
+    EXPECT_EQ(ofnsim(c.args, &err), c.rc) << err;
+    EXPECT_NE(err.find(c.expected), std::string::npos) << err;
+  }
+  EXPECT_FALSE(fs::exists(d / "o"));
+  // TRUE is YAML's spelling too.
+  EXPECT_EQ(ofnsim({"validate", s, "--set", "run.realtime=TRUE"}), 0);
+  // A two-file include cycle names both files.
+  write_text(d / "a.yaml", "extends: b.yaml\n");
+  write_text(d / "b.yaml", "extends: a.yaml\n");
+  std::string err;
+  EXPECT_EQ(ofnsim({"validate", (d / "a.yaml").string()}, &err), 2);
+  EXPECT_NE(err.find("a.yaml includes " + (d / "b.yaml").string() + " includes"), std::string::npos)
+      << err;
+}
+
+TEST(HostileInputs, SceneByOverrideAndWaypointsWithoutAStart) {
+  // Defect 15: `--set scene=PATH` was refused ("expected a map"). Defect 18: waypoints without a
+  // start started at (0, 0, 0), in the ground of case 1, not at the scene's benchmark start.
+  const std::string case3 = source_path("scenes/benchmark/run_case3.yaml");
+  std::string err;
+  EXPECT_EQ(
+      ofnsim({"validate", case3, "--set", "scene=" + source_path("scenes/benchmark/case4.yaml")},
+             &err),
+      0)
+      << err;
+  const fs::path d = fresh_dir("hostile_no_start");
+  ASSERT_EQ(ofnsim({"run", source_path("scenes/benchmark/case1.yaml"), "--set",
+                    "mission.waypoints=[[30, 0, 10]]", "--set", "run.duration=2 s", "--out",
+                    (d / "o").string()},
+                   &err),
+            0)
+      << err;
+  const std::string ts = read_text(d / "o" / "timeseries.csv");
+  const std::string first = ts.substr(ts.find('\n') + 1, ts.find('\n', ts.find('\n') + 1));
+  // Case 1 starts at 33 ft (10.06 m) up; the first row's z_m (4th column) is that height.
+  std::stringstream row(first);
+  std::string t, x, y, z;
+  std::getline(row, t, ',');
+  std::getline(row, x, ',');
+  std::getline(row, y, ',');
+  std::getline(row, z, ',');
+  EXPECT_NEAR(std::stod(z), 10.0584, 0.05) << first;
+  EXPECT_EQ(read_text(d / "o" / "summary.json").find("\"collision\""), std::string::npos);
 }
 
 }  // namespace

@@ -286,3 +286,40 @@ TEST(CliValidation, MessagesQuoteValuesShort) {
 }
 
 }  // namespace
+
+namespace {
+
+// Issue 16: the resolved scenario held only the keys the files gave. It now holds every
+// effective value, and replayed by the same version repeats the run byte for byte (resolved
+// scenario included), on every benchmark scenario (short runs; the full stack on case 3).
+TEST(CliRun, ResolvedScenarioIsCompleteAndRepeatsTheRun) {
+  const fs::path dir = fresh_dir("resolved_complete");
+  for (const char* f : {"scenes/benchmark/run_case3.yaml", "scenes/benchmark/case2.yaml",
+                        "scenes/village_course_faults.yaml"}) {
+    SCOPED_TRACE(f);
+    const fs::path a = dir / (fs::path(f).stem().string() + "_a");
+    const fs::path b = dir / (fs::path(f).stem().string() + "_b");
+    ASSERT_EQ(ofnsim({"run", source_path(f), "--set", "run.duration=4 s", "--set",
+                      "run.record_wall_time=false", "--out", a.string(), "-q"}),
+              0);
+    const std::string resolved = read_text(a / "scenario.resolved.yaml");
+    // Defaults are written with their units: the kernel's base step and the arrival tolerance.
+    EXPECT_NE(resolved.find("base_step: 0.01 s"), std::string::npos) << resolved;
+    EXPECT_NE(resolved.find("arrival_tolerance: "), std::string::npos);
+    std::string err;
+    ASSERT_EQ(
+        ofnsim({"run", (a / "scenario.resolved.yaml").string(), "--out", b.string(), "-q"}, &err),
+        0)
+        << err;
+    EXPECT_EQ(ofn::test::tree_of(a), ofn::test::tree_of(b));
+  }
+  // validate --resolved prints the same text without running.
+  testing::internal::CaptureStdout();
+  ASSERT_EQ(ofnsim({"validate", "--resolved", source_path("scenes/benchmark/run_case3.yaml"),
+                    "--set", "run.duration=4 s", "--set", "run.record_wall_time=false"}),
+            0);
+  const std::string printed = testing::internal::GetCapturedStdout();
+  EXPECT_EQ(printed, read_text(dir / "run_case3_a" / "scenario.resolved.yaml"));
+}
+
+}  // namespace
