@@ -42,8 +42,13 @@ function(ofn_test name)
   if(NOT labels)
     set(labels unit)
   endif()
+  # Each build folder's tests use its own TMPDIR (tests/test_tmp.h puts each test process in
+  # its own folder below it), so suites in two build folders can run at once.
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/tmp)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        PROPERTIES LABELS "${labels}" TIMEOUT ${A_TIMEOUT}
+                       ENVIRONMENT "TMPDIR=${PROJECT_BINARY_DIR}/tmp"
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 

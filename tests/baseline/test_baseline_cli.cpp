@@ -1,4 +1,5 @@
 // `ofnsim baseline`: outputs, exit statuses.
+#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -29,7 +30,7 @@ std::string read_text(const fs::path& p) {
 }
 
 fs::path scene_file() {
-  const fs::path dir = fs::temp_directory_path() / "ofn_test_baseline_cli";
+  const fs::path dir = ofn::test::process_tmp() / "baseline_cli";
   fs::create_directories(dir);
   const fs::path f = dir / "free.yaml";
   std::ofstream(f) << "name: free\nground: {height: 0 m}\n"
@@ -38,7 +39,7 @@ fs::path scene_file() {
 }
 
 TEST(BaselineCli, WritesResultAndTrajectory) {
-  const fs::path out = fs::temp_directory_path() / "ofn_test_baseline_cli" / "out";
+  const fs::path out = ofn::test::process_tmp() / "baseline_cli" / "out";
   fs::remove_all(out);
   ASSERT_EQ(ofnsim({"baseline", scene_file().string(), "--out", out.string(), "-q", "--set",
                     "baseline.spline_intervals=40"}),
@@ -56,7 +57,7 @@ TEST(BaselineCli, WritesResultAndTrajectory) {
 
 TEST(BaselineCli, ExitStatuses) {
   // Bad setting key: bad input, nothing written.
-  const fs::path out = fs::temp_directory_path() / "ofn_test_baseline_cli" / "bad";
+  const fs::path out = ofn::test::process_tmp() / "baseline_cli" / "bad";
   fs::remove_all(out);
   EXPECT_EQ(ofnsim({"baseline", scene_file().string(), "--out", out.string(), "--set",
                     "baseline.spline_intervalz=40"}),

@@ -1,3 +1,4 @@
+#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -17,10 +18,7 @@ using ofn::core::Section;
 namespace {
 
 fs::path temp_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("ofn_test_core_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return ofn::test::fresh_tmp_dir("core_" + name);
 }
 
 void write(const fs::path& p, const std::string& text) {
@@ -93,7 +91,7 @@ TEST(ConfigValidation, OutOfRangeIsRejected) {
   const ConfigNode root = ofn::core::parse_yaml("mass: -5\nn: 11\nmode: fast\n", "s.yaml");
   Section s(&root, "");
   expect_error([&] { s.number("mass", 1, Dim::kMass, Range::positive(), ""); },
-               {"s.yaml:1", "out of range", "> 0"});
+               {"s.yaml:1", "out of range", "(0, 100000]"});
   expect_error([&] { s.integer("n", 0, 0, 10, ""); }, {"s.yaml:2", "out of range"});
   expect_error(
       [&] {

@@ -2,6 +2,7 @@
 // project's LIDAR, perception and the planner with their defaults) towards a wall; the logged
 // command trajectories must start where the vehicle was when each was solved (nav = truth by
 // default), be in order, climb over the wall, and be read by `ofnsim render`'s run loader.
+#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,7 +25,7 @@ namespace fs = std::filesystem;
 
 // A 12 m wall across the leg 40 m ahead; the default clearance (6 m) puts the plan above 18 m.
 fs::path fly(const std::string& name, const std::string& duration, const std::string& extra) {
-  const fs::path dir = fs::temp_directory_path() / ("ofn_test_intoptoa_solves_" + name);
+  const fs::path dir = ofn::test::process_tmp() / ("intoptoa_solves_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "s.yaml") << R"(scene:

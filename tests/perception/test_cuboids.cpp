@@ -1,5 +1,6 @@
 // Blob extraction on synthetic grids, cuboid footprints and the database's insert/merge rules,
 // the JSON exchange format.
+#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -243,7 +244,7 @@ TEST(CuboidJson, RoundTripIsExact) {
   EXPECT_EQ(back[0].source, "ground \"station\"");
   EXPECT_EQ(back[1].id, 9);
   // File round trip.
-  const auto path = std::filesystem::temp_directory_path() / "ofn_perception_cuboids.json";
+  const auto path = ofn::test::process_tmp() / "perception_cuboids.json";
   save_cuboids_file(path, cs);
   EXPECT_EQ(load_cuboids_file(path).size(), 2u);
   std::filesystem::remove(path);

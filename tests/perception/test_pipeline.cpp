@@ -2,6 +2,7 @@
 // here against boxes and flat ground) approaches a cube (benchmark case 4) and a wide wall
 // (case 3, with the saturation switch on and off); the grid, the cuboids and the global path
 // are built online and checked against the true obstacles. Also the log files and determinism.
+#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -211,7 +212,7 @@ TEST(PerceptionPipeline, Case3WallIsOverflownWithSaturationAndPassedAroundWithou
 
 TEST(PerceptionPipeline, SameInputsGiveIdenticalResultsAndLogs) {
   const std::vector<Box> boxes = {{{50, -10, 0}, {70, 10, 20}}, {{60, 25, 0}, {75, 40, 12}}};
-  const auto dir = std::filesystem::temp_directory_path() / "ofn_perception_log_test";
+  const auto dir = ofn::test::process_tmp() / "perception_log_test";
   std::filesystem::remove_all(dir);
   const char* files[] = {"grid.csv", "grid_snapshots.bin", "cuboids.csv", "global_path.csv",
                          "cuboids.json"};
@@ -285,7 +286,7 @@ TEST(PerceptionPipeline, SameInputsGiveIdenticalResultsAndLogs) {
 }
 
 TEST(PerceptionPipeline, CuboidFileIsLoadedAtConstruction) {
-  const auto path = std::filesystem::temp_directory_path() / "ofn_perception_preload.json";
+  const auto path = ofn::test::process_tmp() / "perception_preload.json";
   Cuboid c;
   c.center_W = {60, 0};
   c.half_size = {10, 10};

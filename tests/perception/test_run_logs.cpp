@@ -3,6 +3,7 @@
 // by ofnsim's kernel with the project's LIDAR and the INTOPTOA plug-in in perception-only mode
 // (the waypoint follower flies, perception runs and logs into RUN/guidance/). The logged cuboid
 // database is checked against the scene's true boxes, and two runs must give byte-identical logs.
+#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -30,7 +31,7 @@ std::string read(const fs::path& p) {
 }
 
 fs::path fly_two_cubes(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ofn_test_perception_run_" + name);
+  const fs::path dir = ofn::test::process_tmp() / ("perception_run_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "s.yaml") << R"(scene:

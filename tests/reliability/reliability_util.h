@@ -2,6 +2,8 @@
 // as a child process (with a timeout, stdout/stderr captured to files, signals on demand).
 #pragma once
 
+#include "tests/test_tmp.h"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/types.h>
@@ -23,11 +25,7 @@ namespace fs = std::filesystem;
 
 /// An emptied per-test folder under the temporary directory.
 inline fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("ofn_test_reliability_" + name);
-  std::error_code ec;
-  fs::remove_all(d, ec);
-  fs::create_directories(d);
-  return d;
+  return ofn::test::fresh_tmp_dir("reliability_" + name);
 }
 
 inline std::string read_text(const fs::path& p) {

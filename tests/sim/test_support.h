@@ -1,6 +1,8 @@
 // Helpers shared by the kernel tests: temporary folders, file reading, a counting guidance.
 #pragma once
 
+#include "tests/test_tmp.h"
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -11,7 +13,7 @@ namespace ofn::test {
 
 /// A per-test folder under the temporary directory (not emptied).
 inline std::filesystem::path test_dir(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("ofn_test_sim_" + name);
+  return process_tmp() / ("sim_" + name);
 }
 
 /// The same folder, emptied.

@@ -3,6 +3,7 @@
 // climb-rate limit detector on, a 180 ft block). The vehicle must get over the block without a
 // collision, and the detector must have lowered the optimiser's 30 ft/s climb-rate limit.
 // Slow (~30 s of wall time: a 51 s flight with ~250 Ipopt solves).
+#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -51,7 +52,7 @@ std::vector<double> column(const fs::path& csv, const std::string& name) {
 
 TEST(StudiesClosedLoop, Fig47DetectorLowersTheClimbLimitAndTheBlockIsCleared) {
   const fs::path scene = fs::path(OFN_SOURCE_DIR) / "scenes/studies/climb_limit_detect.yaml";
-  const fs::path out = fs::temp_directory_path() / "ofn_test_studies_fig47";
+  const fs::path out = ofn::test::process_tmp() / "studies_fig47";
   fs::remove_all(out);
   ofn::sim::Simulation s(
       ofn::sim::load_scenario(scene, {"run.record_wall_time=false"}, std::nullopt, false),

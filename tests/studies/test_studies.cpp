@@ -1,3 +1,4 @@
+#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -178,7 +179,7 @@ TEST(Studies, ZeroLagTimeOptimalApproachesTheClosedFormFromAbove) {
 }
 
 TEST(Studies, Fig12EndToEnd) {
-  const auto out = std::filesystem::temp_directory_path() / "ofn_test_studies_fig12";
+  const auto out = ofn::test::process_tmp() / "studies_fig12";
   std::filesystem::remove_all(out);
   const auto j = run_study_file(
       std::filesystem::path(OFN_SOURCE_DIR) / "scenes/studies/study_fig12_time_optimal.yaml", out);
@@ -192,7 +193,7 @@ TEST(Studies, Fig12EndToEnd) {
 }
 
 TEST(Studies, BadStudyFileNamesTheKey) {
-  const auto dir = std::filesystem::temp_directory_path() / "ofn_test_studies_bad";
+  const auto dir = ofn::test::process_tmp() / "studies_bad";
   std::filesystem::create_directories(dir);
   const auto f = dir / "bad.yaml";
   {

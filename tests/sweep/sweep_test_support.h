@@ -1,6 +1,8 @@
 // Helpers shared by the sweep tests: temporary folders, files, spec text, and a CSV reader.
 #pragma once
 
+#include "tests/test_tmp.h"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -18,10 +20,7 @@ namespace ofn::test {
 
 /// A per-test folder under the temporary directory, emptied.
 inline std::filesystem::path fresh_dir(const std::string& name) {
-  auto d = std::filesystem::temp_directory_path() / ("ofn_test_sweep_" + name);
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
+  return fresh_tmp_dir("sweep_" + name);
 }
 
 inline std::string read_text(const std::filesystem::path& p) {

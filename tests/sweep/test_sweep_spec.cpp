@@ -55,7 +55,7 @@ parameters:
               "guidance.cruise_speed=" + std::to_string(static_cast<int>(speeds[i])) + " m/s");
   }
   EXPECT_EQ(p.runs[0].sets[2], "run.seed=7");
-  EXPECT_EQ(p.base, std::filesystem::temp_directory_path() / "ofn_test_sweep_grid" / "base.yaml");
+  EXPECT_EQ(p.base, ofn::test::process_tmp() / "sweep_grid" / "base.yaml");
 }
 
 TEST(SweepSpec, ZipPairsTheIthValuesAndRejectsListsOfUnequalLength) {
