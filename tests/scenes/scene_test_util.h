@@ -1,6 +1,7 @@
 // Helpers for the scene tests: parse a scene from YAML text, write temporary files.
 #pragma once
 
+#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -19,7 +20,7 @@ inline SceneDesc scene_from_yaml(const std::string& text, const std::string& fil
 }
 
 inline std::filesystem::path temp_file(const std::string& name, const std::string& contents) {
-  const std::filesystem::path p = std::filesystem::path(::testing::TempDir()) / name;
+  const std::filesystem::path p = ofn::test::process_tmp() / name;
   std::ofstream f(p, std::ios::binary);
   f << contents;
   return p;

@@ -1,5 +1,6 @@
 // Scene queries against analytic answers: ray casts (box, sphere, cylinder, plane, mesh,
 // terrain), clearance, the clearance box, sphere collision and ground height.
+#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -208,7 +209,7 @@ TEST(SceneTerrain, HeightFieldFromPng16) {
   // 3 x 2 image; row 0 (top) is the +y edge. height = offset + scale * v / 65535.
   const std::vector<std::uint16_t> px{1000, 2000, 3000,  // top row: y = y0 + size_y
                                       0,    500,  65535};
-  const std::filesystem::path png = std::filesystem::path(::testing::TempDir()) / "hf16.png";
+  const std::filesystem::path png = ofn::test::process_tmp() / "hf16.png";
   std::string err;
   ASSERT_TRUE(write_png_gray16(png, 3, 2, px, err)) << err;
   const SceneDesc d =
