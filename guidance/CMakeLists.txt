@@ -2,7 +2,11 @@
 # loader, and the waypoint follower. INTOPTOA lives in intoptoa/ as its own libraries:
 #   ofn::perception     obstacle grid, cuboid database, global path (intoptoa/perception)
 #   ofn::intoptoa_ipopt the Ipopt adapter, the only code that sees Ipopt (intoptoa/ipopt)
-#   ofn::intoptoa       B-splines, horizon problem, climb-limit detector, waypoints, the plug-in
+#   ofn::bspline        the B-spline basis (intoptoa/bspline.cpp), shared with the studies
+#   ofn::chapter3       the chapter-3 optimal-control core (studies/: multi-phase OCP,
+#                       time-optimal and terrain-following solves, references)
+#   ofn::intoptoa       horizon problem, climb-limit detector, waypoints, the plug-in and its
+#                       chapter-3 flight modes (intoptoa/modes, on ofn::chapter3)
 file(GLOB guidance_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(NOT guidance_sources)
   return()
@@ -19,10 +23,18 @@ file(GLOB ipopt_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/i
 if(ipopt_sources)
   ofn_library(intoptoa_ipopt SOURCES ${ipopt_sources} DEPS ofn::core PRIVATE_DEPS PkgConfig::IPOPT)
 endif()
-file(GLOB intoptoa_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/*.cpp)
+file(GLOB intoptoa_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/modes/*.cpp)
+set(bspline_source ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/bspline.cpp)
+if(EXISTS ${bspline_source})
+  list(REMOVE_ITEM intoptoa_sources ${bspline_source})
+  ofn_library(bspline SOURCES ${bspline_source} DEPS ofn::core)
+endif()
+# the chapter-3 core and studies (docs/studies.md); ofn::intoptoa's flight modes use the core
+add_subdirectory(studies)
 if(intoptoa_sources)
   set(intoptoa_deps ofn::core ofn::guidance)
-  foreach(t perception intoptoa_ipopt)
+  foreach(t bspline perception intoptoa_ipopt chapter3)
     if(TARGET ofn_${t})
       list(APPEND intoptoa_deps ofn::${t})
     endif()
@@ -36,5 +48,3 @@ if(baseline_sources AND TARGET ofn_intoptoa)
               DEPS ofn::core ofn::scenes ofn::intoptoa ofn::perception ofn::intoptoa_ipopt)
 endif()
 
-# the chapter-3 studies (docs/studies.md)
-add_subdirectory(studies)

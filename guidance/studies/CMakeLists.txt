@@ -1,12 +1,15 @@
-# ofn::studies: the thesis's chapter-3 preliminary studies (time-optimal avoidance, p-norm
-# obstacles, terminal manifolds, terrain following) on the INTOPTOA B-spline/Ipopt machinery,
-# and `ofnstudies`, which runs one study scenario (scripts/studies.sh runs them all).
-if(NOT TARGET ofn_intoptoa OR NOT TARGET ofn_intoptoa_ipopt)
+# ofn::chapter3: the chapter-3 optimal-control core on the B-spline/Ipopt machinery: the
+# multi-phase OCP, the time-optimal (Eq. 68-78) and terrain-following (Eq. 79-82) solves and the
+# high-resolution references. ofn::intoptoa's flight modes (guidance/intoptoa/modes) use it.
+# ofn::studies: the study scenarios on top of it (runner.cpp), and `ofnstudies`, which runs one
+# study scenario (scripts/studies.sh runs them all).
+if(NOT TARGET ofn_bspline OR NOT TARGET ofn_intoptoa_ipopt)
   return()
 endif()
-ofn_library(studies
-            SOURCES ocp.cpp spline1d.cpp time_optimal.cpp terrain.cpp runner.cpp
-            DEPS ofn::core ofn::intoptoa ofn::intoptoa_ipopt nlohmann_json::nlohmann_json)
+ofn_library(chapter3
+            SOURCES ocp.cpp spline1d.cpp time_optimal.cpp reference.cpp terrain.cpp
+            DEPS ofn::core ofn::bspline ofn::intoptoa_ipopt nlohmann_json::nlohmann_json)
+ofn_library(studies SOURCES runner.cpp DEPS ofn::chapter3)
 add_executable(ofnstudies ofnstudies_main.cpp)
 target_link_libraries(ofnstudies PRIVATE ofn::studies)
 ofn_warnings(ofnstudies)

@@ -1,5 +1,7 @@
 #include "guidance/studies/ocp.h"
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -10,7 +12,7 @@ MultiPhaseOcp::MultiPhaseOcp(std::vector<PhaseSpec> phases) {
   for (const PhaseSpec& s : phases) {
     if (s.spline.order < 5) throw std::invalid_argument("MultiPhaseOcp: spline order < 5");
     if (s.nodes < 2) throw std::invalid_argument("MultiPhaseOcp: fewer than 2 nodes");
-    Phase ph{s, intoptoa::BSpline(s.spline), 0, 0, {}, {}};
+    Phase ph{s, intoptoa::BSpline(s.spline), 0, 0, 0, 0, {}, {}};
     ph.p = ph.basis.num_coefficients();
     ph.offset = n_var_;
     n_var_ += 3 * ph.p + 1;
@@ -21,8 +23,112 @@ MultiPhaseOcp::MultiPhaseOcp(std::vector<PhaseSpec> phases) {
       const double tau = static_cast<double>(j) / (s.nodes - 1);
       ph.first[j] = ph.basis.eval_basis(tau, 3, &ph.b[static_cast<std::size_t>(j) * 4 * k]);
     }
+    append_hull_nodes(ph);
+    append_command_nodes(ph);
     phases_.push_back(std::move(ph));
   }
+}
+
+// Control points of the derivatives: for order k on knots t, the first derivative is a spline
+// of order k - 1 on t[1 .. p + k - 2] with c'_i = (k - 1) (c_{i+1} - c_i) / (t_{i+k} - t_{i+1});
+// applied three times. D[r] (rows p - r, columns p) maps c to the r-th derivative's points.
+void MultiPhaseOcp::append_hull_nodes(Phase& ph) {
+  const int k = ph.basis.order(), p = ph.p;
+  const std::vector<double>& t = ph.basis.knots();
+  std::vector<std::vector<double>> D(4);
+  D[0].assign(static_cast<std::size_t>(p) * p, 0.0);
+  for (int i = 0; i < p; ++i) D[0][static_cast<std::size_t>(i) * p + i] = 1.0;
+  for (int r = 1; r < 4; ++r) {
+    const int kr = k - (r - 1);  // order of the spline being differentiated
+    const int rows = p - r;
+    D[r].assign(static_cast<std::size_t>(std::max(rows, 0)) * p, 0.0);
+    for (int i = 0; i < rows; ++i) {
+      // knots of level r-1 are t[r-1 ..]: t_{i+kr} - t_{i+1} there is t[r-1+i+kr] - t[r+i]
+      const double den = t[r - 1 + i + kr] - t[r + i];
+      const double f = den > 0.0 ? (kr - 1) / den : 0.0;
+      for (int c = 0; c < p; ++c) {
+        D[r][static_cast<std::size_t>(i) * p + c] =
+            f * (D[r - 1][static_cast<std::size_t>(i + 1) * p + c] -
+                 D[r - 1][static_cast<std::size_t>(i) * p + c]);
+      }
+    }
+  }
+  for (int i = 0; i + 1 < p; ++i) {
+    const int first = std::min(i, p - k);
+    ph.first.push_back(first);
+    const std::size_t base = ph.b.size();
+    ph.b.resize(base + 4 * k, 0.0);
+    for (int r = 0; r < 4; ++r) {
+      if (i >= p - r) continue;  // this derivative has fewer points
+      for (int c = 0; c < k; ++c) {
+        ph.b[base + r * k + c] = D[r][static_cast<std::size_t>(i) * p + first + c];
+      }
+    }
+  }
+}
+
+// Control points of the second and third derivatives in the basis of order k - 2 and
+// smoothness s - 3 on the same breakpoints (it holds both exactly): by interpolation at that
+// basis's Greville abscissae. Each point depends on the coefficients active on one piece (or at
+// one breakpoint), i.e. on k consecutive coefficients; that is checked.
+void MultiPhaseOcp::append_command_nodes(Phase& ph) {
+  const intoptoa::BSplineSpec& sp = ph.spec.spline;
+  const int k = sp.order, p = ph.p;
+  ph.cmd_first = static_cast<int>(ph.first.size());
+  if (sp.smoothness < 3) return;
+  const intoptoa::BSpline target(intoptoa::BSplineSpec{k - 2, sp.smoothness - 3, sp.intervals});
+  const int q = target.num_coefficients(), kt = target.order();
+  const std::vector<double>& tk = target.knots();
+  Eigen::MatrixXd B(q, q), P2 = Eigen::MatrixXd::Zero(q, p), P3 = Eigen::MatrixXd::Zero(q, p);
+  for (int j = 0; j < q; ++j) {
+    double g = 0.0;
+    for (int m = 1; m < kt; ++m) g += tk[j + m];
+    g = kt > 1 ? g / (kt - 1) : 0.5 * (tk[j] + tk[j + 1]);
+    for (int i = 0; i < q; ++i) B(j, i) = target.basis(i, g, 0);
+    for (int c = 0; c < p; ++c) {
+      P2(j, c) = ph.basis.basis(c, g, 2);
+      P3(j, c) = ph.basis.basis(c, g, 3);
+    }
+  }
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(B);
+  const Eigen::MatrixXd M2 = lu.solve(P2), M3 = lu.solve(P3);
+  for (int i = 0; i < q; ++i) {
+    const double big = std::max(M2.row(i).cwiseAbs().maxCoeff(), M3.row(i).cwiseAbs().maxCoeff());
+    int lo = p, hi = -1;
+    for (int c = 0; c < p; ++c) {
+      if (std::abs(M2(i, c)) > 1e-10 * big || std::abs(M3(i, c)) > 1e-10 * big) {
+        lo = std::min(lo, c);
+        hi = std::max(hi, c);
+      }
+    }
+    if (hi < 0) hi = lo = 0;
+    if (hi - lo >= k) throw std::logic_error("MultiPhaseOcp: command point spans > k coefficients");
+    const int first = std::min(lo, p - k);
+    ph.first.push_back(first);
+    const std::size_t base = ph.b.size();
+    ph.b.resize(base + 4 * k, 0.0);
+    for (int c = 0; c < k; ++c) {
+      ph.b[base + 2 * k + c] = M2(i, first + c);
+      ph.b[base + 3 * k + c] = M3(i, first + c);
+    }
+  }
+  ph.cmd_points = q;
+}
+
+int MultiPhaseOcp::add_command_hull_rows(int phase, const RowFn& f, double lo, double hi) {
+  const Phase& ph = phases_[phase];
+  if (ph.cmd_points == 0) {
+    throw std::invalid_argument("MultiPhaseOcp: command hull rows need spline smoothness >= 3");
+  }
+  for (int i = 0; i < ph.cmd_points; ++i) add_row(phase, ph.cmd_first + i, f, lo, hi);
+  return ph.cmd_points;
+}
+
+int MultiPhaseOcp::add_hull_rows(int phase, const RowFn& f, double lo, double hi, int deriv) {
+  if (deriv < 1 || deriv > 3) throw std::invalid_argument("MultiPhaseOcp: hull derivative 1..3");
+  const int n = hull_points(phase, deriv);
+  for (int i = 0; i < n; ++i) add_row(phase, num_nodes(phase) + i, f, lo, hi);
+  return n;
 }
 
 int MultiPhaseOcp::local_var(int phase, int node, int l) const {

@@ -49,6 +49,25 @@ class MultiPhaseOcp : public intoptoa::SparseNlp {
   int add_row(int phase, int node, RowFn f, double lo, double hi);
   /// The same row at nodes first..last of a phase (last -1: the last node).
   void add_path_rows(int phase, const RowFn& f, double lo, double hi, int first = 1, int last = -1);
+  /// The same row at every control point of the `deriv`-th derivative (1: velocity, 2:
+  /// acceleration) of the phase's splines: f sees q with the velocity (deriv 1) or acceleration
+  /// (deriv 2) slots holding control point i of x, y, z (scaled by T^-deriv; the other slots are
+  /// not the curve's). A B-spline lies in the convex hull of its control points, so a convex
+  /// set holding every control point holds the whole curve: the bound holds between the nodes
+  /// too, and is exact for a polynomial of degree <= 1 in that derivative (constant
+  /// acceleration, linear velocity). Returns the number of rows added (p - deriv).
+  int add_hull_rows(int phase, const RowFn& f, double lo, double hi, int deriv);
+  /// Number of control points of the `deriv`-th derivative of a phase (p - deriv).
+  int hull_points(int phase, int deriv) const { return phases_[phase].p - deriv; }
+  /// The same row at every control point of a + tau da/dt (the command acceleration of Eq. 71
+  /// with any tau): the acceleration and jerk slots of q hold the control points of the second
+  /// and third derivatives expressed in one common basis (order k - 2, smoothness s - 3), so
+  /// (q[kAx + d] + tau q[kJx + d]) is control point i of a_c in that basis, for every tau. A row
+  /// convex in a_c then holds along the whole curve. Needs smoothness >= 3 (a continuous jerk);
+  /// throws std::invalid_argument otherwise. Returns the number of rows added.
+  int add_command_hull_rows(int phase, const RowFn& f, double lo, double hi);
+  /// Number of control points of a + tau da/dt of a phase (0 if smoothness < 3).
+  int command_points(int phase) const { return phases_[phase].cmd_points; }
   /// q_i(phase_a, node_a) - q_i(phase_b, node_b) = 0 for a kinematic index i (0..8).
   int add_link(int phase_a, int node_a, int phase_b, int node_b, int i);
   /// Fixes every coefficient of output d (0 x, 1 y, 2 z) of a phase to `value` (the output is
@@ -84,8 +103,13 @@ class MultiPhaseOcp : public intoptoa::SparseNlp {
   struct Phase {
     PhaseSpec spec;
     intoptoa::BSpline basis;
-    int p = 0;               // coefficients per output
-    int offset = 0;          // index of the first variable
+    int p = 0;       // coefficients per output
+    int offset = 0;  // index of the first variable
+    // Nodes 0..nodes-1 are the collocation nodes; nodes + i (i = 0..p-2) are virtual nodes
+    // whose slots r = 1, 2, 3 hold control point i of the r-th derivative (add_hull_rows).
+    // After those, cmd_points virtual nodes from cmd_first on: control points of a and of
+    // da/dt in the common basis of add_command_hull_rows.
+    int cmd_first = 0, cmd_points = 0;
     std::vector<int> first;  // first active coefficient at each node
     std::vector<double> b;   // node j: b[(j * 4 + r) * k + i] = d^r B_{first+i} / dtau^r
   };
@@ -98,6 +122,8 @@ class MultiPhaseOcp : public intoptoa::SparseNlp {
     std::vector<int> hess;  // local lower-triangle pair -> hessian entry
     int jac = 0;            // first jacobian entry
   };
+  static void append_hull_nodes(Phase& ph);
+  static void append_command_nodes(Phase& ph);
   int local_size(int phase) const { return 3 * phases_[phase].basis.order() + 1; }
   int local_var(int phase, int node, int l) const;
   void node_values(const double* x, int phase, int node, double* q) const;

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "guidance/studies/reference.h"
 #include "guidance/studies/studies.h"
 #include "guidance/studies/terrain.h"
 #include "sim/core/atomic_file.h"
@@ -39,6 +40,11 @@ Limits parse_limits(Section& s, Limits d) {
 }
 
 Discretisation parse_disc(Section& s, Discretisation d) {
+  const std::string tr =
+      s.choice("transcription", to_string(d.transcription), {"phases", "thesis_basis"},
+               "phases: free-duration phases joined in p, v (acceleration may jump); "
+               "thesis_basis: one C^(s-1) B-spline per segment");
+  d.transcription = tr == "phases" ? Transcription::kPhases : Transcription::kThesisBasis;
   d.spline.order = static_cast<int>(s.integer("spline_order", d.spline.order, 5, 12, "k"));
   d.spline.smoothness =
       static_cast<int>(s.integer("spline_smoothness", d.spline.smoothness, 0, 11, "s"));
@@ -46,6 +52,21 @@ Discretisation parse_disc(Section& s, Discretisation d) {
       static_cast<int>(s.integer("spline_intervals", d.spline.intervals, 1, 200, "l"));
   d.nodes = static_cast<int>(s.integer("nodes", d.nodes, 2, 2000, "collocation nodes"));
   if (d.spline.smoothness >= d.spline.order) s.fail("spline_smoothness", "< spline_order");
+  d.phases = static_cast<int>(s.integer("phases", d.phases, 0, 40,
+                                        "phases per segment (0: 3, or 9 with a lagged command)"));
+  d.phase_spline.order =
+      static_cast<int>(s.integer("phase_spline_order", d.phase_spline.order, 5, 12, "k"));
+  d.phase_spline.smoothness =
+      static_cast<int>(s.integer("phase_spline_smoothness", d.phase_spline.smoothness, 0, 11, "s"));
+  d.phase_spline.intervals = static_cast<int>(
+      s.integer("phase_spline_intervals", d.phase_spline.intervals, 0, 200, "l (0: auto)"));
+  if (d.phase_spline.smoothness >= d.phase_spline.order)
+    s.fail("phase_spline_smoothness", "< phase_spline_order");
+  d.phase_nodes = static_cast<int>(
+      s.integer("phase_nodes", d.phase_nodes, 0, 2000, "nodes per phase (0: 40 / phases)"));
+  if (d.phase_nodes == 1) s.fail("phase_nodes", "0 (auto) or >= 2");
+  d.phase_t_min = s.number("phase_t_min", d.phase_t_min, Dim::kTime, Range::positive(),
+                           "lower bound of a phase's duration");
   s.finish();
   return d;
 }
@@ -94,14 +115,47 @@ void write_csv(const std::filesystem::path& file, const Solution& s) {
   core::write_file_atomic(file, o.str());
 }
 
+// Solve times are the machine's: null when timing is off (byte-identical result.json).
+bool g_record_timing = true;
+json timing_ms(double cpu_s) {
+  return g_record_timing ? json(1e3 * cpu_s) : json();
+}
+
 json solution_json(const Solution& s) {
   return {{"ok", s.ok},
           {"status", s.status},
           {"iterations", s.iterations},
+          {"attempts", s.attempts},
           {"t_f_s", s.t_f},
           {"phase_t_s", s.phase_t},
           {"constraint_violation", s.max_violation},
+          {"nodes", s.nodes},
+          {"hull_points", s.hull_points},
+          {"variables", s.variables},
+          {"solve_ms", timing_ms(s.cpu_s)},
           {"x0_m", s.samples.empty() ? 0.0 : s.samples.front()[1]}};
+}
+
+// One row of a convergence table: a transcription at one resolution against a reference.
+json check_row(const Solution& s, const Discretisation& d, const Limits& lim, double ref) {
+  json r = {{"transcription", to_string(d.transcription)},
+            {"ok", s.ok},
+            {"status", s.status},
+            {"t_f_s", s.t_f},
+            {"error", s.t_f / ref - 1.0},
+            {"nodes", s.nodes},
+            {"hull_points", s.hull_points},
+            {"variables", s.variables},
+            {"iterations", s.iterations},
+            {"attempts", s.attempts},
+            {"solve_ms", timing_ms(s.cpu_s)}};
+  if (d.transcription == Transcription::kThesisBasis) {
+    r["intervals"] = d.spline.intervals;
+  } else {
+    r["phases"] = phases_per_segment(d, lim);
+    r["intervals"] = phase_spline(d, lim).intervals;
+  }
+  return r;
 }
 
 void put_thesis(Section& s, json& j) {
@@ -148,8 +202,12 @@ json run_time_optimal(Section& root, const Common& c, const std::filesystem::pat
     const Limits lim = parse_limits(ls, c.lim);
     const std::string dir =
         cs.choice("directions", "auto", {"auto", "vertical", "horizontal"}, "Fig. 11 choice");
-    const auto refine = cs.numbers("closed_form_intervals", {}, Dim::kNone, Range::positive(), 0,
-                                   20, "zero-lag check: spline intervals to solve with");
+    const auto thesis_l = cs.numbers("check_thesis_intervals", {}, Dim::kNone, Range::positive(), 0,
+                                     20, "checks: thesis-basis spline intervals (nodes 8 l)");
+    const auto phase_l = cs.numbers("check_phase_intervals", {}, Dim::kNone, Range::positive(), 0,
+                                    20, "checks: spline intervals per phase of the phases");
+    const auto ref_n = cs.numbers("reference_intervals", {}, Dim::kNone, Range::closed(2, 1e5), 0,
+                                  10, "lag check: trapezoidal cross-check intervals");
     put_thesis(cs, j);
     cs.finish();
     const double xs = x_min - x_back;
@@ -178,7 +236,16 @@ json run_time_optimal(Section& root, const Common& c, const std::filesystem::pat
       const Solution s = solve_time_optimal(start, {e}, {}, l2, c.disc, c.opt);
       write_csv(out / (name + "_" + d + ".csv"), s);
       dirs[d] = solution_json(s);
+      dirs[d]["transcription"] = to_string(c.disc.transcription);
       dirs[d]["safe_waypoint_m"] = {e.x, e.y, e.z};
+      // The other transcription, reported beside (the thesis basis or the phases).
+      Discretisation other = c.disc;
+      other.transcription = c.disc.transcription == Transcription::kPhases
+                                ? Transcription::kThesisBasis
+                                : Transcription::kPhases;
+      const Solution so = solve_time_optimal(start, {e}, {}, l2, other, c.opt);
+      dirs[d]["other"] = solution_json(so);
+      dirs[d]["other"]["transcription"] = to_string(other.transcription);
       if (s.ok && s.t_f < best) {
         best = s.t_f;
         chosen = d;
@@ -187,30 +254,69 @@ json run_time_optimal(Section& root, const Common& c, const std::filesystem::pat
     j["directions"] = dirs;
     j["chosen"] = chosen;
     j["t_f_s"] = best;
-    if (!refine.empty()) {
-      // Zero lag, vertical limits only: the bang-coast-bang closed form.
+    if (!thesis_l.empty() || !phase_l.empty()) {
+      // Vertical avoidance, checked against references built without B-splines: the zero-lag
+      // closed form (bang-coast-bang) and, with the lagged command, the shooting reference
+      // cross-checked by a fine trapezoidal collocation (guidance/studies/reference.h).
       Limits l0 = lim;
       l0.v_min = l0.v_max = 0.0;
-      l0.lag_tau = 0.0;
-      l0.limit_command_accel = false;
       l0.speed_max = 0.0;
       const double dz = h + clr - start.z;
+      EndCondition e{xs, start.y, h + clr, nullptr, true};
+      auto rows_for = [&](const Limits& lm, double ref, const std::string& csv) {
+        json rows = json::array();
+        for (double li : thesis_l) {
+          Discretisation d2 = c.disc;
+          d2.transcription = Transcription::kThesisBasis;
+          d2.spline.intervals = static_cast<int>(li);
+          d2.nodes = std::max(c.disc.nodes, static_cast<int>(8 * li));
+          rows.push_back(check_row(solve_time_optimal(start, {e}, {}, lm, d2, c.opt), d2, lm, ref));
+        }
+        for (double li : phase_l) {
+          Discretisation d2 = c.disc;
+          d2.transcription = Transcription::kPhases;
+          d2.phase_spline.intervals = static_cast<int>(li);
+          const Solution s2 = solve_time_optimal(start, {e}, {}, lm, d2, c.opt);
+          rows.push_back(check_row(s2, d2, lm, ref));
+          if (li == phase_l.front()) write_csv(out / (name + csv), s2);
+        }
+        return rows;
+      };
+      l0.lag_tau = 0.0;
+      l0.limit_command_accel = false;
       const double tc = bang_coast_bang_time(dz, lim.accel_max[2], lim.accel_max[2], lim.w_max);
-      json rows = json::array();
-      for (double li : refine) {
-        Discretisation d2 = c.disc;
-        d2.spline.intervals = static_cast<int>(li);
-        d2.nodes = std::max(c.disc.nodes, static_cast<int>(8 * li));
-        EndCondition e{xs, start.y, h + clr, nullptr, true};
-        const Solution s = solve_time_optimal(start, {e}, {}, l0, d2, c.opt);
-        rows.push_back({{"intervals", li},
-                        {"nodes", d2.nodes},
-                        {"t_f_s", s.t_f},
-                        {"ok", s.ok},
-                        {"excess", s.t_f / tc - 1.0}});
-        if (li == refine.back()) write_csv(out / (name + "_zero_lag.csv"), s);
+      j["closed_form"] = {{"dz_m", dz}, {"t_f_s", tc}, {"nlp", rows_for(l0, tc, "_zero_lag.csv")}};
+      if (lim.lag_tau > 0.0 && lim.limit_command_accel) {
+        const ClimbProblem cp{dz, lim.accel_max[2], lim.w_max, lim.lag_tau};
+        const ShootingResult sh = lag_climb_shooting(cp);
+        json lag = {{"dz_m", dz},
+                    {"tau_s", lim.lag_tau},
+                    {"shooting_ok", sh.ok},
+                    {"shooting_detail", sh.detail},
+                    {"t_f_s", sh.t_f},
+                    {"arcs_s", sh.arcs},
+                    {"end_residual", sh.end_residual}};
+        json cross = json::array();
+        intoptoa::SolverOptions fine = c.opt;
+        fine.tol = 1e-10;
+        fine.acceptable_tol = 1e-8;
+        fine.constr_viol_tol = 1e-9;
+        for (double n : ref_n) {
+          const CollocationResult cr = climb_collocation(cp, static_cast<int>(n), fine);
+          cross.push_back({{"intervals", cr.intervals},
+                           {"ok", cr.ok},
+                           {"status", cr.status},
+                           {"t_f_s", cr.t_f},
+                           {"difference", sh.ok ? cr.t_f / sh.t_f - 1.0 : 0.0},
+                           {"solve_ms", timing_ms(cr.cpu_s)}});
+        }
+        lag["collocation"] = cross;
+        Limits ll = lim;
+        ll.v_min = ll.v_max = 0.0;
+        ll.speed_max = 0.0;
+        if (sh.ok) lag["nlp"] = rows_for(ll, sh.t_f, "_lag_check.csv");
+        j["lag_reference"] = lag;
       }
-      j["closed_form"] = {{"dz_m", dz}, {"t_f_s", tc}, {"nlp", rows}};
     }
     cases.push_back(j);
   }
@@ -230,21 +336,25 @@ json run_multi_obstacle(Section& root, const Common& c, const std::filesystem::p
                                 "a of Eq. 77 (not in the thesis)");
   const double hb =
       root.number("obstacle_half_width", 30.48, Dim::kLength, Range::positive(), "b of Eq. 77");
-  const double oc = root.number("obstacle_clearance", 0.0, Dim::kLength, Range::non_negative(),
-                                "added to the height for c of Eq. 77");
+  const double oc_default =
+      root.number("obstacle_clearance", 0.0, Dim::kLength, Range::non_negative(),
+                  "clearance added to the half length a, half width b and height c (Eq. 77)");
   json cases = json::array();
   for (Section& cs : root.sections("cases", "middle obstacles")) {
     json j;
     const std::string name = cs.string_req("name", "case name");
     j["name"] = name;
+    const double oc = cs.number("obstacle_clearance", oc_default, Dim::kLength,
+                                Range::non_negative(), "this case's clearance (Eq. 77)");
+    j["obstacle_clearance_m"] = oc;
     std::vector<PNormObstacle> obs;
     for (Section& o : cs.sections("obstacles", "p-norm obstacles")) {
       PNormObstacle po;
       po.x = o.number_req("x", Dim::kLength, Range::any(), "centre x");
       po.y = o.number("y", 0.0, Dim::kLength, Range::any(), "centre y");
       po.c = o.number_req("height", Dim::kLength, Range::positive(), "height") + oc;
-      po.a = o.number("half_length", ha, Dim::kLength, Range::positive(), "a");
-      po.b = o.number("half_width", hb, Dim::kLength, Range::positive(), "b");
+      po.a = o.number("half_length", ha, Dim::kLength, Range::positive(), "a") + oc;
+      po.b = o.number("half_width", hb, Dim::kLength, Range::positive(), "b") + oc;
       o.finish();
       obs.push_back(po);
     }
@@ -263,6 +373,15 @@ json run_multi_obstacle(Section& root, const Common& c, const std::filesystem::p
     const Solution s = solve_time_optimal(s2, {e}, obs, c.lim, c.disc, c.opt, p);
     write_csv(out / (name + ".csv"), s);
     j.update(solution_json(s));
+    j["transcription"] = to_string(c.disc.transcription);
+    Discretisation other = c.disc;
+    other.transcription = c.disc.transcription == Transcription::kPhases
+                              ? Transcription::kThesisBasis
+                              : Transcription::kPhases;
+    const Solution so = solve_time_optimal(s2, {e}, obs, c.lim, other, c.opt, p);
+    j["other"] = solution_json(so);
+    j["other"]["transcription"] = to_string(other.transcription);
+
     // Fine-grid check of Eq. 77 between the nodes.
     double worst = 1e9;
     for (const auto& r : s.samples) {
@@ -415,6 +534,11 @@ json run_terrain(Section& root, const Common& c, const std::filesystem::path& ou
   base.replan_period = root.number("replan_period", base.replan_period, Dim::kTime,
                                    Range::positive(), "receding-horizon period");
   base.bin = root.number("bin", base.bin, Dim::kLength, Range::positive(), "contour bin");
+  base.x_f_free =
+      root.choice("terminal_x", "free", {"free", "range"},
+                  "Eq. 81: x_f free in [x + horizon_min, x + R], or x_f = x + R") == "free";
+  const auto hmin = root.number_opt("horizon_min", Dim::kLength, Range::non_negative(),
+                                    "lower bound of x_f - x (free x_f); default R / 2");
   json runs = json::array();
   for (Section& rs : root.sections("runs", "one speed each")) {
     json j;
@@ -425,10 +549,16 @@ json run_terrain(Section& root, const Common& c, const std::filesystem::path& ou
     p.lim.u_max = p.speed_cmd;
     Section rsen = rs.section("sensor", "overrides");
     const TfSensor sen = parse_sensor(rsen, sensor);
+    p.x_f_free = rs.choice("terminal_x", p.x_f_free ? "free" : "range", {"free", "range"},
+                           "this run's Eq. 81 terminal x") == "free";
+    const auto rhmin = rs.number_opt("horizon_min", Dim::kLength, Range::non_negative(),
+                                     "this run's lower bound of x_f - x");
     put_thesis(rs, j);
     rs.finish();
+    p.horizon_min = rhmin ? *rhmin : hmin ? *hmin : 0.5 * sen.range;
     const TfResult r = run_terrain_following(terrain, sen, p, c.opt);
     j.update(r.summary);
+    if (!g_record_timing) j["median_solve_ms"] = j["max_solve_ms"] = nullptr;
     j["speed_mps"] = p.speed_cmd;
     j["sensor_fov_up_rad"] = sen.fov_up;
     std::ostringstream o;
@@ -456,7 +586,9 @@ json run_terrain(Section& root, const Common& c, const std::filesystem::path& ou
 
 }  // namespace
 
-json run_study_file(const std::filesystem::path& file, const std::filesystem::path& out_dir) {
+json run_study_file(const std::filesystem::path& file, const std::filesystem::path& out_dir,
+                    bool record_timing) {
+  g_record_timing = record_timing;
   const core::ConfigNode node = core::load_yaml_file(file);
   Section root(&node, "");
   const std::string type =

@@ -14,6 +14,7 @@
 
 #include <array>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -35,10 +36,45 @@ struct Limits {
   bool limit_command_accel = false;  ///< also bound a_c = a + tau da/dt by Eq. 75
 };
 
-struct Discretisation {
-  intoptoa::BSplineSpec spline{};
-  int nodes = 30;
+/// How a time-optimal problem is transcribed into an NLP.
+enum class Transcription {
+  /// Default: each segment (one end condition) is split into `phases` sub-phases with free
+  /// durations, joined in position and velocity only (and in acceleration when the lag of
+  /// Eq. 71 makes it a state, i.e. limit_command_accel with lag_tau > 0). The acceleration may
+  /// then jump at the phase boundaries, so a bang-coast-bang optimum is represented exactly.
+  kPhases,
+  /// The thesis's basis (§3.2.1): one B-spline per segment (`spline`, `nodes`), C^(s-1)
+  /// everywhere, all nine kinematic quantities continuous between segments.
+  kThesisBasis,
 };
+
+/// Name of a transcription as in the scenario files ("phases", "thesis_basis").
+const char* to_string(Transcription t);
+
+struct Discretisation {
+  Transcription transcription = Transcription::kPhases;
+  intoptoa::BSplineSpec spline{};  ///< thesis basis: k 6, s 4, l 5
+  int nodes = 30;                  ///< thesis basis: collocation nodes per segment
+  /// Phases per segment (kPhases); 0 = auto: 3 (accelerate, coast, decelerate) without lag,
+  /// 9 when Eq. 75 bounds the command of the lagged model (+A in three phases, -A, coast, -A in
+  /// three, +A: the long arcs' fast exponential start gets short phases).
+  int phases = 0;
+  /// B-spline of each phase (kPhases); intervals 0 = auto: 1 (a quintic, which holds the
+  /// constant-acceleration arcs exactly), 2 with a lagged command (exponential arcs).
+  intoptoa::BSplineSpec phase_spline{6, 4, 0};
+  /// Collocation nodes per phase; 0 = auto: 2 (the ends) when every row is on the control
+  /// points, else floor(40 / phases).
+  int phase_nodes = 0;
+  double phase_t_min = 0.01;  ///< lower bound of a phase's duration [s]
+};
+
+/// The number of phases per segment `d` gives for limits `lim` (resolves auto).
+int phases_per_segment(const Discretisation& d, const Limits& lim);
+/// The number of collocation nodes per phase `d` gives for limits `lim`, with or without
+/// obstacle rows (resolves auto).
+int nodes_per_phase(const Discretisation& d, const Limits& lim, bool obstacles);
+/// The B-spline of a phase `d` gives for limits `lim` (resolves auto).
+intoptoa::BSplineSpec phase_spline(const Discretisation& d, const Limits& lim);
 
 /// Level, non-accelerating start (Eq. 72) with the initial x free in [x_min, x_max].
 struct FreeStart {
@@ -62,12 +98,17 @@ struct ManifoldLayer {
 struct Solution {
   bool ok = false;
   std::string status;
-  int iterations = 0;
-  double cpu_s = 0.0;
-  double t_f = 0.0;                             ///< total duration (sum of the phases)
-  std::vector<double> phase_t;                  ///< duration of each phase
-  double max_violation = 0.0;                   ///< worst row violation at the nodes
+  int iterations = 0;           ///< Ipopt iterations (all attempts)
+  double cpu_s = 0.0;           ///< solve CPU time (all attempts) [s]
+  int attempts = 1;             ///< 2: the first solve failed and was retried (solve_time_optimal)
+  double t_f = 0.0;             ///< total duration (sum of the phases)
+  std::vector<double> phase_t;  ///< duration of each phase
+  int nodes = 0;                ///< collocation nodes in all phases
+  int hull_points = 0;         ///< control points carrying rows (velocity and acceleration, phases)
+  int variables = 0;           ///< NLP variables
+  double max_violation = 0.0;  ///< worst row violation at the nodes
   std::vector<std::array<double, 14>> samples;  ///< t, then the 13 quantities (q[12] = phase T)
+  std::vector<double> x;                        ///< the NLP's final iterate (empty if none)
 };
 
 /// Minimum rest-to-rest time to climb dz with |a| <= a_up (accelerating) / a_down
@@ -82,6 +123,30 @@ struct EndCondition {
   const ManifoldLayer* layer = nullptr;  ///< non-null: manifold end instead of (y, z)
   bool level = true;                     ///< v = w = 0, a = 0, u in [0, u_cmd] at the end
 };
+/// A built time-optimal NLP (phases of segment k are k * phases_per_segment + j) and its start
+/// point.
+struct TimeOptimalNlp {
+  std::unique_ptr<MultiPhaseOcp> ocp;
+  std::vector<double> x0;
+  int segments = 0;
+  int phases_per_segment = 1;
+  int nodes_per_phase = 0;
+  bool thesis = false;
+};
+/// Builds the NLP of solve_time_optimal without solving it.
+TimeOptimalNlp build_time_optimal(const FreeStart& start, const std::vector<EndCondition>& ends,
+                                  const std::vector<PNormObstacle>& obstacles, const Limits& lim,
+                                  const Discretisation& disc, double p_norm = 8.0,
+                                  double t_guess = 0.0,
+                                  const std::array<double, 9>* start_state = nullptr);
+/// Solves a built NLP from its start point, or from `x0` if given (one attempt).
+Solution solve_built(const TimeOptimalNlp& nlp, const intoptoa::SolverOptions& opt,
+                     const std::vector<double>* x0 = nullptr);
+/// solve_built with one retry on failure (bound_push 1e-5), as solve_time_optimal does.
+Solution solve_with_retry(const TimeOptimalNlp& nlp, const intoptoa::SolverOptions& opt);
+/// The 13 quantities of a solution `x` of `nlp` at time t in [0, t_f] (clamped).
+std::array<double, kQ> trajectory_at(const TimeOptimalNlp& nlp, const std::vector<double>& x,
+                                     double t);
 Solution solve_time_optimal(const FreeStart& start, const std::vector<EndCondition>& ends,
                             const std::vector<PNormObstacle>& obstacles, const Limits& lim,
                             const Discretisation& disc, const intoptoa::SolverOptions& opt,
@@ -92,8 +157,10 @@ Solution solve_time_optimal(const FreeStart& start, const std::vector<EndConditi
 double pnorm_value(const PNormObstacle& o, double p, double x, double y, double z);
 
 /// Runs the study in `file` into `out_dir` (created); returns the summary JSON (also written to
-/// out_dir/result.json). Throws core::ConfigError for bad input (file, line, key).
+/// out_dir/result.json). Solve times (`solve_ms`, measured CPU) are null unless record_timing,
+/// so that result.json can be byte-identical between runs. Throws core::ConfigError for bad
+/// input (file, line, key).
 nlohmann::json run_study_file(const std::filesystem::path& file,
-                              const std::filesystem::path& out_dir);
+                              const std::filesystem::path& out_dir, bool record_timing = true);
 
 }  // namespace ofn::studies

@@ -51,6 +51,82 @@ void scan(ContourMap& map, const TerrainProfile& terrain, const TfSensor& s, dou
 
 }  // namespace
 
+std::array<double, kQ> TfHorizon::at(double t) const {
+  const double tau = t_f > 0.0 ? std::clamp(t / t_f, 0.0, 1.0) : 0.0;
+  return ocp->quantities(result.x.data(), 0, tau);
+}
+
+TfHorizon solve_terrain_horizon(const std::array<double, 9>& state, const MonotoneCubic& contour,
+                                const TfHorizonParams& p, intoptoa::IpoptSolver& solver) {
+  PhaseSpec spec;
+  spec.spline = p.disc.spline;
+  spec.nodes = p.disc.nodes;
+  spec.time_weight = 0.0;
+  spec.t_max = p.t_max;
+  auto ocp = std::make_shared<MultiPhaseOcp>(std::vector<PhaseSpec>{spec});
+  ocp->fix_output(0, 1, 0.0);  // vertical plane: y = 0
+  for (int i = 0; i < 9; ++i) {
+    if (i % 3 == 1) continue;
+    ocp->add_row(
+        0, 0, [i](const Q& q) { return q[i]; }, state[i], state[i]);
+  }
+  const Limits& lim = p.lim;
+  ocp->add_path_rows(
+      0, [](const Q& q) { return q[kU]; }, 0.0, lim.u_max);
+  ocp->add_path_rows(
+      0, [](const Q& q) { return q[kW]; }, lim.w_min, lim.w_max);
+  const auto am = lim.accel_max;
+  ocp->add_path_rows(
+      0,
+      [am](const Q& q) {
+        return sq(q[kAx] * Hq(1.0 / am[0])) + sq(q[kAy] * Hq(1.0 / am[1])) +
+               sq(q[kAz] * Hq(1.0 / am[2]));
+      },
+      -1e20, 1.0);
+  const MonotoneCubic* zo = &contour;
+  auto clear = [zo](const Q& q) {
+    const Eval1d e = (*zo)(q[kX].v);
+    return q[kZ] - compose(q[kX], e.f, e.df, e.d2f);
+  };
+  ocp->add_path_rows(0, clear, p.clearance, 1e20);  // Eq. 82
+  ocp->add_path_rows(
+      0, [](const Q& q) { return q[kZ]; }, p.z_min, 1e20);  // Eq. 82
+  // Eq. 81: x_f <= x_0 + R (free, bounded below by horizon_min), or = x_0 + R.
+  const double x_hi = state[kX] + p.range;
+  const double x_lo = p.x_f_free ? state[kX] + std::min(p.horizon_min, p.range) : x_hi;
+  ocp->add_row(
+      0, -1, [](const Q& q) { return q[kX]; }, x_lo, x_hi);
+  for (int d = 0; d < 3; d += 2) {
+    ocp->add_row(
+        0, -1, [d](const Q& q) { return q[kAx + d]; }, 0.0, 0.0);
+  }
+  // Eq. 79: integral of (z - z_o) dt, trapezoidal.
+  const int N = spec.nodes;
+  for (int j = 0; j < N; ++j) {
+    const double mu = (j == 0 || j == N - 1 ? 0.5 : 1.0) / (N - 1);
+    ocp->add_cost(
+        0, j, [clear](const Q& q) { return q[kT] * clear(q); }, mu);
+  }
+  // Start point: along the contour at clearance, at the command speed, to the range.
+  const double z0 = state[kZ], x0 = state[kX];
+  const double Tg = p.range / std::max(p.speed_guess, 0.5);
+  auto path = [&](int, double tau) {
+    const double x = x0 + p.range * tau;
+    const double zc = contour(x).f + 1.2 * p.clearance;
+    const double blend = std::min(1.0, tau * 5.0);
+    return std::array<double, 3>{x, 0.0, z0 + (std::max(zc, p.z_min) - z0) * blend};
+  };
+  const auto xg = ocp->guess(path, {Tg});
+  TfHorizon h;
+  h.result = solver.solve(*ocp, xg);
+  h.ocp = ocp;
+  if (!h.result.x.empty()) {
+    h.t_f = h.result.x[ocp->t_index(0)];
+    h.x_f = ocp->quantities(h.result.x.data(), 0, 1.0)[kX];
+  }
+  return h;
+}
+
 TfResult run_terrain_following(const TerrainProfile& terrain, const TfSensor& sensor,
                                const TfParams& p, const intoptoa::SolverOptions& opt) {
   TfResult res;
@@ -66,7 +142,8 @@ TfResult run_terrain_following(const TerrainProfile& terrain, const TfSensor& se
   intoptoa::IpoptSolver solver(opt);
   std::vector<double> plan_x;  // active plan variables
   MultiPhaseOcp* plan_ocp = nullptr;
-  std::vector<std::unique_ptr<MultiPhaseOcp>> keep;
+  std::vector<std::shared_ptr<MultiPhaseOcp>> keep;
+  std::vector<double> x_f_rel;  // x_f - x of each solve
   std::vector<std::unique_ptr<MonotoneCubic>> contours;
   double t = 0.0, plan_t0 = 0.0;
   int solves = 0, failures = 0, iters = 0, plan_index = 0;
@@ -94,70 +171,27 @@ TfResult run_terrain_following(const TerrainProfile& terrain, const TfSensor& se
     }
     contours.push_back(std::make_unique<MonotoneCubic>(cx, dil));
     const MonotoneCubic* zo = contours.back().get();
-    PhaseSpec spec;
-    spec.spline = p.disc.spline;
-    spec.nodes = p.disc.nodes;
-    spec.time_weight = 0.0;
-    spec.t_max = p.t_max;
-    auto ocp = std::make_unique<MultiPhaseOcp>(std::vector<PhaseSpec>{spec});
-    ocp->fix_output(0, 1, 0.0);  // vertical plane: y = 0
-    for (int i = 0; i < 9; ++i) {
-      if (i % 3 == 1) continue;
-      ocp->add_row(
-          0, 0, [i](const Q& q) { return q[i]; }, state[i], state[i]);
-    }
-    const Limits& lim = p.lim;
-    ocp->add_path_rows(
-        0, [](const Q& q) { return q[kU]; }, 0.0, lim.u_max);
-    ocp->add_path_rows(
-        0, [](const Q& q) { return q[kW]; }, lim.w_min, lim.w_max);
-    const auto am = lim.accel_max;
-    ocp->add_path_rows(
-        0,
-        [am](const Q& q) {
-          return sq(q[kAx] * Hq(1.0 / am[0])) + sq(q[kAy] * Hq(1.0 / am[1])) +
-                 sq(q[kAz] * Hq(1.0 / am[2]));
-        },
-        -1e20, 1.0);
-    auto clear = [zo](const Q& q) {
-      const Eval1d e = (*zo)(q[kX].v);
-      return q[kZ] - compose(q[kX], e.f, e.df, e.d2f);
-    };
-    ocp->add_path_rows(0, clear, p.clearance, 1e20);  // Eq. 82
-    ocp->add_path_rows(
-        0, [](const Q& q) { return q[kZ]; }, p.z_min, 1e20);  // Eq. 82
-    const double xf = state[kX] + sensor.range;
-    ocp->add_row(
-        0, -1, [](const Q& q) { return q[kX]; }, xf, xf);  // Eq. 81
-    for (int d = 0; d < 3; d += 2) {
-      ocp->add_row(
-          0, -1, [d](const Q& q) { return q[kAx + d]; }, 0.0, 0.0);
-    }
-    // Eq. 79: integral of (z - z_o) dt, trapezoidal.
-    const int N = spec.nodes;
-    for (int j = 0; j < N; ++j) {
-      const double mu = (j == 0 || j == N - 1 ? 0.5 : 1.0) / (N - 1);
-      ocp->add_cost(
-          0, j, [clear](const Q& q) { return q[kT] * clear(q); }, mu);
-    }
-    // Start point: along the contour at clearance, at the command speed.
-    const double z0 = state[kZ], x0 = state[kX];
-    const double Tg = sensor.range / std::max(p.speed_cmd, 0.5);
-    auto path = [&](int, double tau) {
-      const double x = x0 + sensor.range * tau;
-      const double zc = (*zo)(x).f + 1.2 * p.clearance;
-      const double blend = std::min(1.0, tau * 5.0);
-      return std::array<double, 3>{x, 0.0, z0 + (std::max(zc, p.z_min) - z0) * blend};
-    };
-    const auto xg = ocp->guess(path, {Tg});
-    const intoptoa::SolveResult r = solver.solve(*ocp, xg);
+    TfHorizonParams hp;
+    hp.clearance = p.clearance;
+    hp.z_min = p.z_min;
+    hp.range = sensor.range;
+    hp.x_f_free = p.x_f_free;
+    hp.horizon_min = p.horizon_min;
+    hp.speed_guess = p.speed_cmd;
+    hp.t_max = p.t_max;
+    hp.lim = p.lim;
+    hp.disc = p.disc;
+    const TfHorizon hz = solve_terrain_horizon(state, *zo, hp, solver);
+    const intoptoa::SolveResult& r = hz.result;
+    auto ocp = hz.ocp;
     ++solves;
     iters += r.iterations;
     ms.push_back(1e3 * r.cpu_time_s);
     if (r.usable()) {
+      x_f_rel.push_back(hz.x_f - state[kX]);
       plan_x = r.x;
       plan_ocp = ocp.get();
-      keep.push_back(std::move(ocp));
+      keep.push_back(ocp);
       plan_t0 = t;
       const double T = plan_x[plan_ocp->t_index(0)];
       if (plan_index % 5 == 0) {
@@ -215,6 +249,13 @@ TfResult run_terrain_following(const TerrainProfile& terrain, const TfSensor& se
                  {"mean_iterations", solves ? static_cast<double>(iters) / solves : 0.0},
                  {"median_solve_ms", ms.empty() ? 0.0 : ms[ms.size() / 2]},
                  {"max_solve_ms", ms.empty() ? 0.0 : ms.back()}};
+  std::sort(x_f_rel.begin(), x_f_rel.end());
+  res.summary["x_f_free"] = p.x_f_free;
+  res.summary["horizon_min_m"] = p.horizon_min;
+  res.summary["horizon_range_m"] = sensor.range;
+  res.summary["x_f_rel_min_m"] = x_f_rel.empty() ? 0.0 : x_f_rel.front();
+  res.summary["x_f_rel_median_m"] = x_f_rel.empty() ? 0.0 : x_f_rel[x_f_rel.size() / 2];
+  res.summary["x_f_rel_max_m"] = x_f_rel.empty() ? 0.0 : x_f_rel.back();
   return res;
 }
 

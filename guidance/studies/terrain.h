@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -39,6 +41,37 @@ struct TfSensor {
   double saturation_margin = 0.0;
 };
 
+/// One receding-horizon problem of Eq. 79-82 in the vertical plane of the guidance frame.
+struct TfHorizonParams {
+  double clearance = 6.096;  ///< r_s (20 ft) [m]
+  double z_min = 0.0;        ///< minimum height of Eq. 82 [m]
+  double range = 91.44;      ///< R_sensor: x_f <= x_0 + range (Eq. 81) [m]
+  /// Eq. 81: "free" (x_f free in [x_0 + horizon_min, x_0 + range]) or "range" (x_f = x_0 +
+  /// range, the simplification ofnsim had before; kept for comparison).
+  bool x_f_free = true;
+  double horizon_min = 0.0;    ///< lower bound of x_f - x_0 when free [m]
+  double speed_guess = 6.096;  ///< speed of the start point [m/s]
+  double t_max = 600.0;        ///< bound on the horizon's duration [s]
+  Limits lim;
+  Discretisation disc;  ///< thesis basis (spline, nodes)
+};
+
+/// A solved horizon (the NLP owns the B-spline coefficients `x`).
+struct TfHorizon {
+  intoptoa::SolveResult result;
+  std::shared_ptr<MultiPhaseOcp> ocp;  ///< the problem (quantities() reads the solution)
+  double t_f = 0.0;                    ///< [s]
+  double x_f = 0.0;                    ///< final x [m]
+  /// The 13 quantities at time t in [0, t_f] (clamped) of the solution.
+  std::array<double, kQ> at(double t) const;
+};
+
+/// Solves Eq. 79-82 from `state` (x, y, z, u, v, w, a_x, a_y, a_z in the guidance frame; y, v,
+/// a_y are held at 0) over the contour z_o(x) (kept alive by the caller while the result is
+/// used). Eq. 79's integral is trapezoidal over the nodes.
+TfHorizon solve_terrain_horizon(const std::array<double, 9>& state, const MonotoneCubic& contour,
+                                const TfHorizonParams& p, intoptoa::IpoptSolver& solver);
+
 struct TfParams {
   double speed_cmd = 6.096;  ///< u_U = command horizontal speed
   double clearance = 6.096;  ///< r_s (20 ft)
@@ -48,6 +81,8 @@ struct TfParams {
   double replan_period = 1.0;
   double bin = 1.524;  ///< contour bin (5 ft)
   double t_max = 600.0;
+  bool x_f_free = true;      ///< Eq. 81: x_f free <= x + R (false: x_f = x + R)
+  double horizon_min = 0.0;  ///< x_f - x >= horizon_min when free [m]
   Limits lim;
   Discretisation disc;
 };

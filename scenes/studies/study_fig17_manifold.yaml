@@ -10,7 +10,8 @@ assumptions: >-
   the thesis: Table 1's accelerations, lateral speed <= 30 ft/s, climb and descent <= 30 ft/s,
   no total-speed bound. Sequential: each layer is solved alone with a level end (Eq. 73) and
   the next starts from that state at the layer; simultaneous: one three-phase problem joined
-  with continuous position, velocity and acceleration. t_f is the sum over the layers.
+  with continuous position, velocity and acceleration. t_f is the sum over the layers. Thesis
+  basis: the phases gave lower t_f for Fig. 17 but an invalid sequential Fig. 18 (docs/studies.md).
 limits:
   accel_max: [0.3 g, 0.3 g, 0.5 g]
   u_max: 50 ft/s
@@ -18,7 +19,7 @@ limits:
   v_max: 30 ft/s
   w_min: -30 ft/s
   w_max: 30 ft/s
-discretisation: {spline_order: 6, spline_smoothness: 4, spline_intervals: 5, nodes: 30}
+discretisation: {transcription: thesis_basis, spline_order: 6, spline_smoothness: 4, spline_intervals: 5, nodes: 30}
 solver: {mu_strategy: monotone}
 start: {x_min: 0 ft, z: 50 ft, speed: 50 ft/s}
 layers:

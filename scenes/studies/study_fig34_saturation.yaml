@@ -7,7 +7,8 @@ assumptions: >-
   horizontal), so a 200 ft building seen from low height only shows up to the top beam's hit,
   which rises as the vehicle climbs and closes in. A return of the top beam is taken as
   saturated and raised by saturation_margin = 50 ft (ours; without it the 1 s-old plan flies
-  into the face, measured). The run with beams up to 80 deg is the unsaturated reference. Building size, range and the rest as in study_fig31 (ours).
+  into the face, measured). The run with beams up to 80 deg is the unsaturated reference. Building size, range and the rest as in study_fig31 (ours), x_f free (Eq. 81) with
+  horizon_min = R / 2; fig34_saturated_range fixes x_f = x + R.
 limits:
   accel_max: [0.3 g, 0.3 g, 0.5 g]
   w_min: -15 ft/s
@@ -26,3 +27,4 @@ bin: 5 ft
 runs:
   - {name: fig34_saturated, speed: 20 ft/s, sensor: {fov_up: 5 deg, beams: 131}}
   - {name: fig34_reference, speed: 20 ft/s}
+  - {name: fig34_saturated_range, speed: 20 ft/s, terminal_x: range, sensor: {fov_up: 5 deg, beams: 131}}
