@@ -44,15 +44,20 @@ for d in sorted(p for p in glob.glob(os.path.join(out, "study_*")) if os.path.is
     md += [f"## {res['title']}", "", f"Scenario `scenes/studies/{res['file']}`.", "",
            f"Assumptions: {res['assumptions']}", ""]
     if res["study"] == "time_optimal":
-        md += ["| case | direction | t_f ofnsim [s] | thesis [s] | difference | avoidance start x [ft] |",
-               "|---|---|---|---|---|---|"]
+        md += ["| case | direction | transcription | t_f ofnsim [s] | thesis basis [s] | thesis [s] | "
+               "difference (ofnsim) | avoidance start x [ft] |",
+               "|---|---|---|---|---|---|---|---|"]
         fig, ax = plt.subplots(1, 2, figsize=(10, 3.5))
         for c in res["cases"]:
             for dn, s in c["directions"].items():
                 th = c.get("thesis_t_f_s")
                 mark = " (chosen)" if dn == c["chosen"] and len(c["directions"]) > 1 else ""
-                md.append(f"| {c['name']} | {dn}{mark} | {s['t_f_s']:.3f} | "
-                          f"{th if th else '–'} | {pct(s['t_f_s'], th) if th else '–'} | "
+                o = s.get("other", {})
+                other = (f"{o['t_f_s']:.3f}" if o.get("transcription") == "thesis_basis"
+                         else f"{s['t_f_s']:.3f}")
+                main = s["t_f_s"] if s.get("transcription", "phases") == "phases" else o.get("t_f_s", 0)
+                md.append(f"| {c['name']} | {dn}{mark} | {s.get('transcription', '')} | {s['t_f_s']:.4f} | "
+                          f"{other} | {th if th else '–'} | {pct(main, th) if th else '–'} | "
                           f"{s['x0_m'] / FT:.0f} |")
                 r = rows(os.path.join(d, f"{c['name']}_{dn}.csv"))
                 k = 0 if dn == "vertical" else 1
@@ -64,30 +69,55 @@ for d in sorted(p for p in glob.glob(os.path.join(out, "study_*")) if os.path.is
             a.legend(fontsize=7)
             a.grid(True)
         md.append("")
+
+        def conv_table(rows_, ref_name):
+            out_ = ["| transcription | phases | intervals | nodes | control points | variables | "
+                    f"t_f [s] | error vs {ref_name} | status | solve [ms] |",
+                    "|---|---|---|---|---|---|---|---|---|---|"]
+            for n in rows_:
+                ms = n.get("solve_ms")
+                out_.append(f"| {n['transcription']} | {n.get('phases', 1)} | {n['intervals']} | "
+                            f"{n['nodes']} | {n['hull_points']} | {n['variables']} | "
+                            f"{n['t_f_s']:.5f} | {100 * n['error']:+.4f} % | {n['status']} | "
+                            f"{'–' if ms is None else f'{ms:.0f}'} |")
+            return out_
+
         for c in res["cases"]:
             if c.get("note"):
                 md.append(f"- {c['name']}: {c['note']}")
+        for c in res["cases"]:
             if "closed_form" in c:
                 cf = c["closed_form"]
                 md += ["", f"Zero-lag check ({c['name']}): climb {cf['dz_m'] / FT:.0f} ft, "
-                       f"bang-coast-bang closed form t_f = {cf['t_f_s']:.4f} s. The NLP with "
-                       "more spline intervals approaches it from above (a B-spline cannot jump "
-                       "in acceleration):", "",
-                       "| intervals | nodes | t_f [s] | excess over closed form |", "|---|---|---|---|"]
-                for n in cf["nlp"]:
-                    md.append(f"| {n['intervals']:.0f} | {n['nodes']} | {n['t_f_s']:.4f} | "
-                              f"{100 * n['excess']:.2f} % |")
+                       f"bang-coast-bang closed form t_f = {cf['t_f_s']:.5f} s. Nodes: collocation "
+                       "nodes; control points: the B-spline control points that carry the limits "
+                       "(phases only).", ""]
+                md += conv_table(cf["nlp"], "closed form")
+            if "lag_reference" in c:
+                lr = c["lag_reference"]
+                md += ["", f"Lag check ({c['name']}): tau = {lr['tau_s']} s, Eq. 75 on a_c; "
+                       f"shooting reference t_f = {lr['t_f_s']:.6f} s (arcs "
+                       + ", ".join(f"{a:.4f}" for a in lr["arcs_s"]) +
+                       f" s; end residual {lr['end_residual']:.1e}). Cross-check, trapezoidal "
+                       "collocation without an assumed switching structure: "
+                       + "; ".join(f"{r['intervals']} intervals {r['t_f_s']:.6f} s "
+                                   f"({100 * r['difference']:+.5f} %)" for r in lr["collocation"])
+                       + ".", ""]
+                md += conv_table(lr.get("nlp", []), "shooting")
         md.append("")
-        img(fig, f"{sub}.png")
     elif res["study"] == "multi_obstacle":
-        md += ["| case | t_f ofnsim [s] | thesis [s] | difference | start x [ft] | min Eq. 77 on a fine grid |",
-               "|---|---|---|---|---|---|"]
+        md += ["| case | clearance [ft] | t_f ofnsim [s] | thesis [s] | difference | other transcription [s] | "
+               "start x [ft] | min Eq. 77 on a fine grid |",
+               "|---|---|---|---|---|---|---|---|"]
         fig, ax = plt.subplots(figsize=(8, 4))
         for c in res["cases"]:
             th = c.get("thesis_t_f_s")
-            md.append(f"| {c['name']} | {c['t_f_s']:.3f} ({c['status']}) | {th if th else '–'} | "
-                      f"{pct(c['t_f_s'], th) if th else '–'} | {c['x0_m'] / FT:.0f} | "
-                      f"{c['min_pnorm_fine']:+.3f} |")
+            o = c.get("other", {})
+            md.append(f"| {c['name']} | {c.get('obstacle_clearance_m', 0) / FT:.0f} | "
+                      f"{c['t_f_s']:.3f} ({c.get('transcription', '')}, {c['status']}) | {th if th else '–'} | "
+                      f"{pct(c['t_f_s'], th) if th else '–'} | "
+                      f"{o.get('t_f_s', 0):.3f} ({o.get('transcription', '')}, {o.get('status', '')}) | "
+                      f"{c['x0_m'] / FT:.0f} | {c['min_pnorm_fine']:+.3f} |")
             r = rows(os.path.join(d, c["name"] + ".csv"))
             ax.plot([q["x_m"] / FT for q in r], [q["z_m"] / FT for q in r], label=c["name"])
             for (x, a, cc) in c["obstacles_x_a_c_m"]:
@@ -133,19 +163,24 @@ for d in sorted(p for p in glob.glob(os.path.join(out, "study_*")) if os.path.is
         md.append("")
         img(fig, f"{sub}.png")
     elif res["study"] == "terrain_following":
-        md += ["| run | speed [ft/s] | mean / min height above terrain [ft] | max climb / descent [ft/s] | "
+        md += ["| run | speed [ft/s] | Eq. 81 x_f | x_f - x min / median / max [ft] | "
+               "mean / min height above terrain [ft] | max climb / descent [ft/s] | "
                "min horizontal speed [ft/s] | collisions (samples) | solves (failed) | median solve [ms] |",
-               "|---|---|---|---|---|---|---|---|"]
+               "|---|---|---|---|---|---|---|---|---|---|"]
         fig, ax = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
         ter = rows(os.path.join(d, "terrain.csv"))
         ax[0].fill_between([q["x_m"] / FT for q in ter], [q["terrain_m"] / FT for q in ter],
                            color="0.8", label="terrain")
         for c in res["runs"]:
-            md.append(f"| {c['name']} | {c['speed_mps'] / FT:.0f} | "
+            ms = c.get("median_solve_ms")
+            xf = ("free >= " + f"{c['horizon_min_m'] / FT:.0f} ft") if c.get("x_f_free") else "= x + R"
+            md.append(f"| {c['name']} | {c['speed_mps'] / FT:.0f} | {xf} | "
+                      f"{c['x_f_rel_min_m'] / FT:.0f} / {c['x_f_rel_median_m'] / FT:.0f} / "
+                      f"{c['x_f_rel_max_m'] / FT:.0f} | "
                       f"{c['mean_height_above_terrain_m'] / FT:.1f} / {c['min_height_above_terrain_m'] / FT:.1f} | "
                       f"{c['max_climb_rate_mps'] / FT:.1f} / {c['max_descent_rate_mps'] / FT:.1f} | "
                       f"{c['min_horizontal_speed_mps'] / FT:.1f} | {c['collision_samples']} | "
-                      f"{c['solves']} ({c['failures']}) | {c['median_solve_ms']:.0f} |")
+                      f"{c['solves']} ({c['failures']}) | {'–' if ms is None else f'{ms:.0f}'} |")
             r = rows(os.path.join(d, c["name"] + ".csv"))
             ax[0].plot([q["x_m"] / FT for q in r], [q["z_m"] / FT for q in r], label=c["name"])
             ax[1].plot([q["x_m"] / FT for q in r], [q["u_mps"] / FT for q in r], label=f"{c['name']} u")
