@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "guidance/intoptoa/modes/flight_mode.h"
 #include "guidance/intoptoa/perception/perception.h"
 #include "guidance/intoptoa/perception/perception_params.h"
 #include "guidance/intoptoa/planner.h"
@@ -45,6 +46,7 @@ struct Config {
   PlannerParams planner;
   SolveLogParams solve_log;  ///< intoptoa.log_solves: guidance/solves.csv
   perception::PerceptionParams perception;
+  modes::ModeConfig mode;             ///< intoptoa.mode: a chapter-3 flight mode (modes/)
   bool perception_only = false;       ///< fly the waypoint follower; perception runs and logs
   guidance::WaypointParams follower;  ///< its limits (as builtin:waypoints)
 };
@@ -57,6 +59,7 @@ Config read_config(core::Section& s) {
       a.section("log_solves", "the accepted command trajectories in guidance/solves.csv");
   c.solve_log = parse_solve_log_params(l);
   l.finish();
+  c.mode = modes::parse_mode_config(a);
   a.finish();
   core::Section p = s.section("perception", "obstacle grid, cuboids, global path");
   c.perception = perception::parse_perception_params(p);
@@ -148,6 +151,7 @@ struct Instance {
   bool debug_nan_optimiser = false;  ///< the horizon problem sees NaN surface heights
   NanHeightMap nan_map;
   std::optional<perception::ObstacleGrid> grid_snapshot;  ///< threaded mode: the solve's map
+  std::unique_ptr<modes::FlightMode> mode;  ///< a chapter-3 flight mode flies instead (modes/)
 };
 
 void copy_err(char* err, std::size_t n, const std::string& msg) {
@@ -203,6 +207,14 @@ void* create(const char* config_json, const ofn_guidance_host* host, char* err, 
                              m.value("arrival_speed", 1.0), host);
     }
     for (const auto& n : perception::perception_log_columns()) inst->columns.push_back(n);
+    if (c.mode.kind != modes::ModeKind::kRecedingHorizon) {
+      if (c.perception_only)
+        throw std::runtime_error("mode and perception_only exclude each other");
+      modes::Mission mm{inst->mission_start, inst->mission_wps, inst->arrival_tolerance,
+                        inst->arrival_speed, inst->record_timing};
+      inst->mode = modes::make_flight_mode(c.mode, mm, host);
+      for (const auto& n : inst->mode->columns()) inst->columns.push_back(n);
+    }
     return inst.release();
   } catch (const std::exception& e) {
     copy_err(err, len, e.what());
@@ -282,7 +294,7 @@ int step(void* self, const ofn_guidance_inputs* in) {
       I->log_opened = true;
       I->log = std::make_unique<perception::PerceptionLog>(I->host->output_dir,
                                                            I->perception.params().grid);
-      if (!I->follower && I->solve_log_params.enabled)
+      if (!I->follower && !I->mode && I->solve_log_params.enabled)
         I->solve_log = std::make_unique<SolveLog>(I->host->output_dir, I->solve_log_params);
     }
     if (I->log) I->log->record(I->perception, info, in->t_s);
@@ -291,6 +303,11 @@ int step(void* self, const ofn_guidance_inputs* in) {
     return OFN_GUIDANCE_ERROR;
   }
   if (I->follower) return I->follower->step(*in);
+  if (I->mode) {
+    const int r = I->mode->step(*in, nav, I->perception);
+    if (r == OFN_GUIDANCE_ERROR) I->error = I->mode->error();
+    return r;
+  }
   const core::Tick tick = std::llround(in->t_s / I->period_s);
   const perception::GlobalPath& gp = I->perception.global_path();
   static const std::vector<Eigen::Vector3d> kNone;
@@ -375,7 +392,8 @@ int sample(void* self, double t_s, ofn_command_sample* out) {
     *out = f->sample(t_s);
     return out->valid ? 0 : 1;
   }
-  const core::CommandSample c = static_cast<Instance*>(self)->planner.command(t_s);
+  auto* I = static_cast<Instance*>(self);
+  const core::CommandSample c = I->mode ? I->mode->sample(t_s) : I->planner.command(t_s);
   for (int i = 0; i < 3; ++i) {
     out->p_W[i] = c.p_W[i];
     out->v_W[i] = c.v_W[i];
@@ -420,6 +438,7 @@ void values(void* self, double* out) {
   perception::perception_log_values(I->perception, I->perception_values);
   for (std::size_t i = 0; i < I->perception_values.size(); ++i)
     out[6 + i] = I->perception_values[i];
+  if (I->mode) I->mode->values(out + 6 + I->perception_values.size());
 }
 
 const char* summary_json(void* self) {
@@ -457,6 +476,7 @@ const char* summary_json(void* self) {
       {"dropped_beams", I->perception.dropped_beams()},
       {"perception_only", I->follower.has_value()}};
   if (I->solve_log) out["intoptoa"]["solves_logged"] = I->solve_log->written();
+  if (I->mode) out["mode"] = I->mode->summary();
   if (!log_error.empty()) out["perception"]["log_error"] = log_error;
   I->summary = out.dump();
   return I->summary.c_str();

@@ -1,0 +1,18 @@
+# Fig. 20 case 0, Fig. 27: obstacle detected at 600 ft, 350 ft high, 400 ft wide; climb limit 30 ft/s with the
+# available power cut by 25 % (Fig. 27: "when the maximum engine power was decreased by about
+# 25 %, the simulation could produce a similar output to the flight test result").
+# Common choices: to_base.yaml.
+extends: to_base.yaml
+scene:
+  name: fig20_case0_power75
+  description: Fig. 20 case 0 obstacle, 100 ft deep (ours), near face at 1500 ft.
+  ground: {height: 0 m}
+  objects:
+    - {name: obstacle, shape: box, class: building, base: [1550 ft, 0 ft, 0 ft], size: [100 ft, 400 ft, 350 ft]}
+vehicle:
+  engine: {available_power_fraction: 0.75}
+guidance:
+  intoptoa:
+    time_optimal:
+      obstacles:
+        - {base: [1550 ft, 0 ft, 0 ft], size: [100 ft, 400 ft, 350 ft], detect_range: 600 ft}

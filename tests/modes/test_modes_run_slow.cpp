@@ -1,0 +1,63 @@
+// End to end, slow (~10 s each): the terrain_following flight mode (scenes/modes/tf_*.yaml),
+// RMAX, adaptive controller, LIDAR: it engages on the first contour seen, hands the final
+// approach back to the base planner, arrives, and holds its limits.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "tests/modes/run_util.h"
+
+namespace ofn::modes_test {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kFt = 0.3048;
+
+// Fig. 39-40: over a row of ~25 ft trees at 10 ft/s with a 50 ft clearance.
+TEST(ModesRunSlow, TerrainFollowingOverTheTreeRow) {
+  const fs::path out = fs::temp_directory_path() / "ofn_test_modes_trees";
+  const auto sum = fly("tf_fig39_trees", out);
+  EXPECT_EQ(sum["status"], "arrived");
+  EXPECT_EQ(sum["collisions"], 0);
+  const auto& m = sum["mode"];
+  EXPECT_EQ(m["kind"], "terrain_following");
+  ASSERT_EQ(m["switches"].size(), 2u);
+  EXPECT_EQ(m["switches"][0]["to"], "follow");
+  EXPECT_EQ(m["switches"][1]["to"], "approach");
+  EXPECT_EQ(m["failures"], 0);
+  // Eq. 81: x_f within [x + horizon_min, x + R].
+  EXPECT_GE(m["x_f_rel_min_m"].get<double>(), 100 * kFt - 1e-3);
+  EXPECT_LE(m["x_f_rel_max_m"].get<double>(), 200 * kFt + 1e-3);
+  // The command holds climb <= 20 ft/s and descent <= 15 ft/s, and rises over the trees.
+  const auto cvz = column(out, "cmd_vz_mps"), cz = column(out, "cmd_z_m"), x = column(out, "x_m");
+  EXPECT_LE(*std::max_element(cvz.begin(), cvz.end()), 20 * kFt + 1e-3);
+  EXPECT_GE(*std::min_element(cvz.begin(), cvz.end()), -15 * kFt - 1e-3);
+  double over = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (x[i] > 330 * kFt && x[i] < 450 * kFt) over = std::max(over, cz[i]);
+  }
+  EXPECT_GT(over, (22 + 50) * kFt);  // above the lowest tree top + clearance
+  // Flown: away from the crowns by more than half the clearance (measured 36.9 ft).
+  EXPECT_GT(sum["min_clearance_m"].get<double>(), 25 * kFt);
+  fs::remove_all(out);
+}
+
+// Fig. 32 at 20 ft/s over the hills and buildings: arrives without collision, x_f free.
+TEST(ModesRunSlow, TerrainFollowingFig32Arrives) {
+  const fs::path out = fs::temp_directory_path() / "ofn_test_modes_fig32";
+  const auto sum = fly("tf_fig32_20ftps", out);
+  EXPECT_EQ(sum["status"], "arrived");
+  EXPECT_EQ(sum["collisions"], 0);
+  EXPECT_GT(sum["mode"]["solves"].get<int>(), 40);
+  EXPECT_NEAR(sum["mode"]["x_f_rel_median_m"].get<double>(), 150 * kFt, 1.0);
+  const auto z = column(out, "z_m"), g = column(out, "ground_height_m");
+  double lo = 1e9;
+  for (std::size_t i = 0; i < z.size(); ++i) lo = std::min(lo, z[i] - g[i]);
+  EXPECT_GT(lo, 5 * kFt);
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace ofn::modes_test
