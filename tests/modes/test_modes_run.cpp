@@ -72,6 +72,24 @@ TEST(ModesRun, TimeOptimalFig23AvoidsSidewaysAndArrives) {
   fs::remove_all(out);
 }
 
+// Fig. 23 with the obstacle found by the LIDAR (source perception): detected within 600 ft,
+// avoided sideways, arrived.
+TEST(ModesRun, TimeOptimalFindsTheObstacleWithTheLidar) {
+  const fs::path out = fs::temp_directory_path() / "ofn_test_modes_fig23_lidar";
+  const auto sum = fly("to_fig23_case2_lidar", out);
+  EXPECT_EQ(sum["status"], "arrived");
+  EXPECT_EQ(sum["collisions"], 0);
+  ASSERT_EQ(sum["mode"]["avoidances"].size(), 1u);
+  const auto& a = sum["mode"]["avoidances"][0];
+  EXPECT_EQ(a["direction"], "horizontal");
+  EXPECT_LE(a["obstacle_face_distance_m"].get<double>(), 600 * kFt);
+  EXPECT_GT(a["obstacle_face_distance_m"].get<double>(), 500 * kFt);
+  // The seen cuboid is at least as wide as the obstacle: the side step is >= 85 ft.
+  EXPECT_LE(a["safe_waypoint_W_m"][1].get<double>(), -85 * kFt);
+  EXPECT_GT(sum["perception"]["cuboids"].get<int>(), 0);
+  fs::remove_all(out);
+}
+
 // Fig. 24: case 3 (detected at 300 ft) with the 30 ft/s limit: the command is feasible for the
 // planning model but this RMAX model climbs at most ~22 ft/s and hits the obstacle, as the
 // thesis's vehicle did in the flight test (measured here: collision at the face).
