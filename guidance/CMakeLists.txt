@@ -2,6 +2,7 @@
 # loader, and the waypoint follower. INTOPTOA lives in intoptoa/ as its own libraries:
 #   ofn::perception     obstacle grid, cuboid database, global path (intoptoa/perception)
 #   ofn::intoptoa_ipopt the Ipopt adapter, the only code that sees Ipopt (intoptoa/ipopt)
+#   ofn::sqp            the dense SQP and Goldfarb–Idnani QP solvers (sqp/); Eigen and nlp.h only
 #   ofn::intoptoa       B-splines, horizon problem, climb-limit detector, waypoints, the plug-in
 file(GLOB guidance_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(NOT guidance_sources)
@@ -19,10 +20,14 @@ file(GLOB ipopt_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/i
 if(ipopt_sources)
   ofn_library(intoptoa_ipopt SOURCES ${ipopt_sources} DEPS ofn::core PRIVATE_DEPS PkgConfig::IPOPT)
 endif()
+file(GLOB sqp_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sqp/*.cpp)
+if(sqp_sources)
+  ofn_library(sqp SOURCES ${sqp_sources} DEPS Eigen3::Eigen)
+endif()
 file(GLOB intoptoa_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/*.cpp)
 if(intoptoa_sources)
   set(intoptoa_deps ofn::core ofn::guidance)
-  foreach(t perception intoptoa_ipopt)
+  foreach(t perception intoptoa_ipopt sqp)
     if(TARGET ofn_${t})
       list(APPEND intoptoa_deps ofn::${t})
     endif()

@@ -118,6 +118,21 @@ SolverOptions parse_solver_options(core::Section& s) {
   return o;
 }
 
+sqp::SqpOptions parse_sqp_options(core::Section& s) {
+  sqp::SqpOptions o;
+  o.tol = s.number("tol", o.tol, Dim::kNone, Range::positive(),
+                   "stationarity and complementarity tolerance (relative to max(1, |grad f|))");
+  o.feasibility_tol = s.number("feasibility_tol", o.feasibility_tol, Dim::kNone, Range::positive(),
+                               "largest row violation at a solution (row units)");
+  o.max_iterations = static_cast<int>(
+      s.integer("max_iterations", o.max_iterations, 1, 100000, "safety bound on SQP iterations"));
+  o.second_order_correction = s.boolean("second_order_correction", o.second_order_correction,
+                                        "second-order correction of a rejected full step");
+  o.elastic_weight = s.number("elastic_weight", o.elastic_weight, Dim::kNone, Range::positive(),
+                              "weight of the elastic variable of an inconsistent QP");
+  return o;
+}
+
 WaypointParams parse_waypoint_params(core::Section& s) {
   WaypointParams p;
   p.arrival_radius = s.number("arrival_radius", p.arrival_radius, Dim::kLength, Range::positive(),
@@ -176,8 +191,21 @@ PlannerParams parse_planner_params(core::Section& s) {
     h.finish();
   }
   {
-    core::Section o = s.section("solver", "Ipopt options");
+    core::Section o = s.section("solver", "horizon solver: backend, Ipopt options, SQP options");
+    p.backend = o.choice("backend", "ipopt", {"ipopt", "sqp"},
+                         "ipopt: Ipopt 3.11 + MUMPS (process-wide lock); sqp: the dense SQP "
+                         "(guidance/sqp, no lock)") == "sqp"
+                    ? SolverBackend::kSqp
+                    : SolverBackend::kIpopt;
     p.solver = parse_solver_options(o);
+    {
+      core::Section q = o.section("sqp", "dense SQP options (backend sqp)");
+      p.sqp = parse_sqp_options(q);
+      q.finish();
+    }
+    p.sqp_warm_start = o.boolean("sqp_warm_start", p.sqp_warm_start,
+                                 "SQP: start from the last converged solve's multipliers and "
+                                 "active set");
     o.finish();
   }
   {
@@ -205,6 +233,9 @@ PlannerParams parse_planner_params(core::Section& s) {
   p.accept_feasible_violation =
       s.number("accept_feasible_violation", p.accept_feasible_violation, Dim::kNone, Range::any(),
                "use an unconverged (max_iter) iterate violating bounds by at most this; < 0 never");
+  p.record_problems = s.string("record_problems", "",
+                               "write each solve's problem (input, map, guess) as JSON into this "
+                               "folder (empty: none; existing files are never overwritten)");
   p.path_speed = s.number("path_speed", p.path_speed, Dim::kSpeed, Range::positive(),
                           "speed along the global path guess");
   p.fallback_decel = s.number("fallback_decel", p.fallback_decel, Dim::kAccel, Range::positive(),

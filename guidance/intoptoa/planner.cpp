@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "guidance/intoptoa/problem_record.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +22,10 @@ double percentile(std::vector<double> v, double q) {
 }
 
 }  // namespace
+
+const char* to_string(SolverBackend b) {
+  return b == SolverBackend::kSqp ? "sqp" : "ipopt";
+}
 
 core::CommandSample FallbackPlan::sample(double t_s) const {
   core::CommandSample c;
@@ -60,10 +66,66 @@ core::CommandSample FallbackPlan::sample(double t_s) const {
 Planner::Planner(const PlannerParams& params, std::vector<Eigen::Vector3d> waypoints_W)
     : params_(params),
       problem_(params.horizon),
-      solver_(params.solver),
       waypoints_(std::move(waypoints_W), params.waypoints),
       climb_(params.climb) {
   if (params.latency_steps < 0) throw std::invalid_argument("latency_steps must be >= 0");
+  if (params.backend == SolverBackend::kSqp) {
+    sqp_ = std::make_unique<sqp::SqpSolver>(params.sqp);
+  } else {
+    ipopt_ = std::make_unique<IpoptSolver>(params.solver);
+  }
+}
+
+void Planner::record_problems_to(const std::string& dir, const std::string& tag) {
+  recorder_ = std::make_unique<ProblemRecorder>(dir, tag);
+}
+
+int Planner::problems_recorded() const {
+  return recorder_ ? recorder_->written() : 0;
+}
+
+int Planner::problems_skipped() const {
+  return recorder_ ? recorder_->skipped() : 0;
+}
+
+SolveResult Planner::solve_once(const std::vector<double>& x0, bool warm_duals) {
+  if (!sqp_) return ipopt_->solve(problem_, x0);
+  const bool use = warm_duals && params_.sqp_warm_start && has_sqp_warm_;
+  sqp::SqpResult r = sqp_->solve(problem_, x0, use ? &sqp_warm_ : nullptr);
+  if (r.solved()) {
+    sqp_warm_.lambda = r.lambda;
+    sqp_warm_.active = r.active;
+    has_sqp_warm_ = true;
+  }
+  return to_solve_result(std::move(r));
+}
+
+SolveResult to_solve_result(sqp::SqpResult r) {
+  SolveResult out;
+  switch (r.status) {
+    case sqp::SqpStatus::kSolved:
+      out.status = SolveStatus::kSolved;
+      break;
+    case sqp::SqpStatus::kMaxIterations:
+      out.status = SolveStatus::kMaxIterations;
+      break;
+    case sqp::SqpStatus::kInfeasible:
+      out.status = SolveStatus::kInfeasible;
+      break;
+    case sqp::SqpStatus::kInvalidNumber:
+      out.status = SolveStatus::kInvalidNumber;
+      break;
+    default:
+      out.status = SolveStatus::kFailed;
+      break;
+  }
+  out.iterations = r.iterations;
+  out.cost = r.objective;
+  out.constraint_violation = r.violation;
+  out.cpu_time_s = r.cpu_time_s;
+  out.kkt_residual = r.kkt_residual;
+  out.x = std::move(r.x);
+  return out;
 }
 
 void Planner::start_fallback(core::Tick tick, double t_s, const core::NavState& nav,
@@ -103,11 +165,17 @@ std::vector<double> Planner::cold_guess(const std::vector<Eigen::Vector3d>& path
 Planner::SolveOutcome Planner::run_solve(std::vector<double> x0, bool warm,
                                          const std::vector<Eigen::Vector3d>& path) {
   SolveOutcome o;
-  o.res = solver_.solve(problem_, x0);
+  o.res = solve_once(x0, true);
   o.cpu_s = o.res.cpu_time_s;
   o.iterations = o.res.iterations;
   if (!o.res.usable() && warm && params_.retry_cold) {
-    SolveResult retry = solver_.solve(problem_, cold_guess(path));
+    const std::vector<double> cold = cold_guess(path);
+    if (recorder_) {
+      recorder_->record(static_cast<int>(solve_ms_.size()), true,
+                        path.empty() ? "straight" : "path", params_.horizon, problem_.input(), cold,
+                        nullptr);
+    }
+    SolveResult retry = solve_once(cold, false);
     o.cpu_s += retry.cpu_time_s;
     o.iterations += retry.iterations;
     o.res = std::move(retry);
@@ -201,6 +269,15 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
       warm = true;
     } else {
       x0 = cold_guess(global_path_W);
+    }
+    if (recorder_) {
+      const char* guess = warm ? "shifted"
+                          : (params_.guess != GuessKind::kStraight && !global_path_W.empty())
+                              ? "path"
+                              : "straight";
+      const bool duals = params_.sqp_warm_start && has_sqp_warm_ && sqp_;
+      recorder_->record(static_cast<int>(solve_ms_.size()), false, guess, params_.horizon,
+                        problem_.input(), x0, duals ? &sqp_warm_ : nullptr);
     }
     // Blocking: what the vehicle is commanded until this solve's result is active.
     SolveJob job{tick, t_s, in.terminal_rest, command(t_s)};

@@ -25,6 +25,7 @@
 #include "guidance/intoptoa/ipopt/ipopt_solver.h"
 #include "guidance/intoptoa/trajectory.h"
 #include "guidance/intoptoa/waypoints.h"
+#include "guidance/sqp/sqp_solver.h"
 #include "sim/core/types.h"
 
 namespace ofn::core {
@@ -40,10 +41,31 @@ enum class GuessKind {
   kStraight,  ///< a straight level line (a cold start)
 };
 
+/// Which solver runs the horizon solves (`solver.backend`).
+enum class SolverBackend {
+  kIpopt,  ///< Ipopt 3.11 + MUMPS (ipopt/ipopt_solver.h); its calls take a process-wide lock
+  kSqp,    ///< the dense SQP (guidance/sqp/sqp_solver.h); no lock
+};
+
+/// Name of a backend ("ipopt", "sqp").
+const char* to_string(SolverBackend b);
+
+/// The SQP's result as the planner's SolveResult (solved -> kSolved, max_iterations ->
+/// kMaxIterations, infeasible, invalid_number; line-search and QP failures -> kFailed).
+SolveResult to_solve_result(sqp::SqpResult r);
+
 /// Constant parameters of the planner.
 struct PlannerParams {
   HorizonParams horizon;
-  SolverOptions solver;
+  SolverOptions solver;  ///< Ipopt's options (used with backend ipopt)
+  SolverBackend backend = SolverBackend::kIpopt;
+  sqp::SqpOptions sqp;  ///< the SQP's options (used with backend sqp)
+  /// SQP: start each solve from the multipliers and active set of the last converged solve
+  /// (the rows keep their meaning from one horizon step to the next).
+  bool sqp_warm_start = true;
+  /// Folder to write every solve's problem into (problem_record.h); empty: none. Read by the
+  /// plug-in, which names the files after the run folder (Planner::record_problems_to).
+  std::string record_problems;
   WaypointParams waypoints;
   ClimbLimitParams climb;
   int latency_steps = 1;  ///< a solve started at step k is active from step k + latency
@@ -71,6 +93,8 @@ struct PlannerParams {
 PlannerParams parse_planner_params(core::Section& s);
 /// Reads SolverOptions from a section (keys as the field names; hessian: exact|limited-memory).
 SolverOptions parse_solver_options(core::Section& s);
+/// Reads the SQP's options (guidance.intoptoa.solver.sqp). Throws core::ConfigError.
+sqp::SqpOptions parse_sqp_options(core::Section& s);
 
 /// Something the planner did that belongs in the event log.
 struct PlannerEvent {
@@ -120,6 +144,7 @@ class Planner {
     return in_flight_ && future_.wait_for(std::chrono::seconds(0)) != std::future_status::ready;
   }
   bool params_threaded() const { return params_.threaded; }
+  SolverBackend params_backend() const { return params_.backend; }
   /// Threaded mode: blocks until a running solve has finished (its result is still taken by
   /// the next step()). Call before destroying the map the solve reads.
   void wait_idle() const {
@@ -158,6 +183,11 @@ class Planner {
   SolveStatus active_status() const { return active_status_; }
   /// The input of the last solve (for feasibility checks and logs).
   const HorizonInput& last_input() const { return problem_.input(); }
+  /// Records every following solve's problem into `dir` as TAG_sNNNNN.json (problem_record.h).
+  /// Files that exist are never overwritten (counted in problems_skipped()).
+  void record_problems_to(const std::string& dir, const std::string& tag);
+  int problems_recorded() const;
+  int problems_skipped() const;
 
  private:
   void start_fallback(core::Tick tick, double t_s, const core::NavState& nav, const HeightMap* map,
@@ -180,13 +210,19 @@ class Planner {
   /// The solve (and a cold retry after a failed warm start); touches only problem_, solver_.
   SolveOutcome run_solve(std::vector<double> x0, bool warm,
                          const std::vector<Eigen::Vector3d>& path);
+  /// One solve by the selected backend; `warm_duals`: the SQP may use sqp_warm_.
+  SolveResult solve_once(const std::vector<double>& x0, bool warm_duals);
   void finish_solve(const SolveJob& job, SolveOutcome o, core::Tick now);
   /// The pending trajectory becomes the active one (ends a fallback).
   void promote(core::Tick now);
 
   PlannerParams params_;
   HorizonProblem problem_;
-  IpoptSolver solver_;
+  std::unique_ptr<IpoptSolver> ipopt_;   ///< backend ipopt
+  std::unique_ptr<sqp::SqpSolver> sqp_;  ///< backend sqp
+  sqp::SqpWarmStart sqp_warm_;           ///< multipliers / active set of the last SQP success
+  bool has_sqp_warm_ = false;
+  std::unique_ptr<class ProblemRecorder> recorder_;
   WaypointManager waypoints_;
   ClimbLimitDetector climb_;
   Trajectory active_;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -110,7 +111,8 @@ struct Instance {
         perception(c.perception),
         solve_log_params(c.solve_log),
         period_s(period),
-        host(h) {}
+        host(h),
+        record_problems(c.planner.record_problems) {}
   // A solve still running in its thread reads grid_snapshot, which is destroyed before the
   // planner (members go in reverse order): wait for it first (found by UBSan's vptr check).
   ~Instance() { planner.wait_idle(); }
@@ -121,6 +123,8 @@ struct Instance {
   SolveLogParams solve_log_params;
   double period_s;
   const ofn_guidance_host* host;
+  std::string record_problems;  ///< intoptoa.record_problems (empty: none)
+  bool recorder_started = false;
   // The mission's arrival criterion (ARRIVED only at the last waypoint, slow enough).
   double arrival_tolerance = 1.0;  // [m]
   double arrival_speed = 0.3;      // [m/s]
@@ -291,6 +295,23 @@ int step(void* self, const ofn_guidance_inputs* in) {
     return OFN_GUIDANCE_ERROR;
   }
   if (I->follower) return I->follower->step(*in);
+  if (!I->recorder_started) {
+    // Recorded problems are named after the run folder (RUN/guidance is the output folder).
+    I->recorder_started = true;
+    if (!I->record_problems.empty()) {
+      std::string tag = "run";
+      if (I->host && I->host->output_dir && *I->host->output_dir) {
+        const std::filesystem::path run = std::filesystem::path(I->host->output_dir).parent_path();
+        if (!run.filename().empty()) tag = run.filename().string();
+      }
+      try {
+        I->planner.record_problems_to(I->record_problems, tag);
+      } catch (const std::exception& e) {
+        I->error = std::string("record_problems: ") + e.what();
+        return OFN_GUIDANCE_ERROR;
+      }
+    }
+  }
   const core::Tick tick = std::llround(in->t_s / I->period_s);
   const perception::GlobalPath& gp = I->perception.global_path();
   static const std::vector<Eigen::Vector3d> kNone;
@@ -457,6 +478,11 @@ const char* summary_json(void* self) {
       {"dropped_beams", I->perception.dropped_beams()},
       {"perception_only", I->follower.has_value()}};
   if (I->solve_log) out["intoptoa"]["solves_logged"] = I->solve_log->written();
+  out["solver"]["backend"] = to_string(I->planner.params_backend());
+  if (!I->record_problems.empty()) {
+    out["intoptoa"]["problems_recorded"] = I->planner.problems_recorded();
+    out["intoptoa"]["problems_skipped"] = I->planner.problems_skipped();
+  }
   if (!log_error.empty()) out["perception"]["log_error"] = log_error;
   I->summary = out.dump();
   return I->summary.c_str();

@@ -1,5 +1,6 @@
-// Horizon solves with Ipopt: analytic limits, a wall, failure behaviour; every returned
-// trajectory is checked by the independent feasibility checker.
+// Horizon solves with each backend (Ipopt and the dense SQP, parametrised): analytic limits, a
+// wall, failure behaviour; every returned trajectory is checked by the independent feasibility
+// checker.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +10,9 @@
 
 #include "guidance/intoptoa/horizon_problem.h"
 #include "guidance/intoptoa/ipopt/ipopt_solver.h"
+#include "guidance/intoptoa/planner.h"
 #include "guidance/intoptoa/trajectory.h"
+#include "guidance/sqp/sqp_solver.h"
 #include "test_maps.h"
 
 namespace ofn::intoptoa {
@@ -30,6 +33,37 @@ void expect_feasible(const Trajectory& traj, const HorizonParams& p, const Horiz
       << " initial " << r.initial << " terminal " << r.terminal;
 }
 
+// A solver of either backend with the planner's defaults and an iteration bound.
+class BackendSolver {
+ public:
+  BackendSolver(SolverBackend b, int max_iter = 100) : backend_(b) {
+    if (b == SolverBackend::kIpopt) {
+      SolverOptions o;
+      o.max_iter = max_iter;
+      ipopt_ = std::make_unique<IpoptSolver>(o);
+    } else {
+      sqp::SqpOptions o;
+      o.max_iterations = max_iter;
+      sqp_ = std::make_unique<sqp::SqpSolver>(o);
+    }
+  }
+  SolveResult solve(const SparseNlp& nlp, const std::vector<double>& x0) {
+    if (ipopt_) return ipopt_->solve(nlp, x0);
+    return to_solve_result(sqp_->solve(nlp, x0));
+  }
+
+ private:
+  SolverBackend backend_;
+  std::unique_ptr<IpoptSolver> ipopt_;
+  std::unique_ptr<sqp::SqpSolver> sqp_;
+};
+
+class HorizonSolve : public ::testing::TestWithParam<SolverBackend> {};
+
+std::string backend_name(const ::testing::TestParamInfo<SolverBackend>& info) {
+  return to_string(info.param);
+}
+
 HorizonInput cruise_input(const HeightMap* map) {
   HorizonInput in;
   in.p0_G = {0.0, 0.0, 10.0};
@@ -40,13 +74,13 @@ HorizonInput cruise_input(const HeightMap* map) {
   return in;
 }
 
-TEST(HorizonSolve, LevelFlightOverFlatGroundIsFeasible) {
+TEST_P(HorizonSolve, LevelFlightOverFlatGroundIsFeasible) {
   FlatMap ground(0.0);
   HorizonParams p;
   HorizonProblem prob(p);
   const HorizonInput in = cruise_input(&ground);
   prob.set_input(in);
-  IpoptSolver solver;
+  BackendSolver solver(GetParam());
   const SolveResult res = solver.solve(prob, prob.straight_guess());
   ASSERT_TRUE(res.usable()) << to_string(res.status);
   EXPECT_GT(res.iterations, 0);
@@ -61,7 +95,7 @@ TEST(HorizonSolve, LevelFlightOverFlatGroundIsFeasible) {
   EXPECT_NEAR(traj.sample(traj.t_end()).p_W.x(), 100.0, 1e-3);
 }
 
-TEST(HorizonSolve, FinalHorizonEndsAtRestOnTheGoalWithinTheHorizontalSpeedLimit) {
+TEST_P(HorizonSolve, FinalHorizonEndsAtRestOnTheGoalWithinTheHorizontalSpeedLimit) {
   // The benchmark's last horizon: from 5 m/s along the leg, stop at (100, 4) with u = v = 0 and
   // a = 0; the horizontal speed limit (3 m/s, lower than u_max 10 and v_max 5) holds between
   // nodes too (fine-grid check, small tolerance for the collocation).
@@ -75,7 +109,7 @@ TEST(HorizonSolve, FinalHorizonEndsAtRestOnTheGoalWithinTheHorizontalSpeedLimit)
   in.y_final_G = 4.0;
   in.target_G = {100.0, 4.0, 10.0};
   prob.set_input(in);
-  IpoptSolver solver;
+  BackendSolver solver(GetParam());
   const SolveResult res = solver.solve(prob, prob.straight_guess());
   ASSERT_TRUE(res.usable()) << to_string(res.status);
   const Trajectory traj = make_trajectory(prob, res.x, 0.0);
@@ -95,7 +129,7 @@ TEST(HorizonSolve, FinalHorizonEndsAtRestOnTheGoalWithinTheHorizontalSpeedLimit)
   EXPECT_NEAR(traj.sample(traj.t_end() + 5.0).p_W.x(), 100.0, 1e-3);
 }
 
-TEST(HorizonSolve, SingleWallIsCrossedOver) {
+TEST_P(HorizonSolve, SingleWallIsCrossedOver) {
   // A 25 m high wall across the leg (long in y), 6 m clearance: the optimum climbs over it.
   BumpMap wall(25.0, 60.0, 0.0, 10.0, 1e4);
   HorizonParams p;
@@ -103,7 +137,7 @@ TEST(HorizonSolve, SingleWallIsCrossedOver) {
   HorizonProblem prob(p);
   const HorizonInput in = cruise_input(&wall);
   prob.set_input(in);
-  IpoptSolver solver;
+  BackendSolver solver(GetParam());
   const SolveResult res = solver.solve(prob, prob.straight_guess());
   ASSERT_TRUE(res.usable()) << to_string(res.status);
   const Trajectory traj = make_trajectory(prob, res.x, 0.0);
@@ -117,7 +151,7 @@ TEST(HorizonSolve, SingleWallIsCrossedOver) {
   EXPECT_GT(z_at_crest, 31.0 - 0.3);
 }
 
-TEST(HorizonSolve, TimeOptimalClimbMatchesBangCoastBang) {
+TEST_P(HorizonSolve, TimeOptimalClimbMatchesBangCoastBang) {
   // Lag -> 0, vertical-only: rest-to-rest climb of H with |a_z| <= A, w <= W. Closed form:
   // t = H / W + W / A when H >= W^2 / A. A spline cannot switch the acceleration instantly, so
   // its time is a little longer; enforcing the bounds only at the nodes can make it a little
@@ -150,9 +184,7 @@ TEST(HorizonSolve, TimeOptimalClimbMatchesBangCoastBang) {
     t.push_back(1.5 * H / W * i / 40);
     pts.push_back({0.0, 0.0, H * i / 40.0});
   }
-  SolverOptions opts;
-  opts.max_iter = 300;
-  IpoptSolver solver(opts);
+  BackendSolver solver(GetParam(), 300);
   const SolveResult res = solver.solve(prob, prob.guess_from_samples(t, pts));
   ASSERT_TRUE(res.usable()) << to_string(res.status);
   const double t_closed = H / W + W / A;
@@ -162,13 +194,11 @@ TEST(HorizonSolve, TimeOptimalClimbMatchesBangCoastBang) {
   expect_feasible(make_trajectory(prob, res.x, 0.0), p, in);
 }
 
-TEST(HorizonSolve, ForcedFailureReportsStatusAndKeepsIterate) {
+TEST_P(HorizonSolve, ForcedFailureReportsStatusAndKeepsIterate) {
   BumpMap wall(25.0, 60.0, 0.0, 10.0, 1e4);
   HorizonProblem prob(HorizonParams{});
   prob.set_input(cruise_input(&wall));
-  SolverOptions opts;
-  opts.max_iter = 1;
-  IpoptSolver solver(opts);
+  BackendSolver solver(GetParam(), 1);
   const std::vector<double> x0 = prob.straight_guess();
   const SolveResult res = solver.solve(prob, x0);
   EXPECT_EQ(res.status, SolveStatus::kMaxIterations);
@@ -177,11 +207,11 @@ TEST(HorizonSolve, ForcedFailureReportsStatusAndKeepsIterate) {
   EXPECT_LE(res.iterations, 1);
 }
 
-TEST(HorizonSolve, SolvesAreDeterministic) {
+TEST_P(HorizonSolve, SolvesAreDeterministic) {
   BumpMap wall(25.0, 60.0, 0.0, 10.0, 1e4);
   HorizonProblem prob(HorizonParams{});
   prob.set_input(cruise_input(&wall));
-  IpoptSolver a, b;
+  BackendSolver a(GetParam()), b(GetParam());
   const SolveResult ra = a.solve(prob, prob.straight_guess());
   const SolveResult rb = b.solve(prob, prob.straight_guess());
   const SolveResult ra2 = a.solve(prob, prob.straight_guess());
@@ -190,13 +220,17 @@ TEST(HorizonSolve, SolvesAreDeterministic) {
   EXPECT_EQ(ra.iterations, rb.iterations);
 }
 
+INSTANTIATE_TEST_SUITE_P(Backends, HorizonSolve,
+                         ::testing::Values(SolverBackend::kIpopt, SolverBackend::kSqp),
+                         backend_name);
+
 }  // namespace
 }  // namespace ofn::intoptoa
 
 namespace ofn::intoptoa {
 namespace {
 
-TEST(HorizonSolve, RejectsUnknownExtraIpoptOption) {
+TEST(HorizonSolveIpopt, RejectsUnknownExtraIpoptOption) {
   SolverOptions o;
   o.extra = {{"no_such_option", "1"}};
   EXPECT_THROW(IpoptSolver{o}, std::invalid_argument);

@@ -50,7 +50,8 @@ enum class SolveStatus {
 /// Name of a status for logs ("solved", "max_iterations", ...).
 const char* to_string(SolveStatus s);
 
-/// Result of one solve. `x` is Ipopt's final iterate (also on failure, if one exists).
+/// Result of one solve. `x` is the final iterate (also on failure, if one exists). The planner
+/// maps the SQP backend's result into this too (ipopt_status 0 then).
 struct SolveResult {
   SolveStatus status = SolveStatus::kFailed;
   int ipopt_status = 0;             ///< Ipopt's ApplicationReturnStatus value
@@ -58,6 +59,8 @@ struct SolveResult {
   double cost = 0.0;                ///< final objective
   double constraint_violation = 0;  ///< max bound violation of g(x) and x at the end
   double cpu_time_s = 0.0;          ///< thread CPU time of the solve (statistics only) [s]
+  /// Scaled KKT residual at x (SQP backend; -1 when the backend does not report one).
+  double kkt_residual = -1.0;
   std::vector<double> x;
   /// True if the solution may be used (solved or acceptable).
   bool usable() const {

@@ -1,6 +1,8 @@
 // Obstacle grid: mapping, shifting, filtering and C1 interpolation (thesis §5.4.1).
 #include "guidance/intoptoa/perception/obstacle_grid.h"
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -225,6 +227,25 @@ void ObstacleGrid::filter_first_order() {
       }
     }
   }
+}
+
+void ObstacleGrid::restore_filtered(double leg_angle, int origin_i, int origin_j,
+                                    const std::vector<double>& filtered) {
+  if (filtered.size() != filtered_.size()) {
+    throw std::invalid_argument("restore_filtered: need cells^2 heights");
+  }
+  for (double v : filtered) {
+    if (!std::isfinite(v)) throw std::invalid_argument("restore_filtered: non-finite height");
+  }
+  leg_angle_ = leg_angle;
+  c_ = std::cos(leg_angle);
+  s_ = std::sin(leg_angle);
+  ox_ = origin_i;
+  oy_ = origin_j;
+  placed_ = true;
+  filtered_ = filtered;
+  std::fill(raw_.begin(), raw_.end(), params_.ground_height);
+  std::fill(flags_.begin(), flags_.end(), 0);
 }
 
 core::StepStatus ObstacleGrid::filter() {

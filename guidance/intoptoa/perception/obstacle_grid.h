@@ -90,6 +90,13 @@ class ObstacleGrid final : public intoptoa::HeightMap {
   int map_points(std::span<const core::LidarReturn> returns);
   int map_points(std::span<const ofn_lidar_point> points);
 
+  /// Restores a recorded surface (recorded horizon problems, guidance/intoptoa/problem_record.h):
+  /// the placement (leg angle [rad], integer cell origin) and the N*N filtered heights [m]
+  /// (row-major i * N + j); raw heights become ground and flags 0. Throws std::invalid_argument
+  /// if `filtered` does not hold N*N finite values.
+  void restore_filtered(double leg_angle, int origin_i, int origin_j,
+                        const std::vector<double>& filtered);
+
   /// Recomputes the filtered grid from the raw grid. Fails if a value is not finite.
   core::StepStatus filter();
 
