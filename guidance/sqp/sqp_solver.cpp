@@ -12,6 +12,8 @@ namespace ofn::sqp {
 namespace {
 
 constexpr double kBig = std::numeric_limits<double>::infinity();
+constexpr double kGammaTheta = 1e-5;  // filter margins (Waechter & Biegler 2006)
+constexpr double kGammaF = 1e-5;
 
 double thread_cpu_seconds() {
   timespec ts{};
@@ -190,12 +192,52 @@ bool SqpSolver::solve_elastic(double nu, double* lin_viol) {
   return true;
 }
 
+void SqpSolver::least_squares_multipliers(Eigen::VectorXd* lam, Eigen::VectorXd* z) {
+  // Columns: gradients of the rows (and unit vectors of the bounds) the last QP held active.
+  const int n = n_;
+  int q = 0;
+  ls_cols_.clear();
+  for (int i = 0; i < m_; ++i) {
+    if ((*lam)[i] != 0.0 || (finite_bound(gl_[i]) && gl_[i] == gu_[i])) ls_cols_.push_back(i);
+  }
+  for (int j = 0; j < n; ++j) {
+    if ((*z)[j] != 0.0) ls_cols_.push_back(m_ + j);
+  }
+  q = static_cast<int>(ls_cols_.size());
+  if (q == 0) return;
+  ls_M_.resize(n, q);
+  for (int c = 0; c < q; ++c) {
+    const int k = ls_cols_[c];
+    if (k < m_) {
+      ls_M_.col(c) = C_.col(k);
+    } else {
+      ls_M_.col(c).setZero();
+      ls_M_(k - m_, c) = 1.0;
+    }
+  }
+  ls_qr_.compute(ls_M_);
+  const Eigen::VectorXd sol = ls_qr_.solve(-grad_);
+  for (int c = 0; c < q; ++c) {
+    const int k = ls_cols_[c];
+    double v = std::isfinite(sol[c]) ? sol[c] : 0.0;
+    if (k < m_) {
+      const bool eq = finite_bound(gl_[k]) && gl_[k] == gu_[k];
+      // Keep the side the QP chose; a multiplier of the wrong sign says "not optimal here".
+      if (!eq && ((*lam)[k] > 0.0 ? v < 0.0 : v > 0.0)) v = 0.0;
+      (*lam)[k] = v;
+    } else {
+      const int j = k - m_;
+      if ((*z)[j] > 0.0 ? v < 0.0 : v > 0.0) v = 0.0;
+      (*z)[j] = v;
+    }
+  }
+}
+
 bool SqpSolver::convexify(SqpResult* res) {
   // 1. H + rho sum_i a_i a_i^T over the rows expected active (equalities and the last QP's
   // active set; a_i normalised). On the null space of those rows this changes nothing, so with
   // the right active set the QP step is the Newton step of the exact Hessian; it is positive
   // definite for large rho when the reduced Hessian is (Debreu's lemma).
-  const int n = n_;
   const double scale = std::max(1.0, H_.diagonal().cwiseAbs().maxCoeff());
   A_.setZero();
   std::fill(conv_.begin(), conv_.end(), 0);
@@ -213,13 +255,15 @@ bool SqpSolver::convexify(SqpResult* res) {
   for (int i = 0; i < m_; ++i) {
     if (finite_bound(gl_[i]) && gl_[i] == gu_[i]) add_row(i);
   }
-  for (const ActiveConstraint& k : warm_active_) {
-    if (k.index < m_) {
-      add_row(k.index);
-    } else if (k.index < m_ + n && !conv_[k.index]) {
-      conv_[k.index] = 1;
-      A_(k.index - m_, k.index - m_) += 1.0;
-      ++rows;
+  if (options_.convexify_active) {
+    for (const ActiveConstraint& k : warm_active_) {
+      if (k.index < m_) {
+        add_row(k.index);
+      } else if (k.index < m_ + n_ && !conv_[k.index]) {
+        conv_[k.index] = 1;
+        A_(k.index - m_, k.index - m_) += 1.0;
+        ++rows;
+      }
     }
   }
   A_ = A_.selfadjointView<Eigen::Lower>();
@@ -247,18 +291,38 @@ bool SqpSolver::convexify(SqpResult* res) {
   // it so (the rows' part keeps the largest rho, so tau only has to cover the reduced space).
   const double rho = rows > 0 ? rho_max : 0.0;
   const double tau_min = options_.hessian_shift_min * scale;
-  double tau = tau_last_ > 0.0 ? std::max(tau_min, tau_last_ / 3.0) : 1e2 * tau_min;
-  for (int k = 0; k < 60; ++k) {
+  double tau = tau_last_ > 0.0 ? std::max(tau_min, tau_last_ / 4.0) : 1e2 * tau_min;
+  auto try_tau = [&](double t) {
     B_ = H_ + rho * A_;
-    B_.diagonal().array() += tau;
-    if (qp_.factorize(B_)) {
-      tau_last_ = tau;
-      rho_last_ = rho_used_ = rho;
-      ++res->hessian_shifts;
-      return true;
+    B_.diagonal().array() += t;
+    return qp_.factorize(B_);
+  };
+  double lo = 0.0;
+  bool found = false;
+  for (int k = 0; k < 60; ++k) {
+    if (try_tau(tau)) {
+      found = true;
+      break;
     }
-    tau *= tau_last_ > 0.0 ? 4.0 : 10.0;
+    lo = tau;
+    tau *= 4.0;
   }
+  if (!found) return false;
+  // Refine between the last failure and the success (the smallest shift keeps the most of the
+  // Hessian's curvature), then factorise the chosen one.
+  for (int k = 0; k < 4 && lo > 0.0; ++k) {
+    const double mid = std::sqrt(lo * tau);
+    if (try_tau(mid)) {
+      tau = mid;
+    } else {
+      lo = mid;
+    }
+  }
+  if (!try_tau(tau)) return false;
+  tau_last_ = tau;
+  rho_last_ = rho_used_ = rho;
+  ++res->hessian_shifts;
+  return true;
   return false;
 }
 
@@ -303,6 +367,11 @@ SqpResult SqpSolver::solve(const intoptoa::SparseNlp& nlp, const std::vector<dou
   lam_qp.setZero(m);
   z_qp.setZero(n);
   double nu = 0.0;
+  double delta = options_.step_bound ? 2 * kInfinity : 4 * kInfinity;  // infinite until a cut
+  filter_.clear();
+  const double theta0 = row_violation_l1(g_);
+  const double theta_max = 1e4 * std::max(1.0, theta0);
+  const double theta_min = 1e-4 * std::max(1.0, theta0);
 
   // The KKT measures at (x_, g_, grad_, C_) with multipliers (lam, z).
   auto kkt = [&](const Eigen::VectorXd& lam, const Eigen::VectorXd& z, double* stat, double* compl_,
@@ -372,9 +441,24 @@ SqpResult SqpSolver::solve(const intoptoa::SparseNlp& nlp, const std::vector<dou
     for (int j = 0; j < n; ++j) {
       qlb_[j] = finite_bound(xl_[j]) ? xl_[j] - x_[j] : -2 * kInfinity;
       qub_[j] = finite_bound(xu_[j]) ? xu_[j] - x_[j] : 2 * kInfinity;
+      // The step bound (a box trust region kept by the line search's history).
+      if (delta < kInfinity) {
+        qlb_[j] = std::max(qlb_[j], -delta);
+        qub_[j] = std::min(qub_[j], delta);
+      }
     }
-    const QpStatus st = qp_.solve(grad_, C_, qlo_, qhi_, qlb_, qub_, &warm_active_, &qres_);
+    QpStatus st = qp_.solve(grad_, C_, qlo_, qhi_, qlb_, qub_, &warm_active_, &qres_);
     res.qp_changes += qres_.changes;
+    if (st == QpStatus::kInfeasible && delta < kInfinity) {
+      // The step bound made the linearisation inconsistent: drop it for this iteration.
+      delta = 2 * kInfinity;
+      for (int j = 0; j < n; ++j) {
+        qlb_[j] = finite_bound(xl_[j]) ? xl_[j] - x_[j] : -2 * kInfinity;
+        qub_[j] = finite_bound(xu_[j]) ? xu_[j] - x_[j] : 2 * kInfinity;
+      }
+      st = qp_.solve(grad_, C_, qlo_, qhi_, qlb_, qub_, &warm_active_, &qres_);
+      res.qp_changes += qres_.changes;
+    }
     double lin_viol = 0.0;
     bool elastic = false;
     if (st == QpStatus::kOptimal) {
@@ -398,27 +482,15 @@ SqpResult SqpSolver::solve(const intoptoa::SparseNlp& nlp, const std::vector<dou
     }
     lam_qp = qres_.lambda;
     z_qp = qres_.z;
-    if (rho_used_ > 0.0) {
-      // B = H + rho sum a a^T / |a|^2 over the rows in conv_: at rows the QP made active the
-      // extra curvature acts like a multiplier; move it there so lambda is the NLP's.
-      for (int i = 0; i < m; ++i) {
-        if (!conv_[i]) continue;
-        const bool eq = finite_bound(gl_[i]) && gl_[i] == gu_[i];
-        if (!eq && lam_qp[i] == 0.0) continue;
-        const double nn = C_.col(i).squaredNorm();
-        if (nn > 0.0) lam_qp[i] += rho_used_ * C_.col(i).dot(d_) / nn;
-      }
-      for (int j = 0; j < n; ++j) {
-        if (conv_[m + j] && z_qp[j] != 0.0) z_qp[j] += rho_used_ * d_[j];
-      }
-    }
     // 3. Penalty parameter: above the multipliers, and large enough for descent.
     const double viol1 = row_violation_l1(g_);
     const double gd = grad_.dot(d_);
     bd_.noalias() = B_ * d_;
     const double dBd = d_.dot(bd_);
-    nu = std::max(
-        nu, 1.01 * std::max(lam_qp.lpNorm<Eigen::Infinity>(), z_qp.lpNorm<Eigen::Infinity>()));
+    // Powell's rule: above the multipliers, and allowed to come down when they do.
+    const double lam_max =
+        std::max(lam_qp.lpNorm<Eigen::Infinity>(), z_qp.lpNorm<Eigen::Infinity>());
+    nu = std::max(1.01 * lam_max + 1e-8, 0.5 * (nu + 1.01 * lam_max + 1e-8));
     // With the QP's own step, nu > |lambda|_inf makes d a descent direction of the merit
     // (Nocedal & Wright, Thm 18.2); the elastic step also needs Eq. 18.36.
     const double decrease = viol1 - lin_viol;
@@ -441,12 +513,31 @@ SqpResult SqpSolver::solve(const intoptoa::SparseNlp& nlp, const std::vector<dou
         if (finite_bound(xu_[j])) v[j] = std::min(v[j], xu_[j]);
       }
     };
+    // Filter (Waechter & Biegler 2006, the line-search filter of Ipopt, on theta = the l1
+    // row violation and f) or the l1 merit.
+    const double theta = viol1;
+    bool f_type = false;
+    auto acceptable = [&](double ft_, double tht, double a) {
+      if (!options_.filter) return ft_ + nu * tht <= phi0 + options_.armijo * a * D;
+      if (tht > theta_max) return false;
+      for (const auto& [th_j, f_j] : filter_) {
+        if (tht >= (1.0 - kGammaTheta) * th_j && ft_ >= f_j - kGammaF * th_j) return false;
+      }
+      const bool switching = gd < 0.0 && a * std::pow(-gd, 2.3) > std::pow(theta, 1.1);
+      if (theta <= theta_min && switching) {
+        f_type = true;
+        return ft_ <= f + options_.armijo * a * gd;
+      }
+      f_type = false;
+      return tht <= (1.0 - kGammaTheta) * theta || ft_ <= f - kGammaF * theta;
+    };
     while (!accepted) {
       xt_ = x_ + alpha * d_;
       clamp_into(xt_);
       const bool ok = eval_point(nlp, xt_, &ft, &gt_);
-      const double phit = ok ? ft + nu * row_violation_l1(gt_) : kBig;
-      if (phit <= phi0 + options_.armijo * alpha * D) {
+      const double tht = ok ? row_violation_l1(gt_) : kBig;
+      const double phit = ok ? ft + nu * tht : kBig;
+      if (ok && acceptable(ft, tht, alpha)) {
         accepted = true;
         break;
       }
@@ -466,8 +557,7 @@ SqpResult SqpSolver::solve(const intoptoa::SparseNlp& nlp, const std::vector<dou
           xs = x_ + dsoc_;
           clamp_into(xs);
           double fs = 0.0;
-          if (eval_point(nlp, xs, &fs, &gt_) &&
-              fs + nu * row_violation_l1(gt_) <= phi0 + options_.armijo * D) {
+          if (eval_point(nlp, xs, &fs, &gt_) && acceptable(fs, row_violation_l1(gt_), 1.0)) {
             ft = fs;
             accepted = true;
             ++res.second_order_corrections;
@@ -496,15 +586,33 @@ SqpResult SqpSolver::solve(const intoptoa::SparseNlp& nlp, const std::vector<dou
           rho_last_, to_string(st), qres_.changes, qres_.active.size(), elastic ? 1 : 0);
     }
     // 5. Move; multipliers follow the step.
+    if (options_.filter && !f_type) filter_.emplace_back(theta, f);
+    // The step bound: shrink to a step the line search had to cut, relax after full steps.
+    const double dnorm = d_.lpNorm<Eigen::Infinity>();
+    if (!options_.step_bound) {
+      // no step bound
+    } else if (alpha < 1.0) {
+      delta = std::max(options_.min_step_bound, alpha * dnorm);
+    } else if (delta < kInfinity && dnorm >= 0.5 * delta) {
+      delta = 4.0 * delta > options_.max_step_bound ? 2 * kInfinity : 4.0 * delta;
+    }
+    // Box multipliers are no NLP multipliers: keep only those of the real bounds.
+    for (int j = 0; j < n; ++j) {
+      if (z_qp[j] > 0.0 && !(finite_bound(xu_[j]) && qub_[j] == xu_[j] - x_[j])) z_qp[j] = 0.0;
+      if (z_qp[j] < 0.0 && !(finite_bound(xl_[j]) && qlb_[j] == xl_[j] - x_[j])) z_qp[j] = 0.0;
+    }
     x_ = xt_;
     g_ = gt_;
     f = ft;
-    lambda_ += alpha * (lam_qp - lambda_);
     if (!eval_derivatives(nlp, x_)) {
       fill(lam_qp, z_qp);
       return done(SqpStatus::kInvalidNumber);
     }
-    // 6. Converged at the new point with the QP's multipliers?
+    // 6. Multipliers at the new point: least squares on the QP's active set (the QP's own are
+    // those of the convexified model and can be far off while B differs from H), then the
+    // convergence test with them.
+    least_squares_multipliers(&lam_qp, &z_qp);
+    lambda_ = lam_qp;
     double stat, compl_, viol;
     kkt(lam_qp, z_qp, &stat, &compl_, &viol);
     const double s = std::max(1.0, grad_.lpNorm<Eigen::Infinity>());

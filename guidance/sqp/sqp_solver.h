@@ -29,6 +29,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/QR>
 #include <vector>
 
 #include "guidance/intoptoa/nlp.h"
@@ -50,6 +51,16 @@ struct SqpOptions {
   /// Smallest Hessian shift tried, relative to max(1, max |H_ii|).
   double hessian_shift_min = 1e-10;
   double elastic_weight = 1e3;  ///< weight of the elastic variable, times max(1, nu, |grad f|)
+  /// Step bound after a cut step: |d|_inf <= alpha |d|_inf of the last cut step, at least
+  /// min_step_bound; quadrupled after each full step that used half of it, removed above
+  /// max_step_bound (units of the variables: m and s here).
+  bool step_bound = false;
+  double min_step_bound = 1e-3;
+  double max_step_bound = 1e3;
+  /// Globalisation: true the line-search filter (Waechter & Biegler 2006), false the l1 merit.
+  bool filter = true;
+  /// Convexify along the last QP's active rows too (not only the equalities).
+  bool convexify_active = true;
   /// Debugging only: 1 prints one line per iteration to stderr.
   int print_level = 0;
 };
@@ -116,6 +127,9 @@ class SqpSolver {
   /// Solves the elastic QP at the current point; d_ and the multipliers come out as for the
   /// normal QP, plus the linearised l1 violation of the step.
   bool solve_elastic(double nu, double* lin_viol);
+  /// Replaces the QP's multipliers by least-squares estimates at the current point over the
+  /// same active set (signs kept: a wrong-signed estimate becomes 0).
+  void least_squares_multipliers(Eigen::VectorXd* lam, Eigen::VectorXd* z);
   /// Makes B_ = H_ + rho A^T A (+ tau I) positive definite and factorises it; false if impossible.
   bool convexify(SqpResult* res);
 
@@ -129,8 +143,13 @@ class SqpSolver {
   Eigen::MatrixXd C_;  // n x m: column i = gradient of row i
   Eigen::MatrixXd H_, B_;
   double tau_last_ = 0.0, rho_last_ = 0.0, rho_used_ = 0.0;
-  std::vector<char> conv_;  // per row (m) and bound (n): in the rho term of this iteration
-  Eigen::MatrixXd A_;       // sum of a a^T over the rows expected active
+  std::vector<char> conv_;
+  std::vector<int> ls_cols_;
+  std::vector<std::pair<double, double>> filter_;  // (theta, f) pairs
+  Eigen::MatrixXd ls_M_;
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd>
+      ls_qr_;          // per row (m) and bound (n): in the rho term of this iteration
+  Eigen::MatrixXd A_;  // sum of a a^T over the rows expected active
   QpSolver qp_, qp_elastic_;
   QpResult qres_, qsoc_, qel_;
   // Elastic QP data: n + 1 variables, up to 2 m rows.
