@@ -41,6 +41,8 @@ const char* to_string(QpStatus s) {
       return "not_convex";
     case QpStatus::kIterationLimit:
       return "iteration_limit";
+    case QpStatus::kNumericalError:
+      return "numerical_error";
   }
   return "infeasible";
 }
@@ -193,6 +195,10 @@ QpStatus QpSolver::solve(const Eigen::VectorXd& a, const Eigen::MatrixXd& C,
     return res.status = QpStatus::kNotConvex;
   }
   const int max_changes = opt.max_changes > 0 ? opt.max_changes : 10 * (n_ + m_) + 100;
+  if (!a.allFinite() || C.hasNaN() || lo.hasNaN() || hi.hasNaN() || lb.hasNaN() || ub.hasNaN()) {
+    res.x.setZero();
+    return res.status = QpStatus::kNumericalError;
+  }
   int changes = 0;
   J_ = Jinit_;
   q_ = 0;
@@ -388,6 +394,7 @@ QpStatus QpSolver::solve(const Eigen::VectorXd& a, const Eigen::MatrixXd& C,
         drop(k_drop);
         continue;
       }
+      if (!(t2 <= t1) && k_drop < 0) return finish(QpStatus::kNumericalError);
       const double t = std::min(t1, t2);
       x_ += t * z_;
       uplus_.head(q_) -= t * r;

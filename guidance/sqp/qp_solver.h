@@ -34,6 +34,7 @@ enum class QpStatus {
   kInfeasible,      ///< the constraints have no common point
   kNotConvex,       ///< G is not (numerically) positive definite
   kIterationLimit,  ///< safety limit on active-set changes (cycling); should not happen
+  kNumericalError,  ///< non-finite data, or a breakdown of the step computation
 };
 
 /// Name of a status ("optimal", "infeasible", ...).

@@ -141,7 +141,7 @@ bool SqpSolver::solve_elastic(double nu, double* lin_viol) {
   // Variables (d, s), s >= 0; every finite row side relaxed by s; objective adds rho s + 1/2 eps
   // s^2 (eps keeps the Hessian positive definite).
   const int n = n_;
-  const double scale = std::max({1.0, nu, grad_.lpNorm<Eigen::Infinity>()});
+  const double scale = std::min(1e9, std::max({1.0, nu, grad_.lpNorm<Eigen::Infinity>()}));
   const double rho = options_.elastic_weight * scale;
   Be_.setZero();
   Be_.topLeftCorner(n, n) = B_;
@@ -231,6 +231,47 @@ void SqpSolver::least_squares_multipliers(Eigen::VectorXd* lam, Eigen::VectorXd*
       (*z)[j] = v;
     }
   }
+}
+
+bool SqpSolver::restore(const intoptoa::SparseNlp& nlp, double theta) {
+  // qlo_/qhi_ may hold the SOC's shifted rows: rebuild the linearisation at x.
+  for (int i = 0; i < m_; ++i) {
+    qlo_[i] = finite_bound(gl_[i]) ? gl_[i] - g_[i] : -2 * kInfinity;
+    qhi_[i] = finite_bound(gu_[i]) ? gu_[i] - g_[i] : 2 * kInfinity;
+  }
+  for (int j = 0; j < n_; ++j) {
+    qlb_[j] = finite_bound(xl_[j]) ? xl_[j] - x_[j] : -2 * kInfinity;
+    qub_[j] = finite_bound(xu_[j]) ? xu_[j] - x_[j] : 2 * kInfinity;
+  }
+  zero_.setZero(n_);
+  const Eigen::VectorXd grad_saved = grad_;
+  QpStatus st = qp_.solve(zero_, C_, qlo_, qhi_, qlb_, qub_, &warm_active_, &qrest_);
+  Eigen::VectorXd dr;
+  if (st == QpStatus::kOptimal) {
+    dr = qrest_.x;
+  } else {
+    grad_.setZero();
+    double lin = 0.0;
+    const bool ok = solve_elastic(1.0, &lin);
+    grad_ = grad_saved;
+    if (!ok) return false;
+    dr = d_;
+  }
+  double a = 1.0;
+  for (int k = 0; k < 30; ++k, a *= 0.5) {
+    xt_ = x_ + a * dr;
+    for (int j = 0; j < n_; ++j) {
+      if (finite_bound(xl_[j])) xt_[j] = std::max(xt_[j], xl_[j]);
+      if (finite_bound(xu_[j])) xt_[j] = std::min(xt_[j], xu_[j]);
+    }
+    double ft = 0.0;
+    if (!eval_point(nlp, xt_, &ft, &gt_)) continue;
+    if (row_violation_l1(gt_) <= (1.0 - 1e-4 * a) * theta) {
+      f_restored_ = ft;
+      return true;
+    }
+  }
+  return false;
 }
 
 bool SqpSolver::convexify(SqpResult* res) {
@@ -573,8 +614,19 @@ SqpResult SqpSolver::solve(const intoptoa::SparseNlp& nlp, const std::vector<dou
       }
       alpha = std::clamp(next, 0.1 * alpha, 0.5 * alpha);
       if (alpha < options_.min_step) {
-        fill(lam_qp, z_qp);
-        return done(SqpStatus::kLineSearchFailed);
+        // Restoration: the step of least B-norm to the linearised rows (the elastic one if
+        // they are inconsistent), accepted on a decrease of the violation alone.
+        if (!(options_.filter && theta > options_.feasibility_tol && restore(nlp, theta))) {
+          fill(lam_qp, z_qp);
+          return done(SqpStatus::kLineSearchFailed);
+        }
+        ++res.restoration_steps;
+        filter_.emplace_back(theta, f);
+        ft = f_restored_;
+        alpha = 0.0;  // the restoration step is already in xt_, gt_
+        accepted = true;
+        f_type = true;  // the filter entry is added above
+        break;
       }
     }
     if (options_.print_level > 0) {

@@ -50,7 +50,8 @@ struct SqpOptions {
   bool second_order_correction = true;  ///< try a second-order correction on a rejected step
   /// Smallest Hessian shift tried, relative to max(1, max |H_ii|).
   double hessian_shift_min = 1e-10;
-  double elastic_weight = 1e3;  ///< weight of the elastic variable, times max(1, nu, |grad f|)
+  /// Weight of the elastic variable, times max(1, nu, |grad f|) (that factor capped at 1e9).
+  double elastic_weight = 1e3;
   /// Step bound after a cut step: |d|_inf <= alpha |d|_inf of the last cut step, at least
   /// min_step_bound; quadrupled after each full step that used half of it, removed above
   /// max_step_bound (units of the variables: m and s here).
@@ -96,7 +97,8 @@ struct SqpResult {
   int qp_changes = 0;                    ///< active-set changes over all QPs
   int elastic_iterations = 0;            ///< iterations whose QP was the elastic one
   int second_order_corrections = 0;      ///< accepted second-order corrections
-  int hessian_shifts = 0;                ///< iterations whose Hessian needed tau > 0
+  int hessian_shifts = 0;                ///< iterations whose Hessian had to be convexified
+  int restoration_steps = 0;             ///< filter: steps that only reduced the violation
   double objective = 0.0;                ///< f(x)
   double violation = 0.0;                ///< max row violation at x (bounds of x hold exactly)
   double stationarity = 0.0;             ///< |grad f + J^T lambda + z|_inf at x
@@ -130,6 +132,9 @@ class SqpSolver {
   /// Replaces the QP's multipliers by least-squares estimates at the current point over the
   /// same active set (signs kept: a wrong-signed estimate becomes 0).
   void least_squares_multipliers(Eigen::VectorXd* lam, Eigen::VectorXd* z);
+  /// Restoration step from x_ (violation theta): on success xt_, gt_ hold the new point and
+  /// f_restored_ its objective.
+  bool restore(const intoptoa::SparseNlp& nlp, double theta);
   /// Makes B_ = H_ + rho A^T A (+ tau I) positive definite and factorises it; false if impossible.
   bool convexify(SqpResult* res);
 
@@ -145,6 +150,9 @@ class SqpSolver {
   double tau_last_ = 0.0, rho_last_ = 0.0, rho_used_ = 0.0;
   std::vector<char> conv_;
   std::vector<int> ls_cols_;
+  QpResult qrest_;
+  Eigen::VectorXd zero_;
+  double f_restored_ = 0.0;
   std::vector<std::pair<double, double>> filter_;  // (theta, f) pairs
   Eigen::MatrixXd ls_M_;
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd>

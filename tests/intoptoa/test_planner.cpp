@@ -66,9 +66,13 @@ RunResult fly(const PlannerParams& pp, const HeightMap& map, int steps, double d
   return r;
 }
 
-TEST(Planner, FliesOverWallWithLatencyAndKeepsClearance) {
+// Every planner test runs with each solver backend.
+class PlannerBackends : public ::testing::TestWithParam<SolverBackend> {};
+
+TEST_P(PlannerBackends, FliesOverWallWithLatencyAndKeepsClearance) {
   BumpMap wall(25.0, 120.0, 0.0, 10.0, 1e4);
   PlannerParams pp;
+  pp.backend = GetParam();
   pp.horizon.w_max = 4.0;
   pp.latency_steps = 1;
   const RunResult r = fly(pp, wall, 60, 0.5);  // 30 s at 2 Hz
@@ -83,11 +87,12 @@ TEST(Planner, FliesOverWallWithLatencyAndKeepsClearance) {
   EXPECT_GE(r.stats.p95_ms, r.stats.median_ms);
 }
 
-TEST(Planner, BlockingExecutionFreezesTheCommandWhileASolveIsPending) {
+TEST_P(PlannerBackends, BlockingExecutionFreezesTheCommandWhileASolveIsPending) {
   // Latency 3 steps (1.5 s at 2 Hz): async flies the previous trajectory meanwhile, blocking
   // holds the command it had when the solve started (thesis Fig. 63, single-threaded).
   FlatMap ground(0.0);
   PlannerParams pp;
+  pp.backend = GetParam();
   pp.latency_steps = 3;
   for (bool blocking : {false, true}) {
     pp.blocking = blocking;
@@ -115,13 +120,14 @@ TEST(Planner, BlockingExecutionFreezesTheCommandWhileASolveIsPending) {
   }
 }
 
-TEST(Planner, ThreadedSolvesRunBesideTheLoopAndFlyOverTheWall) {
+TEST_P(PlannerBackends, ThreadedSolvesRunBesideTheLoopAndFlyOverTheWall) {
   // Real-time mode: each solve in its own thread; the loop keeps flying the previous
   // trajectory. Steps are 0.5 s of simulated time, with a short wall-clock pause so that most
   // solves finish between steps (the result order is timing-dependent, so only the outcome is
   // checked).
   BumpMap wall(25.0, 120.0, 0.0, 10.0, 1e4);
   PlannerParams pp;
+  pp.backend = GetParam();
   pp.horizon.w_max = 4.0;
   pp.threaded = true;
   Planner planner(pp, {{0, 0, 10}, {400, 0, 10}});
@@ -151,22 +157,25 @@ TEST(Planner, ThreadedSolvesRunBesideTheLoopAndFlyOverTheWall) {
   EXPECT_GT(nav.p_W.x(), 160.0);
 }
 
-TEST(Planner, RunsAreDeterministic) {
+TEST_P(PlannerBackends, RunsAreDeterministic) {
   BumpMap wall(25.0, 120.0, 0.0, 10.0, 1e4);
   PlannerParams pp;
+  pp.backend = GetParam();
   pp.horizon.w_max = 4.0;
   const RunResult a = fly(pp, wall, 20, 0.5);
   const RunResult b = fly(pp, wall, 20, 0.5);
   EXPECT_EQ(a.xs, b.xs);
 }
 
-TEST(Planner, FailingSolverFallsBackToHoverAndClimbs) {
+TEST_P(PlannerBackends, FailingSolverFallsBackToHoverAndClimbs) {
   // max_iter = 1: every solve fails, no trajectory ever exists; the fallback decelerates to
   // hover at 1 m/s^2 and, being 4 m above a 10 m high plateau (clearance 6 m), climbs at 1 m/s to
   // 16 m.
   FlatMap plateau(10.0);
   PlannerParams pp;
+  pp.backend = GetParam();
   pp.solver.max_iter = 1;
+  pp.sqp.max_iterations = 1;
   pp.retry_cold = false;
   Planner planner(pp, {{0, 0, 14}, {400, 0, 14}});
   core::NavState nav;
@@ -187,9 +196,10 @@ TEST(Planner, FailingSolverFallsBackToHoverAndClimbs) {
   EXPECT_NEAR(c10.p_W.z(), 16.0, 1e-12);
 }
 
-TEST(Planner, FailedSolveKeepsPreviousTrajectory) {
+TEST_P(PlannerBackends, FailedSolveKeepsPreviousTrajectory) {
   BumpMap wall(25.0, 120.0, 0.0, 10.0, 1e4);
   PlannerParams pp;
+  pp.backend = GetParam();
   pp.latency_steps = 0;
   Planner planner(pp, {{0, 0, 10}, {400, 0, 10}});
   core::NavState nav;
@@ -207,6 +217,12 @@ TEST(Planner, FailedSolveKeepsPreviousTrajectory) {
   EXPECT_DOUBLE_EQ(planner.active().t_end(), t_end);
   EXPECT_TRUE(planner.command(1.0).valid);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, PlannerBackends,
+                         ::testing::Values(SolverBackend::kIpopt, SolverBackend::kSqp),
+                         [](const ::testing::TestParamInfo<SolverBackend>& i) {
+                           return std::string(to_string(i.param));
+                         });
 
 }  // namespace
 }  // namespace ofn::intoptoa
