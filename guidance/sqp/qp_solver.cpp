@@ -67,6 +67,7 @@ void QpSolver::resize(int n, int m) {
   r_.setZero(n + 1);
   np_.setZero(n);
   s_lo_.setZero(m);
+  cnorm_.setZero(m);
   s_hi_.setZero(m);
   tmp_.setZero(std::max(n, m));
   in_active_lo_.assign(static_cast<std::size_t>(m + n), 0);
@@ -311,6 +312,7 @@ QpStatus QpSolver::solve(const Eigen::VectorXd& a, const Eigen::MatrixXd& C,
   }
 
   // 3. The dual active-set iteration.
+  for (int i = 0; i < m_; ++i) cnorm_[i] = std::max(C.col(i).norm(), 1e-300);
   for (;;) {
     // Most violated constraint, by violation over the normal's length.
     tmp_.head(m_).noalias() = C.transpose() * x_;
@@ -329,8 +331,7 @@ QpStatus QpSolver::solve(const Eigen::VectorXd& a, const Eigen::MatrixXd& C,
       } else {
         continue;
       }
-      const double nrm = C.col(i).norm();
-      const double score = s / std::max(nrm, 1e-300);
+      const double score = s / cnorm_[i];
       if (score < worst) {
         worst = score;
         p = {i, up};

@@ -115,6 +115,7 @@ class QpSolver {
   std::vector<char> is_eq_;            // per active entry: an equality (never dropped)
   Eigen::VectorXd u_, uplus_, bact_;   // multipliers (GI convention, >= 0 for inequalities)
   Eigen::VectorXd x_, d_, z_, r_, np_, s_lo_, s_hi_, tmp_;
+  Eigen::VectorXd cnorm_;  // row normal lengths (the most violated row is chosen by distance)
   std::vector<char> in_active_lo_, in_active_hi_;  // per constraint code (m + n)
 };
 
