@@ -411,7 +411,7 @@ SqpResult SqpSolver::solve(const intoptoa::SparseNlp& nlp, const std::vector<dou
   double delta = options_.step_bound ? 2 * kInfinity : 4 * kInfinity;  // infinite until a cut
   filter_.clear();
   const double theta0 = row_violation_l1(g_);
-  const double theta_max = 1e4 * std::max(1.0, theta0);
+  const double theta_max = 1e2 * std::max(1.0, theta0);
   const double theta_min = 1e-4 * std::max(1.0, theta0);
 
   // The KKT measures at (x_, g_, grad_, C_) with multipliers (lam, z).
@@ -561,6 +561,8 @@ SqpResult SqpSolver::solve(const intoptoa::SparseNlp& nlp, const std::vector<dou
     auto acceptable = [&](double ft_, double tht, double a) {
       if (!options_.filter) return ft_ + nu * tht <= phi0 + options_.armijo * a * D;
       if (tht > theta_max) return false;
+      // An elastic step exists to reduce the violation: it must.
+      if (elastic && tht > (1.0 - kGammaTheta) * theta) return false;
       for (const auto& [th_j, f_j] : filter_) {
         if (tht >= (1.0 - kGammaTheta) * th_j && ft_ >= f_j - kGammaF * th_j) return false;
       }

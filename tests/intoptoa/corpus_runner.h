@@ -20,7 +20,7 @@ namespace ofn::intoptoa::testing {
 /// How a corpus problem is solved.
 enum class CorpusSolver {
   kIpopt,       ///< Ipopt with the planner's defaults (max_iter 100, tol 1e-6)
-  kIpoptTight,  ///< the reference: Ipopt tol 1e-10, constr_viol_tol 1e-9, max_iter 3000
+  kIpoptTight,  ///< reference: Ipopt tol 1e-10, constr_viol_tol 1e-9, max_iter 3000, no relaxation
   kSqp,         ///< the SQP with the planner's defaults, warm multipliers when recorded
   kSqpCold,     ///< the SQP without the recorded warm start
 };
@@ -61,6 +61,7 @@ class CorpusRunner {
       o.acceptable_tol = 1e-10;
       o.constr_viol_tol = 1e-9;
       o.max_iter = 3000;
+      o.extra = {{"bound_relax_factor", "0.0"}};  // Ipopt relaxes bounds by 1e-8 by default
       ipopt_ = std::make_unique<IpoptSolver>(o);
     }
     if (s == CorpusSolver::kSqp || s == CorpusSolver::kSqpCold) {

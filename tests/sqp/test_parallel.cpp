@@ -8,6 +8,7 @@
 
 #include "../intoptoa/test_maps.h"
 #include "guidance/intoptoa/horizon_problem.h"
+#include "guidance/intoptoa/planner.h"
 #include "guidance/sqp/sqp_solver.h"
 
 namespace ofn::sqp {
@@ -48,3 +49,50 @@ TEST(SqpParallel, TwoSolvesAtOnceGiveTheSequentialResults) {
 
 }  // namespace
 }  // namespace ofn::sqp
+
+namespace ofn::intoptoa {
+namespace {
+
+// The plug-in's real-time mode: each planner solves in its own thread (std::async) with the SQP;
+// two such planners at once in one process (as `ofnsim bench --jobs 2 --realtime` would have).
+TEST(SqpParallel, TwoThreadedPlannersSolveAtOnce) {
+  auto fly = [](double wall_x, int* solves, int* failures) {
+    testing::BumpMap wall(25.0, wall_x, 0.0, 10.0, 1e4);
+    PlannerParams pp;
+    pp.backend = SolverBackend::kSqp;
+    pp.horizon.w_max = 4.0;
+    pp.threaded = true;
+    Planner planner(pp, {{0, 0, 10}, {400, 0, 10}});
+    core::NavState nav;
+    nav.p_W = {0, 0, 10};
+    nav.v_W = {5, 0, 0};
+    for (int k = 0; k < 30; ++k) {
+      const double t = 0.5 * k;
+      planner.step(k, t, nav, &wall, {}, -1.0);
+      planner.wait_idle();
+      const core::CommandSample c = planner.command(t + 0.5);
+      if (c.valid) {
+        nav.p_W = c.p_W;
+        nav.v_W = c.v_W;
+        nav.a_W = c.a_W;
+      } else {
+        nav.p_W += 0.5 * nav.v_W;
+      }
+    }
+    planner.wait_idle();
+    *solves = planner.stats().solves;
+    *failures = planner.stats().failures;
+  };
+  int sa = 0, fa = 0, sb = 0, fb = 0;
+  std::thread ta([&] { fly(90.0, &sa, &fa); });
+  std::thread tb([&] { fly(110.0, &sb, &fb); });
+  ta.join();
+  tb.join();
+  EXPECT_GT(sa, 10);
+  EXPECT_GT(sb, 10);
+  EXPECT_EQ(fa, 0);
+  EXPECT_EQ(fb, 0);
+}
+
+}  // namespace
+}  // namespace ofn::intoptoa
