@@ -74,6 +74,18 @@ void QpSolver::resize(int n, int m) {
   in_active_hi_.assign(static_cast<std::size_t>(m + n), 0);
 }
 
+bool QpSolver::is_positive_definite(const Eigen::MatrixXd& G) {
+  factored_ = false;
+  if (G.rows() != n_ || G.cols() != n_) return false;
+  L_ = G.triangularView<Eigen::Lower>();
+  Eigen::Ref<Eigen::MatrixXd> ref(L_);
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(ref);
+  if (llt.info() != Eigen::Success) return false;
+  const Eigen::VectorXd diag = L_.diagonal();
+  const double dmax = diag.maxCoeff(), dmin = diag.minCoeff();
+  return dmin > 0.0 && std::isfinite(dmax) && dmin >= 1e-10 * dmax;
+}
+
 bool QpSolver::factorize(const Eigen::MatrixXd& G) {
   factored_ = false;
   if (G.rows() != n_ || G.cols() != n_) return false;

@@ -83,6 +83,9 @@ class QpSolver {
   /// Cholesky-factorises G (n x n, symmetric; only its lower triangle is read). Returns false
   /// if G is not positive definite (then solve() returns kNotConvex until the next success).
   bool factorize(const Eigen::MatrixXd& G);
+  /// Only tests G for positive definiteness (the Cholesky factorisation, without preparing the
+  /// solve); afterwards solve() needs a successful factorize().
+  bool is_positive_definite(const Eigen::MatrixXd& G);
 
   /// Solves the QP with the last factorised G. `C` is n x m (column i = c_i); lo, hi have size
   /// m; lb, ub size n; `warm` (may be null or empty) is a working set to start from (indices

@@ -336,7 +336,7 @@ bool SqpSolver::convexify(SqpResult* res) {
   auto try_tau = [&](double t) {
     B_ = H_ + rho * A_;
     B_.diagonal().array() += t;
-    return qp_.factorize(B_);
+    return qp_.is_positive_definite(B_);
   };
   double lo = 0.0;
   bool found = false;
@@ -351,7 +351,7 @@ bool SqpSolver::convexify(SqpResult* res) {
   if (!found) return false;
   // Refine between the last failure and the success (the smallest shift keeps the most of the
   // Hessian's curvature), then factorise the chosen one.
-  for (int k = 0; k < 4 && lo > 0.0; ++k) {
+  for (int k = 0; k < 2 && lo > 0.0; ++k) {
     const double mid = std::sqrt(lo * tau);
     if (try_tau(mid)) {
       tau = mid;
@@ -359,7 +359,7 @@ bool SqpSolver::convexify(SqpResult* res) {
       lo = mid;
     }
   }
-  if (!try_tau(tau)) return false;
+  if (!try_tau(tau) || !qp_.factorize(B_)) return false;
   tau_last_ = tau;
   rho_last_ = rho_used_ = rho;
   ++res->hessian_shifts;
