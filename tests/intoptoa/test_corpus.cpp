@@ -23,9 +23,9 @@ const std::string kCorpus = OFN_SOURCE_DIR "/tests/intoptoa/corpus";
 // minimum than the reference. Each entry is checked to still differ, so the list cannot go stale.
 const std::map<std::string, std::string>& known_other_minimum() {
   static const std::map<std::string, std::string> m = {
-      {"case3_ipopt_s00020",
-       "from the straight guess through the wall the SQP ends at a KKT point 4.6 % above "
-       "Ipopt's (f 94.56 vs 90.40): another local minimum of the non-convex clearance rows"},
+      {"case4_ipopt_s00020",
+       "the SQP ends at a KKT point 7.8 % below Ipopt's (f 114.74 vs 124.50): a better local "
+       "minimum of the non-convex clearance rows"},
       {"case6_ipopt_s00020",
        "another local minimum 0.09 % above Ipopt's (f 90.370 vs 90.286), both KKT points"},
   };
