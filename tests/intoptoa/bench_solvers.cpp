@@ -2,7 +2,8 @@
 // each backend side by side, against Ipopt at tight tolerance (tol 1e-10, constr_viol_tol 1e-9,
 // bound_relax_factor 0, max_iter 3000) as the reference.
 //   OFN_CORPUS=out/corpus/problems build/tests/intoptoa/bench_solvers
-// (default corpus: the committed tests/intoptoa/corpus; OFN_CORPUS_LIMIT=N takes the first N).
+// (default corpus: the committed tests/intoptoa/corpus; OFN_CORPUS_LIMIT=N takes the first N;
+// OFN_CORPUS_REFERENCE=FILE caches the reference solves, see reference()).
 // Per backend (one benchmark each, every problem solved once): median / p95 / max solve time
 // (thread CPU time of the solver), mean and max iterations, failures (not converged), capped
 // (stopped by the iteration bound), and against the reference where it converged: the largest
@@ -13,6 +14,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -42,11 +45,47 @@ const std::vector<RecordedProblem>& corpus() {
   return problems;
 }
 
+// The reference outcomes; with OFN_CORPUS_REFERENCE=FILE they are read from FILE when it holds
+// every problem of the corpus (name,converged,objective,violation per line), else computed and
+// written there, so the backends can be re-measured without re-solving the reference.
 const std::vector<CorpusOutcome>& reference() {
   static const std::vector<CorpusOutcome> ref = [] {
-    CorpusRunner r(CorpusSolver::kIpoptTight);
+    const char* cache = std::getenv("OFN_CORPUS_REFERENCE");
+    std::map<std::string, CorpusOutcome> cached;
+    if (cache && *cache) {
+      std::ifstream in(cache);
+      std::string name;
+      CorpusOutcome o;
+      char c1, c2, c3;
+      while (std::getline(in, name, ',') && in >> o.converged >> c1 >> o.objective >> c2 >>
+                                                o.violation >> c3) {
+        cached[name] = o;
+        in.ignore(1);
+      }
+    }
     std::vector<CorpusOutcome> out;
+    bool complete = true;
+    for (const RecordedProblem& p : corpus()) {
+      const auto it = cached.find(p.name);
+      complete = complete && it != cached.end();
+      if (!complete) break;
+      out.push_back(it->second);
+    }
+    if (complete && !out.empty()) {
+      std::fprintf(stderr, "bench_solvers: reference read from %s\n", cache);
+      return out;
+    }
+    out.clear();
+    CorpusRunner r(CorpusSolver::kIpoptTight);
     for (const RecordedProblem& p : corpus()) out.push_back(r.solve(p));
+    if (cache && *cache) {
+      std::ofstream f(cache);
+      f.precision(17);
+      for (std::size_t k = 0; k < out.size(); ++k) {
+        f << corpus()[k].name << ',' << out[k].converged << ',' << out[k].objective << ','
+          << out[k].violation << ",\n";
+      }
+    }
     return out;
   }();
   return ref;
