@@ -2,8 +2,9 @@
 # ThreadSanitizer job: builds the test executables that carry the ctest label `tsan` (found in
 # tests/*/CMakeLists.txt: ofn_test(NAME ... LABELS ... tsan ...)) with -fsanitize=thread in
 # build-tsan (OFN_TSAN_BUILD overrides), and runs `ctest -L tsan` with halt_on_error=1: any
-# report fails the job. Today: test_reliability_tsan (`ofnsim bench --jobs 2`); the
-# asynchronous optimiser and the sweep runner add their own tsan-labelled tests.
+# report fails the job. Today: test_reliability_tsan (`ofnsim bench --jobs 2`) and
+# test_sqp_parallel (two SQP solves and two threaded SQP planners at once: the SQP backend has no
+# lock); the asynchronous optimiser and the sweep runner add their own tsan-labelled tests.
 #   scripts/tsan.sh          build and run
 # Environment: OFN_JOBS sets build parallelism (default 2).
 set -euo pipefail

@@ -14,3 +14,7 @@ endif()
 if(TARGET ofn_sqp)
   ofn_bench(bench_qp SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench_qp.cpp LIBS ofn::sqp)
 endif()
+if(TARGET ofn_app AND TARGET ofn_sqp)
+  ofn_test(test_sqp_bench SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_sqp_bench.cpp LIBS ofn::app
+           LABELS tsan)
+endif()
