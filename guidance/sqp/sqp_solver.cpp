@@ -233,7 +233,7 @@ void SqpSolver::least_squares_multipliers(Eigen::VectorXd* lam, Eigen::VectorXd*
   }
 }
 
-bool SqpSolver::restore(const intoptoa::SparseNlp& nlp, double theta) {
+bool SqpSolver::restore(const intoptoa::SparseNlp& nlp, double theta_inf) {
   // qlo_/qhi_ may hold the SOC's shifted rows: rebuild the linearisation at x.
   for (int i = 0; i < m_; ++i) {
     qlo_[i] = finite_bound(gl_[i]) ? gl_[i] - g_[i] : -2 * kInfinity;
@@ -266,7 +266,7 @@ bool SqpSolver::restore(const intoptoa::SparseNlp& nlp, double theta) {
     }
     double ft = 0.0;
     if (!eval_point(nlp, xt_, &ft, &gt_)) continue;
-    if (row_violation_l1(gt_) <= (1.0 - 1e-4 * a) * theta) {
+    if (row_violation_max(gt_) <= (1.0 - 1e-4 * a) * theta_inf) {
       f_restored_ = ft;
       return true;
     }
@@ -410,7 +410,8 @@ SqpResult SqpSolver::solve(const intoptoa::SparseNlp& nlp, const std::vector<dou
   double nu = 0.0;
   double delta = options_.step_bound ? 2 * kInfinity : 4 * kInfinity;  // infinite until a cut
   filter_.clear();
-  const double theta0 = row_violation_l1(g_);
+  auto theta_of = [&](const Eigen::VectorXd& g) { return row_violation_l1(g); };
+  const double theta0 = theta_of(g_);
   const double theta_max = 1e2 * std::max(1.0, theta0);
   const double theta_min = 1e-4 * std::max(1.0, theta0);
 
@@ -556,13 +557,15 @@ SqpResult SqpSolver::solve(const intoptoa::SparseNlp& nlp, const std::vector<dou
     };
     // Filter (Waechter & Biegler 2006, the line-search filter of Ipopt, on theta = the l1
     // row violation and f) or the l1 merit.
-    const double theta = viol1;
+    const double theta = theta_of(g_);
+    const double theta_inf = row_violation_max(g_);
     bool f_type = false;
     auto acceptable = [&](double ft_, double tht, double a) {
       if (!options_.filter) return ft_ + nu * tht <= phi0 + options_.armijo * a * D;
       if (tht > theta_max) return false;
-      // An elastic step exists to reduce the violation: it must.
-      if (elastic && tht > (1.0 - kGammaTheta) * theta) return false;
+      // An elastic step exists to reduce the violation, and the l_inf elastic QP reduces the
+      // largest row violation to first order (not always the l1 sum): it must reduce that.
+      if (elastic) return row_violation_max(gt_) <= (1.0 - kGammaTheta) * theta_inf;
       for (const auto& [th_j, f_j] : filter_) {
         if (tht >= (1.0 - kGammaTheta) * th_j && ft_ >= f_j - kGammaF * th_j) return false;
       }
@@ -578,11 +581,16 @@ SqpResult SqpSolver::solve(const intoptoa::SparseNlp& nlp, const std::vector<dou
       xt_ = x_ + alpha * d_;
       clamp_into(xt_);
       const bool ok = eval_point(nlp, xt_, &ft, &gt_);
-      const double tht = ok ? row_violation_l1(gt_) : kBig;
+      const double tht = ok ? theta_of(gt_) : kBig;
       const double phit = ok ? ft + nu * tht : kBig;
       if (ok && acceptable(ft, tht, alpha)) {
         accepted = true;
         break;
+      }
+      if (options_.print_level > 1) {
+        std::fprintf(stderr,
+                     "  trial alpha %.3g ok %d f %.10g theta %.4e (theta0 %.4e f0 %.10g gd %.3e)\n",
+                     alpha, ok ? 1 : 0, ft, tht, theta, f, gd);
       }
       if (alpha == 1.0 && ok && !soc_tried && options_.second_order_correction && !elastic) {
         soc_tried = true;
@@ -600,7 +608,7 @@ SqpResult SqpSolver::solve(const intoptoa::SparseNlp& nlp, const std::vector<dou
           xs = x_ + dsoc_;
           clamp_into(xs);
           double fs = 0.0;
-          if (eval_point(nlp, xs, &fs, &gt_) && acceptable(fs, row_violation_l1(gt_), 1.0)) {
+          if (eval_point(nlp, xs, &fs, &gt_) && acceptable(fs, theta_of(gt_), 1.0)) {
             ft = fs;
             accepted = true;
             ++res.second_order_corrections;
@@ -618,7 +626,7 @@ SqpResult SqpSolver::solve(const intoptoa::SparseNlp& nlp, const std::vector<dou
       if (alpha < options_.min_step) {
         // Restoration: the step of least B-norm to the linearised rows (the elastic one if
         // they are inconsistent), accepted on a decrease of the violation alone.
-        if (!(options_.filter && theta > options_.feasibility_tol && restore(nlp, theta))) {
+        if (!(options_.filter && theta_inf > options_.feasibility_tol && restore(nlp, theta_inf))) {
           fill(lam_qp, z_qp);
           return done(SqpStatus::kLineSearchFailed);
         }

@@ -132,9 +132,9 @@ class SqpSolver {
   /// Replaces the QP's multipliers by least-squares estimates at the current point over the
   /// same active set (signs kept: a wrong-signed estimate becomes 0).
   void least_squares_multipliers(Eigen::VectorXd* lam, Eigen::VectorXd* z);
-  /// Restoration step from x_ (violation theta): on success xt_, gt_ hold the new point and
-  /// f_restored_ its objective.
-  bool restore(const intoptoa::SparseNlp& nlp, double theta);
+  /// Restoration step from x_ (largest row violation theta_inf), accepted when it reduces that
+  /// largest violation: on success xt_, gt_ hold the new point and f_restored_ its objective.
+  bool restore(const intoptoa::SparseNlp& nlp, double theta_inf);
   /// Makes B_ = H_ + rho A^T A (+ tau I) positive definite and factorises it; false if impossible.
   bool convexify(SqpResult* res);
 
