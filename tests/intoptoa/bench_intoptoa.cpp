@@ -74,7 +74,8 @@ BENCHMARK(BM_WallSolve)
     ->Unit(benchmark::kMillisecond);
 
 // A 30 s receding-horizon flight over a 25 m wall at 2 Hz with perfect tracking, one solve per
-// step; range(0): initial guess 0 straight, 1 shifted; range(1): exact Hessian 1 / L-BFGS 0.
+// step; range(0): initial guess 0 straight, 1 shifted; range(1): exact Hessian 1 / L-BFGS 0;
+// range(2): backend 0 Ipopt, 1 the SQP (always the exact Hessian).
 void BM_RecedingHorizonLoop(benchmark::State& state) {
   BumpMap wall(25.0, 120.0, 0.0, 10.0, 1e4);
   PlannerParams pp;
@@ -82,6 +83,7 @@ void BM_RecedingHorizonLoop(benchmark::State& state) {
   pp.guess = state.range(0) == 1 ? GuessKind::kShifted : GuessKind::kStraight;
   pp.solver.exact_hessian = state.range(1) == 1;
   pp.solver.max_iter = 500;
+  pp.backend = state.range(2) == 1 ? SolverBackend::kSqp : SolverBackend::kIpopt;
   SolverStats stats;
   for (auto _ : state) {
     Planner planner(pp, {{0, 0, 10}, {400, 0, 10}});
@@ -111,10 +113,12 @@ void BM_RecedingHorizonLoop(benchmark::State& state) {
   state.counters["ms_per_iter"] = stats.ms_per_iteration;
 }
 BENCHMARK(BM_RecedingHorizonLoop)
-    ->ArgNames({"shifted", "exact"})
-    ->Args({0, 1})
-    ->Args({1, 1})
-    ->Args({0, 0})
+    ->ArgNames({"shifted", "exact", "sqp"})
+    ->Args({0, 1, 0})
+    ->Args({1, 1, 0})
+    ->Args({0, 0, 0})
+    ->Args({0, 1, 1})
+    ->Args({1, 1, 1})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 
