@@ -5,6 +5,7 @@
 #   ofn::bspline        the B-spline basis (intoptoa/bspline.cpp), shared with the studies
 #   ofn::chapter3       the chapter-3 optimal-control core (studies/: multi-phase OCP,
 #                       time-optimal and terrain-following solves, references)
+#   ofn::sqp            the dense SQP and Goldfarb–Idnani QP solvers (sqp/); Eigen and nlp.h only
 #   ofn::intoptoa       horizon problem, climb-limit detector, waypoints, the plug-in and its
 #                       chapter-3 flight modes (intoptoa/modes, on ofn::chapter3)
 file(GLOB guidance_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -23,6 +24,10 @@ file(GLOB ipopt_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/i
 if(ipopt_sources)
   ofn_library(intoptoa_ipopt SOURCES ${ipopt_sources} DEPS ofn::core PRIVATE_DEPS PkgConfig::IPOPT)
 endif()
+file(GLOB sqp_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sqp/*.cpp)
+if(sqp_sources)
+  ofn_library(sqp SOURCES ${sqp_sources} DEPS Eigen3::Eigen)
+endif()
 file(GLOB intoptoa_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/modes/*.cpp)
 set(bspline_source ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/bspline.cpp)
@@ -34,7 +39,7 @@ endif()
 add_subdirectory(studies)
 if(intoptoa_sources)
   set(intoptoa_deps ofn::core ofn::guidance)
-  foreach(t bspline perception intoptoa_ipopt chapter3)
+  foreach(t bspline perception intoptoa_ipopt sqp chapter3)
     if(TARGET ofn_${t})
       list(APPEND intoptoa_deps ofn::${t})
     endif()
