@@ -1,6 +1,7 @@
 // End to end, slow (~10 s each): the terrain_following flight mode (scenes/modes/tf_*.yaml),
 // RMAX, adaptive controller, LIDAR: it engages on the first contour seen, hands the final
 // approach back to the base planner, arrives, and holds its limits.
+#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,7 +18,7 @@ constexpr double kFt = 0.3048;
 
 // Fig. 39-40: over a row of ~25 ft trees at 10 ft/s with a 50 ft clearance.
 TEST(ModesRunSlow, TerrainFollowingOverTheTreeRow) {
-  const fs::path out = fs::temp_directory_path() / "ofn_test_modes_trees";
+  const fs::path out = ofn::test::process_tmp() / "modes_trees";
   const auto sum = fly("tf_fig39_trees", out);
   EXPECT_EQ(sum["status"], "arrived");
   EXPECT_EQ(sum["collisions"], 0);
@@ -46,7 +47,7 @@ TEST(ModesRunSlow, TerrainFollowingOverTheTreeRow) {
 
 // Fig. 32 at 20 ft/s over the hills and buildings: arrives without collision, x_f free.
 TEST(ModesRunSlow, TerrainFollowingFig32Arrives) {
-  const fs::path out = fs::temp_directory_path() / "ofn_test_modes_fig32";
+  const fs::path out = ofn::test::process_tmp() / "modes_fig32";
   const auto sum = fly("tf_fig32_20ftps", out);
   EXPECT_EQ(sum["status"], "arrived");
   EXPECT_EQ(sum["collisions"], 0);
