@@ -26,14 +26,16 @@ endif()
 include(cmake/OfnHelpers.cmake)
 include(cmake/OfnDependencies.cmake)
 
-# Modules, in dependency order (a DAG: core <- scenes <- sensors; core <- vehicle;
-# core <- guidance; everything <- sim (kernel, render, app)).
-add_subdirectory(sim/core)
+# Modules, in dependency order: the ground floor (core) first, the top floor (sim: kernel,
+# render, app) last. The graph is written to build/module_graph.md and checked against
+# docs/architecture.md by the test ArchitectureDocs.ModuleGraphIsTheBuilds.
+add_subdirectory(core)
 add_subdirectory(scenes)
 add_subdirectory(vehicle)
 add_subdirectory(sensors)
 add_subdirectory(guidance)
 add_subdirectory(sim)
+ofn_write_module_graph(${PROJECT_BINARY_DIR}/module_graph.md)
 
 if(OFN_BUILD_TESTS)
   enable_testing()

@@ -15,15 +15,77 @@ function(ofn_warnings target)
   endif()
 endfunction()
 
-# ofn_library(NAME SOURCES ... [DEPS ...] [PRIVATE_DEPS ...]): a module library ofn_NAME with
-# the alias ofn::NAME. Headers are included from the source root: #include "vehicle/rmax.h".
+# ofn_library(NAME SOURCES ... [HEADERS ...] [DEPS ...] [PRIVATE_DEPS ...] [INTERFACE]): a module
+# library ofn_NAME with the alias ofn::NAME. Its public headers are HEADERS (default: every *.h
+# of the calling folder). They are included by their path from the source root
+# (#include "vehicle/rmax.h"), but only through a staging folder that holds this library's own
+# headers (build/include/ofn_NAME/..., symlinks): a target sees the headers of the libraries it
+# links and no others, so an include of an undeclared module fails to compile. DEPS are PUBLIC,
+# PRIVATE_DEPS private. INTERFACE makes a header-only library. Every library and its DEPS are
+# recorded for the module graph (ofn_write_module_graph).
 function(ofn_library name)
-  cmake_parse_arguments(A "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
-  add_library(ofn_${name} ${A_SOURCES})
+  cmake_parse_arguments(A "INTERFACE" "" "SOURCES;HEADERS;DEPS;PRIVATE_DEPS" ${ARGN})
+  if(NOT A_HEADERS)
+    file(GLOB A_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+  endif()
+  set(stage ${PROJECT_BINARY_DIR}/include/ofn_${name})
+  file(REMOVE_RECURSE ${stage})
+  foreach(h ${A_HEADERS})
+    get_filename_component(abs ${h} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+    file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${abs})
+    get_filename_component(dir ${stage}/${rel} DIRECTORY)
+    file(MAKE_DIRECTORY ${dir})
+    file(CREATE_LINK ${abs} ${stage}/${rel} SYMBOLIC)
+  endforeach()
+  if(A_INTERFACE)
+    add_library(ofn_${name} INTERFACE)
+    target_include_directories(ofn_${name} INTERFACE ${stage})
+    target_link_libraries(ofn_${name} INTERFACE ${A_DEPS})
+  else()
+    add_library(ofn_${name} ${A_SOURCES})
+    target_include_directories(ofn_${name} PUBLIC ${stage})
+    target_link_libraries(ofn_${name} PUBLIC ${A_DEPS} PRIVATE ${A_PRIVATE_DEPS})
+    ofn_warnings(ofn_${name})
+  endif()
   add_library(ofn::${name} ALIAS ofn_${name})
-  target_include_directories(ofn_${name} PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
-  target_link_libraries(ofn_${name} PUBLIC ${A_DEPS} PRIVATE ${A_PRIVATE_DEPS})
-  ofn_warnings(ofn_${name})
+  set(mods)
+  foreach(d ${A_DEPS} ${A_PRIVATE_DEPS})
+    if(d MATCHES "^ofn::(.*)$")
+      list(APPEND mods ${CMAKE_MATCH_1})
+    endif()
+  endforeach()
+  set_property(GLOBAL APPEND PROPERTY OFN_MODULES ${name})
+  # The module's folder: that of its first source (or header).
+  list(GET A_SOURCES 0 first)
+  if(NOT first)
+    list(GET A_HEADERS 0 first)
+  endif()
+  get_filename_component(first ${first} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+  get_filename_component(first_dir ${first} DIRECTORY)
+  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${first_dir})
+  set_property(GLOBAL PROPERTY OFN_MODULE_FOLDER_${name} ${folder})
+  set_property(GLOBAL PROPERTY OFN_MODULE_DEPS_${name} "${mods}")
+endfunction()
+
+# ofn_write_module_graph(FILE): the module graph as a Markdown table (module, folder, the
+# modules it links), in the order the modules were added. tests check it against
+# docs/architecture.md, so the documented graph cannot drift from the build.
+function(ofn_write_module_graph file)
+  get_property(mods GLOBAL PROPERTY OFN_MODULES)
+  set(text "| module | folder | links (ofn::) |\n|---|---|---|\n")
+  foreach(m ${mods})
+    get_property(folder GLOBAL PROPERTY OFN_MODULE_FOLDER_${m})
+    if(folder MATCHES "^tests")
+      continue()
+    endif()
+    get_property(deps GLOBAL PROPERTY OFN_MODULE_DEPS_${m})
+    list(JOIN deps ", " d)
+    if(NOT d)
+      set(d "-")
+    endif()
+    string(APPEND text "| ${m} | `${folder}/` | ${d} |\n")
+  endforeach()
+  file(WRITE ${file} "${text}")
 endfunction()
 
 # ofn_test(NAME SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s]): a GoogleTest executable whose
@@ -45,7 +107,7 @@ function(ofn_test name)
   # Each build folder's tests use its own TMPDIR (tests/test_tmp.h puts each test process in
   # its own folder below it), so suites in two build folders can run at once.
   file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/tmp)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ofn::testsupport)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        PROPERTIES LABELS "${labels}" TIMEOUT ${A_TIMEOUT}
                        ENVIRONMENT "TMPDIR=${PROJECT_BINARY_DIR}/tmp"
@@ -59,7 +121,7 @@ function(ofn_bench name)
     return()
   endif()
   add_executable(${name} ${A_SOURCES})
-  target_link_libraries(${name} PRIVATE ${A_LIBS} benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE ${A_LIBS} ofn::testsupport benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE OFN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   ofn_warnings(${name})
 endfunction()

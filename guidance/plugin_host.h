@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "core/config.h"
+#include "core/types.h"
 #include "ofnsim/guidance_plugin.h"
-#include "sim/core/config.h"
-#include "sim/core/types.h"
 
 namespace ofn::guidance {
 

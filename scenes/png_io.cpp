@@ -1,5 +1,5 @@
 #include "scenes/png_io.h"
-#include "sim/core/read_file.h"
+#include "core/read_file.h"
 
 #include <png.h>
 

@@ -19,9 +19,9 @@
 #include <set>
 #include <sstream>
 
+#include "core/interrupt.h"
+#include "core/read_file.h"
 #include "scenes/png_io.h"
-#include "sim/core/interrupt.h"
-#include "sim/core/read_file.h"
 
 #include <fcntl.h>
 #include <poll.h>

@@ -23,11 +23,11 @@
 #include <string_view>
 #include <vector>
 
+#include "core/config.h"
+#include "core/numeric.h"
+#include "core/rng.h"
+#include "core/types.h"
 #include "scenes/scene_world.h"
-#include "sim/core/config.h"
-#include "sim/core/numeric.h"
-#include "sim/core/rng.h"
-#include "sim/core/types.h"
 
 namespace ofn::sensors {
 

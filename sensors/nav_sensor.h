@@ -11,10 +11,10 @@
 #include <deque>
 #include <string_view>
 
-#include "sim/core/config.h"
-#include "sim/core/numeric.h"
-#include "sim/core/rng.h"
-#include "sim/core/types.h"
+#include "core/config.h"
+#include "core/numeric.h"
+#include "core/rng.h"
+#include "core/types.h"
 
 namespace ofn::sensors {
 

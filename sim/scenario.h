@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/core/config.h"
-#include "sim/core/types.h"
+#include "core/config.h"
+#include "core/types.h"
 
 namespace ofn::sim {
 

@@ -9,12 +9,12 @@
 #include <optional>
 #include <thread>
 
+#include "core/atomic_file.h"
+#include "core/output_dir.h"
+#include "core/sha256.h"
+#include "core/version.h"
 #include "sensors/lidar.h"
 #include "sensors/nav_sensor.h"
-#include "sim/core/atomic_file.h"
-#include "sim/core/output_dir.h"
-#include "sim/core/sha256.h"
-#include "sim/core/version.h"
 
 namespace ofn::sim {
 

@@ -1,4 +1,8 @@
 # One folder of tests per module; each folder's CMakeLists.txt uses ofn_test()/ofn_bench().
+# The tests' own helper headers (tests/**/*.h), included as "tests/...", for every test.
+file(GLOB_RECURSE test_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+list(FILTER test_headers EXCLUDE REGEX "/fuzz/")
+ofn_library(testsupport INTERFACE HEADERS ${test_headers} DEPS ofn::core)
 file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT children)
 foreach(child ${children})

@@ -29,9 +29,9 @@
 #include <string>
 #include <vector>
 
-#include "sim/core/config.h"
-#include "sim/core/numeric.h"
-#include "sim/core/types.h"
+#include "core/config.h"
+#include "core/numeric.h"
+#include "core/types.h"
 #include "vehicle/nn.h"
 #include "vehicle/rmax.h"
 

@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/core/numeric.h"
-#include "sim/core/types.h"
+#include "core/numeric.h"
+#include "core/types.h"
 #include "vehicle/rmax_params.h"
 #include "vehicle/rotor.h"
 #include "vehicle/wind.h"

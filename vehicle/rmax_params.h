@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/core/config.h"
+#include "core/config.h"
 
 namespace ofn::vehicle {
 

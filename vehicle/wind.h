@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-#include "sim/core/rng.h"
+#include "core/rng.h"
 #include "vehicle/rmax_params.h"
 
 namespace ofn::vehicle {

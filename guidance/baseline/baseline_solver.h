@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "core/config.h"
 #include "guidance/baseline/baseline_problem.h"
 #include "guidance/intoptoa/ipopt/ipopt_solver.h"
 #include "scenes/scene.h"
 #include "scenes/scene_world.h"
-#include "sim/core/config.h"
 
 namespace ofn::baseline {
 

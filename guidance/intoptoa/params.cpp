@@ -2,11 +2,11 @@
 // documented in docs/intoptoa.md; the schema mode of Section documents them too.
 #include <string>
 
+#include "core/config.h"
 #include "guidance/intoptoa/climb_limit.h"
 #include "guidance/intoptoa/horizon_problem.h"
 #include "guidance/intoptoa/planner.h"
 #include "guidance/intoptoa/waypoints.h"
-#include "sim/core/config.h"
 
 namespace ofn::intoptoa {
 namespace {

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "core/types.h"
 #include "guidance/intoptoa/climb_limit.h"
 #include "guidance/intoptoa/height_map.h"
 #include "guidance/intoptoa/horizon_problem.h"
@@ -26,7 +27,6 @@
 #include "guidance/intoptoa/trajectory.h"
 #include "guidance/intoptoa/waypoints.h"
 #include "guidance/sqp/sqp_solver.h"
-#include "sim/core/types.h"
 
 namespace ofn::core {
 class Section;

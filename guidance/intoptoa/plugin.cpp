@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "core/config.h"
 #include "guidance/intoptoa/modes/flight_mode.h"
 #include "guidance/intoptoa/perception/perception.h"
 #include "guidance/intoptoa/perception/perception_params.h"
 #include "guidance/intoptoa/planner.h"
 #include "guidance/intoptoa/solve_log.h"
 #include "guidance/waypoint_follower.h"
-#include "sim/core/config.h"
 
 namespace ofn::intoptoa {
 namespace {

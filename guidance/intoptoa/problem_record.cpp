@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/atomic_file.h"
 #include "guidance/intoptoa/perception/obstacle_grid.h"
-#include "sim/core/atomic_file.h"
 
 namespace ofn::intoptoa {
 namespace {

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <string>
 
-#include "sim/core/atomic_file.h"
-#include "sim/core/config.h"
+#include "core/atomic_file.h"
+#include "core/config.h"
 
 namespace ofn::intoptoa {
 namespace {

@@ -8,8 +8,8 @@
 #include <optional>
 #include <string_view>
 
+#include "core/atomic_file.h"
 #include "guidance/intoptoa/trajectory.h"
-#include "sim/core/atomic_file.h"
 
 namespace ofn::core {
 class Section;

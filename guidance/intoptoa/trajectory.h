@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "core/types.h"
 #include "guidance/intoptoa/bspline.h"
 #include "guidance/intoptoa/guidance_frame.h"
 #include "guidance/intoptoa/horizon_problem.h"
-#include "sim/core/types.h"
 
 namespace ofn::intoptoa {
 

@@ -3,13 +3,11 @@
 # high-resolution references. ofn::intoptoa's flight modes (guidance/intoptoa/modes) use it.
 # ofn::studies: the study scenarios on top of it (runner.cpp), and `ofnstudies`, which runs one
 # study scenario (scripts/studies.sh runs them all).
-if(NOT TARGET ofn_bspline OR NOT TARGET ofn_intoptoa_ipopt)
-  return()
-endif()
 ofn_library(chapter3
             SOURCES ocp.cpp spline1d.cpp time_optimal.cpp reference.cpp terrain.cpp
+            HEADERS ocp.h spline1d.h reference.h terrain.h hyperdual.h studies.h
             DEPS ofn::core ofn::bspline ofn::intoptoa_ipopt nlohmann_json::nlohmann_json)
-ofn_library(studies SOURCES runner.cpp DEPS ofn::chapter3)
+ofn_library(studies SOURCES runner.cpp HEADERS runner.h DEPS ofn::chapter3)
 add_executable(ofnstudies ofnstudies_main.cpp)
 target_link_libraries(ofnstudies PRIVATE ofn::studies)
 ofn_warnings(ofnstudies)

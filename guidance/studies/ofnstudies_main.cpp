@@ -4,8 +4,9 @@
 #include <cstring>
 #include <string>
 
+#include "core/config.h"
+#include "guidance/studies/runner.h"
 #include "guidance/studies/studies.h"
-#include "sim/core/config.h"
 
 int main(int argc, char** argv) {
   std::string file, out;

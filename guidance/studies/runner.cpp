@@ -3,12 +3,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/atomic_file.h"
+#include "core/config.h"
+#include "core/output_dir.h"
 #include "guidance/studies/reference.h"
+#include "guidance/studies/runner.h"
 #include "guidance/studies/studies.h"
 #include "guidance/studies/terrain.h"
-#include "sim/core/atomic_file.h"
-#include "sim/core/config.h"
-#include "sim/core/output_dir.h"
 
 namespace ofn::studies {
 namespace {

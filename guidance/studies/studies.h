@@ -156,11 +156,4 @@ Solution solve_time_optimal(const FreeStart& start, const std::vector<EndConditi
 /// Value of the p-norm function of Eq. 77 at (x, y, z) (>= 0 outside).
 double pnorm_value(const PNormObstacle& o, double p, double x, double y, double z);
 
-/// Runs the study in `file` into `out_dir` (created); returns the summary JSON (also written to
-/// out_dir/result.json). Solve times (`solve_ms`, measured CPU) are null unless record_timing,
-/// so that result.json can be byte-identical between runs. Throws core::ConfigError for bad
-/// input (file, line, key).
-nlohmann::json run_study_file(const std::filesystem::path& file,
-                              const std::filesystem::path& out_dir, bool record_timing = true);
-
 }  // namespace ofn::studies

@@ -10,6 +10,9 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "core/atomic_file.h"
+#include "core/interrupt.h"
+#include "core/version.h"
 #include "guidance/intoptoa/plugin.h"
 #include "guidance/waypoint_follower.h"
 #include "sensors/lidar.h"
@@ -17,9 +20,6 @@
 #include "sim/app/baseline_cmd.h"
 #include "sim/app/bench.h"
 #include "sim/app/sweep.h"
-#include "sim/core/atomic_file.h"
-#include "sim/core/interrupt.h"
-#include "sim/core/version.h"
 #include "sim/render/run_replay.h"
 #include "sim/simulation.h"
 #include "vehicle/rmax_params.h"

@@ -6,11 +6,11 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/atomic_file.h"
+#include "core/output_dir.h"
+#include "core/version.h"
 #include "guidance/baseline/baseline_solver.h"
 #include "sim/app/app.h"
-#include "sim/core/atomic_file.h"
-#include "sim/core/output_dir.h"
-#include "sim/core/version.h"
 
 namespace ofn::app {
 

@@ -15,11 +15,11 @@
 #include <sstream>
 #include <thread>
 
+#include "core/atomic_file.h"
+#include "core/output_dir.h"
+#include "core/process.h"
+#include "core/version.h"
 #include "sim/app/app.h"
-#include "sim/core/atomic_file.h"
-#include "sim/core/output_dir.h"
-#include "sim/core/process.h"
-#include "sim/core/version.h"
 #include "sim/render/csv_table.h"
 #include "sim/render/run_replay.h"
 #include "sim/simulation.h"

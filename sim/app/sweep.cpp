@@ -27,12 +27,12 @@
 #include <sstream>
 #include <thread>
 
+#include "core/atomic_file.h"
+#include "core/output_dir.h"
+#include "core/process.h"
+#include "core/read_file.h"
+#include "core/version.h"
 #include "sim/app/app.h"
-#include "sim/core/atomic_file.h"
-#include "sim/core/output_dir.h"
-#include "sim/core/process.h"
-#include "sim/core/read_file.h"
-#include "sim/core/version.h"
 
 namespace ofn::app {
 

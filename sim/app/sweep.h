@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/core/config.h"
+#include "core/config.h"
 
 namespace CLI {
 class App;

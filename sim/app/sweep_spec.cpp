@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <set>
 
+#include "core/rng.h"
 #include "sim/app/sweep.h"
-#include "sim/core/rng.h"
 
 namespace ofn::app {
 

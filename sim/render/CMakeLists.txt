@@ -1,18 +1,10 @@
 # ofn::render: off-screen OpenGL rendering with OSMesa (GL 3.3 core on llvmpipe, no display),
-# PNG output, run replays. Only this module sees OSMesa. The scene adapter is compiled in when
-# ofn::scenes exists (it is added before sim/ in the top-level CMakeLists.txt).
+# PNG output, run replays, scene drawables. Only this module sees OSMesa.
 file(GLOB render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-set(render_deps ofn::core)
-if(TARGET ofn_scenes)
-  list(APPEND render_deps ofn::scenes)
-endif()
 # libOSMesa is not linked: gl_api.cpp loads it with dlopen() when the first Renderer is made
 # (linking it cost every ofnsim process ~70 ms of start-up relocating libLLVM; see gl_api.h).
 # Only its headers (include directories) are used at build time.
-ofn_library(render SOURCES ${render_sources} DEPS ${render_deps}
+ofn_library(render SOURCES ${render_sources} DEPS ofn::core ofn::scenes
             PRIVATE_DEPS PNG::PNG nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_include_directories(ofn_render PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_compile_definitions(ofn_render PRIVATE GL_GLEXT_PROTOTYPES)
-if(TARGET ofn_scenes)
-  target_compile_definitions(ofn_render PUBLIC OFN_RENDER_WITH_SCENES=1)
-endif()

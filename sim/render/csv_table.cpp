@@ -1,5 +1,5 @@
 #include "sim/render/csv_table.h"
-#include "sim/core/read_file.h"
+#include "core/read_file.h"
 
 #include <charconv>
 #include <cmath>

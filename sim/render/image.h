@@ -1,7 +1,7 @@
 // An 8-bit RGB image in memory (rows top to bottom) and its PNG file input/output.
 #pragma once
 
-#include "sim/core/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <cstdint>
 #include <filesystem>

@@ -17,15 +17,13 @@
 #include <optional>
 #include <sstream>
 
-#include "sim/core/config.h"
-#include "sim/core/output_dir.h"
-#include "sim/core/process.h"
+#include "core/config.h"
+#include "core/output_dir.h"
+#include "core/process.h"
 #include "sim/render/csv_table.h"
 #include "sim/render/renderer.h"
 
-#ifdef OFN_RENDER_WITH_SCENES
 #include "scenes/scene.h"
-#endif
 
 namespace fs = std::filesystem;
 
@@ -103,7 +101,6 @@ double yaw_from(const Eigen::Quaterniond& q) {
   return std::atan2(x.y(), x.x());
 }
 
-#ifdef OFN_RENDER_WITH_SCENES
 // Loads the scene named by a scenario's `scene:` value (a path or an inline map).
 bool load_scene_node(const core::ConfigNode& node, const fs::path& run_dir,
                      scenes::SceneDesc* scene, std::string* error) {
@@ -133,7 +130,6 @@ bool load_scene_node(const core::ConfigNode& node, const fs::path& run_dir,
   }
   return true;
 }
-#endif
 
 // Reads `mission: waypoints:` ([[x, y, z], ...], lengths with optional units) if present.
 std::vector<Eigen::Vector3d> read_waypoints(const core::ConfigNode& root) {
@@ -272,17 +268,12 @@ bool load_run(const fs::path& dir, RunData* run, std::string* error) {
     }
     run->waypoints = read_waypoints(root);
     if (const core::ConfigNode* sn = root.is_map() ? root.find("scene") : nullptr) {
-#ifdef OFN_RENDER_WITH_SCENES
       scenes::SceneDesc scene;
       if (!load_scene_node(*sn, dir, &scene, &err)) return fail(err);
       run->scene = scene_geometry(scene);
       run->scene_name = scene.name;
       run->scene_outline = scene_outline_json(scene);
       if (run->waypoints.empty() && scene.benchmark) run->waypoints = scene.benchmark->waypoints();
-#else
-      (void)sn;
-      run->notes.push_back("this build has no scene support (ofn::scenes): scene not drawn");
-#endif
     } else {
       run->notes.push_back("scenario.resolved.yaml has no 'scene' key: no scene drawn");
     }
@@ -578,7 +569,6 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
   std::string err;
   const bool scene_only = !opt.scene_file.empty();
   if (scene_only) {
-#ifdef OFN_RENDER_WITH_SCENES
     scenes::SceneDesc scene;
     try {
       scene = scenes::load_scene_file(opt.scene_file);
@@ -591,9 +581,6 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
     if (scene.benchmark) run.waypoints = scene.benchmark->waypoints();
     if (scene.benchmark) run.waypoints.insert(run.waypoints.begin(), scene.benchmark->start_W);
     if (scene.course) run.waypoints = scene.course->waypoints_W;
-#else
-    return bad("this build of ofnsim has no scene support (ofn::scenes)");
-#endif
   } else if (!load_run(opt.run_dir, &run, &err)) {
     return bad(err);
   }

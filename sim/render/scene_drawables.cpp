@@ -7,9 +7,7 @@
 #include <numbers>
 #include <tuple>
 
-#ifdef OFN_RENDER_WITH_SCENES
 #include "scenes/scene.h"
-#endif
 
 namespace ofn::render {
 
@@ -48,8 +46,6 @@ std::vector<MeshDraw> upload_scene(Renderer& r, const SceneGeometry& g) {
   }
   return out;
 }
-
-#ifdef OFN_RENDER_WITH_SCENES
 
 bool scenes_supported() {
   return true;
@@ -242,19 +238,5 @@ std::string scene_outline_json(const scenes::SceneDesc& scene) {
   }
   return j.dump(1);
 }
-
-#else
-
-bool scenes_supported() {
-  return false;
-}
-SceneGeometry scene_geometry(const scenes::SceneDesc&) {
-  return {};
-}
-std::string scene_outline_json(const scenes::SceneDesc&) {
-  return "{}";
-}
-
-#endif
 
 }  // namespace ofn::render

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <string>
 
+#include "core/config.h"
 #include "guidance/baseline/baseline_problem.h"
 #include "guidance/baseline/baseline_solver.h"
 #include "scenes/scene.h"
 #include "scenes/scene_world.h"
-#include "sim/core/config.h"
 
 namespace ofn::baseline {
 namespace {

@@ -1,12 +1,12 @@
-#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
+#include "tests/test_tmp.h"
 
 #include <filesystem>
 #include <fstream>
 
-#include "sim/core/atomic_file.h"
-#include "sim/core/config.h"
-#include "sim/core/rng.h"
+#include "core/atomic_file.h"
+#include "core/config.h"
+#include "core/rng.h"
 
 namespace fs = std::filesystem;
 using ofn::core::ConfigError;
@@ -249,7 +249,7 @@ TEST(AtomicFile, NeverReplacesUnlessAskedAndNamesTheRealError) {
     EXPECT_FALSE(e.path().filename().string().ends_with(".tmp")) << e.path();
 }
 
-#include "sim/core/output_dir.h"
+#include "core/output_dir.h"
 
 TEST(OutputDir, ListsWhatItWritesAndRemovesOnlyThat) {
   using ofn::core::OutputDir;
@@ -310,7 +310,7 @@ TEST(OutputDir, ListsWhatItWritesAndRemovesOnlyThat) {
   fs::remove(f.parent_path() / "outside");
 }
 
-#include "sim/core/sha256.h"
+#include "core/sha256.h"
 
 TEST(Sha256, MatchesFipsTestVectors) {
   EXPECT_EQ(ofn::core::sha256_hex(""),

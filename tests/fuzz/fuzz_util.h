@@ -13,7 +13,7 @@
 #include <string>
 #include <string_view>
 
-#include "sim/core/config.h"
+#include "core/config.h"
 
 namespace ofn::fuzz {
 

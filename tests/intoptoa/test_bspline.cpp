@@ -3,8 +3,8 @@
 #include <cmath>
 #include <vector>
 
+#include "core/rng.h"
 #include "guidance/intoptoa/bspline.h"
-#include "sim/core/rng.h"
 
 namespace ofn::intoptoa {
 namespace {

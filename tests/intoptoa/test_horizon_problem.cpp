@@ -5,8 +5,8 @@
 #include <set>
 #include <vector>
 
+#include "core/rng.h"
 #include "guidance/intoptoa/horizon_problem.h"
-#include "sim/core/rng.h"
 #include "test_maps.h"
 
 namespace ofn::intoptoa {

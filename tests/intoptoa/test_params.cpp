@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "core/config.h"
 #include "guidance/intoptoa/planner.h"
-#include "sim/core/config.h"
 
 namespace ofn::intoptoa {
 namespace {

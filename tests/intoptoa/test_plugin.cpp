@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/config.h"
 #include "guidance/intoptoa/plugin.h"
-#include "sim/core/config.h"
 
 namespace ofn::intoptoa {
 namespace {

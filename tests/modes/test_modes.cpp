@@ -3,9 +3,9 @@
 
 #include <cmath>
 
+#include "core/config.h"
 #include "guidance/intoptoa/modes/base_legs.h"
 #include "guidance/intoptoa/modes/flight_mode.h"
-#include "sim/core/config.h"
 
 namespace ofn::intoptoa::modes {
 namespace {

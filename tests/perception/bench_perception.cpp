@@ -7,12 +7,12 @@
 #include <numbers>
 #include <vector>
 
+#include "core/rng.h"
+#include "core/types.h"
 #include "guidance/intoptoa/perception/cuboid_db.h"
 #include "guidance/intoptoa/perception/global_path.h"
 #include "guidance/intoptoa/perception/obstacle_grid.h"
 #include "guidance/intoptoa/perception/saturation.h"
-#include "sim/core/rng.h"
-#include "sim/core/types.h"
 
 namespace {
 

@@ -1,16 +1,16 @@
 // Blob extraction on synthetic grids, cuboid footprints and the database's insert/merge rules,
 // the JSON exchange format.
-#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
+#include "tests/test_tmp.h"
 
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 
+#include "core/config.h"
 #include "guidance/intoptoa/perception/cuboid_db.h"
 #include "guidance/intoptoa/perception/cuboid_json.h"
 #include "guidance/intoptoa/perception/obstacle_grid.h"
-#include "sim/core/config.h"
 
 namespace ofn::perception {
 namespace {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/rng.h"
 #include "guidance/intoptoa/perception/global_path.h"
-#include "sim/core/rng.h"
 
 namespace ofn::perception {
 namespace {

@@ -8,9 +8,9 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/rng.h"
 #include "guidance/intoptoa/perception/obstacle_grid.h"
 #include "ofnsim/guidance_plugin.h"
-#include "sim/core/rng.h"
 
 namespace ofn::perception {
 namespace {

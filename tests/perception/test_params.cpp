@@ -1,8 +1,8 @@
 // Configuration readers: defaults, units, validation, schema.
 #include <gtest/gtest.h>
 
+#include "core/config.h"
 #include "guidance/intoptoa/perception/perception_params.h"
-#include "sim/core/config.h"
 
 namespace ofn::perception {
 namespace {

@@ -2,8 +2,8 @@
 // here against boxes and flat ground) approaches a cube (benchmark case 4) and a wide wall
 // (case 3, with the saturation switch on and off); the grid, the cuboids and the global path
 // are built online and checked against the true obstacles. Also the log files and determinism.
-#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
+#include "tests/test_tmp.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,10 +12,10 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/config.h"
 #include "guidance/intoptoa/perception/cuboid_json.h"
 #include "guidance/intoptoa/perception/perception.h"
 #include "ofnsim/guidance_plugin.h"
-#include "sim/core/config.h"
 
 namespace ofn::perception {
 namespace {

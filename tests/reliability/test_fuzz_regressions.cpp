@@ -2,8 +2,8 @@
 // seed corpus): each input now gives a core::ConfigError (or the round trip holds).
 #include <gtest/gtest.h>
 
+#include "core/config.h"
 #include "scenes/scene.h"
-#include "sim/core/config.h"
 #include "tests/reliability/reliability_util.h"
 
 namespace {

@@ -9,10 +9,10 @@
 #include <future>
 #include <sstream>
 
+#include "core/config.h"
+#include "core/interrupt.h"
 #include "scenes/scene.h"
 #include "sim/app/app.h"
-#include "sim/core/config.h"
-#include "sim/core/interrupt.h"
 #include "sim/scenario.h"
 #include "sim/simulation.h"
 #include "tests/reliability/reliability_util.h"

@@ -7,8 +7,8 @@
 
 #include <sys/stat.h>
 
+#include "core/config.h"
 #include "scenes/scene.h"
-#include "sim/core/config.h"
 #include "sim/scenario.h"
 #include "tests/reliability/reliability_util.h"
 

@@ -316,8 +316,6 @@ TEST(SceneDrawables, ConvexHullOfSquareWithInteriorPoints) {
   EXPECT_DOUBLE_EQ(area, 1.0);
 }
 
-#ifdef OFN_RENDER_WITH_SCENES
-
 constexpr const char* kInlineScenario = R"(scene:
   name: two_boxes
   ground: {height: 0 m}
@@ -415,8 +413,6 @@ TEST(SceneDrawables, SceneFileRendersAlone) {
   EXPECT_EQ(sum.images[0].filename(), "case4_iso.png");
   EXPECT_TRUE(fs::exists(d / "scene_outline.json"));
 }
-
-#endif
 
 }  // namespace
 }  // namespace ofn::render

@@ -1,15 +1,15 @@
 // Helpers for the scene tests: parse a scene from YAML text, write temporary files.
 #pragma once
 
-#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
+#include "tests/test_tmp.h"
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "core/config.h"
 #include "scenes/scene.h"
-#include "sim/core/config.h"
 
 namespace ofn::scenes::testing_util {
 

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <limits>
 
+#include "core/rng.h"
 #include "scenes/geometry.h"
 #include "scenes/scene_world.h"
-#include "sim/core/rng.h"
 
 namespace ofn::scenes {
 namespace {

@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <numbers>
 
+#include "core/config.h"
 #include "scenes/scene.h"
 #include "scenes/scene_world.h"
 #include "sensors/lidar.h"
-#include "sim/core/config.h"
 
 namespace ofn::sensors {
 namespace {

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
+#include "core/config.h"
 #include "sensors/nav_sensor.h"
-#include "sim/core/config.h"
 
 namespace ofn::sensors {
 namespace {

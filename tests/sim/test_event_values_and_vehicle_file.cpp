@@ -4,8 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/config.h"
 #include "sim/app/app.h"
-#include "sim/core/config.h"
 #include "sim/simulation.h"
 #include "test_support.h"
 

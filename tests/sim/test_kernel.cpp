@@ -2,9 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
+#include "core/config.h"
 #include "sim/app/app.h"
-#include "sim/core/atomic_file.h"
-#include "sim/core/config.h"
 #include "sim/simulation.h"
 #include "test_support.h"
 

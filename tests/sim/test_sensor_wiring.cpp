@@ -9,8 +9,8 @@
 #include <sstream>
 #include <vector>
 
+#include "core/config.h"
 #include "sim/app/app.h"
-#include "sim/core/config.h"
 #include "sim/simulation.h"
 #include "test_support.h"
 

@@ -1,10 +1,11 @@
 // End to end: scenes/studies/study_fig12_time_optimal.yaml through run_study_file (about 25 s:
 // label slow), its t_f against the closed form, the lag reference and the Fig. 11 choice.
-#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
+#include "tests/test_tmp.h"
 
 #include <filesystem>
 
+#include "guidance/studies/runner.h"
 #include "guidance/studies/studies.h"
 
 namespace ofn::studies {

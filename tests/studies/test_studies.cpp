@@ -1,5 +1,5 @@
-#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
+#include "tests/test_tmp.h"
 
 #include <cmath>
 #include <filesystem>
@@ -8,10 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "core/config.h"
 #include "guidance/studies/reference.h"
+#include "guidance/studies/runner.h"
 #include "guidance/studies/studies.h"
 #include "guidance/studies/terrain.h"
-#include "sim/core/config.h"
 
 namespace ofn::studies {
 namespace {

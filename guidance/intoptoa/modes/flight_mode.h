@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
+#include "core/config.h"
+#include "core/types.h"
 #include "guidance/studies/studies.h"
 #include "guidance/waypoint_follower.h"
 #include "ofnsim/guidance_plugin.h"
-#include "sim/core/config.h"
-#include "sim/core/types.h"
 
 namespace ofn::perception {
 class Perception;

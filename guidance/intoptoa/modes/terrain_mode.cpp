@@ -6,7 +6,7 @@
 #include <limits>
 #include <sstream>
 
-#include "sim/core/atomic_file.h"
+#include "core/atomic_file.h"
 
 namespace ofn::intoptoa::modes {
 namespace {

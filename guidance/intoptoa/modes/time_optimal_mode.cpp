@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "guidance/intoptoa/perception/perception.h"
-#include "sim/core/atomic_file.h"
 
 namespace ofn::intoptoa::modes {
 namespace {

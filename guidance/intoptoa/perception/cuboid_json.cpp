@@ -1,14 +1,14 @@
 // Cuboid database JSON reader and writer (see cuboid_json.h).
 #include "guidance/intoptoa/perception/cuboid_json.h"
-#include "sim/core/read_file.h"
+#include "core/read_file.h"
 
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "sim/core/atomic_file.h"
-#include "sim/core/config.h"
+#include "core/atomic_file.h"
+#include "core/config.h"
 
 namespace ofn::perception {
 

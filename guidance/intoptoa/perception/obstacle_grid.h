@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
+#include "core/numeric.h"
+#include "core/types.h"
 #include "guidance/intoptoa/height_map.h"
-#include "sim/core/numeric.h"
-#include "sim/core/types.h"
 
 struct ofn_lidar_point;
 

@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <string_view>
 
+#include "core/atomic_file.h"
 #include "guidance/intoptoa/perception/cuboid_json.h"
 #include "ofnsim/guidance_plugin.h"
-#include "sim/core/atomic_file.h"
 
 namespace ofn::perception {
 

@@ -7,7 +7,7 @@
 // grid snapshots, the global paths and the cuboid database into a run folder.
 #pragma once
 
-#include "sim/core/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <Eigen/Core>
 #include <filesystem>
@@ -17,13 +17,13 @@
 #include <string>
 #include <vector>
 
+#include "core/numeric.h"
+#include "core/types.h"
 #include "guidance/intoptoa/perception/cuboid_db.h"
 #include "guidance/intoptoa/perception/global_path.h"
 #include "guidance/intoptoa/perception/obstacle_grid.h"
 #include "guidance/intoptoa/perception/perception_params.h"
 #include "guidance/intoptoa/perception/saturation.h"
-#include "sim/core/numeric.h"
-#include "sim/core/types.h"
 
 struct ofn_lidar_point;
 

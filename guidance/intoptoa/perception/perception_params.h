@@ -6,11 +6,11 @@
 
 #include <filesystem>
 
+#include "core/config.h"
 #include "guidance/intoptoa/perception/cuboid_db.h"
 #include "guidance/intoptoa/perception/global_path.h"
 #include "guidance/intoptoa/perception/obstacle_grid.h"
 #include "guidance/intoptoa/perception/saturation.h"
-#include "sim/core/config.h"
 
 namespace ofn::perception {
 

@@ -1,4 +1,4 @@
-#include "sim/core/sha256.h"
+#include "core/sha256.h"
 
 #include <array>
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "sim/core/output_dir.h"
+#include "core/output_dir.h"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 #include <sstream>
 #include <vector>
 
-#include "sim/core/config.h"
+#include "core/config.h"
 
 namespace ofn::core {
 

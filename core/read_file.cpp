@@ -1,4 +1,4 @@
-#include "sim/core/read_file.h"
+#include "core/read_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>

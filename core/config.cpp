@@ -1,6 +1,6 @@
-#include "sim/core/config.h"
+#include "core/config.h"
 
-#include "sim/core/read_file.h"
+#include "core/read_file.h"
 
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>

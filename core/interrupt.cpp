@@ -1,4 +1,4 @@
-#include "sim/core/interrupt.h"
+#include "core/interrupt.h"
 
 #include <string>
 

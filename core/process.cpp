@@ -1,4 +1,4 @@
-#include "sim/core/process.h"
+#include "core/process.h"
 
 #include <fcntl.h>
 #include <sys/prctl.h>

@@ -1,4 +1,4 @@
-#include "sim/core/types.h"
+#include "core/types.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "sim/core/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <fcntl.h>
 #include <sys/random.h>

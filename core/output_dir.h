@@ -18,7 +18,7 @@
 #include <string>
 #include <string_view>
 
-#include "sim/core/atomic_file.h"
+#include "core/atomic_file.h"
 
 namespace ofn::core {
 
