@@ -101,7 +101,7 @@ for name in sorted(os.listdir(out)):
     runs.append(dict(name=name, range=rng, sat=sat, kind=kind, zmax=zmax, ymax=ymax,
                      status=s["status"], t=s.get("time_to_goal_s"), coll=s["collisions"],
                      clr=s["min_clearance_m"] / FT, box=s["clearance_violation_s"],
-                     fb=s.get("intoptoa", {}).get("fallbacks", 0)))
+                     fb=s.get("guidance", {}).get("intoptoa", {}).get("fallbacks", 0)))
 
 print("| trial | status | path | time [s] | max height [ft] | max abs(y) [ft] | min clearance [ft] | in box [s] | collisions | fallbacks |")
 print("|---|---|---|---|---|---|---|---|---|---|")

@@ -15,7 +15,7 @@ mkdir -p "$out"
 for c in 1 2 3 4 5 6; do mv "$out/bench.tmp/case$c" "$out/bench_case$c"; done
 rm -r "$out/bench.tmp"
 for f in "$root"/scenes/studies/study_*.yaml; do
-  "$build/ofnstudies" "$f" --out "$out/$(basename "$f" .yaml)" >/dev/null
+  "$build/ofnstudies" "$f" --no-timing --out "$out/$(basename "$f" .yaml)" >/dev/null
 done
 for name in climb_limit climb_limit_detect climb_limit_power_steps latency_level \
     latency_level_0s5 latency_level_blocking_0s5 controller_fig45_climb controller_robust_base; do

@@ -34,7 +34,7 @@ if to:
            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for run in to:
         s = json.load(open(os.path.join(run, "summary.json")))
-        m = s["mode"]
+        m = s["guidance"]["mode"]
         ts = series(run)
         dt = ts["t_s"][1] - ts["t_s"][0]
         a = m["avoidances"][0] if m["avoidances"] else None
@@ -65,7 +65,7 @@ if tf:
            "|---|---|---|---|---|---|---|---|---|---|"]
     for run in tf:
         s = json.load(open(os.path.join(run, "summary.json")))
-        m = s["mode"]
+        m = s["guidance"]["mode"]
         ts = series(run)
         h = [z - g for z, g in zip(ts["z_m"], ts["ground_height_m"])]
         hs = [((vx * vx + vy * vy) ** 0.5) for vx, vy, t in zip(ts["vx_mps"], ts["vy_mps"], ts["t_s"])

@@ -484,7 +484,8 @@ if have:
                   f"{zdev / FT:.2f} | {np.sqrt(np.mean(hz[m] ** 2)) / FT:.2f} | "
                   f"{np.sqrt(np.mean(ts['y_m'][m] ** 2)) / FT:.2f} / {np.ptp(ts['y_m'][m]) / FT:.2f} | "
                   f"{np.sqrt(np.mean(hw[m] ** 2)) / FT:.2f} | {jmax / FT:.2f} | "
-                  f"{s['solver']['solves']} ({s['solver']['failures']}) | {s['intoptoa']['fallbacks']} |")
+                  f"{s['guidance']['solver']['solves']} ({s['guidance']['solver']['failures']}) | "
+                  f"{s['guidance']['intoptoa']['fallbacks']} |")
         ls = "-" if mode == "async" else "--"
         lab = f"{mode} {lat:.1f} s"
         ax[0].plot(ts["x_m"] / FT, ts["z_m"] / FT, ls, label=lab)

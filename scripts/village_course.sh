@@ -90,10 +90,11 @@ for name in sorted(os.listdir(out)):
                 ev["?"] += 1
     t = s.get("time_to_goal_s")
     t = f"{t:.1f}" if t is not None else f"- ({s['sim_time_s']:.0f} flown)"
-    sol = s.get("solver", {})
+    g = s.get("guidance", {})
+    sol = g.get("solver", {})
     print(f"| {name} | {s['status']} | {legs}/4 | {t} | {s['min_clearance_m'] / FT:.1f} "
           f"| {s['clearance_violation_s']:.2f} | {agl:.1f} | {hs:.1f} "
           f"| {nearest(rows, [PRIMARY])} | {nearest(rows, GROUP)} | {s['collisions']} "
-          f"| {s.get('intoptoa', {}).get('fallbacks', 0)} / {sol.get('failures', 0)} "
+          f"| {g.get('intoptoa', {}).get('fallbacks', 0)} / {sol.get('failures', 0)} "
           f"| {', '.join(f'{k}: {n}' for k, n in sorted(ev.items()))} |")
 EOF

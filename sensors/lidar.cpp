@@ -1,5 +1,7 @@
 #include "sensors/lidar.h"
 
+#include "core/csv.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -391,39 +393,23 @@ core::StepStatus Lidar::set_runtime(std::string_view key, double value) {
   return core::StepStatus::good();
 }
 
-const char* lidar_points_csv_header() {
-  return "scan,t_s,angle_rad,layer,range_m,hit,x_m,y_m,z_m,class\n";
+const char* lidar_hits_csv_header() {
+  return "scan,t_s,angle_rad,layer,range_m,x_m,y_m,z_m,class_index\n";
 }
 
-void append_points_csv(const core::LidarScan& scan, std::string& out) {
-  char buf[64];
-  const auto num = [&](double v) {
-    const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 9);
-    out.append(buf, res.ptr);
-  };
+void append_hits_csv(const core::LidarScan& scan, std::string& out) {
   for (const core::LidarReturn& r : scan.returns) {
-    out += std::to_string(scan.sequence);
-    out += ',';
-    num(r.t_s);
-    out += ',';
-    num(r.angle);
-    out += ',';
-    out += std::to_string(r.layer);
-    out += ',';
-    num(r.range);
-    out += r.hit ? ",1," : ",0,";
-    if (r.hit) {
-      num(r.point_W.x());
-      out += ',';
-      num(r.point_W.y());
-      out += ',';
-      num(r.point_W.z());
-    } else {
-      out += ",,";
-    }
-    out += ',';
-    out += std::to_string(r.object_class);
-    out += '\n';
+    if (!r.hit) continue;
+    const double row[] = {static_cast<double>(scan.sequence),
+                          r.t_s,
+                          r.angle,
+                          static_cast<double>(r.layer),
+                          r.range,
+                          r.point_W.x(),
+                          r.point_W.y(),
+                          r.point_W.z(),
+                          static_cast<double>(r.object_class)};
+    core::append_csv_row(out, row);
   }
 }
 

@@ -180,11 +180,12 @@ class Lidar {
   double last_deliver_ = -1e300;
 };
 
-/// CSV header of the compact points log written by append_points_csv.
-const char* lidar_points_csv_header();
-/// Appends one row per return of `scan`: sequence, t_s, angle_rad, layer, range_m, hit,
-/// x_m, y_m, z_m, class (hit point in W; x, y, z empty for no-hit rows).
-void append_points_csv(const core::LidarScan& scan, std::string& out);
+/// The LIDAR log, lidar_hits.csv (one writer, for the kernel and the tests): its header, and one
+/// row per hit of `scan`: scan sequence, t_s, angle_rad, layer, range_m, hit point x_m, y_m, z_m
+/// in W, and class_index (the scene class of the object hit). Numbers are written by
+/// core::append_number (shortest exact text). Beams with no return are not logged.
+const char* lidar_hits_csv_header();
+void append_hits_csv(const core::LidarScan& scan, std::string& out);
 
 /// The LIDAR's run-time keys (events `sensors.lidar.KEY`), with units and ranges.
 const std::vector<core::RuntimeKey>& lidar_runtime_keys();

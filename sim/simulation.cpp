@@ -1,7 +1,6 @@
 #include "sim/simulation.h"
 
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +14,7 @@
 #include "core/version.h"
 #include "sensors/lidar.h"
 #include "sensors/nav_sensor.h"
+#include "sim/run_recorder.h"
 
 namespace ofn::sim {
 
@@ -92,49 +92,6 @@ MissionParams parse_mission(core::Section& s, const scenes::SceneDesc& scene) {
 
 namespace {
 
-// A temporary file of core::AtomicFile (".NAME.XXXXXXXX.tmp"), not an output.
-bool is_temporary(const std::filesystem::path& p) {
-  const std::string n = p.filename().string();
-  return n.size() > 5 && n.front() == '.' && n.ends_with(".tmp");
-}
-
-// Regular files under `dir` (recursively, symlinks not followed), sorted; none if it is missing.
-std::vector<std::filesystem::path> regular_files_under(const std::filesystem::path& dir) {
-  std::vector<std::filesystem::path> files;
-  std::error_code ec;
-  for (auto it = std::filesystem::recursive_directory_iterator(dir, ec);
-       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec))
-    if (it->is_regular_file(ec) && !it->is_symlink(ec) && !is_temporary(it->path()))
-      files.push_back(it->path());
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-// Lists in the manifest the files a plug-in wrote under `sub` during the run: those there now
-// that were not there before it.
-void record_new_files(core::OutputDir& out, const std::string& sub, bool existed,
-                      const std::vector<std::filesystem::path>& before) {
-  std::error_code ec;
-  if (!std::filesystem::is_directory(out.path() / sub, ec)) return;
-  if (!existed) out.record_dir(sub);
-  for (const auto& f : regular_files_under(out.path() / sub))
-    if (!std::binary_search(before.begin(), before.end(), f))
-      out.record(std::filesystem::relative(f, out.path()).generic_string(), false);
-  out.flush();
-}
-
-// Shortest round-trip text of a double: deterministic and exact.
-void append_number(std::string& out, double v) {
-  char buf[32];
-  if (!std::isfinite(v)) {
-    out += std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
-    return;
-  }
-  if (v == 0.0) v = 0.0;  // no "-0"
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
-}
-
 nlohmann::json vec_json(const Eigen::Vector3d& v) {
   return {v.x(), v.y(), v.z()};
 }
@@ -154,8 +111,7 @@ struct Simulation::Impl {
   double now_s = 0.0;
   core::Tick now_tick = 0;
   ofn_guidance_host host{};
-  std::filesystem::path guidance_dir;
-  std::string guidance_dir_str;
+  std::string guidance_dir_str;  ///< the plug-in's output folder, as the host gives it
 
   void add_event(nlohmann::json e, const char* source) {
     nlohmann::json line = {{"t_s", now_s}, {"tick", now_tick}, {"source", source}};
@@ -304,380 +260,342 @@ Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>
 
 Simulation::~Simulation() = default;
 
-RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomic<int>* interrupt,
-                          bool force_out) {
-  Impl& m = *impl_;
-  const RunParams& rp = sc_.run;
-  const double h = rp.h;
-  core::OutputDir out = core::OutputDir::open(
-      out_dir, "run",
-      force_out ? core::OutputDir::Foreign::kAllow : core::OutputDir::Foreign::kRefuse);
-  // Outputs of an earlier run in this folder (as its manifest lists them, the plug-in's files
-  // under guidance/ included) must not outlive a failed or killed new run, nor be drawn by
-  // `ofnsim render` for a run with another plug-in.
-  out.remove_previous();
-  std::error_code ec;
-  const bool guidance_existed = std::filesystem::exists(out_dir / "guidance", ec);
-  const std::vector<std::filesystem::path> guidance_before =
-      regular_files_under(out_dir / "guidance");
-  out.write("scenario.resolved.yaml", resolved_yaml_);
-  m.guidance_dir = out_dir / "guidance";
-  m.guidance_dir_str = m.guidance_dir.string();
-  m.host.output_dir = m.guidance_dir_str.c_str();
+namespace {
 
-  core::OutputFile ts = out.create("timeseries.csv");
-  const std::vector<std::string> base_cols = {"t_s",
-                                              "x_m",
-                                              "y_m",
-                                              "z_m",
-                                              "vx_mps",
-                                              "vy_mps",
-                                              "vz_mps",
-                                              "ax_mps2",
-                                              "ay_mps2",
-                                              "az_mps2",
-                                              "qw",
-                                              "qx",
-                                              "qy",
-                                              "qz",
-                                              "roll_rad",
-                                              "pitch_rad",
-                                              "yaw_rad",
-                                              "speed_mps",
-                                              "hspeed_mps",
-                                              "climb_rate_mps",
-                                              "accel_mps2",
-                                              "cmd_valid",
-                                              "cmd_x_m",
-                                              "cmd_y_m",
-                                              "cmd_z_m",
-                                              "cmd_vx_mps",
-                                              "cmd_vy_mps",
-                                              "cmd_vz_mps",
-                                              "cmd_yaw_rad",
-                                              "clearance_m",
-                                              "clearance_h_m",
-                                              "clearance_v_m",
-                                              "in_clearance_box",
-                                              "ground_height_m"};
-  const auto vcols = m.vehicle->log_columns();
-  const auto gcols = m.guidance->log_columns();
-  {
-    std::string header;
-    auto add = [&](const std::string& c) { header += (header.empty() ? "" : ",") + c; };
-    for (const auto& c : base_cols) add(c);
-    for (const auto& c : vcols) add(c);
-    for (const auto& c : gcols) add("guidance_" + c);
-    header += "\n";
-    ts.write(header);
-  }
+/// One run: the kernel's step, phase by phase, over the modules of a built Simulation. Each
+/// phase is one function; step() calls them in the order sim/simulation.h documents. A phase
+/// returns false when the run must end at this tick (an error, or a stop condition).
+class RunLoop {
+ public:
+  RunLoop(Simulation::Impl& m, const Scenario& sc, const MissionParams& mission, RunRecorder& rec,
+          const std::atomic<int>* interrupt)
+      : m_(m), sc_(sc), rp_(sc.run), mission_(mission), rec_(rec), interrupt_(interrupt) {}
 
+  /// Resets the vehicle to the mission's start and opens the logs.
+  void start();
+  /// Runs ticks until a phase ends the run.
+  void run();
+  /// The summary of the finished run (the plug-in's summary nested under "guidance").
+  nlohmann::json summary(const std::string& resolved_yaml);
+  RunStatus status() const { return status_; }
+
+ private:
+  bool step(core::Tick k);
+  bool apply_events(core::Tick k);
+  bool sense(core::Tick k, double t);
+  bool plan(core::Tick k, double t);
+  bool control(core::Tick k, double t);
+  bool monitor(double t);
+  void log(core::Tick k, double t);
+  bool stop(core::Tick k);
+  bool integrate(core::Tick k, double t);
+  void fail(const char* module, const std::string& what);
+
+  Simulation::Impl& m_;
+  const Scenario& sc_;
+  const RunParams& rp_;
+  const MissionParams& mission_;
+  RunRecorder& rec_;
+  const std::atomic<int>* interrupt_;
+
+  Bus bus_;
+  RunStatus status_ = RunStatus::kTimeout;
+  nlohmann::json error_info_;
+  sensors::Pose prev_pose_;
+  core::LidarScan scan_;
+  // The vehicle's state at the start of the current tick (a copy: the vehicle's own cache is
+  // recomputed lazily after control() changes its inputs), read by every phase of the tick.
+  core::VehicleState x_;
+  // The monitor's readings at the current tick, read by the log phase.
+  Sample sample_;
+  bool hit_ = false;
+  // Statistics.
+  double min_clearance_ = std::numeric_limits<double>::infinity();
+  core::Tick box_ticks_ = 0;
+  int collisions_ = 0;
+  bool in_collision_ = false;
+  double max_speed_ = 0.0, max_climb_ = 0.0, max_accel_ = 0.0;
+  std::optional<double> time_to_goal_;
+  std::size_t next_event_ = 0;
+  std::vector<double> extra_;
+  core::Tick k_end_ = 0;
+  std::chrono::steady_clock::time_point wall_start_;
+};
+
+void RunLoop::fail(const char* module, const std::string& what) {
+  status_ = RunStatus::kError;
+  error_info_ = {{"module", module}, {"tick", m_.now_tick}, {"t_s", m_.now_s}, {"message", what}};
+  m_.add_event({{"type", "error"}, {"module", module}, {"message", what}}, "kernel");
+}
+
+void RunLoop::start() {
+  rec_.begin_timeseries(m_.vehicle->log_columns(), m_.guidance->log_columns());
   vehicle::InitialCondition ic;
   ic.p_W = mission_.start;
   ic.yaw = mission_.start_yaw;
   ic.on_ground = mission_.start_on_ground;
-  if (ic.on_ground) ic.p_W.z() = m.world->ground_height(ic.p_W.x(), ic.p_W.y());
+  if (ic.on_ground) ic.p_W.z() = m_.world->ground_height(ic.p_W.x(), ic.p_W.y());
+  m_.now_s = 0.0;
+  m_.now_tick = 0;
+  m_.add_event({{"type", "run_start"},
+                {"seed", rp_.seed},
+                {"vehicle", m_.vehicle->model()},
+                {"guidance", m_.guidance->name()},
+                {"mission_source", mission_.source}},
+               "kernel");
+  if (auto st = m_.vehicle->reset(ic); !st.ok) fail("vehicle", st.what);
+  prev_pose_ = {m_.vehicle->state().p_W, m_.vehicle->state().q_WB};
+  if (m_.lidar && rp_.log_lidar) rec_.begin_lidar_log();
+  wall_start_ = std::chrono::steady_clock::now();
+}
 
-  RunStatus status = RunStatus::kTimeout;
-  nlohmann::json error_info;
-  auto fail = [&](const char* module, const std::string& what) {
-    status = RunStatus::kError;
-    error_info = {{"module", module}, {"tick", m.now_tick}, {"t_s", m.now_s}, {"message", what}};
-    m.add_event({{"type", "error"}, {"module", module}, {"message", what}}, "kernel");
-  };
-
-  m.now_s = 0.0;
-  m.now_tick = 0;
-  m.add_event({{"type", "run_start"},
-               {"seed", rp.seed},
-               {"vehicle", m.vehicle->model()},
-               {"guidance", m.guidance->name()},
-               {"mission_source", mission_.source}},
-              "kernel");
-  if (auto st = m.vehicle->reset(ic); !st.ok) fail("vehicle", st.what);
-
-  Bus bus;
-  sensors::Pose prev_pose{m.vehicle->state().p_W, m.vehicle->state().q_WB};
-  core::LidarScan scan;
-  std::string lidar_row;
-  std::optional<core::OutputFile> lidar_log;
-  if (m.lidar && rp.log_lidar) {
-    lidar_log.emplace(out.create("lidar_hits.csv"));
-    lidar_log->write("scan,t_s,angle_rad,layer,range_m,x_m,y_m,z_m,class_index\n");
-  }
-  double min_clearance = std::numeric_limits<double>::infinity();
-  core::Tick box_ticks = 0;
-  int collisions = 0;
-  bool in_collision = false;
-  double max_speed = 0.0, max_climb = 0.0, max_accel = 0.0;
-  std::optional<double> time_to_goal;
-  std::size_t next_event = 0;
-  std::string row;
-  std::vector<double> extra;
-  const auto wall_start = std::chrono::steady_clock::now();
+void RunLoop::run() {
   core::Tick k = 0;
+  while (status_ != RunStatus::kError && step(k)) ++k;
+  k_end_ = k;
+  if (status_ != RunStatus::kError && collisions_ > 0 && status_ != RunStatus::kInterrupted &&
+      !rp_.stop_on_collision && !time_to_goal_)
+    status_ = RunStatus::kCollision;
+}
 
-  for (; status != RunStatus::kError; ++k) {
-    const double t = static_cast<double>(k) * h;
-    m.now_s = t;
-    m.now_tick = k;
-    const core::VehicleState& x = m.vehicle->state();
-
-    // The tick at t = duration only monitors and logs the final state: in n ticks a module
-    // with divisor d runs ceil(n / d) times.
-    const bool final_tick = k >= rp.n_ticks;
-    if (!final_tick) {
-      // 0. events
-      while (next_event < sc_.events.size() && sc_.events[next_event].tick == k) {
-        const TimedEvent& ev = sc_.events[next_event++];
-        bool ok = false;
-        if (ev.module == "vehicle") ok = m.vehicle->set_runtime(ev.key, ev.value);
-        if (ev.module == "guidance") ok = m.guidance->set_runtime(ev.key, ev.value);
-        if (ev.module == "sensors.lidar" && m.lidar) ok = m.lidar->set_runtime(ev.key, ev.value).ok;
-        if (ev.module == "sensors.nav") ok = m.nav->set_runtime(ev.key, ev.value).ok;
-        m.add_event(
-            {{"type", "timed_event"}, {"key", ev.target}, {"value", ev.value}, {"applied", ok}},
-            "kernel");
-        if (!ok) fail("events", "run-time key '" + ev.target + "' was not accepted");
-      }
-      if (status == RunStatus::kError) break;
-
-      // 1. sense
-      if (k % rp.rates.nav == 0) {
-        bus.nav = m.nav->measure(t, x);
-        if (!bus.nav.p_W.allFinite() || !bus.nav.v_W.allFinite() || !bus.nav.a_W.allFinite() ||
-            !bus.nav.q_WB.coeffs().allFinite() || !bus.nav.w_B.allFinite()) {
-          fail("nav", "non-finite navigation solution");
-          break;
-        }
-      }
-      if (m.lidar) {
-        const sensors::Pose pose{x.p_W, x.q_WB};
-        if (k > 0) {
-          if (auto st = m.lidar->advance(t - h, prev_pose, t, pose, *m.world); !st.ok) {
-            fail("lidar", st.what);
-            break;
-          }
-        }
-        prev_pose = pose;
-        while (m.lidar->poll(t, scan)) {
-          ++bus.scans_delivered;
-          for (const auto& r : scan.returns) {
-            ofn_lidar_point pt{};
-            pt.t_s = r.t_s;
-            for (int i = 0; i < 3; ++i) {
-              pt.origin_W[i] = r.origin_W[i];
-              pt.point_W[i] = r.point_W[i];
-            }
-            pt.range = r.range;
-            pt.hit = r.hit ? 1 : 0;
-            pt.object_class = r.object_class;
-            bus.pending_points.push_back(pt);
-            if (r.hit && lidar_log) {
-              lidar_row.clear();
-              append_number(lidar_row, static_cast<double>(scan.sequence));
-              for (double v : {r.t_s, r.angle, static_cast<double>(r.layer), r.range, r.point_W.x(),
-                               r.point_W.y(), r.point_W.z(), static_cast<double>(r.object_class)}) {
-                lidar_row += ',';
-                append_number(lidar_row, v);
-              }
-              lidar_row += '\n';
-              lidar_log->write(lidar_row);
-            }
-          }
-        }
-      }
-
-      // 2. plan
-      if (k % rp.rates.guidance == 0) {
-        ofn_guidance_inputs in{};
-        in.t_s = t;
-        in.nav = guidance::to_c(bus.nav);
-        in.points = bus.pending_points.empty() ? nullptr : bus.pending_points.data();
-        in.n_points = bus.pending_points.size();
-        in.climb_limit_hint_mps = 0.0;
-        const int gs = m.guidance->step(in);
-        bus.pending_points.clear();
-        if (gs == OFN_GUIDANCE_ERROR) {
-          const std::string e = m.guidance->last_error();
-          fail("guidance", e.empty() ? "guidance step failed" : e);
-          break;
-        }
-        if (gs == OFN_GUIDANCE_ARRIVED && !time_to_goal) {
-          time_to_goal = t;
-          m.add_event({{"type", "arrived"}, {"position_m", vec_json(x.p_W)}}, "kernel");
-        }
-      }
-
-      // 3. control
-      if (k % rp.rates.control == 0) {
-        bus.command = m.guidance->sample(t);
-        const core::CommandSample& c = bus.command;
-        if (c.valid && !(c.p_W.allFinite() && c.v_W.allFinite() && c.a_W.allFinite() &&
-                         std::isfinite(c.yaw) && std::isfinite(c.yaw_rate))) {
-          fail("guidance", "non-finite command from guidance '" + m.guidance->name() + "'");
-          break;
-        }
-        if (auto st = m.vehicle->control(t, bus.command, bus.nav); !st.ok) {
-          fail("controller", st.what);
-          break;
-        }
-      }
-    }
-
-    // 4. monitor
-    const scenes::Clearance clr = m.world->clearance(x.p_W, rp.clearance_query_range);
-    const double ground = m.world->ground_height(x.p_W.x(), x.p_W.y());
-    const double clr_d = clr.found ? clr.distance : rp.clearance_query_range;
-    min_clearance = std::min(min_clearance, clr_d);
-    const bool in_box =
-        m.world->inside_clearance_box(x.p_W, rp.clearance_horizontal, rp.clearance_vertical);
-    if (in_box) ++box_ticks;
-    const bool hit =
-        (clr.found && clr.distance < m.vehicle->collision_radius()) || x.p_W.z() < ground - 1e-9;
-    if (hit && !in_collision) {
-      ++collisions;
-      m.add_event({{"type", "collision"},
-                   {"position_m", vec_json(x.p_W)},
-                   {"object", clr.found && clr.object >= 0 ? m.world->body_name(clr.object)
-                                                           : std::string("ground")}},
-                  "kernel");
-    }
-    in_collision = hit;
-    max_speed = std::max(max_speed, x.v_W.norm());
-    max_climb = std::max(max_climb, x.v_W.z());
-    max_accel = std::max(max_accel, x.a_W.norm());
-
-    // 5. log
-    if (k % rp.rates.log == 0) {
-      row.clear();
-      const Eigen::Matrix3d R = x.q_WB.toRotationMatrix();
-      const double pitch = -std::asin(std::clamp(R(2, 0), -1.0, 1.0));
-      const double roll = std::atan2(R(2, 1), R(2, 2));
-      const double yaw = std::atan2(R(1, 0), R(0, 0));
-      const core::CommandSample& c = bus.command;
-      const double vals[] = {t,
-                             x.p_W.x(),
-                             x.p_W.y(),
-                             x.p_W.z(),
-                             x.v_W.x(),
-                             x.v_W.y(),
-                             x.v_W.z(),
-                             x.a_W.x(),
-                             x.a_W.y(),
-                             x.a_W.z(),
-                             x.q_WB.w(),
-                             x.q_WB.x(),
-                             x.q_WB.y(),
-                             x.q_WB.z(),
-                             roll,
-                             pitch,
-                             yaw,
-                             x.v_W.norm(),
-                             x.v_W.head<2>().norm(),
-                             x.v_W.z(),
-                             x.a_W.norm(),
-                             c.valid ? 1.0 : 0.0,
-                             c.p_W.x(),
-                             c.p_W.y(),
-                             c.p_W.z(),
-                             c.v_W.x(),
-                             c.v_W.y(),
-                             c.v_W.z(),
-                             c.yaw,
-                             clr_d,
-                             clr.found ? clr.horizontal : clr_d,
-                             clr.found ? clr.vertical : clr_d,
-                             in_box ? 1.0 : 0.0,
-                             ground};
-      bool first = true;
-      for (double v : vals) {
-        if (!first) row += ',';
-        first = false;
-        append_number(row, v);
-      }
-      extra.clear();
-      m.vehicle->log_values(extra);
-      m.guidance->log_values(extra);
-      for (double v : extra) {
-        row += ',';
-        append_number(row, v);
-      }
-      row += '\n';
-      ts.write(row);
-    }
-
-    // 6. stop
-    if (time_to_goal && rp.stop_on_arrival) {
-      status = RunStatus::kArrived;
-      break;
-    }
-    if (hit && rp.stop_on_collision) {
-      status = RunStatus::kCollision;
-      break;
-    }
-    if (interrupt && interrupt->load() != 0) {
-      status = RunStatus::kInterrupted;
-      m.add_event({{"type", "interrupted"}}, "kernel");
-      break;
-    }
-    if (k >= rp.n_ticks) {
-      status = time_to_goal ? RunStatus::kArrived : RunStatus::kTimeout;
-      break;
-    }
-
-    // 7. integrate
-    if (auto st = m.vehicle->integrate(h); !st.ok) {
-      m.now_s = t + h;
-      m.now_tick = k + 1;
-      fail("dynamics", st.what);
-      break;
-    }
-    if (rp.realtime)
-      std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(t + h));
+// Tick k. The tick at t = duration only monitors and logs the final state: in n ticks a module
+// with divisor d runs ceil(n / d) times.
+bool RunLoop::step(core::Tick k) {
+  const double t = static_cast<double>(k) * rp_.h;
+  m_.now_s = t;
+  m_.now_tick = k;
+  x_ = m_.vehicle->state();
+  if (k < rp_.n_ticks) {
+    if (!apply_events(k) || !sense(k, t) || !plan(k, t) || !control(k, t)) return false;
   }
-  if (status != RunStatus::kError && collisions > 0 && status != RunStatus::kInterrupted &&
-      !rp.stop_on_collision && !time_to_goal)
-    status = RunStatus::kCollision;
+  const bool go_on = monitor(t);
+  log(k, t);
+  return go_on && stop(k) && integrate(k, t);
+}
 
-  const double sim_time = static_cast<double>(std::min(k, rp.n_ticks)) * h;
+// 0. events: timed events of tick k, applied and logged.
+bool RunLoop::apply_events(core::Tick k) {
+  while (next_event_ < sc_.events.size() && sc_.events[next_event_].tick == k) {
+    const TimedEvent& ev = sc_.events[next_event_++];
+    bool ok = false;
+    if (ev.module == "vehicle") ok = m_.vehicle->set_runtime(ev.key, ev.value);
+    if (ev.module == "guidance") ok = m_.guidance->set_runtime(ev.key, ev.value);
+    if (ev.module == "sensors.lidar" && m_.lidar) ok = m_.lidar->set_runtime(ev.key, ev.value).ok;
+    if (ev.module == "sensors.nav") ok = m_.nav->set_runtime(ev.key, ev.value).ok;
+    m_.add_event(
+        {{"type", "timed_event"}, {"key", ev.target}, {"value", ev.value}, {"applied", ok}},
+        "kernel");
+    if (!ok) fail("events", "run-time key '" + ev.target + "' was not accepted");
+  }
+  return status_ != RunStatus::kError;
+}
+
+// 1. sense: the navigation sensor, then the LIDAR beams of [t - h, t) and its delivered scans.
+bool RunLoop::sense(core::Tick k, double t) {
+  const core::VehicleState& x = x_;
+  if (k % rp_.rates.nav == 0) {
+    bus_.nav = m_.nav->measure(t, x);
+    if (!bus_.nav.p_W.allFinite() || !bus_.nav.v_W.allFinite() || !bus_.nav.a_W.allFinite() ||
+        !bus_.nav.q_WB.coeffs().allFinite() || !bus_.nav.w_B.allFinite()) {
+      fail("nav", "non-finite navigation solution");
+      return false;
+    }
+  }
+  if (!m_.lidar) return true;
+  const sensors::Pose pose{x.p_W, x.q_WB};
+  if (k > 0) {
+    if (auto st = m_.lidar->advance(t - rp_.h, prev_pose_, t, pose, *m_.world); !st.ok) {
+      fail("lidar", st.what);
+      return false;
+    }
+  }
+  prev_pose_ = pose;
+  while (m_.lidar->poll(t, scan_)) {
+    ++bus_.scans_delivered;
+    for (const auto& r : scan_.returns) {
+      ofn_lidar_point pt{};
+      pt.t_s = r.t_s;
+      for (int i = 0; i < 3; ++i) {
+        pt.origin_W[i] = r.origin_W[i];
+        pt.point_W[i] = r.point_W[i];
+      }
+      pt.range = r.range;
+      pt.hit = r.hit ? 1 : 0;
+      pt.object_class = r.object_class;
+      bus_.pending_points.push_back(pt);
+    }
+    rec_.log_scan(scan_);
+  }
+  return true;
+}
+
+// 2. plan: the guidance plug-in's step, with the returns delivered since its last step.
+bool RunLoop::plan(core::Tick k, double t) {
+  if (k % rp_.rates.guidance != 0) return true;
+  ofn_guidance_inputs in{};
+  in.t_s = t;
+  in.nav = guidance::to_c(bus_.nav);
+  in.points = bus_.pending_points.empty() ? nullptr : bus_.pending_points.data();
+  in.n_points = bus_.pending_points.size();
+  in.climb_limit_hint_mps = 0.0;
+  const int gs = m_.guidance->step(in);
+  bus_.pending_points.clear();
+  if (gs == OFN_GUIDANCE_ERROR) {
+    const std::string e = m_.guidance->last_error();
+    fail("guidance", e.empty() ? "guidance step failed" : e);
+    return false;
+  }
+  if (gs == OFN_GUIDANCE_ARRIVED && !time_to_goal_) {
+    time_to_goal_ = t;
+    m_.add_event({{"type", "arrived"}, {"position_m", vec_json(x_.p_W)}}, "kernel");
+  }
+  return true;
+}
+
+// 3. control: the command sampled from the guidance, checked, and the controller updated.
+bool RunLoop::control(core::Tick k, double t) {
+  if (k % rp_.rates.control != 0) return true;
+  bus_.command = m_.guidance->sample(t);
+  const core::CommandSample& c = bus_.command;
+  if (c.valid && !(c.p_W.allFinite() && c.v_W.allFinite() && c.a_W.allFinite() &&
+                   std::isfinite(c.yaw) && std::isfinite(c.yaw_rate))) {
+    fail("guidance", "non-finite command from guidance '" + m_.guidance->name() + "'");
+    return false;
+  }
+  if (auto st = m_.vehicle->control(t, bus_.command, bus_.nav); !st.ok) {
+    fail("controller", st.what);
+    return false;
+  }
+  return true;
+}
+
+// 4. monitor: collision, clearance and envelope statistics on the state at t.
+bool RunLoop::monitor(double t) {
+  const core::VehicleState& x = x_;
+  Sample& s = sample_;
+  s.t_s = t;
+  s.x = &x;
+  s.command = &bus_.command;
+  s.clearance = m_.world->clearance(x.p_W, rp_.clearance_query_range);
+  s.ground_height_m = m_.world->ground_height(x.p_W.x(), x.p_W.y());
+  s.clearance_m = s.clearance.found ? s.clearance.distance : rp_.clearance_query_range;
+  min_clearance_ = std::min(min_clearance_, s.clearance_m);
+  s.in_clearance_box =
+      m_.world->inside_clearance_box(x.p_W, rp_.clearance_horizontal, rp_.clearance_vertical);
+  if (s.in_clearance_box) ++box_ticks_;
+  hit_ = (s.clearance.found && s.clearance.distance < m_.vehicle->collision_radius()) ||
+         x.p_W.z() < s.ground_height_m - 1e-9;
+  if (hit_ && !in_collision_) {
+    ++collisions_;
+    const scenes::Clearance& clr = s.clearance;
+    m_.add_event({{"type", "collision"},
+                  {"position_m", vec_json(x.p_W)},
+                  {"object", clr.found && clr.object >= 0 ? m_.world->body_name(clr.object)
+                                                          : std::string("ground")}},
+                 "kernel");
+  }
+  in_collision_ = hit_;
+  max_speed_ = std::max(max_speed_, x.v_W.norm());
+  max_climb_ = std::max(max_climb_, x.v_W.z());
+  max_accel_ = std::max(max_accel_, x.a_W.norm());
+  return true;
+}
+
+// 5. log: one timeseries row every rates.log ticks.
+void RunLoop::log(core::Tick k, double) {
+  if (k % rp_.rates.log != 0) return;
+  extra_.clear();
+  m_.vehicle->log_values(extra_);
+  m_.guidance->log_values(extra_);
+  rec_.log_row(sample_, extra_);
+}
+
+// 6. stop: arrival, collision, interruption, or the end of the run.
+bool RunLoop::stop(core::Tick k) {
+  if (time_to_goal_ && rp_.stop_on_arrival) {
+    status_ = RunStatus::kArrived;
+    return false;
+  }
+  if (hit_ && rp_.stop_on_collision) {
+    status_ = RunStatus::kCollision;
+    return false;
+  }
+  if (interrupt_ && interrupt_->load() != 0) {
+    status_ = RunStatus::kInterrupted;
+    m_.add_event({{"type", "interrupted"}}, "kernel");
+    return false;
+  }
+  if (k >= rp_.n_ticks) {
+    status_ = time_to_goal_ ? RunStatus::kArrived : RunStatus::kTimeout;
+    return false;
+  }
+  return true;
+}
+
+// 7. integrate: the vehicle dynamics from t to t + h (and --realtime pacing).
+bool RunLoop::integrate(core::Tick k, double t) {
+  if (auto st = m_.vehicle->integrate(rp_.h); !st.ok) {
+    m_.now_s = t + rp_.h;
+    m_.now_tick = k + 1;
+    fail("dynamics", st.what);
+    return false;
+  }
+  if (rp_.realtime)
+    std::this_thread::sleep_until(wall_start_ + std::chrono::duration<double>(t + rp_.h));
+  return true;
+}
+
+nlohmann::json RunLoop::summary(const std::string& resolved_yaml) {
+  const double h = rp_.h;
+  const core::Tick ticks = std::min(k_end_, rp_.n_ticks);
+  const double sim_time = static_cast<double>(ticks) * h;
   const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  m.add_event({{"type", "run_end"}, {"status", to_string(status)}}, "kernel");
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  m_.add_event({{"type", "run_end"}, {"status", to_string(status_)}}, "kernel");
 
   nlohmann::json s;
-  s["status"] = to_string(status);
-  s["time_to_goal_s"] = time_to_goal ? nlohmann::json(*time_to_goal) : nlohmann::json(nullptr);
+  s["status"] = to_string(status_);
+  s["time_to_goal_s"] = time_to_goal_ ? nlohmann::json(*time_to_goal_) : nlohmann::json(nullptr);
   s["sim_time_s"] = sim_time;
-  s["wall_time_s"] = rp.record_wall_time ? nlohmann::json(wall) : nlohmann::json(nullptr);
+  s["wall_time_s"] = rp_.record_wall_time ? nlohmann::json(wall) : nlohmann::json(nullptr);
   s["realtime_factor"] =
-      rp.record_wall_time && wall > 0 ? nlohmann::json(sim_time / wall) : nlohmann::json(nullptr);
-  s["min_clearance_m"] = std::isfinite(min_clearance) ? min_clearance : rp.clearance_query_range;
-  s["clearance_violation_s"] = static_cast<double>(box_ticks) * h;
-  s["collisions"] = collisions;
-  s["max_speed_mps"] = max_speed;
-  s["max_climb_rate_mps"] = max_climb;
-  s["max_accel_mps2"] = max_accel;
-  s["seed"] = rp.seed;
+      rp_.record_wall_time && wall > 0 ? nlohmann::json(sim_time / wall) : nlohmann::json(nullptr);
+  s["min_clearance_m"] = std::isfinite(min_clearance_) ? min_clearance_ : rp_.clearance_query_range;
+  s["clearance_violation_s"] = static_cast<double>(box_ticks_) * h;
+  s["collisions"] = collisions_;
+  s["max_speed_mps"] = max_speed_;
+  s["max_climb_rate_mps"] = max_climb_;
+  s["max_accel_mps2"] = max_accel_;
+  s["seed"] = rp_.seed;
   s["version"] = core::kVersion;
-  s["scenario_sha256"] = core::sha256_hex(resolved_yaml_);
-  s["vehicle"] = m.vehicle->model();
+  s["scenario_sha256"] = core::sha256_hex(resolved_yaml);
+  s["vehicle"] = m_.vehicle->model();
   s["base_step_s"] = h;
-  s["ticks"] = std::min(k, rp.n_ticks);
-  s["clearance_box_m"] = {{"horizontal", rp.clearance_horizontal},
-                          {"vertical", rp.clearance_vertical}};
-  if (!error_info.is_null()) s["error"] = error_info;
-  s.update(m.guidance->summary());
+  s["ticks"] = ticks;
+  s["clearance_box_m"] = {{"horizontal", rp_.clearance_horizontal},
+                          {"vertical", rp_.clearance_vertical}};
+  if (!error_info_.is_null()) s["error"] = error_info_;
+  // The plug-in's own summary, under its own key: it cannot overwrite the kernel's.
+  s["guidance"] = m_.guidance->summary();
+  if (m_.lidar) s["lidar"] = {{"scans", bus_.scans_delivered}};
+  return s;
+}
 
-  ts.commit();
-  if (lidar_log) lidar_log->commit();
-  if (m.lidar) s["lidar"] = {{"scans", bus.scans_delivered}};
-  std::string events;
-  for (const auto& l : m.event_lines) events += l + "\n";
-  out.write("events.jsonl", events);
-  record_new_files(out, "guidance", guidance_existed, guidance_before);
-  out.write("summary.json", s.dump(2) + "\n");
-  return {status, s};
+}  // namespace
+
+RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomic<int>* interrupt,
+                          bool force_out) {
+  Impl& m = *impl_;
+  RunRecorder rec(out_dir, force_out, resolved_yaml_);
+  m.guidance_dir_str = rec.guidance_dir().string();
+  m.host.output_dir = m.guidance_dir_str.c_str();
+
+  RunLoop loop(m, sc_, mission_, rec, interrupt);
+  loop.start();
+  loop.run();
+  nlohmann::json s = loop.summary(resolved_yaml_);
+  rec.finish(m.event_lines, s);
+  return {loop.status(), s};
 }
 
 }  // namespace ofn::sim

@@ -12,6 +12,9 @@
 //   5. log      one timeseries row (every rates.log ticks);
 //   6. stop     arrival, collision, numerical error, interruption, or the end of the run;
 //   7. integrate the vehicle dynamics from t_k to t_{k+1}.
+// Each phase is one function of the run loop (simulation.cpp, RunLoop::step lists them); every
+// phase of tick k reads the vehicle state as it was at the start of the tick. The files a run
+// writes are the run recorder's (sim/run_recorder.h).
 // Each module's output is held on the bus until its next update (zero-order hold). Loggers
 // never feed back. Nothing reads the wall clock except --realtime pacing and the reported
 // wall_time_s.
@@ -83,8 +86,10 @@ class Simulation {
   const MissionParams& mission() const { return mission_; }
   const scenes::SceneDesc& scene() const { return scene_; }
 
- private:
+  /// The built modules and the run's event log (defined in simulation.cpp only).
   struct Impl;
+
+ private:
   Scenario sc_;
   MissionParams mission_;
   scenes::SceneDesc scene_;

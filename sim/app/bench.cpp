@@ -340,7 +340,9 @@ int run_bench(const BenchOptions& opt, const std::vector<guidance::BuiltinGuidan
           fmt(pc->mpa_rhc_s) + " | " + fmt(s["min_clearance_m"].get<double>(), 2) + " | " +
           fmt(s["clearance_violation_s"].get<double>(), 2) + " | " +
           std::to_string(s["collisions"].get<int>()) + " |\n";
-    const nlohmann::json solver = s.contains("solver") ? s["solver"] : nlohmann::json::object();
+    const nlohmann::json solver = s.contains("guidance") && s["guidance"].contains("solver")
+                                      ? s["guidance"]["solver"]
+                                      : nlohmann::json::object();
     auto sv = [&](const char* k, int prec) {
       return solver.contains(k) ? num(solver[k], prec) : std::string("-");
     };

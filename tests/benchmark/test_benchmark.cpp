@@ -40,8 +40,8 @@ TEST(BenchmarkE2E, EveryCaseArrivesWithoutCollisionAndTheReportIsComplete) {
     ASSERT_TRUE(c["ratio_to_offline_baseline"].is_number());
     ASSERT_TRUE(c["ratio_to_published_baseline"].is_number());
     EXPECT_GE(c["ratio_to_offline_baseline"].get<double>(), 0.98);  // no faster than optimal
-    EXPECT_GT(s["solver"]["solves"].get<int>(), 20);
-    EXPECT_TRUE(s["solver"]["median_ms"].is_number());
+    EXPECT_GT(s["guidance"]["solver"]["solves"].get<int>(), 20);
+    EXPECT_TRUE(s["guidance"]["solver"]["median_ms"].is_number());
     // The measured limits: the vehicle cannot beat the optimal time by breaking them much.
     EXPECT_LT(c["limits"]["max_horizontal_speed_mps"].get<double>(), 1.15 * 3.048);
     EXPECT_LT(c["limits"]["max_vertical_speed_mps"].get<double>(), 1.15 * 1.524);

@@ -2,8 +2,8 @@
 // adaptive controller: it switches base -> cruise -> maneuver -> pass -> base (thesis §3.1), the
 // planned t_f is the closed form where one exists, the command holds the limits, and the flown
 // result is the one measured (docs/intoptoa.md "Chapter-3 flight modes").
-#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
+#include "tests/test_tmp.h"
 
 #include <algorithm>
 #include <cmath>
@@ -20,7 +20,7 @@ constexpr double kFt = 0.3048, kG = 9.80665;
 
 std::vector<std::string> states(const nlohmann::json& sum) {
   std::vector<std::string> s = {"base"};
-  for (const auto& w : sum["mode"]["switches"]) s.push_back(w["to"]);
+  for (const auto& w : sum["guidance"]["mode"]["switches"]) s.push_back(w["to"]);
   return s;
 }
 
@@ -30,7 +30,7 @@ TEST(ModesRun, TimeOptimalFig26SwitchesArrivesAndHoldsTheClimbLimit) {
   const auto sum = fly("to_fig26_case0_20ftps", out);
   EXPECT_EQ(sum["status"], "arrived");
   EXPECT_EQ(sum["collisions"], 0);
-  const auto& m = sum["mode"];
+  const auto& m = sum["guidance"]["mode"];
   EXPECT_EQ(m["kind"], "time_optimal");
   EXPECT_EQ(states(sum), (std::vector<std::string>{"base", "cruise", "maneuver", "pass", "base"}));
   ASSERT_EQ(m["avoidances"].size(), 1u);
@@ -62,7 +62,7 @@ TEST(ModesRun, TimeOptimalFig23AvoidsSidewaysAndArrives) {
   const auto sum = fly("to_fig20_case2", out);
   EXPECT_EQ(sum["status"], "arrived");
   EXPECT_EQ(sum["collisions"], 0);
-  const auto& a = sum["mode"]["avoidances"][0];
+  const auto& a = sum["guidance"]["mode"]["avoidances"][0];
   EXPECT_EQ(a["direction"], "horizontal");
   // Side step 75 + 10 ft at 30 ft/s and 0.3 g: the closed form.
   const double tc = studies::bang_coast_bang_time(85 * kFt, 0.3 * kG, 0.3 * kG, 30 * kFt);
@@ -80,14 +80,14 @@ TEST(ModesRun, TimeOptimalFindsTheObstacleWithTheLidar) {
   const auto sum = fly("to_fig23_case2_lidar", out);
   EXPECT_EQ(sum["status"], "arrived");
   EXPECT_EQ(sum["collisions"], 0);
-  ASSERT_EQ(sum["mode"]["avoidances"].size(), 1u);
-  const auto& a = sum["mode"]["avoidances"][0];
+  ASSERT_EQ(sum["guidance"]["mode"]["avoidances"].size(), 1u);
+  const auto& a = sum["guidance"]["mode"]["avoidances"][0];
   EXPECT_EQ(a["direction"], "horizontal");
   EXPECT_LE(a["obstacle_face_distance_m"].get<double>(), 600 * kFt);
   EXPECT_GT(a["obstacle_face_distance_m"].get<double>(), 500 * kFt);
   // The seen cuboid is at least as wide as the obstacle: the side step is >= 85 ft.
   EXPECT_LE(a["safe_waypoint_W_m"][1].get<double>(), -85 * kFt);
-  EXPECT_GT(sum["perception"]["cuboids"].get<int>(), 0);
+  EXPECT_GT(sum["guidance"]["perception"]["cuboids"].get<int>(), 0);
   fs::remove_all(out);
 }
 

@@ -1,8 +1,8 @@
 // End to end, slow (~10 s each): the terrain_following flight mode (scenes/modes/tf_*.yaml),
 // RMAX, adaptive controller, LIDAR: it engages on the first contour seen, hands the final
 // approach back to the base planner, arrives, and holds its limits.
-#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
+#include "tests/test_tmp.h"
 
 #include <algorithm>
 #include <cmath>
@@ -22,7 +22,7 @@ TEST(ModesRunSlow, TerrainFollowingOverTheTreeRow) {
   const auto sum = fly("tf_fig39_trees", out);
   EXPECT_EQ(sum["status"], "arrived");
   EXPECT_EQ(sum["collisions"], 0);
-  const auto& m = sum["mode"];
+  const auto& m = sum["guidance"]["mode"];
   EXPECT_EQ(m["kind"], "terrain_following");
   ASSERT_EQ(m["switches"].size(), 2u);
   EXPECT_EQ(m["switches"][0]["to"], "follow");
@@ -51,8 +51,8 @@ TEST(ModesRunSlow, TerrainFollowingFig32Arrives) {
   const auto sum = fly("tf_fig32_20ftps", out);
   EXPECT_EQ(sum["status"], "arrived");
   EXPECT_EQ(sum["collisions"], 0);
-  EXPECT_GT(sum["mode"]["solves"].get<int>(), 40);
-  EXPECT_NEAR(sum["mode"]["x_f_rel_median_m"].get<double>(), 150 * kFt, 1.0);
+  EXPECT_GT(sum["guidance"]["mode"]["solves"].get<int>(), 40);
+  EXPECT_NEAR(sum["guidance"]["mode"]["x_f_rel_median_m"].get<double>(), 150 * kFt, 1.0);
   const auto z = column(out, "z_m"), g = column(out, "ground_height_m");
   double lo = 1e9;
   for (std::size_t i = 0; i < z.size(); ++i) lo = std::min(lo, z[i] - g[i]);

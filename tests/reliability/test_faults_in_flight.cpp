@@ -19,9 +19,9 @@ void print_outcome(const char* name, const RunOutput& r) {
       name, s["status"].get<std::string>().c_str(), s["sim_time_s"].get<double>(),
       s["collisions"].get<int>(), s["min_clearance_m"].get<double>(),
       s["max_climb_rate_mps"].get<double>(),
-      s.contains("solver") ? s["solver"]["solves"].get<int>() : 0,
-      s.contains("solver") ? s["solver"]["failures"].get<int>() : 0, r.of("fallback").size(),
-      r.of("climb_limit").size());
+      s["guidance"].contains("solver") ? s["guidance"]["solver"]["solves"].get<int>() : 0,
+      s["guidance"].contains("solver") ? s["guidance"]["solver"]["failures"].get<int>() : 0,
+      r.of("fallback").size(), r.of("climb_limit").size());
 }
 
 // Every timed event is logged, applied, at its time.
@@ -122,7 +122,7 @@ TEST(FaultsInFlight, SolverFailingAtEverySolveFallsBackToAHover) {
   print_outcome("solver fails", r);
   EXPECT_EQ(r.summary["status"], "timeout") << r.summary.dump(2);
   EXPECT_EQ(r.summary["collisions"], 0);
-  const json& solver = r.summary["solver"];
+  const json& solver = r.summary["guidance"]["solver"];
   EXPECT_GE(solver["solves"].get<int>(), 50);
   EXPECT_EQ(solver["failures"], solver["solves"]);
   EXPECT_EQ(r.of("solve_failed").size(), solver["solves"].get<std::size_t>());

@@ -442,7 +442,7 @@ TEST(LidarDeterminism, SameSeedSameScansOtherSeedDiffers) {
   const auto run = [&](std::uint64_t seed) {
     Lidar l(lidar_params(cfg), w.classes(), seed);
     std::string csv;
-    for (const auto& s : scans_at(l, at(0, 0, 0), w, 20)) append_points_csv(s, csv);
+    for (const auto& s : scans_at(l, at(0, 0, 0), w, 20)) append_hits_csv(s, csv);
     return csv;
   };
   const std::string a = run(42), b = run(42), c = run(43);
@@ -552,7 +552,8 @@ TEST(LidarFlight, YawingFlightTowardBenchmarkWallSeesItsFace) {
   const int wall = d.class_index("wall"), ground = d.class_index("ground");
   double y_min = 0, y_max = 0;
   int wall_hits = 0, ground_hits = 0, scans = 0;
-  std::string csv = lidar_points_csv_header();
+  std::string csv = lidar_hits_csv_header();
+  std::size_t logged_hits = 0;
   core::LidarScan s;
   for (int k = 0; k < 1200; ++k) {
     const double t0 = k * 0.01, t1 = t0 + 0.01;
@@ -576,7 +577,11 @@ TEST(LidarFlight, YawingFlightTowardBenchmarkWallSeesItsFace) {
           ++ground_hits;
         }
       }
-      if (scans <= 3) append_points_csv(s, csv);
+      if (scans <= 3) {
+        append_hits_csv(s, csv);
+        logged_hits += static_cast<std::size_t>(
+            std::count_if(s.returns.begin(), s.returns.end(), [](const auto& r) { return r.hit; }));
+      }
     }
   }
   // Scan k ends at 0.08 k + 0.0243 s and is delivered 0.2 s later: k = 0..147 by t = 12 s.
@@ -588,13 +593,14 @@ TEST(LidarFlight, YawingFlightTowardBenchmarkWallSeesItsFace) {
   // x = 12.5 ft) and 3.75 s (-20 deg, x = 37.5 ft); scans come every 0.08 s.
   EXPECT_NEAR(y_max, (face - v * 1.25) * std::tan(20 * kDeg), 0.2);
   EXPECT_NEAR(y_min, -(face - v * 3.75) * std::tan(20 * kDeg), 0.2);
-  // The log has one header and one row per return, 10 columns each.
+  // The log (the kernel's lidar_hits.csv writer) has one header and one row per hit, 9 columns.
   std::size_t rows = 0, pos = 0;
   while ((pos = csv.find('\n', pos)) != std::string::npos) ++rows, ++pos;
-  EXPECT_EQ(rows, 1 + 3 * 221u);
+  EXPECT_GT(logged_hits, 3 * 100u);
+  EXPECT_EQ(rows, 1 + logged_hits);
   const std::string first_row =
       csv.substr(csv.find('\n') + 1, csv.find('\n', csv.find('\n') + 1) - csv.find('\n') - 1);
-  EXPECT_EQ(std::count(first_row.begin(), first_row.end(), ','), 9) << first_row;
+  EXPECT_EQ(std::count(first_row.begin(), first_row.end(), ','), 8) << first_row;
 }
 
 }  // namespace
