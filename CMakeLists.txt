@@ -41,6 +41,6 @@ if(OFN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(OFN_FUZZ)
-  add_subdirectory(tests/fuzz)
+if(OFN_FUZZ AND NOT OFN_BUILD_TESTS)
+  add_subdirectory(tests/fuzz)  # otherwise tests/CMakeLists.txt adds it
 endif()

@@ -6,6 +6,7 @@ find_package(yaml-cpp CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(PNG REQUIRED)
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # libcrypto: SHA-256 (core/sha256.cpp)
 find_package(SUNDIALS 6 CONFIG REQUIRED COMPONENTS arkode nvecserial)
 find_package(assimp CONFIG REQUIRED)
 # Bullet: module mode (its CONFIG file has broken relative paths), single precision.

@@ -4,7 +4,7 @@
 file(GLOB core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 ofn_library(core SOURCES ${core_sources}
             DEPS Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-            PRIVATE_DEPS yaml-cpp)
+            PRIVATE_DEPS yaml-cpp OpenSSL::Crypto)
 # core/version.h is generated into core's own header folder.
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/version.h.in
                ${PROJECT_BINARY_DIR}/include/ofn_core/core/version.h @ONLY)

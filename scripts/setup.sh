@@ -8,7 +8,7 @@ packages=(
   g++ cmake ninja-build pkg-config make git
   # libraries (README.md, "Dependencies")
   libeigen3-dev libsundials-dev libbullet-dev coinor-libipopt-dev libosmesa6-dev libassimp-dev
-  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpng-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpng-dev libssl-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # sanitizer and fuzzing jobs (clang's libFuzzer and sanitizer runtimes)

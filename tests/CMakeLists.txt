@@ -11,3 +11,5 @@ foreach(child ${children})
     add_subdirectory(${child})
   endif()
 endforeach()
+# The fuzz targets' corpus replays (and, with OFN_FUZZ, the libFuzzer executables).
+add_subdirectory(fuzz)

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
+#include <stdexcept>
 
 #include "core/atomic_file.h"
 #include "core/config.h"
@@ -61,23 +61,32 @@ bool flag(const json& o, const char* k, const std::string& origin, const std::st
 }  // namespace
 
 std::string cuboids_to_json(const std::vector<Cuboid>& cuboids) {
-  std::ostringstream out;
-  out.precision(17);
-  out << "{\"format\": \"ofnsim-cuboids\", \"version\": 1, \"cuboids\": [";
+  // nlohmann writes every value (numbers in their shortest round-trip form); the file keeps one
+  // cuboid per line so that two databases diff line by line. nlohmann would write a non-finite
+  // number as null, which cuboids_from_json refuses: a non-finite cuboid is refused here first.
+  std::string out = "{\"format\": \"ofnsim-cuboids\", \"version\": 1, \"cuboids\": [";
   for (std::size_t k = 0; k < cuboids.size(); ++k) {
     const Cuboid& c = cuboids[k];
-    out << (k ? ",\n  " : "\n  ") << "{";
-    if (c.id >= 0) out << "\"id\": " << c.id << ", ";  // ids < 0: not from a database
-    out << "\"center_m\": [" << c.center_W.x() << ", " << c.center_W.y() << "], \"half_size_m\": ["
-        << c.half_size.x() << ", " << c.half_size.y() << "], \"yaw_rad\": " << c.yaw
-        << ", \"z_min_m\": " << c.z_min << ", \"z_max_m\": " << c.z_max
-        << ", \"extends_up\": " << (c.extends_up ? "true" : "false")
-        << ", \"extends_lateral\": " << (c.extends_lateral ? "true" : "false")
-        << ", \"observations\": " << c.observations << ", \"source\": " << json(c.source).dump()
-        << "}";
+    if (!c.center_W.allFinite() || !c.half_size.allFinite() || !std::isfinite(c.yaw) ||
+        !std::isfinite(c.z_min) || !std::isfinite(c.z_max))
+      throw std::runtime_error("cuboid " + std::to_string(k) +
+                               " has a non-finite centre, size, yaw or height; not written");
+    nlohmann::ordered_json o = nlohmann::ordered_json::object();
+    if (c.id >= 0) o["id"] = c.id;  // ids < 0: not from a database
+    o["center_m"] = {c.center_W.x(), c.center_W.y()};
+    o["half_size_m"] = {c.half_size.x(), c.half_size.y()};
+    o["yaw_rad"] = c.yaw;
+    o["z_min_m"] = c.z_min;
+    o["z_max_m"] = c.z_max;
+    o["extends_up"] = c.extends_up;
+    o["extends_lateral"] = c.extends_lateral;
+    o["observations"] = c.observations;
+    o["source"] = c.source;
+    out += k ? ",\n  " : "\n  ";
+    out += o.dump();
   }
-  out << (cuboids.empty() ? "]}\n" : "\n]}\n");
-  return out.str();
+  out += cuboids.empty() ? "]}\n" : "\n]}\n";
+  return out;
 }
 
 std::vector<Cuboid> cuboids_from_json(std::string_view text, const std::string& origin,
