@@ -88,10 +88,17 @@ function(ofn_write_module_graph file)
   file(WRITE ${file} "${text}")
 endfunction()
 
-# ofn_test(NAME SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s]): a GoogleTest executable whose
-# tests are registered with ctest. Label slow ones "slow".
+# ofn_test(NAME SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s] [ASAN]): a GoogleTest executable
+# whose tests are registered with ctest. Label slow ones "slow". ASAN puts the executable in the
+# AddressSanitizer subset: a build with OFN_ASAN_SUBSET=ON (scripts/test.sh's ASan job) builds and
+# registers only the executables marked ASAN (the parsers, files, processes, the kernel, the
+# solvers' and the plug-in ABI's memory handling), not the closed-loop studies, which the other
+# jobs run.
 function(ofn_test name)
-  cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(A "ASAN" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(OFN_ASAN_SUBSET AND NOT A_ASAN)
+    return()
+  endif()
   add_executable(${name} ${A_SOURCES})
   target_link_libraries(${name} PRIVATE ${A_LIBS} GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE OFN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,8 +1,15 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, and passes the whole test suite through ctest: the Release
-# suite, then the reliability jobs (AddressSanitizer + UndefinedBehaviorSanitizer over the
-# suite, ThreadSanitizer over the concurrent tests, bounded libFuzzer runs).
-# Environment: OFN_TEST_QUICK=1 runs only the Release suite; OFN_JOBS sets build parallelism.
+# Installs what is missing, builds, and passes the whole test suite through ctest. Three jobs,
+# each test in at least one of them, every test of the suite under a sanitizer:
+#   1. the whole suite in a Release build (-O3) instrumented with UndefinedBehaviorSanitizer
+#      (build-test/; no recovery: any report fails its test), the fuzz corpora replayed included;
+#   2. AddressSanitizer (+ LeakSanitizer) over the test executables marked ASAN in their
+#      CMakeLists (the parsers, files, child processes, the kernel, the solvers, the plug-in
+#      ABI, rendering) and the fuzz corpora (build-asan/, OFN_ASAN_SUBSET=ON, -O1 -g1);
+#   3. ThreadSanitizer over the tests labelled tsan (scripts/tsan.sh).
+# The libFuzzer campaigns are not part of it (scripts/fuzz.sh runs them; CI replays their
+# committed corpora in jobs 1 and 2).
+# Environment: OFN_TEST_QUICK=1 runs only job 1; OFN_JOBS sets build parallelism.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 jobs=${OFN_JOBS:-$(nproc)}
@@ -10,29 +17,27 @@ jobs=${OFN_JOBS:-$(nproc)}
 
 step() { echo; echo "=== $* ($(date +%H:%M:%S))"; }
 
-step "Release build and test suite"
-"$root/scripts/build.sh" "$root/build"
-(cd "$root/build" && ctest --output-on-failure -j "$jobs" --timeout 900)
+step "Release build with UndefinedBehaviorSanitizer, the whole suite"
+"$root/scripts/build.sh" "$root/build-test" -DOFN_SANITIZE=undefined
+(cd "$root/build-test" && UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --output-on-failure -j "$jobs" --timeout 900)
 
 if [[ "${OFN_TEST_QUICK:-0}" == "1" ]]; then
   exit 0
 fi
 
-step "AddressSanitizer + UndefinedBehaviorSanitizer"
+step "AddressSanitizer: the ASAN-marked tests and the fuzz corpora"
 "$root/scripts/build.sh" "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DOFN_SANITIZE=address,undefined -DOFN_BUILD_BENCH=OFF
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+  -DOFN_SANITIZE=address -DOFN_ASAN_SUBSET=ON -DOFN_BUILD_BENCH=OFF
 (cd "$root/build-asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
   LSAN_OPTIONS=suppressions="$root/tests/lsan.supp":print_suppressions=0 \
-  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --output-on-failure -j "$jobs" --timeout 1800 -LE "slow|no_asan")
 
 if [[ -x "$root/scripts/tsan.sh" ]]; then
   step "ThreadSanitizer"
   "$root/scripts/tsan.sh"
 fi
-if [[ -x "$root/scripts/fuzz.sh" ]]; then
-  step "Fuzzing (bounded)"
-  "$root/scripts/fuzz.sh" --ci
-fi
 echo
-echo "test: all jobs passed"
+echo "test: all jobs passed ($(date +%H:%M:%S))"

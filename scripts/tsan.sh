@@ -31,7 +31,10 @@ if [[ ${#targets[@]} -eq 0 ]]; then
 fi
 echo "tsan: building ${targets[*]}"
 if [[ ! -f "$build/build.ninja" ]]; then
+  # -O1 -g1: a third of the compile time of -O2 -g, with line numbers in every report.
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DOFN_SANITIZE=thread -DOFN_BUILD_BENCH=OFF >/dev/null
 fi
 cmake --build "$build" --target "${targets[@]}" -j "$jobs"

@@ -8,7 +8,11 @@ list(SORT children)
 foreach(child ${children})
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt
      AND NOT child STREQUAL "fuzz")
-    add_subdirectory(${child})
+    # The ASan subset build (OFN_ASAN_SUBSET) reads only the folders with an ASAN-marked test.
+    file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt text)
+    if(NOT OFN_ASAN_SUBSET OR text MATCHES "ASAN")
+      add_subdirectory(${child})
+    endif()
   endif()
 endforeach()
 # The fuzz targets' corpus replays (and, with OFN_FUZZ, the libFuzzer executables).

@@ -5,7 +5,7 @@
 file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 list(FILTER tests EXCLUDE REGEX "test_solves_run\\.cpp$")
 if(tests AND TARGET ofn_intoptoa)
-  ofn_test(test_intoptoa SOURCES ${tests} LIBS ofn::intoptoa)
+  ofn_test(test_intoptoa SOURCES ${tests} LIBS ofn::intoptoa ASAN)
 endif()
 if(TARGET ofn_app AND TARGET ofn_intoptoa)
   ofn_test(test_intoptoa_run SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_solves_run.cpp LIBS ofn::app)

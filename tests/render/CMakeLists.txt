@@ -1,7 +1,7 @@
 # test_render: every test_*.cpp here; bench_render: every bench_*.cpp here.
 file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 if(tests AND TARGET ofn_render)
-  ofn_test(test_render SOURCES ${tests} LIBS ofn::render)
+  ofn_test(test_render SOURCES ${tests} LIBS ofn::render ASAN)
 endif()
 file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 if(benches AND TARGET ofn_render)

@@ -1,4 +1,4 @@
 # test_sim: the kernel, scenarios, run outputs and the CLI (end-to-end runs of the benchmark
 # scenes are labelled e2e).
 file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-ofn_test(test_sim SOURCES ${tests} LIBS ofn::app)
+ofn_test(test_sim SOURCES ${tests} LIBS ofn::app ASAN)

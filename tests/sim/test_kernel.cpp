@@ -2,11 +2,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include <map>
+
 #include "core/atomic_file.h"
 #include "core/config.h"
 #include "sim/app/app.h"
+#include "sim/run_recorder.h"
 #include "sim/simulation.h"
 #include "test_support.h"
+#include "tests/csv_table.h"
 
 namespace fs = std::filesystem;
 using ofn::test::fresh_dir;
@@ -48,8 +52,9 @@ const char* c_name(void*, size_t) {
   return "";
 }
 void c_values(void*, double*) {}
+// A plug-in's summary names a kernel key: it must stay the plug-in's, under "guidance".
 const char* c_summary(void*) {
-  return "{}";
+  return R"({"status": "from_the_plugin", "counter": {"ok": true}})";
 }
 const char* c_err(void*) {
   return "";
@@ -137,21 +142,13 @@ run: {duration: 30 s}
   EXPECT_NE(ev.find("\"key\":\"vehicle.max_speed_horizontal\""), std::string::npos) << ev;
   EXPECT_NE(ev.find("\"tick\":1000"), std::string::npos) << ev;
   // After the event (and the limiter's settling) the speed stays at the new limit.
-  const std::string ts = read_text(ofn::test::test_dir("events") / "out" / "timeseries.csv");
-  std::istringstream in(ts);
-  std::string line;
-  std::getline(in, line);
+  const auto ts =
+      ofn::test::read_csv_table(ofn::test::test_dir("events") / "out" / "timeseries.csv");
+  const auto& t = ts.column("t_s");
+  const auto& hs = ts.column("hspeed_mps");
   double max_late = 0;
-  while (std::getline(in, line)) {
-    double t = 0, hs = 0;
-    std::stringstream ss(line);
-    std::string cell;
-    for (int col = 0; std::getline(ss, cell, ','); ++col) {
-      if (col == 0) t = std::stod(cell);
-      if (col == 18) hs = std::stod(cell);  // hspeed_mps
-    }
-    if (t > 20) max_late = std::max(max_late, hs);
-  }
+  for (std::size_t i = 0; i < ts.rows; ++i)
+    if (t[i] > 20) max_late = std::max(max_late, hs[i]);
   EXPECT_NEAR(max_late, 2.0, 0.01);
   EXPECT_EQ(r.summary["status"], "timeout");
 }
@@ -204,4 +201,46 @@ TEST(KernelOutputs, UnwritableOutputFolderIsAnOutputError) {
                          builtins_with_counter());
   EXPECT_THROW(s.run(dir / "file" / "out", nullptr), ofn::core::OutputError);
   g_counter = nullptr;
+}
+
+TEST(KernelOutputs, PluginSummaryIsNestedAndCannotOverwriteTheKernelsKeys) {
+  Counter c;
+  g_counter = &c;
+  const auto r = run_text("nested", kHoverScenario);
+  g_counter = nullptr;
+  // The counter's summary says "status": it stays the plug-in's, under "guidance".
+  EXPECT_EQ(r.summary["status"], "timeout");
+  EXPECT_EQ(r.summary["guidance"]["status"], "from_the_plugin");
+  EXPECT_TRUE(r.summary["guidance"]["counter"]["ok"].get<bool>());
+  EXPECT_FALSE(r.summary.contains("counter"));
+  const auto file =
+      nlohmann::json::parse(read_text(ofn::test::test_dir("nested") / "out" / "summary.json"));
+  EXPECT_EQ(file, r.summary);
+}
+
+TEST(KernelOutputs, TimeseriesHeaderIsTheColumnTableThenVehicleThenGuidance) {
+  // Each kernel column's name ends in its unit's suffix (README), or the unit is "1".
+  const std::map<std::string, std::vector<std::string>> suffix = {
+      {"s", {"_s"}},        {"m", {"_m"}},     {"m/s", {"_mps"}},
+      {"m/s^2", {"_mps2"}}, {"rad", {"_rad"}}, {"1", {""}}};
+  std::vector<std::string> names;
+  for (const auto& col : ofn::sim::kernel_columns()) {
+    names.push_back(col.name);
+    ASSERT_TRUE(suffix.count(col.unit)) << col.name << " has unit " << col.unit;
+    bool ok = false;
+    for (const auto& sfx : suffix.at(col.unit)) ok = ok || std::string(col.name).ends_with(sfx);
+    EXPECT_TRUE(ok) << col.name << " [" << col.unit << "]";
+  }
+  Counter c;
+  g_counter = &c;
+  run_text("header", kHoverScenario);
+  g_counter = nullptr;
+  const auto ts =
+      ofn::test::read_csv_table(ofn::test::test_dir("header") / "out" / "timeseries.csv");
+  ASSERT_GE(ts.header.size(), names.size());
+  EXPECT_EQ(std::vector<std::string>(ts.header.begin(), ts.header.begin() + names.size()), names);
+  // The values are those the table's getters read: the hover at (0, 0, 10).
+  EXPECT_NEAR(ts.column("z_m").front(), 10.0, 1e-9);
+  EXPECT_EQ(ts.column("cmd_valid").back(), 1.0);
+  EXPECT_NEAR(ts.column("ground_height_m").front(), 0.0, 1e-12);
 }

@@ -5,7 +5,7 @@
 if(TARGET ofn_sqp AND TARGET ofn_intoptoa_ipopt)
   ofn_test(test_sqp SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_qp.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/test_sqp.cpp
-           LIBS ofn::sqp ofn::intoptoa_ipopt)
+           LIBS ofn::sqp ofn::intoptoa_ipopt ASAN)
 endif()
 if(TARGET ofn_sqp AND TARGET ofn_intoptoa)
   ofn_test(test_sqp_parallel SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_parallel.cpp
