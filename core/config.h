@@ -136,6 +136,8 @@ enum class Dim {
   kDensity,    ///< kg/m^3 (slug/ft^3)
 };
 const char* dim_si_unit(Dim d);
+/// The unit names accepted for a quantity of dimension `d`, comma-separated.
+std::string unit_list(Dim d);
 
 /// Parses "1.5", "33 ft", "25%" for dimension `d`; returns nullopt if malformed or wrong unit.
 std::optional<double> parse_quantity(std::string_view text, Dim d);

@@ -31,6 +31,7 @@
 #include "core/output_dir.h"
 #include "core/process.h"
 #include "core/read_file.h"
+#include "core/text.h"
 #include "core/version.h"
 #include "sim/app/app.h"
 
@@ -622,10 +623,8 @@ int run_program(const std::vector<std::string>& args, std::string* out_text, Tic
   return core::exit_code_of(status);
 }
 
-std::string trim(std::string s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.erase(s.begin());
-  return s;
+std::string trim(const std::string& s) {
+  return std::string(core::trim(s));
 }
 
 int sweep_slurm(const SweepPlan& plan, const fs::path& out, const SweepOptions& opt,

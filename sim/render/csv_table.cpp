@@ -1,5 +1,6 @@
 #include "sim/render/csv_table.h"
 #include "core/read_file.h"
+#include "core/text.h"
 
 #include <charconv>
 #include <cmath>
@@ -9,13 +10,7 @@
 namespace ofn::render {
 namespace {
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
-    s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
+using ofn::core::trim;
 
 void split(std::string_view line, std::vector<std::string>* out) {
   out->clear();

@@ -1,4 +1,5 @@
 #include "sim/render/frame.h"
+#include "core/text.h"
 
 #include <array>
 #include <utility>
@@ -21,11 +22,7 @@ const std::array<std::pair<const char*, std::uint32_t>, 12> kLayerNames = {{
     {"text", kLayerText},
 }};
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
+using ofn::core::trim;
 
 }  // namespace
 

@@ -161,6 +161,7 @@ TEST(SqpSolver, Hs071MatchesIpopt) {
   intoptoa::IpoptSolver ipopt(o);
   const intoptoa::SolveResult ref = ipopt.solve(nlp, x0);
   ASSERT_TRUE(ref.usable());
+  // HS071 optimum from the literature (Hock & Schittkowski), independent of ofnsim.
   EXPECT_NEAR(r.objective, 17.0140173, 1e-6);
   EXPECT_NEAR(r.objective, ref.cost, 1e-7);
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(r.x[i], ref.x[i], 1e-5);

@@ -25,14 +25,19 @@ TEST(Studies, Fig12EndToEnd) {
   EXPECT_NEAR(c0["t_f_s"].get<double>(), tc, 1e-6 * tc);
   EXPECT_EQ(c0["directions"]["vertical"]["transcription"], "phases");
   EXPECT_EQ(c0["directions"]["vertical"]["other"]["transcription"], "thesis_basis");
+  // PIN: 9.5656 s is ofnsim's own thesis-basis result (measured, not derived); its independent
+  // check is the closed form above, which it must exceed (the basis cannot jump in a).
   EXPECT_NEAR(c0["directions"]["vertical"]["other"]["t_f_s"].get<double>(), 9.5656, 0.01);
+  EXPECT_GT(c0["directions"]["vertical"]["other"]["t_f_s"].get<double>(), tc);
   // Convergence rows: the thesis basis at 5 intervals is 8.2 % high; the phases at 1 interval
   // per phase match.
   bool saw_thesis = false, saw_phases = false;
   for (const auto& r : c0["closed_form"]["nlp"]) {
     if (r["transcription"] == "thesis_basis" && r["intervals"] == 5) {
       saw_thesis = true;
+      // PIN: +8.2 % measured with ofnsim (docs/studies.md); independently it must be above 0.
       EXPECT_NEAR(r["error"].get<double>(), 0.082, 0.005);
+      EXPECT_GT(r["error"].get<double>(), 0.0);
     }
     if (r["transcription"] == "phases" && r["intervals"] == 1) {
       saw_phases = true;

@@ -1,0 +1,296 @@
+// core::ConfigNode (the YAML tree with source locations), locations and errors (config.h).
+#include "core/config.h"
+
+#include "core/read_file.h"
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+namespace ofn::core {
+
+// ---------------------------------------------------------------------------------------------
+// Locations and errors
+
+std::string SourceLoc::str() const {
+  std::string s = file.empty() ? std::string("<input>") : file;
+  if (line > 0) {
+    s += ":" + std::to_string(line);
+    if (column > 0) s += ":" + std::to_string(column);
+  }
+  return s;
+}
+
+std::string quote_value(std::string_view text, std::size_t max_bytes) {
+  std::size_t n = std::min(text.size(), max_bytes);
+  // Do not cut a UTF-8 character in two.
+  while (n > 0 && n < text.size() && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;
+  std::string q = "'";
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      q += "\\n";
+    } else if (c == '\t') {
+      q += "\\t";
+    } else if (c < 0x20 || c == 0x7F) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02X", c);
+      q += b;
+    } else {
+      q += static_cast<char>(c);
+    }
+  }
+  q += "'";
+  if (n < text.size()) q += "... (" + std::to_string(text.size()) + " bytes)";
+  return q;
+}
+
+namespace {
+std::string make_message(const SourceLoc& loc, const std::string& key, const std::string& msg) {
+  // Values in messages are quoted short (quote_value); this bounds what is left (a list of
+  // every valid key, a long path).
+  constexpr std::size_t kMaxMessage = 4096;
+  std::string s = loc.str() + ": ";
+  if (!key.empty()) s += "key " + quote_value(key) + ": ";
+  s += msg;
+  if (s.size() > kMaxMessage) s = s.substr(0, kMaxMessage) + "... (message cut)";
+  return s;
+}
+}  // namespace
+
+ConfigError::ConfigError(SourceLoc loc, std::string key, std::string message)
+    : std::runtime_error(make_message(loc, key, message)),
+      loc_(std::move(loc)),
+      key_(std::move(key)),
+      detail_(std::move(message)) {}
+
+// ---------------------------------------------------------------------------------------------
+// ConfigNode
+
+ConfigNode ConfigNode::scalar(std::string text, SourceLoc loc, bool quoted) {
+  ConfigNode n;
+  n.kind_ = Kind::kScalar;
+  n.text_ = std::move(text);
+  n.loc_ = std::move(loc);
+  n.quoted_ = quoted;
+  return n;
+}
+
+ConfigNode ConfigNode::map(SourceLoc loc) {
+  ConfigNode n;
+  n.kind_ = Kind::kMap;
+  n.loc_ = std::move(loc);
+  return n;
+}
+
+ConfigNode ConfigNode::sequence(SourceLoc loc) {
+  ConfigNode n;
+  n.kind_ = Kind::kSequence;
+  n.loc_ = std::move(loc);
+  return n;
+}
+
+const ConfigNode* ConfigNode::find(std::string_view key) const {
+  for (const auto& [k, v] : entries_)
+    if (k == key) return &v;
+  return nullptr;
+}
+
+ConfigNode* ConfigNode::find(std::string_view key) {
+  for (auto& [k, v] : entries_)
+    if (k == key) return &v;
+  return nullptr;
+}
+
+ConfigNode& ConfigNode::set(const std::string& key, ConfigNode value) {
+  if (kind_ != Kind::kMap) {
+    kind_ = Kind::kMap;
+    items_.clear();
+    text_.clear();
+  }
+  if (ConfigNode* existing = find(key)) {
+    *existing = std::move(value);
+    return *existing;
+  }
+  entries_.emplace_back(key, std::move(value));
+  return entries_.back().second;
+}
+
+bool ConfigNode::erase(std::string_view key) {
+  auto it =
+      std::find_if(entries_.begin(), entries_.end(), [&](const auto& e) { return e.first == key; });
+  if (it == entries_.end()) return false;
+  entries_.erase(it);
+  return true;
+}
+
+void ConfigNode::merge_from(const ConfigNode& over) {
+  if (over.kind_ == Kind::kMap && kind_ == Kind::kMap) {
+    for (const auto& [k, v] : over.entries_) {
+      if (ConfigNode* mine = find(k)) {
+        mine->merge_from(v);
+      } else {
+        entries_.emplace_back(k, v);
+      }
+    }
+    loc_ = over.loc_;
+    return;
+  }
+  *this = over;
+}
+
+namespace {
+
+bool needs_quotes(const std::string& s) {
+  if (s.empty()) return true;
+  static const std::string kSpecialStart = "-?:,[]{}#&*!|>'\"%@`~ ";
+  if (kSpecialStart.find(s.front()) != std::string::npos) {
+    // A leading '-' followed by a digit is a negative number and fine unquoted.
+    if (!(s.front() == '-' && s.size() > 1 &&
+          (std::isdigit(static_cast<unsigned char>(s[1])) || s[1] == '.')))
+      return true;
+  }
+  if (s.back() == ' ') return true;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (c == '#' && i > 0 && s[i - 1] == ' ') return true;
+    if (c == ':' && (i + 1 == s.size() || s[i + 1] == ' ')) return true;
+    // yaml-cpp rejects '?' inside a plain scalar of a flow sequence ("[i=? x]", "[m=?+]"),
+    // found by fuzz_override: quote any '?'.
+    if (c == '?') return true;
+    if (c == '\n' || c == '\t' || c == '\r' || static_cast<unsigned char>(c) < 0x20) return true;
+    if (c == ',' || c == '[' || c == ']' || c == '{' || c == '}') return true;
+  }
+  return false;
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned char>(c));
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string scalar_text(const ConfigNode& n) {
+  const std::string& t = n.text();
+  // Quoted scalars stay quoted so "yes" or "1" keep being strings.
+  if (n.quoted() || needs_quotes(t)) return quote(t);
+  return t;
+}
+
+bool all_scalars(const ConfigNode& n) {
+  for (const auto& i : n.items())
+    if (!i.is_scalar() && !(i.is_sequence() && all_scalars(i) && !i.items().empty())) return false;
+  return true;
+}
+
+void emit_flow(const ConfigNode& n, std::string& out) {
+  if (n.is_scalar()) {
+    out += scalar_text(n);
+    return;
+  }
+  out += "[";
+  for (std::size_t i = 0; i < n.items().size(); ++i) {
+    if (i) out += ", ";
+    emit_flow(n.items()[i], out);
+  }
+  out += "]";
+}
+
+}  // namespace
+
+void ConfigNode::emit(std::string& out, int indent, bool in_sequence) const {
+  const std::string pad(static_cast<std::size_t>(indent), ' ');
+  if (kind_ == Kind::kMap) {
+    bool first = true;
+    for (const auto& [k, v] : entries_) {
+      if (!(first && in_sequence)) out += pad;
+      first = false;
+      out += (needs_quotes(k) ? quote(k) : k) + ":";
+      if (v.kind_ == Kind::kScalar) {
+        out += " " + (v.resolved_path_.empty() ? scalar_text(v) : quote(v.resolved_path_)) + "\n";
+      } else if (v.kind_ == Kind::kNull) {
+        out += " null\n";
+      } else if (v.kind_ == Kind::kMap && v.entries_.empty()) {
+        out += " {}\n";
+      } else if (v.kind_ == Kind::kSequence && (v.items_.empty() || all_scalars(v))) {
+        out += " ";
+        emit_flow(v, out);
+        out += "\n";
+      } else {
+        out += "\n";
+        v.emit(out, v.kind_ == Kind::kSequence ? indent : indent + 2, false);
+      }
+    }
+  } else if (kind_ == Kind::kSequence) {
+    for (const auto& item : items_) {
+      out += pad + "- ";
+      if (item.kind_ == Kind::kScalar) {
+        out +=
+            (item.resolved_path_.empty() ? scalar_text(item) : quote(item.resolved_path_)) + "\n";
+      } else if (item.kind_ == Kind::kNull) {
+        out += "null\n";
+      } else if (item.kind_ == Kind::kMap && item.entries_.empty()) {
+        out += "{}\n";
+      } else if (item.kind_ == Kind::kSequence && (item.items_.empty() || all_scalars(item))) {
+        emit_flow(item, out);
+        out += "\n";
+      } else if (item.kind_ == Kind::kSequence) {
+        out += "\n";
+        item.emit(out, indent + 2, false);
+      } else {
+        item.emit(out, indent + 2, true);
+      }
+    }
+  } else if (kind_ == Kind::kScalar) {
+    out += pad + scalar_text(*this) + "\n";
+  } else {
+    out += pad + "null\n";
+  }
+}
+
+std::string ConfigNode::to_yaml() const {
+  std::string out;
+  if (kind_ == Kind::kMap && entries_.empty()) return "{}\n";
+  emit(out, 0, false);
+  return out;
+}
+
+}  // namespace ofn::core
