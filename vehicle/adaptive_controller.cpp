@@ -131,6 +131,34 @@ ControllerParams parse_controller_params(core::Section& s) {
   }
   c.power_hedge = s.boolean("power_hedge", c.power_hedge,
                             "bound the effective collective by the available power in the hedge");
+  c.power_source =
+      s.choice("power_source", "estimated", {"estimated", "oracle"},
+               "available power of the power bound: estimated (sensed rotor speed, throttle "
+               "saturation, Appendix A from measured states) or oracle (the model's true "
+               "available power; comparison only)") == "oracle"
+          ? ControllerParams::PowerSource::kOracle
+          : ControllerParams::PowerSource::kEstimated;
+  c.rotor_speed_hedge =
+      s.boolean("rotor_speed_hedge", c.rotor_speed_hedge,
+                "the hedge's thrust estimate scales with the sensed (rotor speed / governed)^2");
+  {
+    auto e = s.section("power_estimate", "available-power estimator (power_source estimated)");
+    PowerEstimatorParams& q = c.power_estimate;
+    q.droop_threshold =
+        e.number("droop_threshold", q.droop_threshold, Dim::kNone, Range::closed(0.0, 0.5),
+                 "relative rotor-speed droop read as power saturation");
+    q.filter_tau = e.number("filter_tau", q.filter_tau, Dim::kTime, Range::non_negative(),
+                            "time constant of the estimate while saturated");
+    q.recover_rate =
+        e.number("recover_rate", q.recover_rate, Dim::kFrequency, Range::non_negative(),
+                 "rise of the estimate while not saturated, share of the nominal "
+                 "power per second");
+    q.margin = e.number("margin", q.margin, Dim::kNone, Range::closed(0.0, 0.5),
+                        "the thrust bound uses (1 - margin) of the estimated power");
+    q.rotor_accel_tau = e.number("rotor_accel_tau", q.rotor_accel_tau, Dim::kTime,
+                                 Range::non_negative(), "filter of the rotor-speed derivative");
+    e.finish();
+  }
   {
     auto y = s.section("yaw_oscillation", "oscillatory heading for the LIDAR sweep");
     c.yaw_osc_enabled = y.boolean("enabled", c.yaw_osc_enabled, "oscillation on while tracking");
@@ -178,6 +206,8 @@ InversionModel design_inversion(const RmaxParams& design) {
   m.tail_fraction = main_power > 0.0 ? t.power.tail / main_power : 0.0;
   m.download = t.outputs.main.thrust / (t.mass * design.gravity);
   m.hover_power_W = t.power.total;
+  m.rotor_speed_ref = design.rotor_speed;
+  m.design = design;
   m.skid_depth = 0.0;
   for (const auto& sp : design.skid_points_B) m.skid_depth = std::max(m.skid_depth, -sp.z());
 
@@ -257,7 +287,10 @@ double max_thrust_for_power(const InversionModel& m, double power_W, double v_cl
 }
 
 AdaptiveController::AdaptiveController(const ControllerParams& p, const InversionModel& m)
-    : p_(p), m_(m), nn_(kNnInputs, kNnOutputs, p.nn) {
+    : p_(p),
+      m_(m),
+      nn_(kNnInputs, kNnOutputs, p.nn),
+      pe_(m.design, m.hover_power_W, p.power_estimate) {
   auto gains = [](const Vector3d& wn, double zeta, Vector3d& kp, Vector3d& kd) {
     kp = wn.cwiseProduct(wn);
     kd = 2.0 * zeta * wn;
@@ -286,6 +319,7 @@ AdaptiveController::AdaptiveController(const ControllerParams& p, const Inversio
 void AdaptiveController::reset(const core::NavState& nav, const RmaxControls& delta, bool on_ground,
                                double ground_height) {
   nn_.reset();
+  pe_.reset();
   p_rm_ = nav.p_W;
   v_rm_ = nav.v_W;
   q_rm_ = nav.q_WB.normalized();
@@ -320,7 +354,8 @@ void AdaptiveController::propagate_actuators(const std::array<double, 4>& cmd, d
 
 core::StepStatus AdaptiveController::update(double t, const core::CommandSample& cmd_in,
                                             const core::NavState& nav, bool weight_on_skids,
-                                            double available_power_W, RmaxControls& out) {
+                                            const PowerSensing& sensed,
+                                            double oracle_available_power_W, RmaxControls& out) {
   double dt = started_ ? t - t_last_ : p_.nominal_dt;
   if (!(dt > 0.0)) dt = p_.nominal_dt;
   started_ = true;
@@ -331,6 +366,11 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
   const double g = m_.gravity;
   const Vector3d ez = Vector3d::UnitZ();
   const double height = p.z() - ground_height_;
+  // Sensed power state (rotor speed, throttle) and the measured states: the estimator.
+  pe_.update(dt, sensed, v, nav.a_W);
+  const double omega_ratio = sensed.rotor_speed_rad_s / m_.rotor_speed_ref;
+  const double thrust_scale =
+      p_.rotor_speed_hedge && omega_ratio > 0.0 ? std::min(omega_ratio * omega_ratio, 1.0) : 1.0;
 
   // ---- Mode logic and the effective command.
   FlightMode mode = sig_.mode;
@@ -521,12 +561,19 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
   // command (over-pitching a power-limited rotor only droops the rotor speed) and feeds the hedge.
   sig_.power_limited = false;
   sig_.collective_power_bound = m_.actuators[0].max;
+  const bool oracle = p_.power_source == ControllerParams::PowerSource::kOracle;
+  sig_.power_available_W = oracle ? oracle_available_power_W : pe_.estimate_W();
+  sig_.power_required_W = pe_.required_W();
+  sig_.power_saturation_sensed = pe_.saturated();
+  sig_.rotor_speed_ratio = omega_ratio;
   if (p_.power_hedge) {
-    const double v_ax = v.dot(t_axis);
-    const double f_max =
-        max_thrust_for_power(m_, available_power_W, v_ax) / (m_.mass * m_.download);
-    // Actual specific thrust ~ model(delta) + a_ad: the bound in the model's collective.
-    const double bound = m_.trim.collective + (f_max - a_ad.dot(t_axis) - g) / m_.z_collective;
+    const double p_bound =
+        oracle ? oracle_available_power_W : (1.0 - p_.power_estimate.margin) * pe_.estimate_W();
+    const double f_max = pe_.max_specific_thrust(p_bound, v);
+    // Actual specific thrust ~ model(delta) + a_ad: the bound in the model's collective (at
+    // the sensed rotor speed, thrust ~ Omega^2).
+    const double bound =
+        m_.trim.collective + (f_max / thrust_scale - a_ad.dot(t_axis) - g) / m_.z_collective;
     sig_.collective_power_bound = bound;
     if (c[0] > bound) {
       c[0] = std::max(bound, m_.actuators[0].min);
@@ -543,7 +590,8 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
   // ---- Actuator model and hedges.
   propagate_actuators(c, dt);
   std::array<double, 4> d_eff = delta_hat_;
-  const Vector3d a_hat = t_axis * (g + m_.z_collective * (d_eff[0] - m_.trim.collective)) - g * ez;
+  const Vector3d a_hat =
+      t_axis * (thrust_scale * (g + m_.z_collective * (d_eff[0] - m_.trim.collective))) - g * ez;
   Vector3d a_h = a_des - a_hat;
   Eigen::Vector4d dd;
   for (int i = 0; i < 4; ++i) {
@@ -637,6 +685,10 @@ std::vector<std::string> AdaptiveController::log_columns() {
     c.push_back(std::string("ctrl_cmd_") + a + "_rad");
   c.push_back("ctrl_collective_power_bound_rad");
   c.push_back("ctrl_power_limited");
+  c.push_back("ctrl_power_available_est_W");
+  c.push_back("ctrl_power_required_est_W");
+  c.push_back("ctrl_power_saturation_sensed");
+  c.push_back("ctrl_rotor_speed_ratio");
   c.push_back("ctrl_nn_w_norm");
   c.push_back("ctrl_nn_v_norm");
   c.push_back("ctrl_err_outer_m");
@@ -653,6 +705,10 @@ void AdaptiveController::append_log_values(std::vector<double>& out) const {
   for (double d : s.delta_cmd) out.push_back(d);
   out.push_back(s.collective_power_bound);
   out.push_back(s.power_limited ? 1.0 : 0.0);
+  out.push_back(s.power_available_W);
+  out.push_back(s.power_required_W);
+  out.push_back(s.power_saturation_sensed ? 1.0 : 0.0);
+  out.push_back(s.rotor_speed_ratio);
   out.push_back(s.w_norm);
   out.push_back(s.v_norm);
   out.push_back(s.e_outer);

@@ -33,6 +33,7 @@
 #include "core/numeric.h"
 #include "core/types.h"
 #include "vehicle/nn.h"
+#include "vehicle/power_estimate.h"
 #include "vehicle/rmax.h"
 
 namespace ofn::vehicle {
@@ -64,6 +65,14 @@ struct ControllerParams {
   NnParams nn{};
   // Hedging.
   bool power_hedge = true;  ///< include the power-based bound on the effective collective
+  /// Where the power bound's available power comes from: kEstimated (default: sensed rotor
+  /// speed, throttle saturation and the Appendix A estimate from measured states; thesis
+  /// §3.2.1: power is not measured) or kOracle (the model's true available power, for
+  /// comparison only).
+  enum class PowerSource { kEstimated, kOracle };
+  PowerSource power_source = PowerSource::kEstimated;
+  PowerEstimatorParams power_estimate{};  ///< the estimator (power_source estimated)
+  bool rotor_speed_hedge = true;  ///< the hedge's thrust estimate scales with (Omega/Omega_ref)^2
   // Oscillatory yaw for the LIDAR sweep (thesis §7.3.4), added in tracking mode.
   bool yaw_osc_enabled = true;
   double yaw_sweep = 0.6981;   ///< peak-to-peak sweep [rad] (40 deg)
@@ -92,15 +101,17 @@ struct InversionModel {
   Eigen::Matrix3d b3_inv = Eigen::Matrix3d::Identity();  ///< inverse of b's cyclic/pedal block
   std::array<ActuatorParams, 4> actuators{};             ///< position/rate limits, servo lag
   // Momentum-theory power model (power bound on the effective collective).
-  double mass = 90.718;          ///< design mass [kg]
-  double air_density = 1.225;    ///< [kg/m^3]
-  double disk_area = 7.62;       ///< [m^2]
-  double induced_factor = 1.15;  ///< kappa [-]
-  double profile_power_W = 0.0;  ///< main-rotor profile power at hover [W]
-  double tail_fraction = 0.08;   ///< tail-rotor power over main-rotor power at hover [-]
-  double download = 1.0;         ///< hover thrust over weight [-]
-  double hover_power_W = 0.0;    ///< trimmed hover shaft power [W]
-  double skid_depth = 0.62;      ///< height of the c.g. above the lowest skid point [m]
+  double mass = 90.718;            ///< design mass [kg]
+  double air_density = 1.225;      ///< [kg/m^3]
+  double disk_area = 7.62;         ///< [m^2]
+  double induced_factor = 1.15;    ///< kappa [-]
+  double profile_power_W = 0.0;    ///< main-rotor profile power at hover [W]
+  double tail_fraction = 0.08;     ///< tail-rotor power over main-rotor power at hover [-]
+  double download = 1.0;           ///< hover thrust over weight [-]
+  double hover_power_W = 0.0;      ///< trimmed hover shaft power [W]
+  double skid_depth = 0.62;        ///< height of the c.g. above the lowest skid point [m]
+  double rotor_speed_ref = 89.01;  ///< governed rotor speed of the design [rad/s]
+  RmaxParams design{};             ///< the design parameters (the power estimator's model)
 };
 
 /// Identifies the inversion model from `design` (trims the hover). Throws core::ConfigError if
@@ -139,12 +150,16 @@ struct ControllerSignals {
   Eigen::Vector3d al_des = Eigen::Vector3d::Zero();   ///< [rad/s^2]
   std::array<double, 4> delta_cmd{};                  ///< commanded actuators [rad]
   std::array<double, 4> delta_hat{};                  ///< estimated actual actuators [rad]
-  double collective_power_bound = 0.0;  ///< power bound on the effective collective [rad]
-  bool power_limited = false;           ///< the bound is active
-  double w_norm = 0.0;                  ///< |W|_F
-  double v_norm = 0.0;                  ///< |V|_F
-  double e_outer = 0.0;                 ///< |p_rm - p| [m]
-  double e_inner = 0.0;                 ///< |attitude error to the reference| [rad]
+  double collective_power_bound = 0.0;   ///< power bound on the effective collective [rad]
+  bool power_limited = false;            ///< the bound is active
+  double power_available_W = 0.0;        ///< available power the bound used [W]
+  double power_required_W = 0.0;         ///< Appendix A required-power estimate [W]
+  bool power_saturation_sensed = false;  ///< throttle at its maximum or rotor-speed droop
+  double rotor_speed_ratio = 1.0;        ///< Omega / Omega_ref (sensed)
+  double w_norm = 0.0;                   ///< |W|_F
+  double v_norm = 0.0;                   ///< |V|_F
+  double e_outer = 0.0;                  ///< |p_rm - p| [m]
+  double e_inner = 0.0;                  ///< |attitude error to the reference| [rad]
   FlightMode mode = FlightMode::kGround;
 };
 
@@ -158,9 +173,12 @@ class AdaptiveController {
   void reset(const core::NavState& nav, const RmaxControls& delta, bool on_ground,
              double ground_height);
   /// One update at time t [s]. `weight_on_skids` freezes the network and the horizontal loop;
-  /// `available_power_W` feeds the power bound. Writes the actuator commands.
+  /// `sensed` (rotor speed, throttle saturation) feeds the power estimator and the rotor-speed
+  /// hedge. `oracle_available_power_W` (the model's true available power) is read only with
+  /// power_source oracle; no other path reads it. Writes the actuator commands.
   core::StepStatus update(double t_s, const core::CommandSample& cmd, const core::NavState& nav,
-                          bool weight_on_skids, double available_power_W, RmaxControls& out);
+                          bool weight_on_skids, const PowerSensing& sensed,
+                          double oracle_available_power_W, RmaxControls& out);
 
   /// Mode requests (from timed events): take-off (on the ground), land, hold the hover here.
   void request_takeoff() { req_takeoff_ = true; }
@@ -176,6 +194,7 @@ class AdaptiveController {
   const ControllerParams& params() const { return p_; }
   const InversionModel& model() const { return m_; }
   const AdaptiveNetwork& network() const { return nn_; }
+  const AvailablePowerEstimator& power_estimator() const { return pe_; }
 
   /// Log column names (with units) and values in that order.
   static std::vector<std::string> log_columns();
@@ -187,6 +206,7 @@ class AdaptiveController {
   ControllerParams p_;
   InversionModel m_;
   AdaptiveNetwork nn_;
+  AvailablePowerEstimator pe_;
   // Gains.
   Eigen::Vector3d rm_kp_o_, rm_kd_o_, pd_kp_o_, pd_kd_o_;
   Eigen::Vector3d rm_kp_i_, rm_kd_i_, pd_kp_i_, pd_kd_i_;

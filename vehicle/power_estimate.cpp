@@ -1,5 +1,6 @@
 #include "vehicle/power_estimate.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ofn::vehicle {
@@ -45,6 +46,78 @@ AppendixAPower appendix_a_power(const RmaxParams& p, double speed, double climb,
   out.tail = p.appendix_a_tail_fraction * main;
   out.total = main + out.tail;
   return out;
+}
+
+}  // namespace ofn::vehicle
+
+namespace ofn::vehicle {
+
+AvailablePowerEstimator::AvailablePowerEstimator(const RmaxParams& design, double hover_power_W,
+                                                 const PowerEstimatorParams& p)
+    : design_(design), p_(p) {
+  mass_ = design.mass;
+  omega_ref_ = design.rotor_speed;
+  inertia_ = design.rotor_inertia;
+  nominal_ = design.initial_available_power();
+  const double a_hover = appendix_a_power(design, 0.0, 0.0, design.mass).total;
+  calib_ = (hover_power_W > 0.0 && a_hover > 0.0) ? hover_power_W / a_hover : 1.0;
+  reset();
+}
+
+void AvailablePowerEstimator::reset() {
+  estimate_ = nominal_;
+  required_ = 0.0;
+  ratio_ = 1.0;
+  omega_prev_ = -1.0;
+  omega_dot_ = 0.0;
+  saturated_ = false;
+}
+
+double AvailablePowerEstimator::required_power(const Eigen::Vector3d& v_W,
+                                               double specific_thrust) const {
+  const double speed = v_W.head<2>().norm();
+  const double m_eff = mass_ * std::max(specific_thrust, 1e-6 * design_.gravity) / design_.gravity;
+  // Descent is taken as level flight (Eq. 102 makes a fast descent cost more than the hover,
+  // which would tighten the bound as the vehicle sinks: a positive feedback).
+  return calib_ * appendix_a_power(design_, speed, std::max(v_W.z(), 0.0), m_eff).total;
+}
+
+double AvailablePowerEstimator::max_specific_thrust(double power_W,
+                                                    const Eigen::Vector3d& v_W) const {
+  if (!(power_W > required_power(v_W, 0.0))) return 0.0;
+  double lo = 0.0, hi = 2.0 * design_.gravity;
+  while (required_power(v_W, hi) < power_W && hi < 100.0 * design_.gravity) hi *= 2.0;
+  for (int i = 0; i < 32; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (required_power(v_W, mid) < power_W ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+void AvailablePowerEstimator::update(double dt, const PowerSensing& s, const Eigen::Vector3d& v_W,
+                                     const Eigen::Vector3d& a_W) {
+  if (!(dt > 0.0) || !std::isfinite(s.rotor_speed_rad_s) || !v_W.allFinite() || !a_W.allFinite())
+    return;
+  const double omega = s.rotor_speed_rad_s;
+  ratio_ = omega / omega_ref_;
+  if (omega_prev_ >= 0.0) {
+    const double raw = (omega - omega_prev_) / dt;
+    omega_dot_ += dt / (p_.rotor_accel_tau + dt) * (raw - omega_dot_);
+  }
+  omega_prev_ = omega;
+  const double f = (a_W + Eigen::Vector3d(0.0, 0.0, design_.gravity)).norm();  // Eq. 99
+  required_ = required_power(v_W, f);
+  saturated_ = s.throttle_saturated || ratio_ < 1.0 - p_.droop_threshold;
+  if (saturated_) {
+    // Delivered = required + I Omega Omega_dot; available at the governed speed (the engine's
+    // torque limit below it: P_lim = P_avail min(1, Omega / Omega_ref)).
+    const double delivered = required_ + inertia_ * omega * omega_dot_;
+    const double avail = delivered / std::clamp(ratio_, 0.2, 1.0);
+    estimate_ += dt / (p_.filter_tau + dt) * (avail - estimate_);
+    estimate_ = std::clamp(estimate_, 0.0, nominal_);
+  } else {
+    estimate_ = std::min(nominal_, estimate_ + p_.recover_rate * nominal_ * dt);
+  }
 }
 
 }  // namespace ofn::vehicle

@@ -89,7 +89,17 @@ core::StepStatus RmaxVehicle::control(double t_s, const core::CommandSample& cmd
   RmaxControls c;
   core::NavState nav_in = nav;
   if (debug_nan_controller_) nav_in.v_W.x() = std::nan("");  // injected fault: a NaN input
-  core::StepStatus st = ctrl_.update(t_s, cmd, nav_in, wow, model_.available_power_W(), c);
+  // What a real RMAX senses about its engine: the rotor speed (tachometer) and whether the
+  // governor's throttle is at its maximum. The true available power goes to the controller only
+  // with power_source oracle; otherwise it gets NaN, which any read would turn into a failed
+  // step (the controller's guard), so no estimated path can depend on it.
+  PowerSensing sensed;
+  sensed.rotor_speed_rad_s = model_.state().rotor_speed_rad_s;
+  sensed.throttle_saturated =
+      model_.outputs().governor_saturated && model_.outputs().power_command_W > 0.0;
+  const bool oracle = cfg_.controller.power_source == ControllerParams::PowerSource::kOracle;
+  const double oracle_power = oracle ? model_.available_power_W() : std::nan("");
+  core::StepStatus st = ctrl_.update(t_s, cmd, nav_in, wow, sensed, oracle_power, c);
   if (!st.ok) return st;
   if (cfg_.actuator_delay <= 0.0) {
     applied_ = c;

@@ -23,11 +23,32 @@ double ClimbLimitDetector::update(double dt, double z_cmd, double w_cmd, double 
     return limit_;
   }
   if (!initialized_) reset(z, w);
-  // Second-order command shaping (semi-implicit Euler).
-  const double acc =
-      p_.omega * p_.omega * (z_cmd - z_rm_) + 2.0 * p_.zeta * p_.omega * (w_cmd - w_rm_);
+  propagate(dt, z_cmd, w_cmd, 0.0);
+  return evaluate(dt, w_cmd, z, w);
+}
+
+void ClimbLimitDetector::propagate(double dt, double z_cmd, double w_cmd, double a_cmd) {
+  if (!(std::isfinite(dt) && std::isfinite(z_cmd) && std::isfinite(w_cmd) &&
+        std::isfinite(a_cmd)) ||
+      dt <= 0.0 || !initialized_) {
+    return;
+  }
+  // The controller's vertical reference model without the hedge (semi-implicit Euler, as the
+  // controller integrates it).
+  const double kp_rm = p_.omega * p_.omega, kd_rm = 2.0 * p_.zeta * p_.omega;
+  double w_des = w_cmd + (kd_rm > 0.0 ? kp_rm / kd_rm : 0.0) * (z_cmd - z_rm_);
+  w_des = std::clamp(w_des, -p_.max_descent_rate, p_.max_climb_rate);
+  const double acc = std::clamp(a_cmd + kd_rm * (w_des - w_rm_), -p_.max_accel, p_.max_accel);
   w_rm_ += dt * acc;
   z_rm_ += dt * w_rm_;
+}
+
+double ClimbLimitDetector::evaluate(double dt, double w_cmd, double z, double w) {
+  if (!(std::isfinite(dt) && std::isfinite(w_cmd) && std::isfinite(z) && std::isfinite(w)) ||
+      dt <= 0.0) {
+    return limit_;
+  }
+  if (!initialized_) reset(z, w);
   // Composite error and its first-order filter (backward Euler: stable for any dt).
   a_hat_ = p_.kp * (z_rm_ - z) + p_.kd * (w_rm_ - w);
   a_bar_ += dt / (p_.filter_tau + dt) * (a_hat_ - a_bar_);

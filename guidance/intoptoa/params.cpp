@@ -153,18 +153,31 @@ WaypointParams parse_waypoint_params(core::Section& s) {
   return p;
 }
 
-ClimbLimitParams parse_climb_limit_params(core::Section& s) {
-  ClimbLimitParams p;
+ClimbLimitParams parse_climb_limit_params(core::Section& s, const ClimbLimitParams& defaults) {
+  ClimbLimitParams p = defaults;
   p.enabled = s.boolean("enabled", p.enabled, "lower the climb-rate limit on detection");
   p.nominal_limit = s.number("nominal_limit", p.nominal_limit, Dim::kSpeed, Range::positive(),
                              "climb-rate limit when nothing is detected");
   p.min_limit = s.number("min_limit", p.min_limit, Dim::kSpeed, Range::non_negative(),
                          "lowest climb-rate limit");
   p.omega = s.number("omega", p.omega, Dim::kAngRate, Range::non_negative(),
-                     "reference model natural frequency");
-  p.zeta = s.number("zeta", p.zeta, Dim::kNone, Range::non_negative(), "reference model damping");
-  p.kp = s.number("kp", p.kp, Dim::kNone, Range::non_negative(), "height error gain [1/s^2]");
-  p.kd = s.number("kd", p.kd, Dim::kNone, Range::non_negative(), "climb-rate error gain [1/s]");
+                     "reference model natural frequency (the controller's rm_wn_outer z)");
+  p.zeta = s.number("zeta", p.zeta, Dim::kNone, Range::non_negative(),
+                    "reference model damping (the controller's rm_zeta_outer)");
+  p.kp = s.number("kp", p.kp, Dim::kNone, Range::non_negative(),
+                  "height error gain [1/s^2] (the controller's vertical PD: pd_wn_outer z ^ 2)");
+  p.kd = s.number("kd", p.kd, Dim::kNone, Range::non_negative(),
+                  "climb-rate error gain [1/s] (2 pd_zeta_outer pd_wn_outer z)");
+  p.max_accel = s.number("max_accel", p.max_accel, Dim::kAccel, Range::positive(),
+                         "reference model acceleration limit (the controller's "
+                         "max_accel_vertical)");
+  p.max_climb_rate = s.number("max_climb_rate", p.max_climb_rate, Dim::kSpeed, Range::positive(),
+                              "reference model climb-rate limit (the controller's)");
+  p.max_descent_rate =
+      s.number("max_descent_rate", p.max_descent_rate, Dim::kSpeed, Range::positive(),
+               "reference model descent-rate limit, positive (the controller's)");
+  p.step = s.number("step", p.step, Dim::kTime, Range::closed(0.0, 1.0),
+                    "reference model step; 0: the run's control period (the controller's)");
   p.filter_tau = s.number("filter_tau", p.filter_tau, Dim::kTime, Range::non_negative(),
                           "composite error filter time constant");
   p.threshold = s.number("threshold", p.threshold, Dim::kAccel, Range::positive(),

@@ -308,7 +308,24 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
 void Planner::update_climb_limit(double dt, const core::CommandSample& cmd,
                                  const core::NavState& nav) {
   const double before = climb_.limit();
-  climb_.update(dt, cmd.p_W.z(), cmd.v_W.z(), nav.p_W.z(), nav.v_W.z());
+  // The reference model at the controller's period over the guidance period (the command is
+  // the active trajectory's at each sub-step), the error at the navigation sample.
+  const double h = params_.climb.step > 0.0 ? params_.climb.step : control_period_;
+  if (!climb_started_ || !cmd.valid) {
+    // No command yet: the reference model waits at the vehicle.
+    climb_.reset(nav.p_W.z(), nav.v_W.z());
+    climb_started_ = true;
+  } else if (h > 0.0 && h < dt) {
+    const int n = std::max(1, static_cast<int>(std::lround(dt / h)));
+    for (int k = n - 1; k >= 0; --k) {
+      core::CommandSample c = k == 0 ? cmd : command(nav.t_s - k * dt / n);
+      if (!c.valid) c = cmd;
+      climb_.propagate(dt / n, c.p_W.z(), c.v_W.z(), c.a_W.z());
+    }
+  } else {
+    climb_.propagate(dt, cmd.p_W.z(), cmd.v_W.z(), cmd.a_W.z());
+  }
+  climb_.evaluate(dt, cmd.v_W.z(), nav.p_W.z(), nav.v_W.z());
   if (climb_.limit() < before && !climb_lowered_logged_) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "lowering from %.2f m/s", before);

@@ -170,6 +170,9 @@ class Planner {
   double climb_limit() const { return climb_.limit(); }
   /// An external cap on the climb-rate limit (e.g. the host's estimate) [m/s]; <= 0: none.
   void set_climb_limit_cap(double cap) { climb_cap_ = cap; }
+  /// The run's control period [s]: the climb-limit detector's reference-model step when its
+  /// `step` is 0 (0: one step per guidance period).
+  void set_control_period(double h) { control_period_ = h; }
   const std::vector<PlannerEvent>& events() const { return events_; }
   SolverStats stats() const;
   /// The last solve's result (status, iterations, ...).
@@ -245,6 +248,8 @@ class Planner {
   int failures_ = 0;
   int accepted_unconverged_ = 0;
   double climb_cap_ = 0.0;
+  double control_period_ = 0.0;
+  bool climb_started_ = false;
   std::vector<PlannerEvent> events_;
   bool climb_lowered_logged_ = false;
 };

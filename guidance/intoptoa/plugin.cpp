@@ -191,6 +191,8 @@ void* create(const char* config_json, const ofn_guidance_host* host, char* err, 
       period = cfg.at("run").at("guidance_period_s").get<double>();
     }
     auto inst = std::make_unique<Instance>(c, std::move(wps), period, host);
+    if (cfg.contains("run") && cfg.at("run").contains("control_period_s"))
+      inst->planner.set_control_period(cfg.at("run").at("control_period_s").get<double>());
     if (cfg.contains("run") && cfg.at("run").contains("record_wall_time"))
       inst->record_timing = cfg.at("run").at("record_wall_time").get<bool>();
     inst->columns = own_columns();
@@ -216,6 +218,8 @@ void* create(const char* config_json, const ofn_guidance_host* host, char* err, 
         throw std::runtime_error("mode and perception_only exclude each other");
       modes::Mission mm{inst->mission_start, inst->mission_wps, inst->arrival_tolerance,
                         inst->arrival_speed, inst->record_timing};
+      if (cfg.contains("run") && cfg.at("run").contains("control_period_s"))
+        mm.control_period = cfg.at("run").at("control_period_s").get<double>();
       inst->mode = modes::make_flight_mode(c.mode, mm, host);
       for (const auto& n : inst->mode->columns()) inst->columns.push_back(n);
     }

@@ -42,8 +42,9 @@ TEST(ClimbLimit, SaturatedClimbLowersLimitToActualClimbRate) {
     if (det.triggered() && t_trigger < 0.0) t_trigger = t;
   }
   ASSERT_GT(t_trigger, 0.0);
-  // Height error ~1.5 (t - ~2 s) m with kp = 1: threshold 4.57 m/s^2 crossed around 3-6 s.
-  EXPECT_GT(t_trigger, 1.0);
+  // Height error ~1.5 (t - ~2 s) m, climb-rate error 1.5 m/s (kp 2.25, kd 3): the threshold
+  // 4.57 m/s^2 is crossed within a few seconds.
+  EXPECT_GT(t_trigger, 0.5);
   EXPECT_LT(t_trigger, 8.0);
   EXPECT_NEAR(det.limit(), 1.5, 1e-9);
   EXPECT_GT(det.filtered_error(), p.threshold);
@@ -57,7 +58,9 @@ TEST(ClimbLimit, LowersAtTheSetRate) {
   // A huge constant height error while climbing: triggered after the filter rises.
   double prev = det.limit();
   int lowered_steps = 0;
-  for (int i = 0; i < 100; ++i) {
+  // (The reference model, velocity- and acceleration-limited like the controller's, takes ~1 s
+  // to build the error up.)
+  for (int i = 0; i < 300; ++i) {
     det.update(kDt, 100.0, 3.0, 0.0, 0.5);
     if (det.triggered()) {
       EXPECT_NEAR(prev - det.limit(), std::min(p.lower_rate * kDt, prev - 0.5), 1e-12);
@@ -65,7 +68,7 @@ TEST(ClimbLimit, LowersAtTheSetRate) {
     }
     prev = det.limit();
   }
-  EXPECT_GT(lowered_steps, 50);
+  EXPECT_GT(lowered_steps, 150);
 }
 
 TEST(ClimbLimit, RecoversAtRaiseRateDuringUntriggeredClimb) {
@@ -93,6 +96,7 @@ TEST(ClimbLimit, FilterHasTheConfiguredTimeConstant) {
   // tau = 0.1 s the filtered error reaches 1 - e^-1 of E (backward Euler at dt = 1 ms: ~0.3 %).
   ClimbLimitParams p;
   p.omega = 0.0;  // reference model frozen at its reset state
+  p.kp = 1.0;
   p.kd = 0.0;
   ClimbLimitDetector det(p);
   det.reset(2.0, 0.0);
@@ -108,6 +112,36 @@ TEST(ClimbLimit, IgnoresNonFiniteInput) {
   det.update(0.01, NAN, 1.0, 0.0, 0.0);
   EXPECT_DOUBLE_EQ(det.filtered_error(), 0.0);
   EXPECT_DOUBLE_EQ(det.limit(), ClimbLimitParams{}.nominal_limit);
+}
+
+// The detector's reference model is the controller's vertical one without the hedge
+// (vehicle/adaptive_controller.cpp): velocity-limited second order with the command's
+// acceleration fed forward, semi-implicit Euler. Checked against that law written out here.
+TEST(ClimbLimit, ReferenceModelIsTheControllersVerticalModel) {
+  ClimbLimitParams p;
+  ClimbLimitDetector det(p);
+  det.reset(10.0, 0.0);
+  double z = 10.0, w = 0.0;
+  const double kp = p.omega * p.omega, kd = 2.0 * p.zeta * p.omega;
+  double max_w = 0.0;
+  for (int i = 0; i < 4000; ++i) {
+    const double t = i * kDt;
+    const double zc = t < 20.0 ? 10.0 + 60.0 * std::min(1.0, t / 5.0) : 10.0;  // 60 m step-ramp
+    const double wc = t < 5.0 ? 12.0 : 0.0, ac = t < 0.5 ? 2.0 : 0.0;
+    det.propagate(kDt, zc, wc, ac);
+    const double w_des = std::clamp(wc + kp / kd * (zc - z), -p.max_descent_rate, p.max_climb_rate);
+    const double a = std::clamp(ac + kd * (w_des - w), -p.max_accel, p.max_accel);
+    w += kDt * a;
+    z += kDt * w;
+    ASSERT_NEAR(det.z_ref(), z, 1e-9) << t;
+    ASSERT_NEAR(det.w_ref(), w, 1e-9) << t;
+    max_w = std::max(max_w, w);
+  }
+  EXPECT_GT(max_w, 5.0);  // the limits were exercised, not only the linear part
+  // Defaults: the controller's vertical channel (rm 0.5 rad/s, PD 1.5 rad/s, zeta 1).
+  EXPECT_DOUBLE_EQ(p.omega, 0.5);
+  EXPECT_DOUBLE_EQ(p.kp, 1.5 * 1.5);
+  EXPECT_DOUBLE_EQ(p.kd, 2.0 * 1.5);
 }
 
 }  // namespace

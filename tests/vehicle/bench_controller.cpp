@@ -31,10 +31,12 @@ void BM_ControllerUpdate(benchmark::State& st) {
   const core::NavState nav = v.truth_nav();
   AdaptiveController& c = v.controller();
   RmaxControls out;
+  PowerSensing sensed;
+  sensed.rotor_speed_rad_s = v.rmax().state().rotor_speed_rad_s;
   double t = 2.0;
   for (auto _ : st) {
     t += 0.01;
-    auto s = c.update(t, cmd_at(t), nav, false, 15000.0, out);
+    auto s = c.update(t, cmd_at(t), nav, false, sensed, 15000.0, out);
     benchmark::DoNotOptimize(s);
     benchmark::DoNotOptimize(out);
   }

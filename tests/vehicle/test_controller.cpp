@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <vector>
 
 #include "vehicle/adaptive_controller.h"
 #include "vehicle/nn.h"
@@ -143,10 +144,13 @@ struct ClimbResult {
   double limited_s = 0.0;    ///< time with the power bound active [s]
 };
 
-ClimbResult climb(double frac, bool power_hedge, double duration) {
+ClimbResult climb(double frac, bool power_hedge, double duration, bool oracle = false,
+                  bool rotor_speed_hedge = true) {
   RmaxVehicleConfig cfg = base_config();
   cfg.flown.available_power_fraction = frac;
   cfg.controller.power_hedge = power_hedge;
+  cfg.controller.rotor_speed_hedge = rotor_speed_hedge;
+  if (oracle) cfg.controller.power_source = ControllerParams::PowerSource::kOracle;
   RmaxVehicle v(cfg, 1);
   InitialCondition ic;
   ic.p_W = Vector3d(0, 0, 50 * kFt);
@@ -163,10 +167,11 @@ ClimbResult climb(double frac, bool power_hedge, double duration) {
       });
   r.final_h = v.state().p_W.z();
   std::printf(
-      "[climb %.0f%% hedge %s] max |p_rm-p| %.3f m (%.2f ft), rms %.3f m, max climb ref "
+      "[climb %.0f%% bound %s%s%s] max |p_rm-p| %.3f m (%.2f ft), rms %.3f m, max climb ref "
       "%.2f / vehicle %.2f ft/s, max |a_h,z| %.2f m/s2, power-limited %.1f s, final h "
       "%.1f ft, max |W| %.3f |V| %.3f\n",
-      100 * frac, power_hedge ? "on" : "off", r.f.max_e_outer, r.f.max_e_outer / kFt,
+      100 * frac, power_hedge ? "on" : "off", oracle ? " (oracle)" : "",
+      rotor_speed_hedge ? "" : " rotor-speed hedge off", r.f.max_e_outer, r.f.max_e_outer / kFt,
       r.f.rms_e_outer, r.max_vz_rm / kFt, r.max_vz / kFt, r.max_hedge_z, r.limited_s,
       r.final_h / kFt, r.f.max_w_norm, r.f.max_v_norm);
   return r;
@@ -186,9 +191,19 @@ TEST(ControllerClimb, Fig46ReducedPowerHedgeSlowsTheReferenceModel) {
   EXPECT_LT(r.f.max_w_norm + r.f.max_v_norm, 20.0);  // weights bounded
   EXPECT_NEAR(r.final_h, 200 * kFt, 1.0);
   // Without the power bound in the hedge the reference runs away from the vehicle.
-  const ClimbResult u = climb(0.70, false, 50.0);
+  // Without the power bound, the sensed rotor-speed droop alone hedges the reference (thrust ~
+  // Omega^2): it stays with the vehicle.
+  const ClimbResult d = climb(0.70, false, 50.0);
+  ASSERT_TRUE(d.f.ok) << d.f.what;
+  EXPECT_LT(d.f.max_e_outer, 1.0);
+  // Without either, the reference runs away from the vehicle.
+  const ClimbResult u = climb(0.70, false, 50.0, false, false);
   ASSERT_TRUE(u.f.ok) << u.f.what;
   EXPECT_GT(u.f.max_e_outer, 2.0 * r.f.max_e_outer);
+  // For comparison: the bound on the model's true available power (power_source oracle).
+  const ClimbResult o = climb(0.70, true, 50.0, true);
+  ASSERT_TRUE(o.f.ok) << o.f.what;
+  EXPECT_NEAR(o.final_h, 200 * kFt, 1.0);
 }
 
 TEST(ControllerClimb, SixtyPercentPowerCannotHoverAndTheReferenceDescendsWithTheVehicle) {
@@ -714,4 +729,123 @@ TEST(ControllerConfig, SchemaModeDocumentsTheControllerKeys) {
                         "vehicle.controller.yaw_oscillation.sweep", "vehicle.actuator_delay",
                         "vehicle.design_params", "vehicle.cg_offset"})
     EXPECT_NE(md.find(k), std::string::npos) << k;
+}
+
+// The estimator's model: calibrated on the design hover power exactly, and max_specific_thrust
+// inverts required_power (bisection) at hover, in climb and in forward flight.
+TEST(ControllerPower, EstimatorIsCalibratedAtHoverAndItsInverseRoundTrips) {
+  const InversionModel m = design_inversion(RmaxParams{});
+  const AvailablePowerEstimator e(m.design, m.hover_power_W, PowerEstimatorParams{});
+  const double g = m.design.gravity;
+  EXPECT_NEAR(e.required_power(Vector3d::Zero(), g), m.hover_power_W, 1e-6 * m.hover_power_W);
+  std::printf("[power estimate] calibration %.4f, hover %.1f W, nominal %.1f W\n", e.calibration(),
+              m.hover_power_W, e.nominal_W());
+  for (const Vector3d& v :
+       {Vector3d(0, 0, 0), Vector3d(0, 0, 5), Vector3d(9, 0, 3), Vector3d(0, 12, 0)}) {
+    for (double f : {0.5 * g, g, 1.4 * g}) {
+      const double P = e.required_power(v, f);
+      EXPECT_NEAR(e.max_specific_thrust(P, v), f, 1e-6) << v.transpose() << " f " << f;
+    }
+    // More power, more thrust.
+    EXPECT_GT(e.max_specific_thrust(1.1 * e.required_power(v, g), v), g);
+  }
+  EXPECT_EQ(e.max_specific_thrust(0.0, Vector3d::Zero()), 0.0);
+}
+
+// Power is not measured (thesis §3.2.1): with power_source estimated the controller's output
+// must not depend on the true available power it is handed. Three controllers are fed the same
+// sensed and measured signals from one flight (a climb at 80 % power, which saturates the power
+// and droops the rotor) but different "true" powers (NaN, 0 W, 1e9 W): their commands must be
+// bit-identical at every step. The same check with power_source oracle must see them differ
+// (the test can fail).
+TEST(ControllerPower, NoEstimatedPathReadsTheTrueAvailablePower) {
+  for (bool oracle : {false, true}) {
+    RmaxVehicleConfig cfg = base_config();
+    cfg.flown.available_power_fraction = 0.80;
+    if (oracle) cfg.controller.power_source = ControllerParams::PowerSource::kOracle;
+    RmaxVehicle v(cfg, 1);
+    InitialCondition ic;
+    ic.p_W = Vector3d(0, 0, 50 * kFt);
+    ASSERT_TRUE(v.reset(ic).ok);
+    const InversionModel m = design_inversion(cfg.design);
+    std::vector<AdaptiveController> c(3, AdaptiveController(cfg.controller, m));
+    for (auto& x : c) x.reset(v.truth_nav(), v.rmax().actuator_positions(), false, -1e9);
+    const double truth[3] = {std::nan(""), 0.0, 1e9};
+    const core::CommandSample cmd = hold(Vector3d(0, 0, 200 * kFt));
+    long differ = 0, saturated = 0, limited = 0;
+    for (long k = 0; k < 2500; ++k) {
+      const double t = k * kH;
+      core::NavState nav = v.truth_nav();
+      nav.t_s = t;
+      PowerSensing ps;
+      ps.rotor_speed_rad_s = v.rmax().state().rotor_speed_rad_s;
+      ps.throttle_saturated =
+          v.rmax().outputs().governor_saturated && v.rmax().outputs().power_command_W > 0.0;
+      RmaxControls out[3];
+      for (int i = 0; i < 3; ++i) {
+        const auto st = c[i].update(t, cmd, nav, false, ps, truth[i], out[i]);
+        if (!oracle) {
+          ASSERT_TRUE(st.ok) << st.what;
+        }
+      }
+      for (int i = 1; i < 3; ++i)
+        if (out[i].as_array() != out[0].as_array()) ++differ;
+      // The flight itself is flown by the vehicle's own controller (estimated or oracle).
+      ASSERT_TRUE(v.control(t, cmd, nav).ok);
+      ASSERT_TRUE(v.integrate(kH).ok);
+      if (v.controller().signals().power_saturation_sensed) ++saturated;
+      if (v.controller().signals().power_limited) ++limited;
+    }
+    std::printf(
+        "[power oracle-independence %s] steps with differing commands %ld, saturation "
+        "sensed %.2f s, bound active %.2f s, estimate %.0f W (true %.0f W)\n",
+        oracle ? "oracle" : "estimated", differ, saturated * kH, limited * kH,
+        v.controller().power_estimator().estimate_W(), v.rmax().available_power_W());
+    if (oracle) {
+      EXPECT_GT(differ, 0);
+    } else {
+      EXPECT_EQ(differ, 0);
+      EXPECT_GT(saturated, 0);  // the flight did saturate: the check is not vacuous
+      EXPECT_GT(limited, 0);
+    }
+  }
+}
+
+// The estimate from sensed signals converges on the true available power once the climb has
+// saturated it: its lowest value (reached while saturated) is the true power within 5 %. (While
+// the bound holds the power below saturation the estimate creeps back up at recover_rate and is
+// pulled down again at the next saturation: the mean while saturated is printed.)
+TEST(ControllerPower, EstimateFindsTheAvailablePowerBySaturating) {
+  for (double frac : {0.75, 0.83, 0.90}) {
+    RmaxVehicleConfig cfg = base_config();
+    cfg.flown.available_power_fraction = frac;
+    RmaxVehicle v(cfg, 1);
+    InitialCondition ic;
+    ic.p_W = Vector3d(0, 0, 50 * kFt);
+    ASSERT_TRUE(v.reset(ic).ok);
+    double est_min = 1e12, est_sum = 0.0, max_vz = 0.0;
+    long n_sat = 0;
+    const Flight f = fly(
+        v, 25.0, [&](double) { return hold(Vector3d(0, 0, 800 * kFt)); },
+        [&](double t, RmaxVehicle& x) {
+          const auto& pe = x.controller().power_estimator();
+          est_min = std::min(est_min, pe.estimate_W());
+          max_vz = std::max(max_vz, x.state().v_W.z());
+          if (t > 5.0 && pe.saturated()) {
+            est_sum += pe.estimate_W();
+            ++n_sat;
+          }
+        });
+    ASSERT_TRUE(f.ok) << f.what;
+    const double truth = v.rmax().available_power_W();
+    const double mean = n_sat ? est_sum / static_cast<double>(n_sat) : std::nan("");
+    std::printf(
+        "[power estimate %.0f%%] true %.0f W, estimate mean while saturated (after 5 s) "
+        "%.0f W (%.3f), min "
+        "%.0f W, max climb %.2f ft/s, max |p_rm-p| %.3f m\n",
+        100 * frac, truth, mean, mean / truth, est_min, max_vz / kFt, f.max_e_outer);
+    // The lowest estimate, reached while saturated, is the true available power within 5 %.
+    EXPECT_NEAR(est_min / truth, 1.0, 0.05);
+    EXPECT_LT(f.max_e_outer, 2.0);
+  }
 }

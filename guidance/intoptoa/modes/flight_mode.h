@@ -20,6 +20,7 @@
 
 #include "core/config.h"
 #include "core/types.h"
+#include "guidance/intoptoa/climb_limit.h"
 #include "guidance/studies/studies.h"
 #include "guidance/waypoint_follower.h"
 #include "ofnsim/guidance_plugin.h"
@@ -56,6 +57,13 @@ struct TimeOptimalParams {
   double detection_range = 182.88;    ///< perception: a cuboid whose face is this near [m]
   double corridor_half_width = 15.0;  ///< perception: cuboids reaching |y_G| <= this [m]
   double pass_margin = 3.048;         ///< after the far face, hold the avoidance for this [m]
+  /// Climb-rate limit detector (thesis §4.3, Fig. 44; `time_optimal.climb_limit`, off by
+  /// default): when on, its limit is the w_U of every solve, and a vertical avoidance is solved
+  /// again from the command's state when the limit has fallen by `climb_replan_drop` below the
+  /// w_U of the flown plan (at most every `climb_replan_period`).
+  intoptoa::ClimbLimitParams climb{};
+  double climb_replan_drop = 0.3048;  ///< [m/s] (1 ft/s)
+  double climb_replan_period = 0.5;   ///< [s]
 };
 
 /// `guidance.intoptoa.terrain_following`.
@@ -98,6 +106,7 @@ struct Mission {
   double arrival_tolerance = 1.0;  ///< [m]
   double arrival_speed = 0.3;      ///< [m/s]
   bool record_timing = true;       ///< false: measured solve times are null in the summary
+  double control_period = 0.0;     ///< the run's control period [s] (0: unknown)
 };
 
 /// A flight mode: the plug-in forwards step / sample / log / summary to it.

@@ -111,6 +111,21 @@ TimeOptimalParams parse_time_optimal(core::Section& a) {
                "perception: cuboids reaching this close to the leg line");
   p.pass_margin = s.number("pass_margin", p.clearance, Dim::kLength, Range::non_negative(),
                            "hold the avoidance this far past the far face");
+  {
+    core::Section c =
+        s.section("climb_limit", "climb-rate limit detector (thesis §4.3; off by default here)");
+    ClimbLimitParams d;
+    d.enabled = false;
+    d.nominal_limit = p.lim.w_max;
+    p.climb = parse_climb_limit_params(c, d);
+    c.finish();
+  }
+  p.climb_replan_drop =
+      s.number("climb_replan_drop", p.climb_replan_drop, Dim::kSpeed, Range::non_negative(),
+               "solve a vertical avoidance again when the detector's limit is this far below "
+               "the flown plan's w_U");
+  p.climb_replan_period = s.number("climb_replan_period", p.climb_replan_period, Dim::kTime,
+                                   Range::non_negative(), "at most one such solve per this period");
   s.finish();
   return p;
 }

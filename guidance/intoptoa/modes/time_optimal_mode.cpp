@@ -29,8 +29,41 @@ const char* state_name(ToState s) {
 
 TimeOptimalMode::TimeOptimalMode(const TimeOptimalParams& p, const Mission& m,
                                  const ofn_guidance_host* host)
-    : p_(p), m_(m), host_(host), base_(p.base, m), handled_(p.obstacles.size(), false) {
-  columns_ = {"mode_state", "mode_t_f_s", "mode_solves", "mode_avoidances"};
+    : p_(p),
+      m_(m),
+      host_(host),
+      base_(p.base, m),
+      handled_(p.obstacles.size(), false),
+      climb_(p.climb),
+      climb_min_(p.climb.nominal_limit) {
+  columns_ = {"mode_state",      "mode_t_f_s",           "mode_solves",
+              "mode_avoidances", "mode_climb_limit_mps", "mode_climb_error_mps2",
+              "mode_w_max_mps"};
+}
+
+void TimeOptimalMode::update_climb_limit(double t, const core::NavState& nav) {
+  const core::CommandSample cmd = sample(t);
+  const double dt = t - t_prev_;
+  if (!climb_started_ || !(dt > 0.0)) {
+    climb_.reset(nav.p_W.z(), nav.v_W.z());
+    climb_started_ = true;
+    t_prev_ = t;
+    return;
+  }
+  // The controller's vertical reference model at its period over the guidance period (the
+  // command is known at every sub-step), the error at the navigation sample (Fig. 44).
+  const double h = p_.climb.step > 0.0 ? p_.climb.step : m_.control_period;
+  const int n = h > 0.0 && h < dt ? std::max(1, static_cast<int>(std::lround(dt / h))) : 1;
+  for (int k = n - 1; k >= 0; --k) {
+    const core::CommandSample c = k == 0 ? cmd : sample(t - k * dt / n);
+    climb_.propagate(dt / n, c.p_W.z(), c.v_W.z(), c.a_W.z());
+  }
+  const double before = climb_.limit();
+  climb_.evaluate(dt, cmd.v_W.z(), nav.p_W.z(), nav.v_W.z());
+  climb_min_ = std::min(climb_min_, climb_.limit());
+  if (climb_.limit() < before && climb_.triggered() && before >= p_.climb.nominal_limit - 1e-9)
+    event({{"type", "climb_limit"}, {"t_s", t}, {"detail", "lowering from nominal"}});
+  t_prev_ = t;
 }
 
 void TimeOptimalMode::event(const nlohmann::json& j) const {
@@ -98,8 +131,11 @@ std::optional<TimeOptimalMode::BoxG> TimeOptimalMode::detect(const core::NavStat
   return best;
 }
 
-bool TimeOptimalMode::plan(const BoxG& b, double t, const core::CommandSample& cmd) {
+bool TimeOptimalMode::plan(const BoxG& b, double t, const core::CommandSample& cmd, double w_max,
+                           bool replan) {
   Avoidance av;
+  av.w_max = w_max;
+  av.replan = replan;
   av.frame = base_.frame();
   av.box = b;
   av.t_detect = t;
@@ -116,7 +152,7 @@ bool TimeOptimalMode::plan(const BoxG& b, double t, const core::CommandSample& c
     return false;
   }
   // Eq. 72: a level, non-accelerating command at cruise speed lets the start x be free in front.
-  av.free_start = std::abs(vg.y()) < 0.1 && std::abs(vg.z()) < 0.1 && ag.norm() < 0.1 &&
+  av.free_start = !replan && std::abs(vg.y()) < 0.1 && std::abs(vg.z()) < 0.1 && ag.norm() < 0.1 &&
                   std::abs(vg.x() - p_.lim.u_max) < 0.1;
   studies::FreeStart fs;
   fs.x_min = pg.x();
@@ -139,6 +175,7 @@ bool TimeOptimalMode::plan(const BoxG& b, double t, const core::CommandSample& c
   for (const std::string d : {"vertical", "horizontal"}) {
     if (p_.directions != "auto" && p_.directions != d) continue;
     studies::Limits l = p_.lim;
+    l.w_max = w_max;
     studies::EndCondition e;
     e.x = x_safe;
     if (d == "vertical") {
@@ -159,6 +196,9 @@ bool TimeOptimalMode::plan(const BoxG& b, double t, const core::CommandSample& c
     tr.sol = studies::solve_with_retry(tr.nlp, p_.solver);
     ++solves_;
     event({{"type", "time_optimal_solve"},
+           {"t_s", t},
+           {"replan", replan},
+           {"w_max_mps", w_max},
            {"direction", d},
            {"status", tr.sol.status},
            {"t_f_s", tr.sol.t_f},
@@ -233,6 +273,8 @@ int TimeOptimalMode::step(const ofn_guidance_inputs& in, const core::NavState& n
     return OFN_GUIDANCE_ERROR;
   }
   if (arrived_) return OFN_GUIDANCE_ARRIVED;
+  update_climb_limit(t, nav);
+  const double w_limit = p_.climb.enabled ? std::min(p_.lim.w_max, climb_.limit()) : p_.lim.w_max;
   if (state_ == ToState::kBase) {
     bool switched = false;
     if (base_.step(t, nav, switched)) {
@@ -243,7 +285,7 @@ int TimeOptimalMode::step(const ofn_guidance_inputs& in, const core::NavState& n
       if (const auto b = detect(nav, perception)) {
         last_attempt_t_ = t;
         const core::CommandSample cmd = base_.sample(t);
-        const bool ok = plan(*b, t, cmd);
+        const bool ok = plan(*b, t, cmd, w_limit);
         if (p_.source == "virtual") {
           handled_[b->index] = ok || handled_[b->index];
         } else if (ok) {
@@ -254,6 +296,40 @@ int TimeOptimalMode::step(const ofn_guidance_inputs& in, const core::NavState& n
       }
     }
     return OFN_GUIDANCE_OK;
+  }
+  // Detector (thesis §4.3.3): the limit fell below the flown plan's w_U during a vertical
+  // avoidance: solve again from the command's state with the lowered limit (Fig. 47). If that
+  // fails the flown plan is kept (event time_optimal_failed).
+  if (p_.climb.enabled && (state_ == ToState::kCruise || state_ == ToState::kManeuver) &&
+      avoidances_.back().direction == "vertical" &&
+      w_limit < avoidances_.back().w_max - p_.climb_replan_drop &&
+      t - last_replan_t_ >= p_.climb_replan_period) {
+    last_replan_t_ = t;
+    const BoxG box = avoidances_.back().box;
+    const double x_pass = avoidances_.back().x_pass;
+    // From the vehicle's measured state (the command has run ahead of a vehicle that cannot
+    // climb as planned, and its climb rate is above the lowered limit): in the leg's frame,
+    // on the leg's vertical plane (v = 0 in a vertical avoidance), climb rate within the
+    // limits, acceleration inside the Eq. 75 ellipsoid.
+    const GuidanceFrame& fr = avoidances_.back().frame;
+    Eigen::Vector3d pg = fr.to_guidance(nav.p_W), vg = fr.vec_to_guidance(nav.v_W),
+                    ag = fr.vec_to_guidance(nav.a_W);
+    vg.y() = 0.0;
+    ag.y() = 0.0;
+    vg.x() = std::clamp(vg.x(), 0.0, p_.lim.u_max);
+    vg.z() = std::clamp(vg.z(), p_.lim.w_min, w_limit);
+    const double e = std::hypot(ag.x() / p_.lim.accel_max[0], ag.z() / p_.lim.accel_max[2]);
+    if (e > 0.9) ag *= 0.9 / e;
+    core::CommandSample from;
+    from.p_W = fr.to_world(pg);
+    from.v_W = fr.vec_to_world(vg);
+    from.a_W = fr.vec_to_world(ag);
+    from.valid = true;
+    if (plan(box, t, from, w_limit, true)) {
+      ++replans_;
+      avoidances_.back().x_pass = x_pass;
+      set_state(t < avoidances_.back().t_start ? ToState::kCruise : ToState::kManeuver, t);
+    }
   }
   const Avoidance& a = avoidances_.back();
   if (state_ == ToState::kCruise && t >= a.t_start) set_state(ToState::kManeuver, t);
@@ -286,6 +362,9 @@ void TimeOptimalMode::values(double* out) const {
   out[1] = avoidances_.empty() ? 0.0 : avoidances_.back().sol.t_f;
   out[2] = solves_;
   out[3] = static_cast<double>(avoidances_.size());
+  out[4] = p_.climb.enabled ? std::min(p_.lim.w_max, climb_.limit()) : p_.lim.w_max;
+  out[5] = climb_.filtered_error();
+  out[6] = avoidances_.empty() ? 0.0 : avoidances_.back().w_max;
 }
 
 nlohmann::json TimeOptimalMode::summary() {
@@ -311,15 +390,18 @@ nlohmann::json TimeOptimalMode::summary() {
                         {"hull_points", a.sol.hull_points},
                         {"maneuver_start_W_m", {st.x(), st.y(), st.z()}},
                         {"safe_waypoint_W_m", {sw.x(), sw.y(), sw.z()}},
-                        {"pass_end_x_G_m", a.x_pass}};
+                        {"pass_end_x_G_m", a.x_pass},
+                        {"w_max_mps", a.w_max},
+                        {"replan", a.replan}};
     if (!a.other.status.empty()) {
       j["other_direction"] = {{"t_f_s", a.other.t_f}, {"status", a.other.status}};
     }
     av.push_back(j);
   }
-  nlohmann::json out = {{"kind", "time_optimal"}, {"avoidances", av},
-                        {"failures", failures_},  {"switches", switches_},
-                        {"solves", solves_},      {"final_state", state_name(state_)},
+  nlohmann::json out = {{"kind", "time_optimal"},    {"avoidances", av},
+                        {"failures", failures_},     {"switches", switches_},
+                        {"solves", solves_},         {"final_state", state_name(state_)},
+                        {"climb_replans", replans_}, {"climb_limit_min_mps", climb_min_},
                         {"arrived", arrived_}};
   // The planned avoidance commands, world frame (guidance/mode_plan.csv).
   if (host_ && host_->output_dir && *host_->output_dir && !avoidances_.empty()) {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "guidance/intoptoa/climb_limit.h"
 #include "guidance/intoptoa/modes/base_legs.h"
 #include "guidance/intoptoa/modes/flight_mode.h"
 
@@ -51,11 +52,18 @@ class TimeOptimalMode final : public FlightMode {
     GuidanceFrame frame;
     std::array<double, 3> safe_G{};
     double x_pass = 0.0;  ///< pass ends at this x (G)
+    double w_max = 0.0;   ///< w_U of the solve [m/s]
+    bool replan = false;  ///< solved again from the command's state (detector)
   };
   void event(const nlohmann::json& j) const;
   void set_state(ToState s, double t);
   std::optional<BoxG> detect(const core::NavState& nav, const perception::Perception& per);
-  bool plan(const BoxG& b, double t, const core::CommandSample& cmd);
+  /// `w_max`: the climb-rate limit w_U of the solve [m/s]; `replan`: solved again from the
+  /// command's state during an avoidance (detector), vertical only.
+  bool plan(const BoxG& b, double t, const core::CommandSample& cmd, double w_max,
+            bool replan = false);
+  /// The climb-rate limit detector over the last guidance period (thesis Fig. 44).
+  void update_climb_limit(double t, const core::NavState& nav);
   /// The avoidance command (cruise, maneuver, pass) at t in G: the 9 kinematic quantities.
   std::array<double, 9> avoid_G(double t) const;
 
@@ -70,6 +78,12 @@ class TimeOptimalMode final : public FlightMode {
   std::vector<nlohmann::json> switches_, failures_;
   double last_attempt_t_ = -1e9;
   int solves_ = 0;
+  ClimbLimitDetector climb_;
+  bool climb_started_ = false;
+  double t_prev_ = 0.0;
+  double last_replan_t_ = -1e9;
+  int replans_ = 0;
+  double climb_min_ = 0.0;
   bool arrived_ = false;
   std::vector<std::string> columns_;
   std::string error_;
