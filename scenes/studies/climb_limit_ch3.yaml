@@ -19,6 +19,8 @@
 #   obstacle of Fig. 12 is at 700 ft), 60 ft long, 600 ft wide; known (virtual, as in the
 #   thesis's runs) 600 ft before its face;
 # - descent limit 30 ft/s, lateral 30 ft/s (the chapter-3 runs, to_base.yaml); pass margin 20 ft;
+# - directions auto (Fig. 11): the shorter of the vertical and the horizontal avoidance; the block
+#   is 600 ft wide, so at full power the climb is much shorter (6.9 s against ~16 s);
 # - 10 Hz guidance; the controller at its defaults (reference model 10 ft/s^2, 50 ft/s: Fig. 45).
 # Every planner setting the outcome depends on is stated here (not left to module defaults).
 # Variants: climb_limit_ch3_detect.yaml (Fig. 47), climb_limit_ch3_power_steps.yaml (Fig. 48).
@@ -56,7 +58,7 @@ guidance:
       lateral_clearance: 20 ft
       x_back: 20 ft
       pass_margin: 20 ft
-      directions: vertical
+      directions: auto
       source: virtual
       obstacles:
         - {base: [730 ft, 0 ft, 0 ft], size: [60 ft, 600 ft, 180 ft], detect_range: 600 ft}

@@ -191,8 +191,16 @@ bool TimeOptimalMode::plan(const BoxG& b, double t, const core::CommandSample& c
     Try tr;
     tr.dir = d;
     tr.safe = {e.x, e.y, e.z};
+    // A re-plan starts from the measured state: a vertical avoidance has no lateral rates, a
+    // horizontal one no vertical rates (Eq. 76 with v or w fixed at 0).
+    std::array<double, 9> st_d = st;
+    if (replan) {
+      const int a = d == "vertical" ? 1 : 2;  // y or z
+      st_d[3 + a] = 0.0;
+      st_d[6 + a] = 0.0;
+    }
     tr.nlp = studies::build_time_optimal(fs, {e}, {}, l, p_.disc, 8.0, 0.0,
-                                         av.free_start ? nullptr : &st);
+                                         av.free_start ? nullptr : &st_d);
     tr.sol = studies::solve_with_retry(tr.nlp, p_.solver);
     ++solves_;
     event({{"type", "time_optimal_solve"},
@@ -309,16 +317,16 @@ int TimeOptimalMode::step(const ofn_guidance_inputs& in, const core::NavState& n
     const double x_pass = avoidances_.back().x_pass;
     // From the vehicle's measured state (the command has run ahead of a vehicle that cannot
     // climb as planned, and its climb rate is above the lowered limit): in the leg's frame,
-    // on the leg's vertical plane (v = 0 in a vertical avoidance), climb rate within the
-    // limits, acceleration inside the Eq. 75 ellipsoid.
+    // forward speed and climb rate within the limits, acceleration inside the Eq. 75
+    // ellipsoid (plan() zeroes the lateral or vertical rates of the direction it solves).
     const GuidanceFrame& fr = avoidances_.back().frame;
     Eigen::Vector3d pg = fr.to_guidance(nav.p_W), vg = fr.vec_to_guidance(nav.v_W),
                     ag = fr.vec_to_guidance(nav.a_W);
-    vg.y() = 0.0;
-    ag.y() = 0.0;
     vg.x() = std::clamp(vg.x(), 0.0, p_.lim.u_max);
     vg.z() = std::clamp(vg.z(), p_.lim.w_min, w_limit);
-    const double e = std::hypot(ag.x() / p_.lim.accel_max[0], ag.z() / p_.lim.accel_max[2]);
+    const double e = std::sqrt(std::pow(ag.x() / p_.lim.accel_max[0], 2) +
+                               std::pow(ag.y() / p_.lim.accel_max[1], 2) +
+                               std::pow(ag.z() / p_.lim.accel_max[2], 2));
     if (e > 0.9) ag *= 0.9 / e;
     core::CommandSample from;
     from.p_W = fr.to_world(pg);
