@@ -566,7 +566,12 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
   sig_.power_required_W = pe_.required_W();
   sig_.power_saturation_sensed = pe_.saturated();
   sig_.rotor_speed_ratio = omega_ratio;
-  if (p_.power_hedge) {
+  // Estimated: the bound exists only once a saturation has been sensed (the estimate is below
+  // the nominal power): the Appendix A model is biased (it over-predicts this model's power in
+  // a climb at speed by up to ~15 %), so it is used only in its own units, learned at a
+  // saturation, and the vehicle finds its limit by saturating (thesis §4).
+  const bool bound_on = oracle || pe_.estimate_W() < pe_.nominal_W();
+  if (p_.power_hedge && bound_on) {
     const double p_bound =
         oracle ? oracle_available_power_W : (1.0 - p_.power_estimate.margin) * pe_.estimate_W();
     const double f_max = pe_.max_specific_thrust(p_bound, v);

@@ -37,7 +37,7 @@ AppendixAPower appendix_a_power(const RmaxParams& p, double speed, double climb,
 
 /// Parameters of the available-power estimator (`vehicle.controller.power_estimate`).
 struct PowerEstimatorParams {
-  double droop_threshold = 0.01;  ///< relative rotor-speed droop read as power saturation [-]
+  double droop_threshold = 0.03;  ///< relative rotor-speed droop read as power saturation [-]
   double filter_tau = 0.3;        ///< time constant of the estimate while saturated [s]
   double recover_rate = 0.02;     ///< rise of the estimate while not saturated [nominal/s]
   double margin = 0.02;           ///< the thrust bound uses (1 - margin) of the estimate [-]

@@ -22,6 +22,11 @@
 # - directions auto (Fig. 11): the shorter of the vertical and the horizontal avoidance; the block
 #   is 600 ft wide, so at full power the climb is much shorter (6.9 s against ~16 s);
 # - 10 Hz guidance; the controller at its defaults (reference model 10 ft/s^2, 50 ft/s: Fig. 45).
+# - detector: the controller's vertical reference model and PD gains (its defaults; thesis
+#   Fig. 44, Eq. 83), tau 0.1 s and 15 ft/s^2 (thesis); lowering rate ("a preselected rate", not
+#   given) 10 ft/s^2 = the controller's vertical reference-model acceleration limit: the limit
+#   falls as fast as the controller's reference could slow a climb. (The module default, 1 m/s^2,
+#   lowered too slowly for the re-plans to turn in time at 0.65 of rated power: measured.)
 # Every planner setting the outcome depends on is stated here (not left to module defaults).
 # Variants: climb_limit_ch3_detect.yaml (Fig. 47), climb_limit_ch3_power_steps.yaml (Fig. 48).
 scene:
@@ -76,7 +81,7 @@ guidance:
         step: 0 s
         filter_tau: 0.1 s
         threshold: 15 ft/s^2
-        lower_rate: 1 m/s^2
+        lower_rate: 10 ft/s^2
         raise_rate: 0.1 m/s^2
         climb_rate_min: 0.3 m/s
         recover_only_when_climbing: true
