@@ -59,7 +59,27 @@ guidance:
       speed_max_horizontal: 30 ft/s
       speed_max: 45 ft/s
       accel_max: [0.3 g, 0.3 g, 0.5 g]
-    waypoints: {sensor_range: 400 ft}
-    climb_limit: {enabled: false, nominal_limit: 30 ft/s}
+      # Stated so that the outcome does not follow module defaults (issue 20; the values of
+      # 2026-12-22): Eq. 84 weights, V_tL, the basis, collocation points, lag, terminal rows.
+      cost_scale: [30 m, 10 m, 10 m]
+      speed_min: 0 m/s
+      spline_order: 6
+      spline_smoothness: 4
+      spline_intervals: 5
+      collocation_points: 30
+      lag_tau: [0.3 s, 0.3 s, 0.3 s]
+      limit_command_accel: false
+      terminal_accel: free
+      terminal_z_fixed: false
+      t_f_min: 0.5 s
+      t_f_max: 120 s
+    solver: {backend: ipopt, tol: 1e-6, acceptable_tol: 1e-4, acceptable_iter: 5, constr_viol_tol: 1e-4, max_iter: 100, hessian: exact, mu_strategy: monotone, mu_init: 0.1, bound_push: 0.01, sqp_warm_start: true}
+    waypoints: {sensor_range: 400 ft, arrival_radius: 10 m, obstacle_margin: 10 m, min_horizon: 20 m, stop_at_goal: true}
+    climb_limit: {enabled: false, nominal_limit: 30 ft/s, omega: 0.5 rad/s, zeta: 1, kp: 2.25, kd: 3, max_accel: 10 ft/s^2, max_climb_rate: 50 ft/s, max_descent_rate: 6 m/s, step: 0 s, filter_tau: 0.1 s, threshold: 15 ft/s^2, lower_rate: 1 m/s^2, raise_rate: 0.1 m/s^2}
+    latency_steps: 1
+    execution: async
+    initial_guess: straight
+    retry_cold: true
+    accept_feasible_violation: 1e-3
   perception:
     grid: {cells: 200, safety_margin: 28.75 ft}

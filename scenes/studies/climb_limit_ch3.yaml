@@ -1,7 +1,8 @@
 # Fig. 42 (thesis §4.2) by the thesis's mechanism: the chapter-3 time-optimal planner (§3.2.1,
 # Eq. 68-76; guidance.intoptoa.mode: time_optimal, docs/intoptoa.md) plans a vertical avoidance
 # with the climb-rate limit w_U = 30 ft/s of Eq. 76, attainable at full power; the available
-# power is cut so that the vehicle's climb saturates at ~18 ft/s; the detector is OFF: the plan
+# power is cut so that the vehicle's steady vertical climb saturates at 18 ft/s (~20 ft/s at
+# speed); the detector is OFF: the plan
 # is flown as made, the vehicle falls behind it and collides. The RMAX model under the adaptive
 # controller, whose power hedge knows only what it senses (rotor speed, throttle saturation,
 # the Appendix A estimate; docs/controller.md). docs/studies.md, "Climb-rate limit".
