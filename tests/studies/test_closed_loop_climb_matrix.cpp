@@ -50,8 +50,8 @@ TEST_P(ClimbLimitMatrix, OutcomeHoldsByTheThesissMechanism) {
                          ofn::app::builtin_guidance());
   const ofn::sim::RunResult r = s.run(out, nullptr);
   const nlohmann::json& sum = r.summary;
-  ASSERT_TRUE(sum.contains("mode")) << sum.dump();
-  const nlohmann::json& mode = sum.at("mode");
+  ASSERT_TRUE(sum.contains("guidance") && sum.at("guidance").contains("mode")) << sum.dump();
+  const nlohmann::json& mode = sum.at("guidance").at("mode");
   const double limit_min = mode.value("climb_limit_min_mps", 0.0);
   std::printf(
       "[%s] status %s, min clearance %.2f m, max climb %.2f ft/s, limit min %.2f ft/s, "
