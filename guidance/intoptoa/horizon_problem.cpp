@@ -78,16 +78,25 @@ HorizonProblem::HorizonProblem(const HorizonParams& params)
   p_ = spline_.num_coefficients();
   k_ = spline_.order();
   n_nodes_ = P.collocation_points;
-  const int N = n_nodes_, k = k_, L = 3 * k + 1;
+  if (P.clearance_subdivisions < 0) throw std::invalid_argument("clearance_subdivisions < 0");
+  const int N = n_nodes_, k = k_, L = 3 * k + 1, m = P.clearance_subdivisions;
+  // Clearance points between the nodes: m per node interval, indices N.. (cost weight 0).
+  n_all_ = N + (N - 1) * m;
+  const int NA = n_all_;
 
   // Nodes, trapezoidal weights on [0, 1], basis tables.
-  tau_.resize(N);
-  mu_.resize(N);
-  first_.resize(N);
-  basis_.assign(static_cast<std::size_t>(N) * 4 * k, 0.0);
-  for (int j = 0; j < N; ++j) {
-    tau_[j] = static_cast<double>(j) / (N - 1);
-    mu_[j] = (j == 0 || j == N - 1 ? 0.5 : 1.0) / (N - 1);
+  tau_.resize(NA);
+  mu_.assign(NA, 0.0);
+  first_.resize(NA);
+  basis_.assign(static_cast<std::size_t>(NA) * 4 * k, 0.0);
+  for (int j = 0; j < NA; ++j) {
+    if (j < N) {
+      tau_[j] = static_cast<double>(j) / (N - 1);
+      mu_[j] = (j == 0 || j == N - 1 ? 0.5 : 1.0) / (N - 1);
+    } else {
+      const int e = j - N, interval = e / m, sub = e % m;
+      tau_[j] = (interval + (sub + 1.0) / (m + 1.0)) / (N - 1);
+    }
     first_[j] = spline_.eval_basis(tau_[j], 3, &basis_[static_cast<std::size_t>(j) * 4 * k]);
   }
 
@@ -115,7 +124,8 @@ HorizonProblem::HorizonProblem(const HorizonParams& params)
   add(RowKind::kFinalVelocity, N - 1, 0);
   add(RowKind::kFinalVelocity, N - 1, 1);
   add(RowKind::kFinalY, N - 1, 1);
-  node_rows_.assign(N, {});
+  for (int j = N; j < NA; ++j) add(RowKind::kClearance, j, -1);
+  node_rows_.assign(NA, {});
   for (std::size_t r = 0; r < row_data_.size(); ++r) {
     node_rows_[row_data_[r].node].push_back(static_cast<int>(r));
   }
@@ -159,7 +169,7 @@ HorizonProblem::HorizonProblem(const HorizonParams& params)
     return da == db || (da < 2 && db < 2);
   };
   std::map<std::pair<int, int>, int> index;
-  for (int j = 0; j < N; ++j) {
+  for (int j = 0; j < NA; ++j) {
     for (int a = 0; a < L; ++a) {
       for (int b = 0; b <= a; ++b) {
         if (!allowed(a, b)) continue;
@@ -173,8 +183,8 @@ HorizonProblem::HorizonProblem(const HorizonParams& params)
     hess_rows_.push_back(key.first);
     hess_cols_.push_back(key.second);
   }
-  hess_pos_.assign(static_cast<std::size_t>(N) * L * L, -1);
-  for (int j = 0; j < N; ++j) {
+  hess_pos_.assign(static_cast<std::size_t>(NA) * L * L, -1);
+  for (int j = 0; j < NA; ++j) {
     for (int a = 0; a < L; ++a) {
       for (int b = 0; b <= a; ++b) {
         if (!allowed(a, b)) continue;
@@ -222,7 +232,10 @@ void HorizonProblem::constraint_bounds(double* lo, double* hi) const {
         // No lower bound when speed_min = 0: speed^2 >= 0 has a zero gradient at v = 0 (a
         // degenerate active constraint that blows up the barrier multipliers).
         l = P.speed_min > 0.0 ? P.speed_min * P.speed_min : -kInf;
+        if (in_.speed_min > 0.0 && row.node >= in_.speed_min_node)
+          l = std::max(l, in_.speed_min * in_.speed_min);
         h = P.speed_max * P.speed_max;
+        l = std::min(l, h);
         break;
       case RowKind::kHorizontalSpeedSq:
         l = -kInf;
@@ -498,7 +511,7 @@ bool HorizonProblem::eval_f(const double* x, double* f) const {
     return std::isfinite(*f);
   }
   double q[kQ], sum = 0.0;
-  for (int j = 0; j < n_nodes_; ++j) {
+  for (int j = 0; j < n_all_; ++j) {
     node_quantities(x, j, q);
     sum += node_cost(j, q, nullptr, nullptr);
   }
@@ -515,7 +528,7 @@ bool HorizonProblem::eval_grad_f(const double* x, double* grad) const {
   }
   double q[kQ], gq[kQ], gy[3 * kMaxK + 1];
   const int k = k_;
-  for (int j = 0; j < n_nodes_; ++j) {
+  for (int j = 0; j < n_all_; ++j) {
     node_quantities(x, j, q);
     node_cost(j, q, gq, nullptr);
     chain_gradient(j, q, gq, gy);
@@ -532,7 +545,7 @@ bool HorizonProblem::eval_grad_f(const double* x, double* grad) const {
 
 bool HorizonProblem::eval_g(const double* x, double* g) const {
   double q[kQ], gq[kQ];
-  for (int j = 0; j < n_nodes_; ++j) {
+  for (int j = 0; j < n_all_; ++j) {
     node_quantities(x, j, q);
     for (int r : node_rows_[j]) {
       g[r] = row_value(row_data_[r], q, gq);
@@ -544,7 +557,7 @@ bool HorizonProblem::eval_g(const double* x, double* g) const {
 
 bool HorizonProblem::eval_jac_g(const double* x, double* values) const {
   double q[kQ], gq[kQ], gy[3 * kMaxK + 1];
-  for (int j = 0; j < n_nodes_; ++j) {
+  for (int j = 0; j < n_all_; ++j) {
     node_quantities(x, j, q);
     for (int r : node_rows_[j]) {
       const Row& row = row_data_[r];
@@ -565,7 +578,7 @@ bool HorizonProblem::eval_h(const double* x, double obj_factor, const double* la
   std::fill(values, values + nnz, 0.0);
   const int k = k_, L = 3 * k + 1;
   double q[kQ], gq[kQ], gacc[kQ], G[kQ * kQ], Hphi[kQ * kQ], tmp[kQ * kQ];
-  for (int j = 0; j < n_nodes_; ++j) {
+  for (int j = 0; j < n_all_; ++j) {
     node_quantities(x, j, q);
     std::fill(G, G + kQ * kQ, 0.0);
     std::fill(gacc, gacc + kQ, 0.0);

@@ -49,6 +49,9 @@ enum class CostKind {
 struct HorizonParams {
   BSplineSpec spline{6, 4, 5};  ///< thesis: k = 6, s = 4, l = 5 -> 14 coefficients
   int collocation_points = 30;  ///< N (>= 3)
+  /// Clearance rows between the nodes: this many points per node interval (equally spaced in
+  /// tau) carry the clearance row only (no cost, no other rows). 0: at the nodes only.
+  int clearance_subdivisions = 0;
   CostKind cost = CostKind::kTracking;
   Eigen::Vector3d cost_scale{30.0, 10.0, 10.0};  ///< R_x, R_y, R_z of Eq. 84 [m]
   double clearance = 6.0;                        ///< R_s above the height surface [m]
@@ -78,11 +81,16 @@ struct HorizonInput {
   Eigen::Vector3d a0_G = Eigen::Vector3d::Zero();      ///< current acceleration [m/s^2]
   Eigen::Vector3d target_G = Eigen::Vector3d::Zero();  ///< target at t = 0 [m]
   Eigen::Vector3d target_velocity_G = Eigen::Vector3d::Zero();  ///< target velocity [m/s]
-  double x_final_G = 100.0;        ///< terminal longitudinal position (Eq. 87) [m]
-  double z_final_G = 0.0;          ///< terminal height if params.terminal_z_fixed [m]
-  bool terminal_rest = false;      ///< end at rest at (x_final_G, y_final_G): u = v = 0, a = 0
-  double y_final_G = 0.0;          ///< terminal lateral position if terminal_rest [m]
-  double w_max = -1.0;             ///< climb-rate limit for this solve [m/s]; < 0: params' w_max
+  double x_final_G = 100.0;    ///< terminal longitudinal position (Eq. 87) [m]
+  double z_final_G = 0.0;      ///< terminal height if params.terminal_z_fixed [m]
+  bool terminal_rest = false;  ///< end at rest at (x_final_G, y_final_G): u = v = 0, a = 0
+  double y_final_G = 0.0;      ///< terminal lateral position if terminal_rest [m]
+  double w_max = -1.0;         ///< climb-rate limit for this solve [m/s]; < 0: params' w_max
+  /// V_tL of Eq. 86 for this solve [m/s]: the total speed is at least this at the nodes from
+  /// `speed_min_node` on (the planner leaves the first nodes free while the vehicle speeds up);
+  /// < 0: the params' speed_min at every node.
+  double speed_min = -1.0;
+  int speed_min_node = 1;          ///< first collocation node where `speed_min` holds (>= 1)
   const HeightMap* map = nullptr;  ///< obstacle surface; nullptr: no clearance constraint
 };
 
@@ -125,8 +133,11 @@ class HorizonProblem final : public SparseNlp {
   const BSpline& spline() const { return spline_; }
   int num_coefficients() const { return p_; }
   int num_nodes() const { return n_nodes_; }
-  /// Normalised time of node j.
+  /// Normalised time of node j (j < num_nodes(): a collocation node; num_nodes() and above:
+  /// the clearance points between nodes, see clearance_subdivisions).
   double node_tau(int j) const { return tau_[j]; }
+  /// Collocation nodes and clearance points.
+  int num_points() const { return n_all_; }
   /// Index of t_f in the variable vector.
   int tf_index() const { return 3 * p_; }
   const std::vector<RowInfo>& rows() const { return rows_; }
@@ -186,6 +197,7 @@ class HorizonProblem final : public SparseNlp {
   HorizonParams params_;
   BSpline spline_;
   int p_ = 0, k_ = 0, n_nodes_ = 0;
+  int n_all_ = 0;  // nodes and the clearance points between them
   HorizonInput in_;
   std::vector<double> tau_, mu_;
   std::vector<int> first_;     // first active coefficient per node

@@ -38,6 +38,9 @@ HorizonParams parse_horizon_params(core::Section& s) {
   }
   p.collocation_points = static_cast<int>(
       s.integer("collocation_points", p.collocation_points, 3, 1000, "collocation nodes N"));
+  p.clearance_subdivisions = static_cast<int>(
+      s.integer("clearance_subdivisions", p.clearance_subdivisions, 0, 20,
+                "clearance rows between the nodes: points per node interval (0: nodes only)"));
   const std::string cost =
       s.choice("cost", "tracking", {"tracking", "time"}, "Eq. 84 tracking cost or Eq. 68 time");
   p.cost = cost == "time" ? CostKind::kTime : CostKind::kTracking;
@@ -220,24 +223,45 @@ PlannerParams parse_planner_params(core::Section& s) {
   }
   p.latency_steps = static_cast<int>(s.integer("latency_steps", p.latency_steps, 0, 1000,
                                                "guidance steps from a solve's start to its use"));
+  p.latency_per_iteration = s.number(
+      "latency_per_iteration", p.latency_per_iteration, Dim::kTime, Range::closed(0.0, 10.0),
+      "modelled solve time per iteration: a solve is active after max(latency_steps, "
+      "ceil(iterations x this / guidance period)) steps (0: latency_steps only)");
+  p.travel_speed_min =
+      s.number("travel_speed_min", p.travel_speed_min, Dim::kSpeed, Range::closed(0.0, 100.0),
+               "V_tL of Eq. 86: total speed lower bound once reachable, released when the "
+               "horizon ends at rest and on a retry (0: off)");
+  p.start_from_command =
+      s.choice("initial_state", "nav", {"nav", "command"},
+               "state each solve starts from: nav (the navigation state) or command (the active "
+               "trajectory's state at the solve's time while within command_reset_distance of "
+               "the vehicle)") == "command";
+  p.command_reset_distance =
+      s.number("command_reset_distance", p.command_reset_distance, Dim::kLength, Range::positive(),
+               "initial_state command: use the nav state beyond this error");
   p.blocking = s.choice("execution", "async", {"async", "blocking"},
                         "async: the previous trajectory is flown while a solve is pending; "
                         "blocking: the command is frozen until the solve's result is active "
                         "(the single-threaded case, thesis Fig. 63)") == "blocking";
-  const std::string g = s.choice("initial_guess", "straight", {"straight", "shifted", "path"},
-                                 "initial guess of each solve");
-  p.guess = g == "shifted" ? GuessKind::kShifted
-            : g == "path"  ? GuessKind::kPath
-                           : GuessKind::kStraight;
-  p.retry_cold = s.boolean("retry_cold", p.retry_cold, "retry a failed warm solve once cold");
+  const std::string g =
+      s.choice("initial_guess", "path", {"path", "shifted", "lifted", "straight"},
+               "initial guess of each solve: path (the global path, else the shifted previous "
+               "solution, else the line lifted over the map), shifted (shifted, path, lifted), "
+               "lifted (lifted, path), straight (a level line only)");
+  p.guess = g == "shifted"  ? GuessKind::kShifted
+            : g == "lifted" ? GuessKind::kLifted
+            : g == "path"   ? GuessKind::kPath
+                            : GuessKind::kStraight;
+  p.retry_cold =
+      s.boolean("retry_cold", p.retry_cold, "retry a failed solve once from the next guess source");
   p.accept_feasible_violation =
       s.number("accept_feasible_violation", p.accept_feasible_violation, Dim::kNone, Range::any(),
                "use an unconverged (max_iter) iterate violating bounds by at most this; < 0 never");
   p.record_problems = s.string("record_problems", "",
                                "write each solve's problem (input, map, guess) as JSON into this "
                                "folder (empty: none; existing files are never overwritten)");
-  p.path_speed = s.number("path_speed", p.path_speed, Dim::kSpeed, Range::positive(),
-                          "speed along the global path guess");
+  p.path_speed = s.number("path_speed", p.path_speed, Dim::kSpeed, Range::closed(0.0, 100.0),
+                          "speed along the global path guess (0: the horizon's cruise speed)");
   p.fallback_decel = s.number("fallback_decel", p.fallback_decel, Dim::kAccel, Range::positive(),
                               "fallback horizontal deceleration");
   p.fallback_climb_rate = s.number("fallback_climb_rate", p.fallback_climb_rate, Dim::kSpeed,

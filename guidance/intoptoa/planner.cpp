@@ -23,6 +23,19 @@ double percentile(std::vector<double> v, double q) {
 
 }  // namespace
 
+const char* to_string(GuessSource g) {
+  switch (g) {
+    case GuessSource::kPath:
+      return "path";
+    case GuessSource::kShifted:
+      return "shifted";
+    case GuessSource::kLifted:
+      return "lifted";
+    default:
+      return "straight";
+  }
+}
+
 const char* to_string(SolverBackend b) {
   return b == SolverBackend::kSqp ? "sqp" : "ipopt";
 }
@@ -158,27 +171,43 @@ bool Planner::holding_at_rest(const Eigen::Vector3d& p_W) const {
   return (waypoints_.finished() || waypoints_.holding(p_W)) && active_.valid() && active_rest_;
 }
 
-std::vector<double> Planner::cold_guess(const std::vector<Eigen::Vector3d>& path) const {
-  return path.empty() ? problem_.straight_guess() : path_guess(problem_, path, params_.path_speed);
+std::vector<double> Planner::make_guess(GuessSource src, double t_s,
+                                        const std::vector<Eigen::Vector3d>& path) const {
+  switch (src) {
+    case GuessSource::kPath:
+      return timed_path_guess(problem_, path, params_.path_speed);
+    case GuessSource::kShifted:
+      return active_.valid() ? shifted_guess(problem_, active_, t_s) : std::vector<double>{};
+    case GuessSource::kLifted:
+      return lifted_guess(problem_);
+    default:
+      return problem_.straight_guess();
+  }
 }
 
-Planner::SolveOutcome Planner::run_solve(std::vector<double> x0, bool warm,
-                                         const std::vector<Eigen::Vector3d>& path) {
+Planner::SolveOutcome Planner::run_solve(std::vector<double> x0, GuessSource first,
+                                         std::vector<double> retry, GuessSource second) {
   SolveOutcome o;
   o.res = solve_once(x0, true);
   o.cpu_s = o.res.cpu_time_s;
   o.iterations = o.res.iterations;
-  if (!o.res.usable() && warm && params_.retry_cold) {
-    const std::vector<double> cold = cold_guess(path);
-    if (recorder_) {
-      recorder_->record(static_cast<int>(solve_ms_.size()), true,
-                        path.empty() ? "straight" : "path", params_.horizon, problem_.input(), cold,
-                        nullptr);
+  o.source = first;
+  if (!o.res.usable() && !retry.empty()) {
+    if (problem_.input().speed_min > 0.0) {  // the retry without V_tL
+      HorizonInput in = problem_.input();
+      in.speed_min = -1.0;
+      problem_.set_input(in);
     }
-    SolveResult retry = solve_once(cold, false);
-    o.cpu_s += retry.cpu_time_s;
-    o.iterations += retry.iterations;
-    o.res = std::move(retry);
+    if (recorder_) {
+      recorder_->record(static_cast<int>(solve_ms_.size()), true, to_string(second),
+                        params_.horizon, problem_.input(), retry, nullptr);
+    }
+    SolveResult again = solve_once(retry, false);
+    o.cpu_s += again.cpu_time_s;
+    o.iterations += again.iterations;
+    o.res = std::move(again);
+    o.source = second;
+    o.retried = true;
   }
   return o;
 }
@@ -194,15 +223,22 @@ void Planner::finish_solve(const SolveJob& job, SolveOutcome o, core::Tick now) 
       res.x.size() == static_cast<std::size_t>(problem_.num_variables()) &&
       res.constraint_violation <= params_.accept_feasible_violation;
   if (feasible_iterate) ++accepted_unconverged_;
+  if (o.retried) ++retries_;
   if (res.usable() || feasible_iterate) {
+    ++accepted_by_guess_[static_cast<int>(o.source)];
     pending_ = make_trajectory(problem_, res.x, job.t_s, YawPolicy{});
     pending_rest_ = job.rest;
     pending_tick_ = job.tick;
     pending_index_ = static_cast<int>(solve_ms_.size()) - 1;
     pending_status_ = res.status;
+    pending_latency_ = params_.latency_steps;
+    if (params_.latency_per_iteration > 0.0 && params_.period_s > 0.0) {
+      const double steps = o.iterations * params_.latency_per_iteration / params_.period_s;
+      pending_latency_ = std::max(pending_latency_, static_cast<int>(std::ceil(steps - 1e-9)));
+    }
     has_pending_ = true;
     frozen_ = job.at_start;
-    if (params_.latency_steps == 0 || params_.threaded) promote(now);
+    if (pending_latency_ == 0 || params_.threaded) promote(now);
   } else {
     ++failures_;
     events_.push_back({now, "solve_failed", to_string(res.status)});
@@ -231,7 +267,7 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
                    const std::vector<Eigen::Vector3d>& global_path_W,
                    double detected_obstacle_range) {
   // 1. A pending solution whose latency has elapsed becomes active.
-  if (has_pending_ && tick >= pending_tick_ + params_.latency_steps) promote(tick);
+  if (has_pending_ && tick >= pending_tick_ + pending_latency_) promote(tick);
   // 2. Leg switching.
   if (waypoints_.update(nav.p_W, nav.v_W)) {
     events_.push_back({tick, "leg_switch", "leg " + std::to_string(waypoints_.leg())});
@@ -247,9 +283,18 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
     const GuidanceFrame& F = waypoints_.frame();
     HorizonInput in;
     in.frame = F;
-    in.p0_G = F.to_guidance(nav.p_W);
-    in.v0_G = F.vec_to_guidance(nav.v_W);
-    in.a0_G = F.vec_to_guidance(nav.a_W);
+    Eigen::Vector3d p0 = nav.p_W, v0 = nav.v_W, a0 = nav.a_W;
+    if (params_.start_from_command && active_.valid() && !fallback_ && !params_.blocking) {
+      const TrajectorySample c = active_.sample(t_s);
+      if (c.in_horizon && (c.p_W - nav.p_W).norm() <= params_.command_reset_distance) {
+        p0 = c.p_W;
+        v0 = c.v_W;
+        a0 = c.a_W;
+      }
+    }
+    in.p0_G = F.to_guidance(p0);
+    in.v0_G = F.vec_to_guidance(v0);
+    in.a0_G = F.vec_to_guidance(a0);
     in.target_G = F.to_guidance(waypoints_.target_W());
     in.target_velocity_G = F.vec_to_guidance(waypoints_.target_velocity_W());
     in.x_final_G = waypoints_.terminal_x(nav.p_W, detected_obstacle_range);
@@ -257,27 +302,61 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
     in.y_final_G = F.to_guidance(waypoints_.waypoints().back()).y();
     in.w_max = climb_cap_ > 0.0 ? std::min(climb_.limit(), climb_cap_) : climb_.limit();
     in.map = map;
+    // V_tL (Eq. 86): from the first node the vehicle can reach it at, estimated on the straight
+    // horizon at the cruise speed; released when the horizon ends at rest.
+    if (params_.travel_speed_min > 0.0 && !in.terminal_rest) {
+      const HorizonParams& H = params_.horizon;
+      double cruise = std::min(H.u_max, H.speed_max);
+      if (H.speed_max_horizontal > 0.0) cruise = std::min(cruise, H.speed_max_horizontal);
+      const double vtl = std::min(params_.travel_speed_min, 0.95 * cruise);
+      const double acc = 0.5 * std::min(H.accel_max.x(), H.accel_max.y());
+      const double t_reach = std::max(0.0, vtl - in.v0_G.norm()) / std::max(acc, 1e-3);
+      const double t_est = std::max(in.x_final_G - in.p0_G.x(), 0.0) / std::max(cruise, 0.1);
+      const int last = params_.horizon.collocation_points - 1;
+      const int node =
+          t_est > 0.0 ? static_cast<int>(std::ceil(last * (t_reach + 1.0) / t_est)) : last + 1;
+      if (vtl > 0.0 && node <= last) {
+        in.speed_min = vtl;
+        in.speed_min_node = std::max(1, node);
+      }
+    }
     problem_.set_input(in);
-    std::vector<double> x0;
-    bool warm = false;
-    if (params_.guess == GuessKind::kStraight) {
+    // The guess sources in the order of the selection; the first that makes a guess starts the
+    // solve, the next one (if any, and retry_cold) is the retry after a failure.
+    std::vector<GuessSource> order;
+    switch (params_.guess) {
+      case GuessKind::kPath:
+        order = {GuessSource::kPath, GuessSource::kShifted, GuessSource::kLifted};
+        break;
+      case GuessKind::kShifted:
+        order = {GuessSource::kShifted, GuessSource::kPath, GuessSource::kLifted};
+        break;
+      case GuessKind::kLifted:
+        order = {GuessSource::kLifted, GuessSource::kPath};
+        break;
+      default:
+        order = {GuessSource::kStraight};
+        break;
+    }
+    std::vector<double> x0, retry;
+    GuessSource first = GuessSource::kStraight, second = GuessSource::kStraight;
+    std::size_t k = 0;
+    for (; k < order.size() && x0.empty(); ++k) {
+      x0 = make_guess(order[k], t_s, global_path_W);
+      first = order[k];
+    }
+    if (x0.empty()) {  // cannot happen with a lifted or straight source; kept safe
       x0 = problem_.straight_guess();
-    } else if (params_.guess == GuessKind::kPath && !global_path_W.empty()) {
-      x0 = cold_guess(global_path_W);
-    } else if (active_.valid()) {
-      x0 = shifted_guess(problem_, active_, t_s);
-      warm = true;
-    } else {
-      x0 = cold_guess(global_path_W);
+      first = GuessSource::kStraight;
+    }
+    for (; params_.retry_cold && k < order.size() && retry.empty(); ++k) {
+      retry = make_guess(order[k], t_s, global_path_W);
+      second = order[k];
     }
     if (recorder_) {
-      const char* guess = warm ? "shifted"
-                          : (params_.guess != GuessKind::kStraight && !global_path_W.empty())
-                              ? "path"
-                              : "straight";
       const bool duals = params_.sqp_warm_start && has_sqp_warm_ && sqp_;
-      recorder_->record(static_cast<int>(solve_ms_.size()), false, guess, params_.horizon,
-                        problem_.input(), x0, duals ? &sqp_warm_ : nullptr);
+      recorder_->record(static_cast<int>(solve_ms_.size()), false, to_string(first),
+                        params_.horizon, problem_.input(), x0, duals ? &sqp_warm_ : nullptr);
     }
     // Blocking: what the vehicle is commanded until this solve's result is active.
     SolveJob job{tick, t_s, in.terminal_rest, command(t_s)};
@@ -286,12 +365,12 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
       // until it is collected (no new solve starts meanwhile); `map` must stay unchanged too.
       job_ = job;
       in_flight_ = true;
-      future_ = std::async(std::launch::async,
-                           [this, x0 = std::move(x0), warm, path = global_path_W]() mutable {
-                             return run_solve(std::move(x0), warm, path);
-                           });
+      future_ = std::async(std::launch::async, [this, x0 = std::move(x0), first,
+                                                retry = std::move(retry), second]() mutable {
+        return run_solve(std::move(x0), first, std::move(retry), second);
+      });
     } else {
-      finish_solve(job, run_solve(std::move(x0), warm, global_path_W), tick);
+      finish_solve(job, run_solve(std::move(x0), first, std::move(retry), second), tick);
     }
   }
   // 4. Out of a valid trajectory: fallback. Not when the mission is finished and the active
@@ -341,6 +420,8 @@ SolverStats Planner::stats() const {
   for (int i : solve_iterations_) total_it += i;
   s.mean_iterations = s.solves ? static_cast<double>(total_it) / s.solves : 0.0;
   s.ms_per_iteration = total_it ? total_ms / total_it : 0.0;
+  for (int g = 0; g < kGuessSources; ++g) s.accepted_by_guess[g] = accepted_by_guess_[g];
+  s.retries = retries_;
   return s;
 }
 

@@ -34,12 +34,21 @@ class Section;
 
 namespace ofn::intoptoa {
 
-/// Where a solve's initial guess comes from.
+/// Which initial guess a solve starts from (`initial_guess`). Each selection is an order of
+/// guess sources; a source that cannot make a guess (no global path covering the horizon, no
+/// previous trajectory) is skipped, and a failed solve is retried once (retry_cold) from the
+/// next source in the order.
 enum class GuessKind {
-  kShifted,   ///< the previous trajectory shifted in time (path, then straight, if none)
-  kPath,      ///< the global path if given (else shifted)
-  kStraight,  ///< a straight level line (a cold start)
+  kPath,      ///< global path, shifted previous solution, lifted (default; thesis §5.3, §7.2)
+  kShifted,   ///< shifted previous solution, global path, lifted
+  kStraight,  ///< a straight level line only (a cold start, no retry)
+  kLifted,    ///< the straight line lifted over the map, then the global path
 };
+
+/// The source an initial guess came from (GuessSource names: path, shifted, lifted, straight).
+enum class GuessSource { kPath = 0, kShifted = 1, kLifted = 2, kStraight = 3 };
+inline constexpr int kGuessSources = 4;
+const char* to_string(GuessSource g);
 
 /// Which solver runs the horizon solves (`solver.backend`).
 enum class SolverBackend {
@@ -69,6 +78,24 @@ struct PlannerParams {
   WaypointParams waypoints;
   ClimbLimitParams climb;
   int latency_steps = 1;  ///< a solve started at step k is active from step k + latency
+  /// Latency that follows the solve's cost (deterministic): a solve of n iterations (both
+  /// attempts) is active max(latency_steps, ceil(n * latency_per_iteration / period)) steps
+  /// after its start; 0: latency_steps only. [s per iteration]
+  double latency_per_iteration = 0.0;
+  /// The guidance period [s] (the host's, not a key); used by latency_per_iteration.
+  double period_s = 0.1;
+  /// V_tL of Eq. 86 [m/s] ("to prevent an unnecessary decrease of flight speed"): the total
+  /// speed lower bound of each solve, from the first node the vehicle can reach it at
+  /// (|v0| + a t) on; released when the horizon ends at rest (a stop or the goal) and on the
+  /// retry after a failed solve. 0: off.
+  double travel_speed_min = 0.0;
+  /// Start each solve from the active command trajectory's state at the solve's time instead of
+  /// the navigation state, while the vehicle is within `command_reset_distance` of it (the
+  /// vehicle's tracking lag then does not restart with every solve; at 5-10 Hz replanning from
+  /// the nav state keeps resetting the controller's position error and the vehicle never
+  /// reaches its speed). false: always the navigation state.
+  bool start_from_command = false;
+  double command_reset_distance = 3.0;  ///< [m]
   /// Blocking execution (thesis §5.6, Fig. 63): while a solve is pending the command is frozen
   /// at its value when the solve started (the single-threaded onboard software, whose guidance
   /// loop stops while it solves); false: the previous trajectory keeps being flown (async).
@@ -77,12 +104,14 @@ struct PlannerParams {
   /// loop keeps flying the previous trajectory; its result is active at the first step after
   /// it finished (wall-clock dependent, so not deterministic). latency_steps is then unused.
   bool threaded = false;
-  GuessKind guess = GuessKind::kStraight;  // measured most robust (docs/intoptoa.md)
-  bool retry_cold = true;  ///< after a failed warm solve, retry once from path/straight
+  GuessKind guess = GuessKind::kPath;  ///< the global path first (docs/intoptoa.md)
+  bool retry_cold = true;  ///< after a failed solve, retry once from the next guess source
   /// Use the final iterate of a solve stopped by max_iter / max_cpu_time if its worst bound
   /// violation is at most this (units of the rows: m, m/s, (m/s)^2, -); < 0: never.
   double accept_feasible_violation = 1e-3;
-  double path_speed = 5.0;           ///< speed along the global path for its guess [m/s]
+  /// Speed along the global path for its guess [m/s]; 0: the horizon's cruise speed
+  /// min(u_max, speed_max, speed_max_horizontal) (the mission speed).
+  double path_speed = 0.0;
   double fallback_decel = 1.0;       ///< horizontal deceleration of the fallback [m/s^2]
   double fallback_climb_rate = 1.0;  ///< climb rate of the fallback when too low [m/s]
   double min_remaining = 0.5;        ///< the trajectory is "run out" this long before its end [s]
@@ -111,6 +140,10 @@ struct SolverStats {
   double median_ms = 0.0, p95_ms = 0.0, max_ms = 0.0;
   double mean_iterations = 0.0;
   double ms_per_iteration = 0.0;
+  /// Accepted solves (those that became the command or were to) by the guess source of the
+  /// attempt that was accepted (index: GuessSource).
+  int accepted_by_guess[kGuessSources] = {0, 0, 0, 0};
+  int retries = 0;  ///< second attempts after a failed first one
 };
 
 /// The fallback manoeuvre: horizontal deceleration to hover along the current velocity, and a
@@ -202,14 +235,19 @@ class Planner {
     SolveResult res;
     double cpu_s = 0.0;
     int iterations = 0;
+    GuessSource source = GuessSource::kStraight;  ///< of the attempt whose result is kept
+    bool retried = false;
   };
+  /// A guess for the current input from `src` (empty if that source has none).
+  std::vector<double> make_guess(GuessSource src, double t_s,
+                                 const std::vector<Eigen::Vector3d>& path) const;
   /// Finished, or near a stop, with the active trajectory ending at rest there: it is held (no
   /// new solve, no fallback when it runs out).
   bool holding_at_rest(const Eigen::Vector3d& p_W) const;
-  std::vector<double> cold_guess(const std::vector<Eigen::Vector3d>& path) const;
-  /// The solve (and a cold retry after a failed warm start); touches only problem_, solver_.
-  SolveOutcome run_solve(std::vector<double> x0, bool warm,
-                         const std::vector<Eigen::Vector3d>& path);
+  /// The solve (and a retry from `retry` after a failed first attempt, if given); touches only
+  /// problem_, solver_.
+  SolveOutcome run_solve(std::vector<double> x0, GuessSource first, std::vector<double> retry,
+                         GuessSource second);
   /// One solve by the selected backend; `warm_duals`: the SQP may use sqp_warm_.
   SolveResult solve_once(const std::vector<double>& x0, bool warm_duals);
   void finish_solve(const SolveJob& job, SolveOutcome o, core::Tick now);
@@ -228,6 +266,7 @@ class Planner {
   Trajectory active_;
   Trajectory pending_;
   core::Tick pending_tick_ = 0;
+  int pending_latency_ = 1;  ///< steps after pending_tick_ at which the pending one is active
   bool has_pending_ = false;
   bool pending_rest_ = false;  ///< the pending trajectory ends at rest on the last waypoint
   bool active_rest_ = false;   ///< the active one does
@@ -244,6 +283,8 @@ class Planner {
   std::vector<int> solve_iterations_;
   int failures_ = 0;
   int accepted_unconverged_ = 0;
+  int accepted_by_guess_[kGuessSources] = {0, 0, 0, 0};
+  int retries_ = 0;
   double climb_cap_ = 0.0;
   std::vector<PlannerEvent> events_;
   bool climb_lowered_logged_ = false;

@@ -190,6 +190,7 @@ void* create(const char* config_json, const ofn_guidance_host* host, char* err, 
     if (cfg.contains("run") && cfg.at("run").contains("guidance_period_s")) {
       period = cfg.at("run").at("guidance_period_s").get<double>();
     }
+    c.planner.period_s = period;
     auto inst = std::make_unique<Instance>(c, std::move(wps), period, host);
     if (cfg.contains("run") && cfg.at("run").contains("record_wall_time"))
       inst->record_timing = cfg.at("run").at("record_wall_time").get<bool>();
@@ -497,6 +498,11 @@ const char* summary_json(void* self) {
       {"dropped_beams", I->perception.dropped_beams()},
       {"perception_only", I->follower.has_value()}};
   if (I->solve_log) out["intoptoa"]["solves_logged"] = I->solve_log->written();
+  nlohmann::json guesses = nlohmann::json::object();
+  for (int g = 0; g < kGuessSources; ++g)
+    guesses[to_string(static_cast<GuessSource>(g))] = s.accepted_by_guess[g];
+  out["intoptoa"]["accepted_by_guess"] = guesses;
+  out["intoptoa"]["retries"] = s.retries;
   if (I->mode) out["mode"] = I->mode->summary();
   out["solver"]["backend"] = to_string(I->planner.params_backend());
   if (!I->record_problems.empty()) {

@@ -54,7 +54,8 @@ json params_json(const HorizonParams& p) {
           {"terminal_z_fixed", p.terminal_z_fixed},
           {"t_f_min", p.t_f_min},
           {"t_f_max", p.t_f_max},
-          {"height_hessian_step", p.height_hessian_step}};
+          {"height_hessian_step", p.height_hessian_step},
+          {"clearance_subdivisions", p.clearance_subdivisions}};
 }
 
 HorizonParams params_from(const json& j) {
@@ -83,6 +84,8 @@ HorizonParams params_from(const json& j) {
   p.t_f_min = j.at("t_f_min").get<double>();
   p.t_f_max = j.at("t_f_max").get<double>();
   p.height_hessian_step = j.at("height_hessian_step").get<double>();
+  // Recorded before issue 19: clearance at the nodes only.
+  p.clearance_subdivisions = j.value("clearance_subdivisions", 0);
   return p;
 }
 
@@ -98,7 +101,9 @@ json input_json(const HorizonInput& in) {
           {"z_final_G", in.z_final_G},
           {"terminal_rest", in.terminal_rest},
           {"y_final_G", in.y_final_G},
-          {"w_max", in.w_max}};
+          {"w_max", in.w_max},
+          {"speed_min", in.speed_min},
+          {"speed_min_node", in.speed_min_node}};
 }
 
 HorizonInput input_from(const json& j) {
@@ -115,6 +120,8 @@ HorizonInput input_from(const json& j) {
   in.terminal_rest = j.at("terminal_rest").get<bool>();
   in.y_final_G = j.at("y_final_G").get<double>();
   in.w_max = j.at("w_max").get<double>();
+  in.speed_min = j.value("speed_min", -1.0);  // recorded before issue 19: none
+  in.speed_min_node = j.value("speed_min_node", 1);
   return in;
 }
 

@@ -226,3 +226,135 @@ std::vector<double> path_guess(const HorizonProblem& prob,
 }
 
 }  // namespace ofn::intoptoa
+
+namespace ofn::intoptoa {
+namespace {
+
+double cruise_speed(const HorizonParams& P) {
+  double v = std::min(P.u_max, P.speed_max);
+  if (P.speed_max_horizontal > 0.0) v = std::min(v, P.speed_max_horizontal);
+  return std::max(1.0, v);
+}
+
+double climb_limit_of(const HorizonProblem& prob) {
+  return std::max(0.1, prob.effective_w_max());
+}
+
+}  // namespace
+
+std::vector<double> timed_path_guess(const HorizonProblem& prob,
+                                     const std::vector<Eigen::Vector3d>& path_W, double speed) {
+  const HorizonInput& in = prob.input();
+  const HorizonParams& P = prob.params();
+  if (path_W.empty()) return {};
+  // Polyline in G from the current position through the path points ahead of it.
+  std::vector<Eigen::Vector3d> poly{in.p0_G};
+  for (const Eigen::Vector3d& q : path_W) {
+    const Eigen::Vector3d g = in.frame.to_guidance(q);
+    if (g.x() > poly.back().x() + 1e-6) poly.push_back(g);
+  }
+  if (poly.size() < 2) return {};
+  std::vector<Eigen::Vector3d> cut{poly[0]};
+  bool reached = false;
+  for (std::size_t i = 1; i < poly.size() && !reached; ++i) {
+    if (poly[i].x() >= in.x_final_G) {
+      const double f = (in.x_final_G - poly[i - 1].x()) / (poly[i].x() - poly[i - 1].x());
+      cut.push_back(poly[i - 1] + f * (poly[i] - poly[i - 1]));
+      reached = true;
+    } else {
+      cut.push_back(poly[i]);
+    }
+  }
+  if (!reached) return {};
+  // Arc-length samples, a speed cap per sample (cruise, and the climb/descent rate on the
+  // segment), then forward (accelerate) and backward (brake to rest) passes.
+  std::vector<double> s{0.0};
+  for (std::size_t i = 1; i < cut.size(); ++i) s.push_back(s.back() + (cut[i] - cut[i - 1]).norm());
+  const double len = s.back();
+  if (!(len > 1e-6)) return {};
+  const double V = speed > 0.0 ? speed : cruise_speed(P);
+  const double w_up = climb_limit_of(prob), w_down = std::max(0.1, -P.w_min);
+  const double acc = std::max(0.05, 0.8 * std::min(P.accel_max.x(), P.accel_max.y()));
+  const int n = 8 * prob.num_coefficients();
+  std::vector<Eigen::Vector3d> p(n + 1);
+  std::vector<double> cap(n + 1), v(n + 1), t(n + 1, 0.0);
+  std::size_t seg = 0;
+  for (int i = 0; i <= n; ++i) {
+    const double si = len * i / n;
+    while (seg + 2 < cut.size() && s[seg + 1] < si) ++seg;
+    const double ds = s[seg + 1] - s[seg];
+    const double f = ds > 0.0 ? std::clamp((si - s[seg]) / ds, 0.0, 1.0) : 0.0;
+    p[i] = cut[seg] + f * (cut[seg + 1] - cut[seg]);
+    const Eigen::Vector3d d = cut[seg + 1] - cut[seg];
+    double c = V;
+    if (ds > 0.0) {
+      const double sin_climb = d.z() / ds;
+      if (sin_climb > 1e-9) c = std::min(c, w_up / sin_climb);
+      if (sin_climb < -1e-9) c = std::min(c, w_down / -sin_climb);
+    }
+    cap[i] = c;
+  }
+  const double step = len / n;
+  v[0] = std::min(in.v0_G.norm(), cap[0]);
+  for (int i = 1; i <= n; ++i)
+    v[i] = std::min(cap[i], std::sqrt(v[i - 1] * v[i - 1] + 2 * acc * step));
+  if (in.terminal_rest) {
+    v[n] = 0.0;
+    for (int i = n - 1; i >= 1; --i)
+      v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * acc * step));
+  }
+  for (int i = 1; i <= n; ++i) {
+    const double vm = 0.5 * (v[i - 1] + v[i]);
+    t[i] = t[i - 1] + step / std::max(vm, 0.05);
+  }
+  if (t[n] < P.t_f_min || t[n] > P.t_f_max) return {};
+  return prob.guess_from_samples(t, p);
+}
+
+std::vector<double> lifted_guess(const HorizonProblem& prob, double margin) {
+  const HorizonInput& in = prob.input();
+  const HorizonParams& P = prob.params();
+  if (!in.map) return prob.straight_guess();
+  const double cruise = cruise_speed(P);
+  const double dist = std::abs(in.x_final_G - in.p0_G.x());
+  const bool rest = in.terminal_rest;
+  const int n = 8 * prob.num_coefficients();
+  const Eigen::Vector3d end(in.x_final_G, rest ? in.y_final_G : in.p0_G.y(), in.p0_G.z());
+  std::vector<Eigen::Vector3d> p(n + 1);
+  std::vector<double> frac(n + 1);
+  bool raised = false;
+  for (int j = 0; j <= n; ++j) {
+    const double s = static_cast<double>(j) / n;
+    frac[j] = rest ? s * (2.0 - s) : s;
+    p[j] = in.p0_G + frac[j] * (end - in.p0_G);
+    const double h = in.map->sample(in.frame.to_world(p[j]).x(), in.frame.to_world(p[j]).y()).h;
+    if (std::isfinite(h) && j > 0 && h + P.clearance + margin > p[j].z()) {
+      p[j].z() = h + P.clearance + margin;
+      raised = true;
+    }
+  }
+  if (!raised) return prob.straight_guess();
+  // Timing: level flight at the cruise speed (decelerating with rest), stretched so that no
+  // sample climbs or descends faster than the rate limits.
+  double T = (rest ? 2.0 : 1.0) * dist / cruise;
+  const double w_up = climb_limit_of(prob), w_down = std::max(0.1, -P.w_min);
+  // Start climbs early (backward sweep) and descend gently (forward sweep) over the nominal
+  // sample spacing; the start stays at the current height.
+  for (int pass = 0; pass < 2; ++pass) {
+    const double dt = T / n;
+    for (int j = n - 1; j >= 1; --j) p[j].z() = std::max(p[j].z(), p[j + 1].z() - w_up * dt);
+    for (int j = 1; j <= n; ++j) p[j].z() = std::max(p[j].z(), p[j - 1].z() - w_down * dt);
+    double need = 0.0;  // the shortest time the height profile allows from the current height
+    for (int j = 1; j <= n; ++j) {
+      const double dz = p[j].z() - p[j - 1].z();
+      need += dz > 0.0 ? dz / w_up : -dz / w_down;
+    }
+    T = std::max(T, need);
+  }
+  T = std::clamp(T, P.t_f_min, P.t_f_max);
+  std::vector<double> t(n + 1);
+  for (int j = 0; j <= n; ++j) t[j] = T * j / n;
+  return prob.guess_from_samples(t, p);
+}
+
+}  // namespace ofn::intoptoa

@@ -105,4 +105,20 @@ std::vector<double> shifted_guess(const HorizonProblem& prob, const Trajectory& 
 std::vector<double> path_guess(const HorizonProblem& prob,
                                const std::vector<Eigen::Vector3d>& path_W, double speed);
 
+/// The global path as the initial guess (thesis §5.3, §7.2), time-parametrised: from the current
+/// position along the path's points ahead of it, cut where it reaches x_final (guidance frame),
+/// flown from the current speed along the path at `speed` [m/s] (<= 0: the horizon's cruise
+/// speed min(u_max, speed_max, speed_max_horizontal)), each segment no faster than its climb or
+/// descent allows at the rate limits, accelerating and (with terminal_rest) braking to rest at
+/// the horizontal acceleration limit. Empty if the path is empty, has no point ahead, or never
+/// reaches x_final.
+std::vector<double> timed_path_guess(const HorizonProblem& prob,
+                                     const std::vector<Eigen::Vector3d>& path_W, double speed);
+
+/// The straight guess lifted over the map: the level line of straight_guess() with every sample
+/// raised to the height surface + clearance + `margin` [m] beneath it, the climb started early
+/// enough for the climb-rate limit and the descent after it at the descent limit. Equals
+/// straight_guess() without a map or where the line is clear.
+std::vector<double> lifted_guess(const HorizonProblem& prob, double margin = 0.5);
+
 }  // namespace ofn::intoptoa

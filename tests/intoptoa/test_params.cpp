@@ -20,7 +20,11 @@ TEST(IntoptoaParams, DefaultsWhenEmpty) {
   EXPECT_EQ(p.horizon.spline.smoothness, 4);
   EXPECT_EQ(p.horizon.collocation_points, 30);
   EXPECT_TRUE(p.solver.exact_hessian);
-  EXPECT_EQ(p.guess, GuessKind::kStraight);
+  EXPECT_EQ(p.guess, GuessKind::kPath);  // the global path first (issue 19)
+  EXPECT_DOUBLE_EQ(p.path_speed, 0.0);   // the horizon's cruise speed
+  EXPECT_DOUBLE_EQ(p.travel_speed_min, 0.0);
+  EXPECT_DOUBLE_EQ(p.latency_per_iteration, 0.0);
+  EXPECT_EQ(p.horizon.clearance_subdivisions, 0);
 }
 
 TEST(IntoptoaParams, ReadsUnitsAndChoices) {

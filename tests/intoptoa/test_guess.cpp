@@ -1,0 +1,338 @@
+// The initial guesses of the horizon solves (issue 19): the global path time-parametrised at the
+// mission speed, the line lifted over the map, the planner's choice of guess source and its
+// counts, V_tL (Eq. 86) and the latency that follows a solve's iterations.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "guidance/intoptoa/horizon_problem.h"
+#include "guidance/intoptoa/ipopt/ipopt_solver.h"
+#include "guidance/intoptoa/perception/global_path.h"
+#include "guidance/intoptoa/planner.h"
+#include "guidance/intoptoa/trajectory.h"
+#include "test_maps.h"
+
+namespace ofn::intoptoa {
+namespace {
+
+using testing::BumpMap;
+using testing::FlatMap;
+
+HorizonParams bench_like() {
+  HorizonParams p;
+  p.u_max = 3.0;
+  p.speed_max = 3.4;
+  p.speed_max_horizontal = 3.0;
+  p.v_min = -3.0;
+  p.v_max = 3.0;
+  p.w_min = -1.5;
+  p.w_max = 1.5;
+  p.accel_max = {0.5, 0.5, 0.5};
+  p.clearance = 6.0;
+  return p;
+}
+
+HorizonInput input_at(double x0, double v0, double x_f, const HeightMap* map) {
+  HorizonInput in;
+  in.p0_G = {x0, 0.0, 10.0};
+  in.v0_G = {v0, 0.0, 0.0};
+  in.target_G = {x_f + 50.0, 0.0, 10.0};
+  in.x_final_G = x_f;
+  in.map = map;
+  return in;
+}
+
+TEST(TimedPathGuess, FollowsThePathAtTheCruiseSpeedAndClimbsAtTheRateLimit) {
+  HorizonProblem prob(bench_like());
+  prob.set_input(input_at(0.0, 3.0, 60.0, nullptr));
+  // Level to x = 20, a climb of 10 m over 20 m, level at 20 m beyond.
+  const std::vector<Eigen::Vector3d> path{{0, 0, 10}, {20, 0, 10}, {40, 0, 20}, {90, 0, 20}};
+  const std::vector<double> x = timed_path_guess(prob, path, 0.0);
+  ASSERT_EQ(static_cast<int>(x.size()), prob.num_variables());
+  const Trajectory g = make_trajectory(prob, x, 0.0, YawPolicy{});
+  // Time: 20 m level at 3 m/s, the 22.4 m climb no faster than 1.5 m/s up (3.35 m/s along it
+  // would climb at 1.5 m/s: capped by the cruise speed 3 m/s, i.e. 1.34 m/s up), 20 m level.
+  const double expect = 20.0 / 3.0 + std::hypot(20.0, 10.0) / 3.0 + 20.0 / 3.0;
+  EXPECT_NEAR(g.duration(), expect, 0.05 * expect);
+  // Samples near the path: level at 10 m before x = 15, at 20 m after x = 45.
+  for (double t = 0.0; t <= g.duration(); t += 0.25) {
+    const Eigen::Vector3d p = g.sample(t).p_W;
+    if (p.x() < 15.0) {
+      EXPECT_NEAR(p.z(), 10.0, 1.0) << "t " << t;
+    }
+    if (p.x() > 45.0 && p.x() < 58.0) {
+      EXPECT_NEAR(p.z(), 20.0, 1.0) << "t " << t;
+    }
+    EXPECT_NEAR(p.y(), 0.0, 0.5);
+  }
+  // A slower climb limit stretches the climb: 10 m at 0.5 m/s takes at least 20 s.
+  HorizonInput in = prob.input();
+  in.w_max = 0.5;
+  prob.set_input(in);
+  const Trajectory slow = make_trajectory(prob, timed_path_guess(prob, path, 0.0), 0.0, {});
+  EXPECT_GT(slow.duration(), 40.0 / 3.0 + 20.0 - 1.0);
+}
+
+TEST(TimedPathGuess, StartsFromRestAndEndsAtRestOnTheGoal) {
+  HorizonProblem prob(bench_like());
+  HorizonInput in = input_at(0.0, 0.0, 40.0, nullptr);
+  in.terminal_rest = true;
+  prob.set_input(in);
+  const std::vector<Eigen::Vector3d> path{{0, 0, 10}, {40, 0, 10}};
+  const Trajectory g = make_trajectory(prob, timed_path_guess(prob, path, 0.0), 0.0, {});
+  // Accelerating at 0.4 m/s^2 (0.8 of the limit) to 3 m/s, cruising, braking to rest:
+  // 40 / 3 + 3 / 0.4 = 20.8 s.
+  EXPECT_NEAR(g.duration(), 40.0 / 3.0 + 3.0 / 0.4, 1.0);
+  EXPECT_LT(g.sample(0.5).v_W.norm(), 0.6);
+  EXPECT_LT(g.sample(g.t_end()).v_W.norm(), 0.3);
+}
+
+TEST(TimedPathGuess, IsEmptyWithoutAPathReachingTheHorizon) {
+  HorizonProblem prob(bench_like());
+  prob.set_input(input_at(0.0, 3.0, 60.0, nullptr));
+  EXPECT_TRUE(timed_path_guess(prob, {}, 0.0).empty());
+  EXPECT_TRUE(timed_path_guess(prob, {{0, 0, 10}, {30, 0, 10}}, 0.0).empty());    // ends short
+  EXPECT_TRUE(timed_path_guess(prob, {{-20, 0, 10}, {-5, 0, 10}}, 0.0).empty());  // behind
+  EXPECT_FALSE(timed_path_guess(prob, {{0, 0, 10}, {80, 0, 10}}, 0.0).empty());
+}
+
+TEST(LiftedGuess, ClearsTheMapBeneathTheLineAndEqualsTheStraightGuessOverOpenGround) {
+  HorizonProblem prob(bench_like());
+  BumpMap wall(20.0, 40.0, 0.0, 5.0, 1e4);
+  prob.set_input(input_at(0.0, 3.0, 80.0, &wall));
+  const Trajectory lifted = make_trajectory(prob, lifted_guess(prob), 0.0, {});
+  const Trajectory straight = make_trajectory(prob, prob.straight_guess(), 0.0, {});
+  double lifted_min = 1e9, straight_min = 1e9;
+  for (double t = 0.0; t <= lifted.duration(); t += 0.1) {
+    const Eigen::Vector3d p = lifted.sample(t).p_W;
+    if (std::abs(p.x() - 40.0) < 3.0)
+      lifted_min = std::min(lifted_min, p.z() - wall.sample(p.x(), 0).h);
+  }
+  for (double t = 0.0; t <= straight.duration(); t += 0.1) {
+    const Eigen::Vector3d p = straight.sample(t).p_W;
+    if (std::abs(p.x() - 40.0) < 3.0)
+      straight_min = std::min(straight_min, p.z() - wall.sample(p.x(), 0).h);
+  }
+  EXPECT_LT(straight_min, 0.0);      // the level line goes through the wall
+  EXPECT_GT(lifted_min, 6.0 - 1.5);  // the lifted one clears it (fit error of 14 coefficients)
+  // The climb of 26 m at 1.5 m/s takes at least 17 s: the guess is stretched.
+  EXPECT_GT(lifted.duration(), 26.0 / 1.5);
+  FlatMap ground(0.0);
+  prob.set_input(input_at(0.0, 3.0, 80.0, &ground));
+  EXPECT_EQ(lifted_guess(prob), prob.straight_guess());
+}
+
+// The saturation logic widens a laterally saturated cuboid (extends_lateral); the global path
+// then goes over it and the guess built from that path climbs over it (thesis §6.3: "assume a
+// bigger obstacle" in the initial solution).
+TEST(TimedPathGuess, SaturatedWallWidenedInTheGlobalPathPutsTheGuessOverIt) {
+  perception::Cuboid wall;
+  wall.center_W = {50.0, 12.0};  // a 20 m tall wall, its seen part off to the side of the line
+  wall.half_size = {1.0, 15.0};
+  wall.z_min = 0.0;
+  wall.z_max = 20.0;
+  perception::GlobalPathParams gp;
+  gp.objective = perception::PathObjective::kShortest;
+  HorizonProblem prob(bench_like());
+  prob.set_input(input_at(0.0, 3.0, 100.0, nullptr));
+  auto peak_and_side = [&](bool saturated) {
+    perception::Cuboid c = wall;
+    c.extends_lateral = saturated;
+    const perception::GlobalPath path =
+        perception::plan_global_path({0, 0, 10}, {150, 0, 10}, 0.0, {c}, gp);
+    EXPECT_NE(path.status, perception::PathStatus::kNoPath);
+    const Trajectory g =
+        make_trajectory(prob, timed_path_guess(prob, path.waypoints_W, 0.0), 0.0, {});
+    double z = 0.0, y = 0.0;
+    for (double t = 0.0; t <= g.duration(); t += 0.1) {
+      const Eigen::Vector3d p = g.sample(t).p_W;
+      if (std::abs(p.x() - 50.0) < 2.0) {
+        z = std::max(z, p.z());
+        y = std::max(y, std::abs(p.y()));
+      }
+    }
+    return std::pair<double, double>{z, y};
+  };
+  const auto [z_seen, y_seen] = peak_and_side(false);
+  const auto [z_sat, y_sat] = peak_and_side(true);
+  EXPECT_LT(z_seen, 20.0);  // round the seen part, low
+  EXPECT_GT(y_seen, 3.0);
+  EXPECT_GT(z_sat, 20.0 + 3.0);  // over the widened wall (at its seen centre, y = 12 m)
+  EXPECT_LT(y_sat, 27.0);
+}
+
+// A closed loop with perfect tracking, as test_planner.cpp's.
+core::NavState nav_from(const core::CommandSample& c, double t) {
+  core::NavState n;
+  n.t_s = t;
+  n.p_W = c.p_W;
+  n.v_W = c.v_W;
+  n.a_W = c.a_W;
+  n.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(c.yaw, Eigen::Vector3d::UnitZ()));
+  return n;
+}
+
+TEST(PlannerGuess, GlobalPathFirstThenShiftedThenLiftedAndTheCountsSaySo) {
+  BumpMap wall(20.0, 120.0, 0.0, 10.0, 1e4);
+  PlannerParams pp;  // defaults: initial_guess path
+  ASSERT_EQ(pp.guess, GuessKind::kPath);
+  pp.horizon.w_max = 4.0;
+  pp.latency_steps = 0;
+  Planner planner(pp, {{0, 0, 10}, {400, 0, 10}});
+  core::NavState nav;
+  nav.p_W = {0, 0, 10};
+  nav.v_W = {5, 0, 0};
+  const std::vector<Eigen::Vector3d> path{{0, 0, 10}, {100, 0, 36}, {140, 0, 36}, {400, 0, 10}};
+  auto accepted = [&](GuessSource g) {
+    return planner.stats().accepted_by_guess[static_cast<int>(g)];
+  };
+  // No path and no previous trajectory: the lifted line.
+  planner.step(0, 0.0, nav, &wall, {}, -1.0);
+  EXPECT_EQ(accepted(GuessSource::kLifted), 1);
+  // A previous trajectory, no path: shifted.
+  nav = nav_from(planner.command(0.5), 0.5);
+  planner.step(1, 0.5, nav, &wall, {}, -1.0);
+  EXPECT_EQ(accepted(GuessSource::kShifted), 1);
+  // A global path: it is the guess.
+  nav = nav_from(planner.command(1.0), 1.0);
+  planner.step(2, 1.0, nav, &wall, path, -1.0);
+  EXPECT_EQ(accepted(GuessSource::kPath), 1);
+  EXPECT_EQ(planner.stats().solves, 3);
+  EXPECT_EQ(accepted(GuessSource::kStraight), 0);
+  // initial_guess straight: always the level line.
+  pp.guess = GuessKind::kStraight;
+  Planner straight(pp, {{0, 0, 10}, {400, 0, 10}});
+  straight.step(0, 0.0, nav, &wall, path, -1.0);
+  EXPECT_EQ(straight.stats().accepted_by_guess[static_cast<int>(GuessSource::kStraight)], 1);
+}
+
+TEST(PlannerGuess, FliesOverTheWallFromTheGlobalPathGuess) {
+  BumpMap wall(25.0, 120.0, 0.0, 10.0, 1e4);
+  PlannerParams pp;
+  pp.horizon.w_max = 4.0;
+  pp.latency_steps = 1;
+  Planner planner(pp, {{0, 0, 10}, {400, 0, 10}});
+  core::NavState nav;
+  nav.p_W = {0, 0, 10};
+  nav.v_W = {5, 0, 0};
+  double min_clear = 1e9;
+  for (int k = 0; k < 60; ++k) {
+    const double t = 0.5 * k;
+    // A global path over the wall from the current position, as perception's every second.
+    const std::vector<Eigen::Vector3d> path{nav.p_W, {95, 0, 33}, {145, 0, 33}, {400, 0, 10}};
+    planner.step(k, t, nav, &wall, nav.p_W.x() < 95 ? path : std::vector<Eigen::Vector3d>{}, -1.0);
+    const core::CommandSample c = planner.command(t + 0.5);
+    if (c.valid) {
+      nav = nav_from(c, t + 0.5);
+    } else {
+      nav.p_W += nav.v_W * 0.5;
+    }
+    min_clear = std::min(min_clear, nav.p_W.z() - wall.sample(nav.p_W.x(), 0).h);
+  }
+  EXPECT_GT(nav.p_W.x(), 140.0);
+  EXPECT_GT(min_clear, 6.0 - 0.3);
+  EXPECT_EQ(planner.stats().failures, 0);
+  EXPECT_GT(planner.stats().accepted_by_guess[static_cast<int>(GuessSource::kPath)], 10);
+}
+
+TEST(TravelSpeedMin, BoundsTheSpeedFromItsNodeOnAndIsReleasedAtRest) {
+  HorizonProblem prob(bench_like());
+  // A 14 m bump 25 m ahead: climbing 10 m at 1.5 m/s over it makes the free optimum slow
+  // down in front of it.
+  BumpMap ground(14.0, 25.0, 0.0, 4.0, 1e4);
+  HorizonInput in = input_at(0.0, 3.0, 60.0, &ground);
+  prob.set_input(in);
+  SolverOptions o;
+  IpoptSolver solver(o);
+  auto min_speed_after = [&](double t0) {
+    const SolveResult r = solver.solve(prob, prob.straight_guess());
+    EXPECT_TRUE(r.usable()) << to_string(r.status);
+    const Trajectory tr = make_trajectory(prob, r.x, 0.0, {});
+    double m = 1e9;
+    for (double t = t0; t <= tr.duration(); t += 0.05) m = std::min(m, tr.sample(t).v_W.norm());
+    return m;
+  };
+  const double free_min = min_speed_after(0.0);
+  std::printf("free optimum: min speed %.3f m/s\n", free_min);
+  EXPECT_LT(free_min, 2.9 - 0.1);
+  in.speed_min = 2.9;
+  in.speed_min_node = 1;
+  prob.set_input(in);
+  std::vector<double> lo(prob.num_constraints()), hi(prob.num_constraints());
+  prob.constraint_bounds(lo.data(), hi.data());
+  int bounded = 0;
+  for (int r = 0; r < prob.num_constraints(); ++r) {
+    if (prob.rows()[r].kind != RowKind::kSpeedSq) continue;
+    EXPECT_DOUBLE_EQ(lo[r], 2.9 * 2.9);
+    EXPECT_DOUBLE_EQ(hi[r], 3.4 * 3.4);
+    ++bounded;
+  }
+  EXPECT_EQ(bounded, prob.num_nodes() - 1);
+  EXPECT_GT(min_speed_after(0.0), 2.9 - 0.05);  // between nodes within 2 %
+  // From node 10 on only.
+  in.speed_min_node = 10;
+  prob.set_input(in);
+  prob.constraint_bounds(lo.data(), hi.data());
+  for (int r = 0; r < prob.num_constraints(); ++r) {
+    if (prob.rows()[r].kind != RowKind::kSpeedSq) continue;
+    EXPECT_EQ(lo[r] > 0.0, prob.rows()[r].node >= 10);
+  }
+}
+
+TEST(TravelSpeedMin, PlannerAppliesItOnceReachableAndReleasesItAtTheGoal) {
+  FlatMap ground(0.0);
+  PlannerParams pp;
+  pp.horizon = bench_like();
+  pp.travel_speed_min = 2.5;
+  pp.latency_steps = 0;
+  Planner planner(pp, {{0, 0, 10}, {300, 0, 10}});
+  core::NavState nav;
+  nav.p_W = {0, 0, 10};
+  nav.v_W = {3, 0, 0};
+  planner.step(0, 0.0, nav, &ground, {}, -1.0);
+  EXPECT_DOUBLE_EQ(planner.last_input().speed_min, 2.5);
+  EXPECT_EQ(planner.last_input().speed_min_node, 1);  // at speed already: from node 1 (+1 s)
+  // From rest: only from the node the vehicle can reach 2.5 m/s at (0.25 m/s^2 -> 10 s + 1 s).
+  Planner from_rest(pp, {{0, 0, 10}, {300, 0, 10}});
+  nav.v_W = {0, 0, 0};
+  from_rest.step(0, 0.0, nav, &ground, {}, -1.0);
+  EXPECT_DOUBLE_EQ(from_rest.last_input().speed_min, 2.5);
+  EXPECT_GT(from_rest.last_input().speed_min_node, 5);
+  // Near the goal the horizon ends at rest: released.
+  Planner near_goal(pp, {{0, 0, 10}, {300, 0, 10}});
+  nav.p_W = {280, 0, 10};
+  nav.v_W = {3, 0, 0};
+  near_goal.step(0, 0.0, nav, &ground, {}, -1.0);
+  EXPECT_TRUE(near_goal.last_input().terminal_rest);
+  EXPECT_LT(near_goal.last_input().speed_min, 0.0);
+}
+
+TEST(PlannerLatency, FollowsTheSolveIterationsRoundedUpToGuidanceSteps) {
+  FlatMap ground(0.0);
+  PlannerParams pp;
+  pp.latency_steps = 1;
+  pp.latency_per_iteration = 0.01;  // 10 ms per iteration, 0.1 s steps: iterations / 10 steps
+  pp.period_s = 0.1;
+  Planner planner(pp, {{0, 0, 10}, {400, 0, 10}});
+  core::NavState nav;
+  nav.p_W = {0, 0, 10};
+  nav.v_W = {5, 0, 0};
+  planner.step(0, 0.0, nav, &ground, {}, -1.0);
+  ASSERT_EQ(planner.stats().solves, 1);
+  const int it = static_cast<int>(std::lround(planner.stats().mean_iterations));
+  const int expect = std::max(1, (it + 9) / 10);
+  int became_active = -1, solves_before = -1;
+  for (int k = 1; k <= 50 && became_active < 0; ++k) {
+    solves_before = planner.stats().solves;
+    planner.step(k, 0.1 * k, nav, &ground, {}, -1.0);
+    if (planner.activations() > 0) became_active = k;
+  }
+  EXPECT_EQ(became_active, expect) << it << " iterations";
+  EXPECT_EQ(solves_before, 1);  // no new solve while one is pending
+}
+
+}  // namespace
+}  // namespace ofn::intoptoa
