@@ -13,14 +13,28 @@
 # (a + 1/2) cells = 8.75 ft (2.67 m) of the filled region's edge (measured in docs/perception.md:
 # "thin walls"), so the boundary is the clearance box's 25 ft plus that width: 33.75 ft
 # (10.29 m). Derived from the box and the filter, the same for every case; not tuned per case.
+#
+# Issue 19 (docs/benchmark.md, "INTOPTOA as the thesis built it"): replanning at 10 Hz with a
+# fixed 0.1 s latency (latency_steps 1; a solve costs tens of ms: the thesis's asynchronous
+# thread), each solve starting from the command trajectory's state (initial_state: command; from
+# the nav state at 10 Hz the controller's tracking lag restarts with every solve and the RMAX
+# flew at ~5 ft/s), the global path as the initial guess (the planner's default) and
+# V_tL = 9 ft/s (Eq. 86). The tracking weights stay R = [30, 10, 10] m and the clearance rows at
+# the nodes: R = [10, 30, 30] m with midpoint rows was faster in cases 1-3 but timed out in
+# case 6 (measured, docs/benchmark.md). The settings before issue 19 are reachable:
+# --set run.rates.guidance=2 --set guidance.intoptoa.initial_state=nav
+# --set guidance.intoptoa.initial_guess=straight --set guidance.intoptoa.travel_speed_min=0
 run:
   duration: 200 s
-  rates: {guidance: 2}
+  rates: {guidance: 10}
 sensors:
   lidar: {max_range: 200 ft}
 guidance:
   plugin: builtin:intoptoa
   intoptoa:
+    latency_steps: 1
+    initial_state: command
+    travel_speed_min: 9 ft/s
     horizon:
       cost: tracking
       clearance: 19.8 ft

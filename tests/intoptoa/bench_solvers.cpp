@@ -11,6 +11,7 @@
 // of those are lower than the reference: another, better local minimum), the largest row
 // violation. After the benchmarks a Markdown table of the same figures is printed.
 #include <benchmark/benchmark.h>
+#include <algorithm>
 
 #include <cstdio>
 #include <cstdlib>
@@ -57,8 +58,8 @@ const std::vector<CorpusOutcome>& reference() {
       std::string name;
       CorpusOutcome o;
       char c1, c2, c3;
-      while (std::getline(in, name, ',') && in >> o.converged >> c1 >> o.objective >> c2 >>
-                                                o.violation >> c3) {
+      while (std::getline(in, name, ',') &&
+             in >> o.converged >> c1 >> o.objective >> c2 >> o.violation >> c3) {
         cached[name] = o;
         in.ignore(1);
       }
@@ -132,7 +133,9 @@ void BM_Corpus(benchmark::State& state) {
     row.problems = static_cast<int>(ms.size());
     row.median_ms = testing::quantile(ms, 0.5);
     row.p95_ms = testing::quantile(ms, 0.95);
-    row.max_ms = testing::quantile(ms, 1.0);
+    // The largest directly (a third by-value copy into quantile() trips GCC 12's
+    // -Wfree-nonheap-object false positive here once inlined).
+    row.max_ms = ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end());
     row.mean_it = row.problems ? it_sum / row.problems : 0.0;
   }
   state.counters["problems"] = row.problems;
