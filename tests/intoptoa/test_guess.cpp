@@ -336,3 +336,38 @@ TEST(PlannerLatency, FollowsTheSolveIterationsRoundedUpToGuidanceSteps) {
 
 }  // namespace
 }  // namespace ofn::intoptoa
+
+namespace ofn::intoptoa {
+namespace {
+
+// Clearance between the nodes (issue 19 item 5): over a narrow bump (sigma 3 m, node spacing
+// ~3 m) the solution with rows at the 30 nodes only dips below the clearance between them; with
+// clearance points between the nodes the fine-grid check finds (much) less.
+TEST(ClearanceBetweenNodes, RowsAtTheMidpointsReduceTheDipBetweenNodes) {
+  testing::BumpMap bump(12.0, 45.0, 0.0, 3.0, 1e4);
+  auto dip = [&](int subdivisions) {
+    HorizonParams p = bench_like();
+    p.clearance_subdivisions = subdivisions;
+    HorizonProblem prob(p);
+    EXPECT_EQ(prob.num_points(), 30 + 29 * subdivisions);
+    prob.set_input(input_at(0.0, 3.0, 90.0, &bump));
+    IpoptSolver solver(SolverOptions{});
+    const SolveResult r = solver.solve(prob, lifted_guess(prob));
+    EXPECT_TRUE(r.usable()) << to_string(r.status);
+    const Trajectory tr = make_trajectory(prob, r.x, 0.0, {});
+    const FeasibilityReport f = check_feasibility(tr, p, prob.input(), 3000);
+    std::printf("subdivisions %d: clearance violated by %.3f m between nodes\n", subdivisions,
+                f.clearance_m);
+    return f.clearance_m;
+  };
+  const double nodes_only = dip(0);
+  const double midpoints = dip(1);
+  const double thirds = dip(3);
+  EXPECT_GT(nodes_only, 0.05);  // the case this is for: a real dip at the nodes-only rows
+  EXPECT_LT(midpoints, nodes_only);
+  EXPECT_LT(thirds, 0.5 * nodes_only);
+  EXPECT_LT(thirds, 0.05);
+}
+
+}  // namespace
+}  // namespace ofn::intoptoa
