@@ -281,6 +281,10 @@ PlannerParams parse_planner_params(core::Section& s) {
                                    Range::positive(), "fallback climb rate");
   p.min_remaining = s.number("min_remaining", p.min_remaining, Dim::kTime, Range::non_negative(),
                              "fallback this long before the trajectory's end");
+  p.max_plan_age =
+      s.number("max_plan_age", p.max_plan_age, Dim::kTime, Range::non_negative(),
+               "fallback when every solve has failed for this long since the active trajectory "
+               "was planned (0: never)");
   return p;
 }
 

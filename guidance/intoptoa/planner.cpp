@@ -229,6 +229,7 @@ void Planner::finish_solve(const SolveJob& job, SolveOutcome o, core::Tick now) 
     pending_ = make_trajectory(problem_, res.x, job.t_s, YawPolicy{});
     pending_rest_ = job.rest;
     pending_tick_ = job.tick;
+    pending_planned_t_ = job.t_s;
     pending_index_ = static_cast<int>(solve_ms_.size()) - 1;
     pending_status_ = res.status;
     pending_latency_ = params_.latency_steps;
@@ -251,6 +252,7 @@ void Planner::promote(core::Tick now) {
   active_rest_ = pending_rest_;
   active_index_ = pending_index_;
   active_status_ = pending_status_;
+  active_planned_t_ = pending_planned_t_;
   ++activations_;
   has_pending_ = false;
   if (fallback_) {
@@ -375,11 +377,16 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
   }
   // 4. Out of a valid trajectory: fallback. Not when the mission is finished and the active
   // trajectory ends at rest on the last waypoint: it is held there (hover at the goal).
+  // So is a trajectory planned too long ago: every solve since has failed.
+  const bool stale = params_.max_plan_age > 0.0 && active_.valid() &&
+                     t_s - active_planned_t_ > params_.max_plan_age + 1e-9;
   if (!fallback_ && !holding_at_rest(nav.p_W) &&
-      (!active_.valid() || t_s > active_.t_end() - params_.min_remaining)) {
+      (!active_.valid() || t_s > active_.t_end() - params_.min_remaining || stale)) {
     if (!has_pending_ && !in_flight_) {
       start_fallback(tick, t_s, nav, map,
-                     active_.valid() ? "trajectory ran out" : "no trajectory yet");
+                     !active_.valid() ? "no trajectory yet"
+                     : stale          ? "every solve failed since the active trajectory was planned"
+                                      : "trajectory ran out");
     }
   }
 }

@@ -115,6 +115,10 @@ struct PlannerParams {
   double fallback_decel = 1.0;       ///< horizontal deceleration of the fallback [m/s^2]
   double fallback_climb_rate = 1.0;  ///< climb rate of the fallback when too low [m/s]
   double min_remaining = 0.5;        ///< the trajectory is "run out" this long before its end [s]
+  /// Fall back when the active trajectory was planned more than this long ago, i.e. every solve
+  /// since has failed: it was planned on an older map, which may now put an obstacle on it [s];
+  /// 0: never.
+  double max_plan_age = 2.0;
 };
 
 /// Reads PlannerParams with its sub-sections `horizon`, `solver`, `waypoints`, `climb_limit`;
@@ -276,6 +280,7 @@ class Planner {
   int pending_index_ = -1, active_index_ = -1;  ///< solve numbers (active_solve_index())
   SolveStatus pending_status_ = SolveStatus::kFailed, active_status_ = SolveStatus::kFailed;
   long long activations_ = 0;
+  double pending_planned_t_ = 0.0, active_planned_t_ = 0.0;  ///< when their solves started [s]
   std::optional<FallbackPlan> fallback_;
   core::CommandSample frozen_;  ///< blocking: the command while a solve is pending
   bool in_flight_ = false;      ///< threaded: a solve is running

@@ -371,3 +371,50 @@ TEST(ClearanceBetweenNodes, RowsAtTheMidpointsReduceTheDipBetweenNodes) {
 
 }  // namespace
 }  // namespace ofn::intoptoa
+
+namespace ofn::intoptoa {
+namespace {
+
+// A trajectory planned on an older map is not flown on when every solve since has failed
+// (found on a generated scene, issue 19: the vehicle flew its first trajectory into a box seen
+// after it, every later solve failing). After max_plan_age the planner falls back.
+std::vector<PlannerEvent> fly_into_a_map_it_cannot_solve(double max_plan_age) {
+  FlatMap ground(0.0);
+  BumpMap tower(500.0, 10.0, 0.0, 200.0, 200.0);  // seen at t = 1 s: the vehicle deep inside
+  PlannerParams pp;
+  pp.latency_steps = 0;
+  pp.max_plan_age = max_plan_age;
+  Planner planner(pp, {{0, 0, 10}, {400, 0, 10}});
+  core::NavState nav;
+  nav.p_W = {0, 0, 10};
+  nav.v_W = {3, 0, 0};
+  for (int k = 0; k <= 10; ++k) {
+    const double t = 0.5 * k;
+    planner.step(k, t, nav, k < 2 ? static_cast<const HeightMap*>(&ground) : &tower, {}, -1.0);
+    const core::CommandSample c = planner.command(t + 0.5);
+    if (c.valid) nav = nav_from(c, t + 0.5);
+  }
+  EXPECT_GE(planner.stats().solves, 3);
+  EXPECT_EQ(planner.stats().failures, planner.stats().solves - 2) << "only the first two solve";
+  return planner.events();
+}
+
+TEST(PlannerFallback, EverySolveFailingForMaxPlanAgeEndsTheOldTrajectory) {
+  const auto ev = fly_into_a_map_it_cannot_solve(2.0);
+  const auto it = std::find_if(ev.begin(), ev.end(), [](const PlannerEvent& e) {
+    return e.kind == "fallback" && e.detail.find("every solve failed") != std::string::npos;
+  });
+  ASSERT_NE(it, ev.end());
+  // The last good trajectory was planned at t = 0.5 s (tick 1): the fallback starts at the
+  // first step more than 2 s later, t = 3 s (tick 6).
+  EXPECT_EQ(it->tick, 6);
+}
+
+TEST(PlannerFallback, MaxPlanAgeZeroKeepsTheOldBehaviour) {
+  const auto ev = fly_into_a_map_it_cannot_solve(0.0);
+  for (const auto& e : ev)
+    EXPECT_EQ(e.detail.find("every solve failed"), std::string::npos) << e.detail;
+}
+
+}  // namespace
+}  // namespace ofn::intoptoa
