@@ -26,9 +26,8 @@ def files(root):
 
 
 def nest_old_summary(s):
-    """The old flat summary with the plug-in's keys moved under "guidance"."""
-    if "guidance" in s:
-        return s  # already nested
+    """The old flat summary with the plug-in's keys (every key the kernel did not write, a
+    plug-in's own "guidance" key included) moved under "guidance"."""
     g = {k: v for k, v in s.items() if k not in KERNEL_KEYS}
     out = {k: v for k, v in s.items() if k in KERNEL_KEYS}
     out["guidance"] = g
