@@ -284,7 +284,7 @@ PlannerParams parse_planner_params(core::Section& s) {
   p.max_plan_age =
       s.number("max_plan_age", p.max_plan_age, Dim::kTime, Range::non_negative(),
                "fallback when every solve has failed for this long since the active trajectory "
-               "was planned (0: never)");
+               "was planned and the current map puts an obstacle on it (0: never)");
   return p;
 }
 

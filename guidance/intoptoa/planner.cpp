@@ -167,6 +167,17 @@ void Planner::start_fallback(core::Tick tick, double t_s, const core::NavState& 
   events_.push_back({tick, "fallback", why});
 }
 
+bool Planner::runs_into_map(double t_s, const HeightMap* map) const {
+  if (!map || !active_.valid()) return false;
+  // The rest of the trajectory, every 0.1 s, against the map's height (the obstacle grid with
+  // its safety margin), without the clearance: a dip into the clearance is not an obstacle.
+  for (double t = t_s; t <= active_.t_end() + 1e-9; t += 0.1) {
+    const TrajectorySample c = active_.sample(t);
+    if (c.p_W.z() < map->sample(c.p_W.x(), c.p_W.y()).h) return true;
+  }
+  return false;
+}
+
 bool Planner::holding_at_rest(const Eigen::Vector3d& p_W) const {
   return (waypoints_.finished() || waypoints_.holding(p_W)) && active_.valid() && active_rest_;
 }
@@ -377,9 +388,11 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
   }
   // 4. Out of a valid trajectory: fallback. Not when the mission is finished and the active
   // trajectory ends at rest on the last waypoint: it is held there (hover at the goal).
-  // So is a trajectory planned too long ago: every solve since has failed.
+  // So is a trajectory planned too long ago (every solve since has failed) that the current map
+  // puts into an obstacle: it was planned on an older map.
   const bool stale = params_.max_plan_age > 0.0 && active_.valid() &&
-                     t_s - active_planned_t_ > params_.max_plan_age + 1e-9;
+                     t_s - active_planned_t_ > params_.max_plan_age + 1e-9 &&
+                     runs_into_map(t_s, map);
   if (!fallback_ && !holding_at_rest(nav.p_W) &&
       (!active_.valid() || t_s > active_.t_end() - params_.min_remaining || stale)) {
     if (!has_pending_ && !in_flight_) {

@@ -115,9 +115,9 @@ struct PlannerParams {
   double fallback_decel = 1.0;       ///< horizontal deceleration of the fallback [m/s^2]
   double fallback_climb_rate = 1.0;  ///< climb rate of the fallback when too low [m/s]
   double min_remaining = 0.5;        ///< the trajectory is "run out" this long before its end [s]
-  /// Fall back when the active trajectory was planned more than this long ago, i.e. every solve
-  /// since has failed: it was planned on an older map, which may now put an obstacle on it [s];
-  /// 0: never.
+  /// Fall back when the active trajectory was planned more than this long ago (every solve
+  /// since has failed) and the current map puts an obstacle on the rest of it: it was planned on
+  /// an older map [s]; 0: never.
   double max_plan_age = 2.0;
 };
 
@@ -250,6 +250,8 @@ class Planner {
                                  const std::vector<Eigen::Vector3d>& path) const;
   /// Finished, or near a stop, with the active trajectory ending at rest there: it is held (no
   /// new solve, no fallback when it runs out).
+  /// Whether the active trajectory from t_s on passes below the map's height.
+  bool runs_into_map(double t_s, const HeightMap* map) const;
   bool holding_at_rest(const Eigen::Vector3d& p_W) const;
   /// The solve (and a retry from `retry` after a failed first attempt, if given); touches only
   /// problem_, solver_.

@@ -92,8 +92,8 @@ TEST(ModesRun, TimeOptimalFindsTheObstacleWithTheLidar) {
 }
 
 // Fig. 24: case 3 (detected at 300 ft) with the 30 ft/s limit: the command is feasible for the
-// planning model but this RMAX model climbs at most ~22 ft/s and hits the obstacle, as the
-// thesis's vehicle did in the flight test (measured here: collision at the face).
+// planning model but this RMAX model climbs more slowly (at most 27.5 ft/s) and hits the obstacle,
+// as the thesis's vehicle did in the flight test (measured here: collision at the face).
 TEST(ModesRun, TimeOptimalFig24CannotFollowTheThirtyFootPerSecondClimb) {
   const fs::path out = ofn::test::process_tmp() / "modes_fig24";
   const auto sum = fly("to_fig20_case3", out);
@@ -101,7 +101,11 @@ TEST(ModesRun, TimeOptimalFig24CannotFollowTheThirtyFootPerSecondClimb) {
   const auto cvz = column(out, "cmd_vz_mps"), vz = column(out, "climb_rate_mps");
   const double cmd = *std::max_element(cvz.begin(), cvz.end());
   EXPECT_NEAR(cmd, 30 * kFt, 1e-6);
-  EXPECT_LT(*std::max_element(vz.begin(), vz.end()), 0.8 * cmd);
+  // The vehicle cannot follow it: its climb rate never reaches the command, and it collides.
+  // (Until issue 20 the oracle power bound held the climb at ~22 ft/s, and this test asked for
+  // less than 0.8 of the command; with the bound from a sensed saturation the RMAX climbs at up
+  // to 27.5 ft/s, 26.4 ft/s over 2 s (measured), still short of the 30 ft/s plan.)
+  EXPECT_LT(*std::max_element(vz.begin(), vz.end()), cmd);
   fs::remove_all(out);
 }
 

@@ -52,7 +52,12 @@ TEST(ModesRunSlow, TerrainFollowingFig32Arrives) {
   EXPECT_EQ(sum["status"], "arrived");
   EXPECT_EQ(sum["collisions"], 0);
   EXPECT_GT(sum["guidance"]["mode"]["solves"].get<int>(), 40);
-  EXPECT_NEAR(sum["guidance"]["mode"]["x_f_rel_median_m"].get<double>(), 150 * kFt, 1.0);
+  // Eq. 81: x_f free in [x + 150 ft, x + 300 ft] (tf_base.yaml). PIN: the median sat on the
+  // lower bound (150.0 ft) with the oracle power bound; with the sensed-power controller of
+  // issue 20 it is 157.0 ft (measured), still near the lower bound.
+  const double x_f_med = sum["guidance"]["mode"]["x_f_rel_median_m"].get<double>();
+  EXPECT_GE(x_f_med, 150 * kFt - 1e-3);
+  EXPECT_LE(x_f_med, 160 * kFt);
   const auto z = column(out, "z_m"), g = column(out, "ground_height_m");
   double lo = 1e9;
   for (std::size_t i = 0; i < z.size(); ++i) lo = std::min(lo, z[i] - g[i]);
