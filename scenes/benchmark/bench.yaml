@@ -29,12 +29,6 @@ run:
   rates: {guidance: 10}
 sensors:
   lidar: {max_range: 200 ft}
-# The controller's rotor-speed hedge (issue 20) is off here: the benchmark's climbs (5 ft/s) never
-# reach the power limit, and with 10 Hz replanning the hedge on the governor's small droop
-# transients cost case 4 3.4 s more in the clearance box (3.93 s against 0.56 s, measured
-# 2026-12-22). The power bound still comes from the sensed estimate (power_source estimated).
-vehicle:
-  controller: {rotor_speed_hedge: false}
 guidance:
   plugin: builtin:intoptoa
   intoptoa:
