@@ -45,7 +45,9 @@ TEST(Determinism, BenchOneWorkerEqualsTwoWorkers) {
     // solve at the same time (their Ipopt calls take turns, ipopt_solver.cpp) and must give the
     // same bytes as one.
     Child c({ofnsim_binary(), "bench", "--cases", "2,3", "--jobs", jobs, "--no-images", "--vehicle",
-             "point_mass", "--out", (dir / jobs).string(), "--set", "run.record_wall_time=false"},
+             "point_mass", "--out", (dir / jobs).string(), "--set", "run.record_wall_time=false",
+             // 2 Hz replanning (bench.yaml's is 10 Hz): a fifth of the solves under ASan.
+             "--set", "run.rates.guidance=2"},
             dir);
     ASSERT_TRUE(c.wait(600s));
     ASSERT_EQ(c.exit_code(), 0) << c.err();

@@ -35,7 +35,9 @@ TEST(SqpBench, TwoWorkersMatchOneWorker) {
   for (const char* jobs : {"2", "1"}) {
     ASSERT_EQ(ofnsim({"bench", "--cases", "2,3", "--jobs", jobs, "--no-images", "--out",
                       (dir / jobs).string(), "--set", "guidance.intoptoa.solver.backend=sqp",
-                      "--set", "run.record_wall_time=false"}),
+                      "--set", "run.record_wall_time=false",
+                      // 2 Hz replanning (bench.yaml's is 10 Hz): a fifth of the solves under TSan.
+                      "--set", "run.rates.guidance=2"}),
               0);
   }
   for (const char* c : {"case2", "case3"}) {
