@@ -28,21 +28,14 @@ std::vector<std::filesystem::path> regular_files_under(const std::filesystem::pa
   return files;
 }
 
-// Euler angles of the body attitude (ZYX: yaw, pitch, roll) [rad].
-double roll_of(const core::VehicleState& x) {
-  const Eigen::Matrix3d R = x.q_WB.toRotationMatrix();
-  return std::atan2(R(2, 1), R(2, 2));
-}
-double pitch_of(const core::VehicleState& x) {
-  const Eigen::Matrix3d R = x.q_WB.toRotationMatrix();
-  return -std::asin(std::clamp(R(2, 0), -1.0, 1.0));
-}
-double yaw_of(const core::VehicleState& x) {
-  const Eigen::Matrix3d R = x.q_WB.toRotationMatrix();
-  return std::atan2(R(1, 0), R(0, 0));
-}
-
 }  // namespace
+
+void Sample::set_attitude() {
+  const Eigen::Matrix3d R = x->q_WB.toRotationMatrix();
+  roll = std::atan2(R(2, 1), R(2, 2));
+  pitch = -std::asin(std::clamp(R(2, 0), -1.0, 1.0));
+  yaw = std::atan2(R(1, 0), R(0, 0));
+}
 
 const std::vector<Column>& kernel_columns() {
   // clang-format off
@@ -61,9 +54,9 @@ const std::vector<Column>& kernel_columns() {
       {"qx", "1", [](const Sample& s) { return s.x->q_WB.x(); }},
       {"qy", "1", [](const Sample& s) { return s.x->q_WB.y(); }},
       {"qz", "1", [](const Sample& s) { return s.x->q_WB.z(); }},
-      {"roll_rad", "rad", [](const Sample& s) { return roll_of(*s.x); }},
-      {"pitch_rad", "rad", [](const Sample& s) { return pitch_of(*s.x); }},
-      {"yaw_rad", "rad", [](const Sample& s) { return yaw_of(*s.x); }},
+      {"roll_rad", "rad", [](const Sample& s) { return s.roll; }},
+      {"pitch_rad", "rad", [](const Sample& s) { return s.pitch; }},
+      {"yaw_rad", "rad", [](const Sample& s) { return s.yaw; }},
       {"speed_mps", "m/s", [](const Sample& s) { return s.x->v_W.norm(); }},
       {"hspeed_mps", "m/s", [](const Sample& s) { return s.x->v_W.head<2>().norm(); }},
       {"climb_rate_mps", "m/s", [](const Sample& s) { return s.x->v_W.z(); }},

@@ -35,6 +35,10 @@ struct Sample {
   double clearance_m = 0.0;  ///< distance to the nearest obstacle, or the query range if none
   bool in_clearance_box = false;
   double ground_height_m = 0.0;
+  double roll = 0.0, pitch = 0.0, yaw = 0.0;  ///< ZYX Euler angles of x->q_WB [rad] (set_attitude)
+
+  /// Fills roll, pitch, yaw from the state's attitude (one rotation matrix per logged row).
+  void set_attitude();
 };
 
 /// One timeseries column: its name (which ends in its unit, as the README lists), its unit

@@ -507,6 +507,7 @@ void RunLoop::log(core::Tick k, double) {
   extra_.clear();
   m_.vehicle->log_values(extra_);
   m_.guidance->log_values(extra_);
+  sample_.set_attitude();
   rec_.log_row(sample_, extra_);
 }
 

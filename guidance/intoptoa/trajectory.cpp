@@ -184,47 +184,6 @@ std::vector<double> shifted_guess(const HorizonProblem& prob, const Trajectory& 
   return prob.guess_from_samples(t, p);
 }
 
-std::vector<double> path_guess(const HorizonProblem& prob,
-                               const std::vector<Eigen::Vector3d>& path_W, double speed) {
-  const HorizonInput& in = prob.input();
-  if (path_W.empty() || speed <= 0.0) return prob.straight_guess();
-  // Polyline in G from the current position through the path points ahead of it.
-  std::vector<Eigen::Vector3d> poly{in.p0_G};
-  for (const Eigen::Vector3d& q : path_W) {
-    const Eigen::Vector3d g = in.frame.to_guidance(q);
-    if (g.x() > poly.back().x()) poly.push_back(g);
-  }
-  // Cut at x_final.
-  std::vector<Eigen::Vector3d> cut{poly[0]};
-  bool reached = false;
-  for (std::size_t i = 1; i < poly.size() && !reached; ++i) {
-    if (poly[i].x() >= in.x_final_G) {
-      const double f = (in.x_final_G - poly[i - 1].x()) / (poly[i].x() - poly[i - 1].x());
-      cut.push_back(poly[i - 1] + f * (poly[i] - poly[i - 1]));
-      reached = true;
-    } else {
-      cut.push_back(poly[i]);
-    }
-  }
-  if (!reached) return prob.straight_guess();
-  std::vector<double> s{0.0};
-  for (std::size_t i = 1; i < cut.size(); ++i) s.push_back(s.back() + (cut[i] - cut[i - 1]).norm());
-  const double len = s.back();
-  const int n = 4 * prob.num_coefficients();
-  std::vector<double> t(n + 1);
-  std::vector<Eigen::Vector3d> p(n + 1);
-  std::size_t seg = 0;
-  for (int i = 0; i <= n; ++i) {
-    const double si = len * i / n;
-    while (seg + 2 < cut.size() && s[seg + 1] < si) ++seg;
-    const double ds = s[seg + 1] - s[seg];
-    const double f = ds > 0.0 ? std::clamp((si - s[seg]) / ds, 0.0, 1.0) : 0.0;
-    p[i] = cut[seg] + f * (cut[seg + 1] - cut[seg]);
-    t[i] = si / speed;
-  }
-  return prob.guess_from_samples(t, p);
-}
-
 }  // namespace ofn::intoptoa
 
 namespace ofn::intoptoa {

@@ -99,12 +99,6 @@ FeasibilityReport check_feasibility(const Trajectory& traj, const HorizonParams&
 std::vector<double> shifted_guess(const HorizonProblem& prob, const Trajectory& previous,
                                   double t_now_s);
 
-/// An initial guess along a path (e.g. the global path, world frame), from the current position
-/// of `prob`'s input, cut where it reaches x_final in the guidance frame, flown at `speed` [m/s].
-/// Falls back to straight_guess() if the path is empty or never reaches x_final.
-std::vector<double> path_guess(const HorizonProblem& prob,
-                               const std::vector<Eigen::Vector3d>& path_W, double speed);
-
 /// The global path as the initial guess (thesis §5.3, §7.2), time-parametrised: from the current
 /// position along the path's points ahead of it, cut where it reaches x_final (guidance frame),
 /// flown from the current speed along the path at `speed` [m/s] (<= 0: the horizon's cruise

@@ -164,16 +164,7 @@ TEST(TimedPathGuess, SaturatedWallWidenedInTheGlobalPathPutsTheGuessOverIt) {
   EXPECT_LT(y_sat, 27.0);
 }
 
-// A closed loop with perfect tracking, as test_planner.cpp's.
-core::NavState nav_from(const core::CommandSample& c, double t) {
-  core::NavState n;
-  n.t_s = t;
-  n.p_W = c.p_W;
-  n.v_W = c.v_W;
-  n.a_W = c.a_W;
-  n.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(c.yaw, Eigen::Vector3d::UnitZ()));
-  return n;
-}
+using testing::nav_from;
 
 TEST(PlannerGuess, GlobalPathFirstThenShiftedThenLiftedAndTheCountsSaySo) {
   BumpMap wall(20.0, 120.0, 0.0, 10.0, 1e4);

@@ -3,6 +3,9 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+
+#include "core/types.h"
 #include "guidance/intoptoa/height_map.h"
 
 namespace ofn::intoptoa::testing {
@@ -32,5 +35,17 @@ class FlatMap final : public HeightMap {
  private:
   double h_;
 };
+
+/// Perfect tracking: the vehicle state is the command of the active trajectory (a guidance-only
+/// closed loop, like the thesis's planning studies before the controller is in the loop).
+inline core::NavState nav_from(const core::CommandSample& c, double t) {
+  core::NavState n;
+  n.t_s = t;
+  n.p_W = c.p_W;
+  n.v_W = c.v_W;
+  n.a_W = c.a_W;
+  n.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(c.yaw, Eigen::Vector3d::UnitZ()));
+  return n;
+}
 
 }  // namespace ofn::intoptoa::testing

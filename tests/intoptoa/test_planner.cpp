@@ -15,17 +15,7 @@ namespace {
 using testing::BumpMap;
 using testing::FlatMap;
 
-// Perfect tracking: the vehicle state is the command of the active trajectory (a guidance-only
-// closed loop, like the thesis's planning studies before the controller is in the loop).
-core::NavState nav_from(const core::CommandSample& c, double t) {
-  core::NavState n;
-  n.t_s = t;
-  n.p_W = c.p_W;
-  n.v_W = c.v_W;
-  n.a_W = c.a_W;
-  n.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(c.yaw, Eigen::Vector3d::UnitZ()));
-  return n;
-}
+using testing::nav_from;
 
 struct RunResult {
   double min_clearance = 1e9;
