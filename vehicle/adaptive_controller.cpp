@@ -141,6 +141,10 @@ ControllerParams parse_controller_params(core::Section& s) {
   c.rotor_speed_hedge =
       s.boolean("rotor_speed_hedge", c.rotor_speed_hedge,
                 "the hedge's thrust estimate scales with the sensed (rotor speed / governed)^2");
+  c.rotor_speed_hedge_deadband =
+      s.number("rotor_speed_hedge_deadband", c.rotor_speed_hedge_deadband, Dim::kNone,
+               Range::closed(0.0, 0.5),
+               "relative rotor-speed droop the rotor-speed hedge ignores (governor transients)");
   {
     auto e = s.section("power_estimate", "available-power estimator (power_source estimated)");
     PowerEstimatorParams& q = c.power_estimate;
@@ -369,8 +373,11 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
   // Sensed power state (rotor speed, throttle) and the measured states: the estimator.
   pe_.update(dt, sensed, v, nav.a_W);
   const double omega_ratio = sensed.rotor_speed_rad_s / m_.rotor_speed_ref;
+  // Droop within the deadband is the governor's to correct; below it, thrust ~ Omega^2 from the
+  // edge of the deadband (continuous: no step in the hedge when the droop crosses it).
+  const double hedge_ratio = omega_ratio / (1.0 - p_.rotor_speed_hedge_deadband);
   const double thrust_scale =
-      p_.rotor_speed_hedge && omega_ratio > 0.0 ? std::min(omega_ratio * omega_ratio, 1.0) : 1.0;
+      p_.rotor_speed_hedge && hedge_ratio > 0.0 ? std::min(hedge_ratio * hedge_ratio, 1.0) : 1.0;
 
   // ---- Mode logic and the effective command.
   FlightMode mode = sig_.mode;

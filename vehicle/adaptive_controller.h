@@ -73,6 +73,10 @@ struct ControllerParams {
   PowerSource power_source = PowerSource::kEstimated;
   PowerEstimatorParams power_estimate{};  ///< the estimator (power_source estimated)
   bool rotor_speed_hedge = true;  ///< the hedge's thrust estimate scales with (Omega/Omega_ref)^2
+  /// Droop the rotor-speed hedge ignores [-]: the thrust estimate scales with
+  /// (Omega / ((1 - deadband) Omega_ref))^2 below (1 - deadband) Omega_ref, 1 above: the
+  /// governor's own transients (below its correction) are not hedged, a power saturation is.
+  double rotor_speed_hedge_deadband = 0.01;
   // Oscillatory yaw for the LIDAR sweep (thesis §7.3.4), added in tracking mode.
   bool yaw_osc_enabled = true;
   double yaw_sweep = 0.6981;   ///< peak-to-peak sweep [rad] (40 deg)

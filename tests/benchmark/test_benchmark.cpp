@@ -34,11 +34,10 @@ TEST(BenchmarkE2E, EveryCaseArrivesWithoutCollisionAndTheReportIsComplete) {
     const auto& s = c["summary"];
     EXPECT_EQ(c["status"], "arrived");
     EXPECT_EQ(s["collisions"].get<int>(), 0);
-    // A guard, not the issue's target (0.2 s, not met: docs/benchmark.md). Raised from 3.0 s to
-    // 4.0 s on 2026-12-22 for a known regression: with 10 Hz replanning (issue 19) the
-    // controller's rotor-speed hedge (issue 20) puts case 4 3.93 s in the box (0.56 s with the
-    // hedge off, measured; docs/controller.md). To be lowered again with the hedge's fix.
-    EXPECT_LE(s["clearance_violation_s"].get<double>(), 4.0);
+    // A guard, not the issue's target (0.2 s, not met: docs/benchmark.md). Back at 3.0 s since
+    // the rotor-speed hedge's deadband (docs/controller.md): without it the governor's steady
+    // 0.3 % droop put case 4 3.93 s in the box; with it 0.56 s.
+    EXPECT_LE(s["clearance_violation_s"].get<double>(), 3.0);
     EXPECT_EQ(s["vehicle"], "rmax");
     // Ratios against both baselines, and the solver's statistics.
     ASSERT_TRUE(c["ratio_to_offline_baseline"].is_number());

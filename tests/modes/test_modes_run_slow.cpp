@@ -52,12 +52,14 @@ TEST(ModesRunSlow, TerrainFollowingFig32Arrives) {
   EXPECT_EQ(sum["status"], "arrived");
   EXPECT_EQ(sum["collisions"], 0);
   EXPECT_GT(sum["guidance"]["mode"]["solves"].get<int>(), 40);
-  // Eq. 81: x_f free in [x + 150 ft, x + 300 ft] (tf_base.yaml). PIN: the median sat on the
-  // lower bound (150.0 ft) with the oracle power bound; with the sensed-power controller of
-  // issue 20 it is 157.0 ft (measured), still near the lower bound.
+  // Eq. 81: x_f free in [x + 150 ft, x + 300 ft] (tf_base.yaml), and the time-optimal choice
+  // is a short horizon: the median stays in the lower fifth of the range (<= 180 ft). PIN
+  // history (all measured): 150.0 ft with the oracle power bound; 157.0 ft with the sensed-power
+  // controller of issue 20; 168.4 ft since the rotor-speed hedge's deadband (the flight is 3 s
+  // faster: 72.9 s against 75.9 s; 157.0 ft again with rotor_speed_hedge_deadband=0).
   const double x_f_med = sum["guidance"]["mode"]["x_f_rel_median_m"].get<double>();
   EXPECT_GE(x_f_med, 150 * kFt - 1e-3);
-  EXPECT_LE(x_f_med, 160 * kFt);
+  EXPECT_LE(x_f_med, 180 * kFt);
   const auto z = column(out, "z_m"), g = column(out, "ground_height_m");
   double lo = 1e9;
   for (std::size_t i = 0; i < z.size(); ++i) lo = std::min(lo, z[i] - g[i]);

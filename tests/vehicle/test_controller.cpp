@@ -849,3 +849,44 @@ TEST(ControllerPower, EstimateFindsTheAvailablePowerBySaturating) {
     EXPECT_LT(f.max_e_outer, 2.0);
   }
 }
+
+// The rotor-speed hedge's deadband: the governor's own droop (a proportional governor sits
+// ~0.3 % below the governed speed in the benchmark's flights) is not hedged, a droop beyond the
+// deadband is, and the scale is continuous at the edge. Four controllers see the same navigation
+// and command and differ only in the sensed rotor speed: at the governed speed, inside the
+// deadband, just past its edge, and well past it.
+TEST(ControllerHedge, RotorSpeedDeadbandIgnoresTheGovernorsDroop) {
+  for (double deadband : {0.01, 0.0}) {
+    RmaxVehicleConfig cfg = base_config();
+    cfg.controller.rotor_speed_hedge_deadband = deadband;
+    RmaxVehicle v(cfg, 1);
+    InitialCondition ic;
+    ic.p_W = Vector3d(0, 0, 50 * kFt);
+    ASSERT_TRUE(v.reset(ic).ok);
+    const InversionModel m = design_inversion(cfg.design);
+    const double ratios[4] = {1.0, 0.995, 0.98999, 0.95};
+    std::vector<AdaptiveController> c(4, AdaptiveController(cfg.controller, m));
+    for (auto& x : c) x.reset(v.truth_nav(), v.rmax().actuator_positions(), false, -1e9);
+    const core::CommandSample cmd = hold(Vector3d(0, 0, 60 * kFt));
+    double max_diff[4] = {0, 0, 0, 0};
+    for (long k = 0; k < 200; ++k) {
+      core::NavState nav = v.truth_nav();
+      nav.t_s = k * kH;
+      RmaxControls out[4];
+      for (int i = 0; i < 4; ++i) {
+        PowerSensing ps;
+        ps.rotor_speed_rad_s = ratios[i] * m.rotor_speed_ref;
+        ASSERT_TRUE(c[i].update(nav.t_s, cmd, nav, false, ps, std::nan(""), out[i]).ok);
+        max_diff[i] = std::max(max_diff[i], (c[i].signals().a_h - c[0].signals().a_h).norm());
+      }
+    }
+    SCOPED_TRACE("deadband " + std::to_string(deadband));
+    if (deadband > 0.0) {
+      EXPECT_EQ(max_diff[1], 0.0);   // inside: no hedge at all
+      EXPECT_LT(max_diff[2], 1e-3);  // just past the edge: continuous (thrust scale 1 - 2e-5)
+      EXPECT_GT(max_diff[3], 0.1);   // 5 % droop: hedged (thrust ~ (0.95 / 0.99)^2)
+    } else {
+      EXPECT_GT(max_diff[1], 0.05);  // without a deadband the 0.5 % droop is hedged (~1 % of g)
+    }
+  }
+}
