@@ -43,4 +43,8 @@ guidance:
     path_speed: 15 ft/s
   perception:
     grid: {safety_margin: 58.75 ft}
+    # False-return rejection (docs/perception.md): with the 58.75 ft safety boundary one false hit
+    # is a 117 ft phantom obstacle. Neighbour range consistency needs no sun direction; on here
+    # with the faults off too, so that both runs fly the same perception.
+    returns: {consistency: true}
     global_path: {speed: 15 ft/s}

@@ -501,6 +501,15 @@ const char* summary_json(void* self) {
       {"path_status", perception::path_status_name(I->perception.global_path().status)},
       {"dropped_beams", I->perception.dropped_beams()},
       {"perception_only", I->follower.has_value()}};
+  if (I->perception.return_filter().enabled()) {
+    const perception::ReturnFilterStats& f = I->perception.return_filter().stats();
+    // "false"/"true" by the simulator's ground truth (object class -1: a false return).
+    out["perception"]["return_filter"] = {
+        {"obstacle_returns", f.obstacle_returns}, {"rejected_consistency", f.rejected_consistency},
+        {"rejected_sun", f.rejected_sun},         {"false_returns", f.false_returns},
+        {"false_accepted", f.false_accepted},     {"true_returns", f.true_returns},
+        {"true_rejected", f.true_rejected}};
+  }
   if (I->solve_log) out["intoptoa"]["solves_logged"] = I->solve_log->written();
   nlohmann::json guesses = nlohmann::json::object();
   for (int g = 0; g < kGuessSources; ++g)

@@ -86,7 +86,8 @@ TEST(PerceptionParams, SchemaDocumentsEveryKey) {
   const std::string md = rec.markdown();
   for (const char* k :
        {"grid.cells", "grid.first_order_tau", "saturation.enabled", "cuboids.blob_threshold",
-        "global_path.accel_margin", "global_path.accel_fallback", "cuboid_file"}) {
+        "global_path.accel_margin", "global_path.accel_fallback", "returns.consistency",
+        "returns.sun_cone_half_angle", "cuboid_file"}) {
     EXPECT_NE(md.find(k), std::string::npos) << k;
   }
 }

@@ -15,7 +15,11 @@
 namespace ofn::perception {
 
 Perception::Perception(const PerceptionParams& params)
-    : params_(params), grid_(params.grid), saturation_(params.saturation), db_(params.cuboids) {
+    : params_(params),
+      grid_(params.grid),
+      saturation_(params.saturation),
+      db_(params.cuboids),
+      filter_(params.returns) {
   pending_.reserve(4096);
   if (!params_.cuboid_file.empty()) db_.merge_external(load_cuboids_file(params_.cuboid_file));
 }
@@ -34,7 +38,8 @@ void Perception::add_points(std::span<const ofn_lidar_point> points) {
                         {q.origin_W[0], q.origin_W[1], q.origin_W[2]},
                         {q.point_W[0], q.point_W[1], q.point_W[2]},
                         q.hit != 0,
-                        std::nan("")});
+                        std::nan(""),
+                        q.object_class});
   }
 }
 
@@ -44,7 +49,7 @@ void Perception::add_points(std::span<const core::LidarReturn> returns) {
       ++dropped_beams_;
       continue;
     }
-    pending_.push_back({r.t_s, r.origin_W, r.point_W, r.hit, r.angle});
+    pending_.push_back({r.t_s, r.origin_W, r.point_W, r.hit, r.angle, r.object_class});
   }
 }
 
@@ -74,6 +79,18 @@ core::StepStatus Perception::step(double t_s, const Eigen::Vector3d& p_W, double
       return std::isfinite(b.scan_angle) ? b.scan_angle
                                          : beam_angles(b.origin_W, b.end_W, leg_angle).y();
     };
+    // False returns rejected here are beams without a return for everything after.
+    if (filter_.enabled()) {
+      filter_beams_.clear();
+      for (const Beam& b : pending_) {
+        filter_beams_.push_back({b.t_s, b.origin_W, b.end_W, b.hit,
+                                 saturation_.is_obstacle(b.end_W, b.hit), b.object_class});
+      }
+      filter_.apply(filter_beams_, keep_);
+      for (std::size_t i = 0; i < pending_.size(); ++i) {
+        if (!keep_[i]) pending_[i].hit = false;
+      }
+    }
     for (const Beam& b : pending_) {
       const bool end_known = b.hit || !std::isfinite(b.scan_angle);
       const double az = end_known ? beam_angles(b.origin_W, b.end_W, leg_angle).x() : std::nan("");

@@ -71,6 +71,8 @@ class Perception {
   const GlobalPath& global_path() const { return path_; }
   /// Beams dropped because more than kMaxPendingBeams waited for one grid update.
   std::size_t dropped_beams() const { return dropped_beams_; }
+  /// The false-return filter (`returns` section) and its counts.
+  const ReturnFilter& return_filter() const { return filter_; }
   static constexpr std::size_t kMaxPendingBeams = 1u << 20;
 
  private:
@@ -80,6 +82,7 @@ class Perception {
     Eigen::Vector3d origin_W, end_W;
     bool hit;
     double scan_angle;
+    int object_class;
   };
   static bool due(double t, double& next, double period);
   PerceptionParams params_;
@@ -89,6 +92,9 @@ class Perception {
   GlobalPath path_;
   std::vector<Beam> pending_;
   std::size_t dropped_beams_ = 0;
+  ReturnFilter filter_;
+  std::vector<FilterBeam> filter_beams_;
+  std::vector<std::uint8_t> keep_;
   bool have_leg_ = false;
   double last_leg_ = 0.0;
   double next_grid_ = 0.0, next_cuboids_ = 0.0, next_path_ = 0.0, next_snapshot_ = 0.0;

@@ -144,6 +144,11 @@ PerceptionParams parse_perception_params(core::Section& s) {
     p.global_path = parse_global_path_params(g);
     g.finish();
   }
+  {
+    core::Section g = s.section("returns", "false-return rejection before the grid (issue 19)");
+    p.returns = parse_return_filter_params(g);
+    g.finish();
+  }
   p.saturation.ground_height = p.grid.ground_height;
   p.global_path.ground_height = p.grid.ground_height;
   p.cuboid_file = s.file_path("cuboid_file", false, "cuboid database JSON loaded before flight");

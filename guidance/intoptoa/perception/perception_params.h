@@ -1,6 +1,6 @@
 // Configuration readers for the perception and global-path parameters. Each `parse_*` reads the
 // keys of its struct from a Section (numbers accept units: "2.5 ft", "10 ft/s", "2 deg") and
-// leaves `finish()` to the caller; `parse_perception_params` reads the four sub-sections
+// leaves `finish()` to the caller; `parse_perception_params` reads the five sub-sections
 // `grid`, `saturation`, `cuboids`, `global_path` and finishes each of them.
 #pragma once
 
@@ -10,6 +10,7 @@
 #include "guidance/intoptoa/perception/cuboid_db.h"
 #include "guidance/intoptoa/perception/global_path.h"
 #include "guidance/intoptoa/perception/obstacle_grid.h"
+#include "guidance/intoptoa/perception/return_filter.h"
 #include "guidance/intoptoa/perception/saturation.h"
 
 namespace ofn::perception {
@@ -25,6 +26,7 @@ struct PerceptionParams {
   SaturationParams saturation;
   CuboidParams cuboids;
   GlobalPathParams global_path;
+  ReturnFilterParams returns;         ///< false-return rejection before the grid
   std::filesystem::path cuboid_file;  ///< cuboids loaded before flight (empty: none)
 };
 
