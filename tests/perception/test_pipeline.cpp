@@ -58,15 +58,22 @@ bool cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max,
 }
 
 // One vertical scan: 121 beams over +-30 deg elevation at heading yaw, 60 m range.
+// With `sun`, the beam at +20 deg returns falsely at a range in [15, 55) m that changes from
+// scan to scan (a sun-blinded beam: thesis §3.1), object class -1.
 std::vector<ofn_lidar_point> scan(double t, const Eigen::Vector3d& o, double yaw,
-                                  const std::vector<Box>& boxes) {
+                                  const std::vector<Box>& boxes, bool sun = false) {
   std::vector<ofn_lidar_point> out(121);
   for (int k = 0; k < 121; ++k) {
     const double el = (-30.0 + 0.5 * k) * kDeg;
     const Eigen::Vector3d d(std::cos(el) * std::cos(yaw), std::cos(el) * std::sin(yaw),
                             std::sin(el));
     double th = 0.0;
-    const bool hit = cast(o, d, 60.0, boxes, th);
+    bool hit = cast(o, d, 60.0, boxes, th);
+    if (sun && k == 100) {
+      const double u = t * 7.31 - std::floor(t * 7.31);
+      th = 15.0 + 40.0 * u;
+      hit = true;
+    }
     const Eigen::Vector3d p = o + th * d;
     ofn_lidar_point& q = out[static_cast<std::size_t>(k)];
     q.t_s = t;
@@ -76,7 +83,7 @@ std::vector<ofn_lidar_point> scan(double t, const Eigen::Vector3d& o, double yaw
     }
     q.range = th;
     q.hit = hit ? 1 : 0;
-    q.object_class = -1;
+    q.object_class = hit && !(sun && k == 100) ? 0 : -1;  // the ground and the cube are class 0
   }
   return out;
 }
@@ -92,7 +99,8 @@ struct FlightResult {
   std::vector<double> zmax, ymax;    ///< highest waypoint, widest |y| of every search
 };
 FlightResult fly(Perception& perc, const std::vector<Box>& boxes, double seconds,
-                 PerceptionLog* log = nullptr, double x0 = 0.0, double yaw_amp = 20.0 * kDeg) {
+                 PerceptionLog* log = nullptr, double x0 = 0.0, double yaw_amp = 20.0 * kDeg,
+                 bool sun = false) {
   FlightResult r;
   const Eigen::Vector3d goal(130, 0, 10);
   const int steps = static_cast<int>(std::lround(seconds * 10.0));
@@ -100,7 +108,7 @@ FlightResult fly(Perception& perc, const std::vector<Box>& boxes, double seconds
     const double t = 0.1 * k;
     const Eigen::Vector3d p(x0 + 2.0 * t, 0.0, 10.0);
     const double yaw = yaw_amp * std::sin(2.0 * std::numbers::pi * 0.2 * t);
-    const auto pts = scan(t, p, yaw, boxes);
+    const auto pts = scan(t, p, yaw, boxes, sun);
     perc.add_points(std::span<const ofn_lidar_point>(pts));
     PerceptionStepInfo info;
     EXPECT_TRUE(perc.step(t, p, 0.0, goal, &info).ok);
@@ -172,6 +180,40 @@ TEST(PerceptionPipeline, CubeIsMappedIntoACuboidAndThePathAvoidsIt) {
   EXPECT_GT(g.waypoints_W.size(), 2u);
   EXPECT_NEAR(g.samples.front().t_s, 10.0, 1e-9);
   EXPECT_NEAR(g.samples.front().p_W.x(), r.p_end.x(), 1e-9);
+}
+
+// Sun false returns (one beam per scan at a random range) build a phantom above the cube's
+// top unless the false-return filter is on; with it the database is the cube alone and every
+// false obstacle return is counted as rejected.
+TEST(PerceptionPipeline, SunFalseReturnsMakeAPhantomUnlessFiltered) {
+  const std::vector<Box> boxes = {{{50, -10, 0}, {70, 10, 20}}};
+  Perception raw{PerceptionParams{}};
+  fly(raw, boxes, 10.0, nullptr, 0.0, 20.0 * kDeg, true);
+  double top = 0.0;
+  for (const Cuboid& c : raw.cuboids().cuboids()) top = std::max(top, c.z_max);
+  EXPECT_GT(top, 22.0);  // a phantom (false hits at 15-29 m) above the cube's 20 m
+  EXPECT_FALSE(raw.return_filter().enabled());
+  for (const bool sun_cone : {false, true}) {
+    PerceptionParams pp;
+    if (sun_cone) {
+      pp.returns.sun_rejection = true;
+      pp.returns.sun_direction_W = Eigen::Vector3d(std::cos(20 * kDeg), 0, std::sin(20 * kDeg));
+    } else {
+      pp.returns.consistency = true;
+    }
+    Perception perc{pp};
+    fly(perc, boxes, 10.0, nullptr, 0.0, 0.0, true);  // no yaw: the sun stays in the scan
+    SCOPED_TRACE(sun_cone ? "sun cone" : "consistency");
+    ASSERT_EQ(perc.cuboids().size(), 1u);
+    EXPECT_NEAR(perc.cuboids().cuboids()[0].z_max, 20.0, 0.6);
+    const ReturnFilterStats& st = perc.return_filter().stats();
+    EXPECT_GT(st.false_returns, 90u);  // one per scan above the ground threshold
+    EXPECT_EQ(st.false_accepted, 0u);
+    // The cost: true returns rejected (the cube's top edge inside the sun cone; one-beam-wide
+    // returns for the consistency check) stay a small part.
+    EXPECT_LT(st.true_rejected, st.true_returns / 20)
+        << st.true_rejected << " of " << st.true_returns;
+  }
 }
 
 TEST(PerceptionPipeline, Case3WallIsOverflownWithSaturationAndPassedAroundWithout) {
