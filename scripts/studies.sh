@@ -26,6 +26,7 @@ if [[ $only != runs ]]; then
 fi
 # Closed-loop runs (the list is the report's: scripts/studies_report.py reads run_NAME/).
 runs=(climb_limit climb_limit_detect climb_limit_power_steps
+  climb_limit_ch3 climb_limit_ch3_detect climb_limit_ch3_power_steps
   latency_level latency_level_0s1 latency_level_0s5 latency_level_1s
   latency_level_blocking_0s1 latency_level_blocking_0s5 latency_level_blocking_1s)
 if [[ $only != ch3 ]]; then

@@ -284,7 +284,14 @@ def num(v):
     if isinstance(v, (int, float)):
         return float(v)
     val, _, unit = str(v).strip().partition(" ")
-    return float(val) * {"": 1.0, "m": 1.0, "ft": FT}[unit.strip()]
+    unit = unit.strip()
+    si = {"", "m", "m/s", "m/s^2", "s", "Hz", "rad", "rad/s", "rad/s^2", "1/s", "1/s^2"}
+    feet = {"ft": FT, "ft/s": FT, "ft/s^2": FT}
+    if unit in si:
+        return float(val)
+    if unit in feet:
+        return float(val) * feet[unit]
+    raise ValueError(f"studies_report: unit {unit!r} of {v!r} not understood")
 
 
 def blocks(sc):
@@ -313,10 +320,19 @@ def blocks(sc):
     return res
 
 
+def limit_column(ts):
+    """The climb-rate limit the planner flew: the chapter-3 mode's w_U when a mode ran
+    (guidance.intoptoa.mode, its column is finite), else the receding-horizon planner's."""
+    m = ts.get("guidance_mode_climb_limit_mps")
+    if m is not None and np.isfinite(m).any():
+        return m
+    return ts["guidance_intoptoa_climb_limit_mps"]
+
+
 def climb_row(name, d, thesis):
     s, ev, sc = run_info(d)
     ts = series(d)
-    lim = ts["guidance_intoptoa_climb_limit_mps"]
+    lim = limit_column(ts)
     pl = ts["ctrl_power_limited"] > 0.5
     lowered = [e["t_s"] for e in ev if e.get("type") == "climb_limit"]
     coll = [e for e in ev if e.get("type") == "collision"]
@@ -353,7 +369,7 @@ def climb_figure(name, d, ts, sc, title):
     t = ts["t_s"]
     ax[1].plot(t, ts["climb_rate_mps"] / FT, label="climb rate")
     ax[1].plot(t, ts["cmd_vz_mps"] / FT, lw=0.6, label="commanded climb rate")
-    ax[1].plot(t, ts["guidance_intoptoa_climb_limit_mps"] / FT, "g", lw=2,
+    ax[1].plot(t, limit_column(ts) / FT, "g", lw=2,
                label="climb-rate limit (optimiser)")
     ax[1].set(ylabel="[ft/s]")
     cl = sc["guidance"]["intoptoa"].get("climb_limit", {})
@@ -378,7 +394,13 @@ climb_runs = [("climb_limit", "Fig. 42: detector off",
               ("climb_limit_detect", "Fig. 47: detector on",
                "clears the same obstacle; limit lowered when the climb saturates"),
               ("climb_limit_power_steps", "Fig. 48: power 11,500 -> 8,500 -> 6,500",
-               "limit drops at obstacle 1, recovers a little at 2, drops again at 3; safe")]
+               "limit drops at obstacle 1, recovers a little at 2, drops again at 3; safe"),
+              ("climb_limit_ch3", "Fig. 42 by the chapter-3 planner: detector off",
+               "collides: flown climb ~18-21 ft/s against a 30 ft/s plan"),
+              ("climb_limit_ch3_detect", "Fig. 47 by the chapter-3 planner: detector on",
+               "clears the block; limit lowered from 30 ft/s"),
+              ("climb_limit_ch3_power_steps", "Fig. 48 by the chapter-3 planner: power steps",
+               "limit follows the power steps; safe")]
 have = [r for r in climb_runs if os.path.isfile(os.path.join(out, "run_" + r[0], "summary.json"))]
 if have:
     md += ["## Climb-rate limit detection (thesis §4.2-4.3, Fig. 42, 47, 48)", "",
@@ -408,8 +430,8 @@ if have:
                   f"[history](run_{name}/plots/history.png), [top](run_{name}/plots/top.png); "
                   f"render still [side](run_{name}/render/still_side.png).")
         md.append("")
-        if name == "climb_limit_power_steps":
-            lim = ts["guidance_intoptoa_climb_limit_mps"]
+        if name in ("climb_limit_power_steps", "climb_limit_ch3_power_steps"):
+            lim = limit_column(ts)
             md += ["| obstacle | height [ft] | limit on reaching the face [ft/s] | min limit up to the back face [ft/s] | max limit up to the back face [ft/s] | min clearance [ft] |",
                    "|---|---|---|---|---|---|"]
             prev = -1e9
