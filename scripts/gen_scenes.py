@@ -2,7 +2,7 @@
 """Writes a set of benchmark-like scenes from seeds (issue 19 item 7): scenes the guidance was
 never tuned on, to check results beyond the six benchmark cases.
 
-Usage: scripts/gen_scenes.py OUT_DIR [--count N] [--seed S]
+Usage: scripts/gen_scenes.py OUT_DIR [--count N] [--seed S] [--kind KIND] [--trees N]
 
 For scene i (seed S + i) the kind is i mod 5:
   0 bench   a benchmark case (2-6) turned by a random heading and moved by a random offset
@@ -10,6 +10,9 @@ For scene i (seed S + i) the kind is i mod 5:
   2 trees   6-12 trees (22-50 ft) scattered along the line
   3 wall    a 66 ft wall across the line with an opening (40-60 ft) off the line
   4 mesh    the gable house mesh (scenes/meshes/gable_house.obj) on the line, random size/yaw
+--kind KIND makes every scene of that kind. --trees N (kind trees) places exactly N trees over
+a wider band (c within +-(50 + 2.5 N) ft): `--kind trees --trees 40 --count 1` is the
+40-obstacle forest of `ofnsim baseline`'s speed target (issue 19 item 9).
 Every scene is a 330 ft course at 33 ft (the benchmark's start/goal, turned and moved with the
 scene) with the benchmark's 25 ft x 19.8 ft clearance box. Beside each SCENE.yaml the script
 writes run_SCENE.yaml, bench.yaml's settings over that scene (`extends:` the repository's
@@ -89,7 +92,7 @@ def obj_lines(course, i, shape, d):
     raise ValueError(shape)
 
 
-def make(kind, rng, out_dir):
+def make(kind, rng, out_dir, trees=0):
     objs = []
     if kind == 0:
         case = rng.choice(sorted(BENCH))
@@ -102,8 +105,9 @@ def make(kind, rng, out_dir):
                                      lz=rng.uniform(25, 70))))
         what = "%d random boxes" % len(objs)
     elif kind == 2:
-        for _ in range(rng.randint(6, 12)):
-            objs.append(("tree", dict(s=rng.uniform(50, 290), c=rng.uniform(-50, 50),
+        band = 50 + 2.5 * trees if trees else 50
+        for _ in range(trees if trees else rng.randint(6, 12)):
+            objs.append(("tree", dict(s=rng.uniform(50, 290), c=rng.uniform(-band, band),
                                       height=rng.uniform(22, 50), crown=rng.uniform(6, 15))))
         what = "%d trees" % len(objs)
     elif kind == 3:
@@ -128,7 +132,11 @@ def main():
     ap.add_argument("out_dir")
     ap.add_argument("--count", type=int, default=25)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--kind", choices=["bench", "boxes", "trees", "wall", "mesh"])
+    ap.add_argument("--trees", type=int, default=0)
     a = ap.parse_args()
+    if a.trees < 0 or a.trees > 500 or (a.trees and a.kind != "trees"):
+        sys.exit("gen_scenes.py: --trees must be in [1, 500] and needs --kind trees")
     if a.count < 1 or a.count > 1000:
         sys.exit("gen_scenes.py: --count must be in [1, 1000]")
     out = os.path.abspath(a.out_dir)
@@ -140,8 +148,8 @@ def main():
     for i in range(a.count):
         seed = a.seed + i
         rng = random.Random(seed)
-        kind = i % 5
-        what, course, objs = make(kind, rng, out)
+        kind = kinds.index(a.kind) if a.kind else i % 5
+        what, course, objs = make(kind, rng, out, a.trees)
         name = "gen%02d_%s" % (i, kinds[kind])
         sx, sy = course.w(0, 0)
         gx, gy = course.w(330, 0)

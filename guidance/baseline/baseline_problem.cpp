@@ -73,7 +73,8 @@ double clearance_measure(const Obstacle& o, const Eigen::Vector3d& p, double R, 
 
 BaselineProblem::BaselineProblem(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W,
                                  std::vector<Obstacle> obstacles, const Limits& limits,
-                                 const ProblemSettings& settings)
+                                 const ProblemSettings& settings,
+                                 const std::vector<std::uint8_t>* clearance_active)
     : start_(start_W),
       goal_(goal_W),
       obstacles_(std::move(obstacles)),
@@ -122,9 +123,16 @@ BaselineProblem::BaselineProblem(const Eigen::Vector3d& start_W, const Eigen::Ve
     add_row(Kind::kAccel, (i + 0.5) / (l * m), -1);
   }
   const int nc = settings_.clearance_points;
+  const int npts = l * nc - 1;
+  if (clearance_active &&
+      clearance_active->size() != obstacles_.size() * static_cast<std::size_t>(npts))
+    throw std::invalid_argument("baseline: clearance_active has the wrong size");
   for (int o = 0; o < static_cast<int>(obstacles_.size()); ++o)
-    for (int i = 1; i < l * nc; ++i)
+    for (int i = 1; i < l * nc; ++i) {
+      if (clearance_active && !(*clearance_active)[o * npts + (i - 1)]) continue;
       add_row(Kind::kClearance, static_cast<double>(i) / (l * nc), o);
+      ++clearance_rows_;
+    }
 
   // Jacobian offsets and the Hessian structure (lower triangle, union over rows).
   std::map<std::pair<int, int>, int> hmap;
@@ -159,6 +167,29 @@ int BaselineProblem::num_axes(Kind k) const {
     default:
       return 3;
   }
+}
+
+int BaselineProblem::num_clearance_points() const {
+  return settings_.spline.intervals * settings_.clearance_points - 1;
+}
+
+std::vector<Eigen::Vector3d> BaselineProblem::clearance_points_W(const double* x) const {
+  const int k = basis_.order();
+  const int n = num_clearance_points();
+  std::vector<double> buf(static_cast<std::size_t>(k));
+  std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(n));
+  for (int i = 1; i <= n; ++i) {
+    const int first = basis_.eval_basis(static_cast<double>(i) / (n + 1), 0, buf.data());
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int a = 0; a < 3; ++a)
+      for (int j = 0; j < k; ++j) p[a] += buf[j] * x[a * p_ + first + j];
+    out[i - 1] = p;
+  }
+  return out;
+}
+
+double BaselineProblem::point_measure(int o, const Eigen::Vector3d& p) const {
+  return clearance_measure(obstacles_[o], p, R_, V_, settings_.sharpness, nullptr);
 }
 
 double BaselineProblem::clearance_threshold() const {

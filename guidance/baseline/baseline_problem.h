@@ -29,6 +29,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -87,15 +88,29 @@ double footprint_distance(const Obstacle& o, const Eigen::Vector2d& p, Eigen::Ve
 /// One rest-to-rest leg of the baseline as a SparseNlp.
 class BaselineProblem : public intoptoa::SparseNlp {
  public:
-  /// Throws std::invalid_argument on an invalid spline spec or settings.
+  /// Throws std::invalid_argument on an invalid spline spec or settings. `clearance_active`
+  /// (optional, size obstacles x num_clearance_points(), obstacle-major) selects the clearance
+  /// rows that are built; null: all of them.
   BaselineProblem(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W,
                   std::vector<Obstacle> obstacles, const Limits& limits,
-                  const ProblemSettings& settings);
+                  const ProblemSettings& settings,
+                  const std::vector<std::uint8_t>* clearance_active = nullptr);
+
+  /// Clearance points per leg (interval points, ends excluded): intervals x clearance_points - 1.
+  int num_clearance_points() const;
+  /// Clearance rows built (<= obstacles x num_clearance_points()).
+  int num_clearance_rows() const { return clearance_rows_; }
+  /// Positions [m] of the clearance points at x, in order.
+  std::vector<Eigen::Vector3d> clearance_points_W(const double* x) const;
+  /// The clearance measure of obstacle `o` at point p (>= clearance_threshold(): outside).
+  double point_measure(int o, const Eigen::Vector3d& p) const;
 
   const intoptoa::BSpline& basis() const { return basis_; }
   int num_coefficients() const { return p_; }
   int t_index() const { return 3 * p_; }
   const Limits& limits() const { return limits_; }
+  const Eigen::Vector3d& start() const { return start_; }
+  const Eigen::Vector3d& goal() const { return goal_; }
   const ProblemSettings& settings() const { return settings_; }
   const std::vector<Obstacle>& obstacles() const { return obstacles_; }
   /// Right-hand side of the clearance rows: 1 + ln(2) / k.
@@ -150,6 +165,7 @@ class BaselineProblem : public intoptoa::SparseNlp {
   int p_ = 0;
   double R_ = 0.0, V_ = 0.0;
   std::vector<Row> rows_;
+  int clearance_rows_ = 0;
   int jac_nnz_ = 0;
   std::vector<int> hess_rows_, hess_cols_;
 };

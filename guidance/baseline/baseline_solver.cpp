@@ -167,6 +167,14 @@ BaselineSettings parse_baseline_settings(core::Section& s) {
       bad();
     }
   }
+  b.active_set_measure =
+      s.number("active_set_measure", b.active_set_measure, Dim::kNone, Range::non_negative(),
+               "clearance rows of pairs below this measure (1 = the box); 0: every row");
+  b.active_set_min_rows = static_cast<int>(
+      s.integer("active_set_min_rows", b.active_set_min_rows, 0, 100000000,
+                "legs with fewer clearance rows than this are solved with every row"));
+  b.active_set_rounds = static_cast<int>(s.integer("active_set_rounds", b.active_set_rounds, 1, 100,
+                                                   "active-set solves before all rows"));
   b.output_step = s.number("output_step", b.output_step, Dim::kTime, Range::positive(),
                            "sampling step of trajectory.csv [s]");
   s.finish();
@@ -341,6 +349,66 @@ std::vector<double> guess_variables(const BaselineProblem& prob,
   return prob.pack(c[0], c[1], c[2], T0);
 }
 
+namespace {
+
+// One guess's solve over the active set of clearance rows (BaselineSettings::active_set_*): the
+// rows of the (obstacle, point) pairs below the measure at the guess; after each solve the
+// pairs that came below it at its end are added and the guess is solved again (from the guess:
+// a restart from the last optimum, with its active rows at their bounds, can stall Ipopt for
+// hundreds of slow iterations; measured on a 40-tree forest), until none is missing. Every
+// left-out row then holds with a margin, so the point satisfies the full problem's KKT
+// conditions. Statistics go to `at`; the caller checks x against `full` (every row).
+intoptoa::SolveResult solve_active_set(const BaselineProblem& full, intoptoa::IpoptSolver& solver,
+                                       const std::vector<double>& x0,
+                                       const BaselineSettings& settings, Attempt& at) {
+  at.iterations = 0;
+  at.cpu_s = 0.0;
+  at.rounds = 0;
+  const auto account = [&](const intoptoa::SolveResult& r, int rows) {
+    at.iterations += r.iterations;
+    at.cpu_s += r.cpu_time_s;
+    ++at.rounds;
+    at.clearance_rows = rows;
+  };
+  const int nobs = static_cast<int>(full.obstacles().size());
+  const int npts = full.num_clearance_points();
+  if (!(settings.active_set_measure > 0.0) ||
+      full.num_clearance_rows() < settings.active_set_min_rows) {
+    intoptoa::SolveResult r = solver.solve(full, x0);
+    account(r, full.num_clearance_rows());
+    return r;
+  }
+  std::vector<std::uint8_t> active(static_cast<std::size_t>(nobs) * npts, 0);
+  const auto mark = [&](const std::vector<double>& x) {
+    int added = 0;
+    const std::vector<Eigen::Vector3d> pts = full.clearance_points_W(x.data());
+    for (int o = 0; o < nobs; ++o)
+      for (int i = 0; i < npts; ++i) {
+        std::uint8_t& a = active[static_cast<std::size_t>(o) * npts + i];
+        if (!a && full.point_measure(o, pts[i]) < settings.active_set_measure) {
+          a = 1;
+          ++added;
+        }
+      }
+    return added;
+  };
+  mark(x0);
+  intoptoa::SolveResult r;
+  for (int round = 0; round < settings.active_set_rounds; ++round) {
+    const BaselineProblem prob(full.start(), full.goal(), full.obstacles(), full.limits(),
+                               full.settings(), &active);
+    r = solver.solve(prob, x0);
+    account(r, prob.num_clearance_rows());
+    if (r.x.empty() || mark(r.x) == 0) return r;
+  }
+  // Not settled in the rounds: every row.
+  r = solver.solve(full, x0);
+  account(r, full.num_clearance_rows());
+  return r;
+}
+
+}  // namespace
+
 BaselineResult solve_baseline(const scenes::SceneDesc& scene, const BaselineSettings& settings) {
   BaselineResult res;
   if (!scene.benchmark) {
@@ -376,11 +444,9 @@ BaselineResult solve_baseline(const scenes::SceneDesc& scene, const BaselineSett
       at.leg = static_cast<int>(leg);
       at.guess = g.name;
       const std::vector<double> x0 = guess_variables(prob, g.path_W);
-      const intoptoa::SolveResult r = solver.solve(prob, x0);
+      const intoptoa::SolveResult r = solve_active_set(prob, solver, x0, settings, at);
       at.status = intoptoa::to_string(r.status);
-      at.iterations = r.iterations;
-      at.cpu_s = r.cpu_time_s;
-      res.cpu_s += r.cpu_time_s;
+      res.cpu_s += at.cpu_s;
       if (!r.x.empty()) {
         at.time_s = r.x[prob.t_index()];
         at.violation = prob.max_violation(r.x.data());

@@ -37,7 +37,19 @@ struct BaselineSettings {
   CheckOptions check;
   double corridor = 60.0;             ///< obstacles within this of a leg are modelled [m]
   int max_combination_obstacles = 3;  ///< tall/wide combinations up to this many obstacles
-  double output_step = 0.1;           ///< CSV sampling step [s]
+  /// Active set of the clearance rows: a solve carries the rows of the (obstacle, point) pairs
+  /// whose clearance measure (1 at the box) was below this at its start or at the end of an
+  /// earlier round, and is repeated from its end with the rows added until no pair below it is
+  /// missing (then every left-out row holds with a margin: the solution is the full problem's).
+  /// 0: every row in one solve.
+  double active_set_measure = 2.0;
+  /// Legs with fewer clearance rows (obstacles x points) than this are solved with every row:
+  /// the active set can steer Ipopt to another local optimum (benchmark case 6: 39.986 s
+  /// against 39.826 s with every row; rows far from the path still shape the barrier path), and
+  /// small problems do not need it.
+  int active_set_min_rows = 2000;
+  int active_set_rounds = 8;  ///< then one solve with every row
+  double output_step = 0.1;   ///< CSV sampling step [s]
   /// Only the guesses with these names (empty: all); for studying one route, not for results.
   std::vector<std::string> guesses;
   BaselineSettings();
@@ -80,6 +92,8 @@ struct Attempt {
   double violation = 0.0;  ///< max row/bound violation of the final iterate
   double cpu_s = 0.0;      ///< solver CPU time [s] (statistics only)
   bool feasible = false;   ///< usable status and violation <= solver constr_viol_tol
+  int rounds = 1;          ///< solves of the active-set loop
+  int clearance_rows = 0;  ///< clearance rows of the last solve (of obstacles x points)
   bool kept = false;
 };
 

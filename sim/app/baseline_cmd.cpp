@@ -124,6 +124,8 @@ int run_baseline(const BaselineOptions& opt) {
                              {"violation", a.violation},
                              {"feasible", a.feasible},
                              {"kept", a.kept},
+                             {"rounds", a.rounds},
+                             {"clearance_rows", a.clearance_rows},
                              {"cpu_s", a.cpu_s}});
   j["obstacles"] = nlohmann::json::array();
   for (const auto& o : r.obstacles)
@@ -164,9 +166,9 @@ int run_baseline(const BaselineOptions& opt) {
 
   if (!opt.quiet) {
     for (const auto& a : r.attempts)
-      std::printf("  leg %d  %-16s %-15s %4d it  T = %8.3f s  viol %.1e%s\n", a.leg,
-                  a.guess.c_str(), a.status.c_str(), a.iterations, a.time_s, a.violation,
-                  a.kept ? "  kept" : "");
+      std::printf("  leg %d  %-16s %-15s %4d it %2d rd %6d rows  T = %8.3f s  viol %.1e%s\n", a.leg,
+                  a.guess.c_str(), a.status.c_str(), a.iterations, a.rounds, a.clearance_rows,
+                  a.time_s, a.violation, a.kept ? "  kept" : "");
   }
   if (!r.ok) {
     std::fprintf(stderr, "ofnsim: baseline: %s\n", r.message.c_str());

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "core/config.h"
@@ -195,6 +196,57 @@ TEST(Baseline, SingleWideWallGoesOver) {
   const double T = closed_form_time(330 * kFt, st.limits.speed_horizontal, st.limits.accel);
   EXPECT_GT(r.time_s, T);
   EXPECT_LT(r.time_s, 1.03 * T);  // a 52.8 ft climb fits the approach almost for free
+}
+
+// The active set of clearance rows (issue 19 item 9): a row of poles and boxes, some far off the
+// line. Solved with every row and over the active set (forced on: active_set_min_rows 0), both
+// pass the independent check; the active set carries fewer rows, every kept solution satisfies
+// every row (the attempt's violation is measured on the full problem), and it reaches the same
+// time within 0.5 %.
+TEST(Baseline, ActiveSetOfClearanceRowsReachesTheFullProblemsOptimum) {
+  const std::string objects =
+      "objects:\n"
+      "  - {name: a, shape: box, class: building, base: [120 ft, 10 ft, 0 ft], size: [30 ft, 30 "
+      "ft, "
+      "50 ft]}\n"
+      "  - {name: b, shape: cylinder, class: pole, base: [220 ft, -15 ft, 0 ft], radius: 3 ft, "
+      "height: 60 ft}\n"
+      "  - {name: far1, shape: box, class: building, base: [100 ft, 150 ft, 0 ft], size: [30 ft, "
+      "30 ft, 40 ft]}\n"
+      "  - {name: far2, shape: box, class: building, base: [250 ft, -170 ft, 0 ft], size: [30 ft, "
+      "30 ft, 40 ft]}\n"
+      "  - {name: far3, shape: cylinder, class: pole, base: [180 ft, 160 ft, 0 ft], radius: 3 ft, "
+      "height: 60 ft}\n";
+  const scenes::SceneDesc scene = scene_from(scene_text(objects));
+  // The default transcription (80 intervals): with test_settings()'s 50 the independent check
+  // finds the path 25 ms inside the box between clearance points, with every row as well.
+  BaselineSettings full;
+  full.active_set_measure = 0.0;
+  BaselineSettings as;
+  as.active_set_min_rows = 0;
+  const BaselineResult rf = solve_baseline(scene, full);
+  const BaselineResult ra = solve_baseline(scene, as);
+  ASSERT_TRUE(rf.ok) << rf.message;
+  ASSERT_TRUE(ra.ok) << ra.message;
+  for (const BaselineResult* r : {&rf, &ra}) {
+    EXPECT_TRUE(r->check.passed);
+    for (const std::string& f : r->check.failures) ADD_FAILURE() << f;
+  }
+  const int all_rows = 5 * (as.problem.spline.intervals * as.problem.clearance_points - 1);
+  for (const Attempt& a : rf.attempts) EXPECT_EQ(a.clearance_rows, all_rows) << a.guess;
+  int fewer = 0;
+  for (const Attempt& a : ra.attempts) {
+    SCOPED_TRACE(a.guess);
+    EXPECT_GE(a.rounds, 1);
+    if (a.clearance_rows < all_rows) ++fewer;
+    if (a.kept) {
+      EXPECT_LE(a.violation, 1e-6);
+    }
+  }
+  EXPECT_GT(fewer, 0);
+  std::printf("[active set] every row %.3f s, active set %.3f s, solver CPU %.2f / %.2f s\n",
+              rf.time_s, ra.time_s, rf.cpu_s, ra.cpu_s);
+  EXPECT_NEAR(ra.time_s, rf.time_s, 0.005 * rf.time_s);
 }
 
 TEST(BaselineCheck, CatchesInfeasibleTrajectories) {
