@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "core/atomic_file.h"
@@ -258,8 +260,6 @@ Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>
   resolved_yaml_ = resolved.to_yaml();
 }
 
-Simulation::~Simulation() = default;
-
 namespace {
 
 /// One run: the kernel's step, phase by phase, over the modules of a built Simulation. Each
@@ -273,14 +273,22 @@ class RunLoop {
 
   /// Resets the vehicle to the mission's start and opens the logs.
   void start();
-  /// Runs ticks until a phase ends the run.
-  void run();
+  /// Runs up to `n` ticks, until a phase ends the run; returns false once it has ended.
+  bool advance(core::Tick n);
+  /// Ends a run that has not ended (status interrupted, as a poll of the interrupt would).
+  void stop_now();
+  bool done() const { return done_; }
+  core::Tick tick() const { return k_; }
   /// The summary of the finished run (the plug-in's summary nested under "guidance").
   nlohmann::json summary(const std::string& resolved_yaml);
   RunStatus status() const { return status_; }
+  const Bus& bus() const { return bus_; }
+  const std::vector<ofn_lidar_point>& recent_points() const { return recent_points_; }
+  void keep_points(bool keep) { keep_points_ = keep; }
 
  private:
   bool step(core::Tick k);
+  void end(core::Tick k);
   bool apply_events(core::Tick k);
   bool sense(core::Tick k, double t);
   bool plan(core::Tick k, double t);
@@ -319,6 +327,10 @@ class RunLoop {
   std::size_t next_event_ = 0;
   std::vector<double> extra_;
   core::Tick k_end_ = 0;
+  core::Tick k_ = 0;  ///< the tick the next advance() runs
+  bool done_ = false;
+  bool keep_points_ = false;
+  std::vector<ofn_lidar_point> recent_points_;  ///< the last advance()'s points (keep_points_)
   std::chrono::steady_clock::time_point wall_start_;
 };
 
@@ -349,13 +361,31 @@ void RunLoop::start() {
   wall_start_ = std::chrono::steady_clock::now();
 }
 
-void RunLoop::run() {
-  core::Tick k = 0;
-  while (status_ != RunStatus::kError && step(k)) ++k;
+bool RunLoop::advance(core::Tick n) {
+  if (keep_points_) recent_points_.clear();
+  for (core::Tick i = 0; i < n && !done_; ++i) {
+    if (status_ == RunStatus::kError || !step(k_))
+      end(k_);
+    else
+      ++k_;
+  }
+  return !done_;
+}
+
+// The run ended at tick k (the last tick that ran, or the tick an error came before).
+void RunLoop::end(core::Tick k) {
+  done_ = true;
   k_end_ = k;
   if (status_ != RunStatus::kError && collisions_ > 0 && status_ != RunStatus::kInterrupted &&
       !rp_.stop_on_collision && !time_to_goal_)
     status_ = RunStatus::kCollision;
+}
+
+void RunLoop::stop_now() {
+  if (done_) return;
+  status_ = RunStatus::kInterrupted;
+  m_.add_event({{"type", "interrupted"}}, "kernel");
+  end(k_);
 }
 
 // Tick k. The tick at t = duration only monitors and logs the final state: in n ticks a module
@@ -423,6 +453,7 @@ bool RunLoop::sense(core::Tick k, double t) {
       pt.hit = r.hit ? 1 : 0;
       pt.object_class = r.object_class;
       bus_.pending_points.push_back(pt);
+      if (keep_points_) recent_points_.push_back(pt);
     }
     rec_.log_scan(scan_);
   }
@@ -584,19 +615,83 @@ nlohmann::json RunLoop::summary(const std::string& resolved_yaml) {
 
 }  // namespace
 
+struct Simulation::Running {
+  RunRecorder rec;
+  RunLoop loop;
+  bool finished = false;
+  Running(Simulation::Impl& m, const Scenario& sc, const MissionParams& mission,
+          const std::filesystem::path& out_dir, bool force_out, const std::string& resolved_yaml,
+          const std::atomic<int>* interrupt)
+      : rec(out_dir, force_out, resolved_yaml), loop(m, sc, mission, rec, interrupt) {}
+};
+
+Simulation::~Simulation() = default;
+
 RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomic<int>* interrupt,
                           bool force_out) {
-  Impl& m = *impl_;
-  RunRecorder rec(out_dir, force_out, resolved_yaml_);
-  m.guidance_dir_str = rec.guidance_dir().string();
-  m.host.output_dir = m.guidance_dir_str.c_str();
+  begin(out_dir, interrupt, force_out);
+  while (step(std::numeric_limits<core::Tick>::max())) {
+  }
+  return finish();
+}
 
-  RunLoop loop(m, sc_, mission_, rec, interrupt);
-  loop.start();
-  loop.run();
+void Simulation::begin(const std::filesystem::path& out_dir, const std::atomic<int>* interrupt,
+                       bool force_out) {
+  if (running_) throw std::logic_error("Simulation::begin: a run was begun before");
+  Impl& m = *impl_;
+  running_ =
+      std::make_unique<Running>(m, sc_, mission_, out_dir, force_out, resolved_yaml_, interrupt);
+  m.guidance_dir_str = running_->rec.guidance_dir().string();
+  m.host.output_dir = m.guidance_dir_str.c_str();
+  running_->loop.start();
+}
+
+bool Simulation::step(core::Tick n_ticks) {
+  if (!running_ || running_->finished)
+    throw std::logic_error("Simulation::step: no run begun, or it was finished");
+  return running_->loop.advance(n_ticks);
+}
+
+bool Simulation::done() const {
+  return !running_ || running_->loop.done();
+}
+
+RunResult Simulation::finish() {
+  if (!running_ || running_->finished)
+    throw std::logic_error("Simulation::finish: no run begun, or it was finished");
+  RunLoop& loop = running_->loop;
+  loop.stop_now();
+  running_->finished = true;
   nlohmann::json s = loop.summary(resolved_yaml_);
-  rec.finish(m.event_lines, s);
+  running_->rec.finish(impl_->event_lines, s);
   return {loop.status(), s};
+}
+
+core::Tick Simulation::tick() const {
+  return running_ ? running_->loop.tick() : 0;
+}
+
+double Simulation::time_s() const {
+  return static_cast<double>(tick()) * sc_.run.h;
+}
+
+const core::VehicleState& Simulation::state() const {
+  return impl_->vehicle->state();
+}
+
+const Bus& Simulation::bus() const {
+  static const Bus empty;
+  return running_ ? running_->loop.bus() : empty;
+}
+
+const std::vector<ofn_lidar_point>& Simulation::recent_lidar() const {
+  static const std::vector<ofn_lidar_point> none;
+  return running_ ? running_->loop.recent_points() : none;
+}
+
+void Simulation::keep_lidar(bool keep) {
+  if (!running_) throw std::logic_error("Simulation::keep_lidar: no run begun");
+  running_->loop.keep_points(keep);
 }
 
 }  // namespace ofn::sim

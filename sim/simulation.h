@@ -80,6 +80,35 @@ class Simulation {
   RunResult run(const std::filesystem::path& out_dir, const std::atomic<int>* interrupt,
                 bool force_out = false);
 
+  // Stepping: run() is begin(), step() until it returns false, then finish(); a caller (the
+  // Python package) may stop between ticks to read the state. One run per Simulation.
+
+  /// Opens the run folder as run() does (same files, same checks and exceptions), resets the
+  /// vehicle to the mission's start. Throws std::logic_error if a run was begun before.
+  void begin(const std::filesystem::path& out_dir, const std::atomic<int>* interrupt,
+             bool force_out = false);
+  /// Runs up to `n_ticks` ticks of the step; returns false once the run has ended (arrival,
+  /// collision, error, interruption, or the end of the run), true while it goes on.
+  bool step(core::Tick n_ticks = 1);
+  /// True once the run has ended (step() returned false, or it ended at begin()).
+  bool done() const;
+  /// Writes the remaining files (timeseries.csv, events.jsonl, summary.json last, as run() does)
+  /// and returns the result. A run that has not ended yet ends here with status `interrupted`
+  /// (and an `interrupted` event), as if interrupted before tick(). Call once, after begin().
+  RunResult finish();
+
+  /// The tick the next step() runs (0 after begin()), and its time [s].
+  core::Tick tick() const;
+  double time_s() const;
+  /// The vehicle's true state now (at time_s()), the bus (navigation solution, held command)
+  /// as the last tick left it.
+  const core::VehicleState& state() const;
+  const Bus& bus() const;
+  /// The LIDAR points of the scans delivered during the last step() call (every scan's returns,
+  /// in order), when keep_lidar(true) was set before it; else empty.
+  const std::vector<ofn_lidar_point>& recent_lidar() const;
+  void keep_lidar(bool keep);
+
   /// The whole configuration after includes and overrides, as YAML.
   std::string resolved_yaml() const { return resolved_yaml_; }
   const Scenario& scenario() const { return sc_; }
@@ -95,6 +124,8 @@ class Simulation {
   scenes::SceneDesc scene_;
   std::string resolved_yaml_;
   std::unique_ptr<Impl> impl_;
+  struct Running;  ///< the recorder and the run loop of a begun run
+  std::unique_ptr<Running> running_;
 };
 
 /// Parses the `mission` section, falling back to the scene's benchmark mission or course.
