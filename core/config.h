@@ -112,6 +112,12 @@ ConfigNode parse_yaml(std::string_view text, const std::string& file);
 /// the including file. Cycles, missing files and excessive depth throw ConfigError.
 ConfigNode load_yaml_file(const std::filesystem::path& path);
 
+/// Parses YAML text (e.g. a scenario given as a Python dict, as JSON) named `name` in
+/// locations, and resolves composition as load_yaml_file does, with relative `extends` /
+/// `include` paths taken from `base_dir`. Throws ConfigError.
+ConfigNode load_yaml_text(std::string_view text, const std::string& name,
+                          const std::filesystem::path& base_dir);
+
 /// Applies one `KEY=VALUE` override (dotted key; `a.b.2.c` indexes sequences; VALUE is parsed as
 /// YAML, so `--set mission.waypoints=[[0,0,10],[100,0,10]]` works). Creates missing map keys.
 void apply_override(ConfigNode& root, std::string_view assignment);

@@ -342,6 +342,19 @@ ConfigNode load_yaml_file(const std::filesystem::path& path) {
   return root;
 }
 
+ConfigNode load_yaml_text(std::string_view text, const std::string& name,
+                          const std::filesystem::path& base_dir) {
+  if (text.size() > kMaxConfigFileBytes)
+    throw ConfigError(
+        {name, 0, 0}, "",
+        "text larger than the limit of " + std::to_string(kMaxConfigFileBytes) + " bytes");
+  Composer c;
+  ConfigNode root = parse_yaml(text, name);
+  c.resolve(root, base_dir, name);
+  if (root.is_null()) root = ConfigNode::map({name, 1, 1});
+  return root;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Overrides
 

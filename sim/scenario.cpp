@@ -141,11 +141,13 @@ std::vector<TimedEvent> parse_events(core::Section& root, double h) {
   return out;
 }
 
-Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& sets,
-                       std::optional<std::uint64_t> seed, bool realtime) {
+namespace {
+
+Scenario scenario_from(ConfigNode loaded, const std::filesystem::path& file,
+                       const std::vector<std::string>& sets, std::optional<std::uint64_t> seed,
+                       bool realtime) {
   Scenario sc;
   sc.file = file;
-  ConfigNode loaded = core::load_yaml_file(file);
   if (!loaded.is_map())
     throw ConfigError({file.string(), 1, 1}, "", "expected a scenario (a map of keys)");
   if (looks_like_scene(loaded)) {
@@ -216,6 +218,20 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
           ev.loc, "events",
           "event at t = " + std::to_string(ev.t_s) + " s is after the end of the run");
   return sc;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& sets,
+                       std::optional<std::uint64_t> seed, bool realtime) {
+  return scenario_from(core::load_yaml_file(file), file, sets, seed, realtime);
+}
+
+Scenario load_scenario_text(std::string_view text, const std::string& name,
+                            const std::vector<std::string>& sets, std::optional<std::uint64_t> seed,
+                            bool realtime) {
+  return scenario_from(core::load_yaml_text(text, name, std::filesystem::current_path()), name,
+                       sets, seed, realtime);
 }
 
 }  // namespace ofn::sim

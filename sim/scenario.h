@@ -77,6 +77,11 @@ struct Scenario {
 /// core::ConfigError.
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& sets,
                        std::optional<std::uint64_t> seed, bool realtime);
+/// The same for a scenario given as YAML (or JSON) text named `name` in messages; relative
+/// paths in it (`scene`, `extends`, ...) are taken from the current folder.
+Scenario load_scenario_text(std::string_view text, const std::string& name,
+                            const std::vector<std::string>& sets, std::optional<std::uint64_t> seed,
+                            bool realtime);
 
 /// Parses the `run` section (rates checked to be whole ticks).
 RunParams parse_run(core::Section& s);
