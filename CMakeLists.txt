@@ -38,6 +38,14 @@ add_subdirectory(guidance)
 add_subdirectory(sim)
 ofn_write_module_graph(${PROJECT_BINARY_DIR}/module_graph.md)
 
+# The Python package (python/, docs/python.md): on by default when pybind11, Python 3's headers
+# and numpy are found; off in the ASan subset and TSan builds (an extension module under them
+# needs the runtime preloaded into python, and no test of those jobs uses it).
+include(cmake/OfnPython.cmake)
+if(OFN_PYTHON)
+  add_subdirectory(python)
+endif()
+
 if(OFN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

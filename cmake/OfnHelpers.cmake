@@ -132,3 +132,27 @@ function(ofn_bench name)
   target_compile_definitions(${name} PRIVATE OFN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   ofn_warnings(${name})
 endfunction()
+
+# ofn_pytest(NAME FILE [LABELS ...] [TIMEOUT s]): a pytest file of the Python package
+# (python/tests), run by ctest with Debian's interpreter (python3 -m pytest) against the build
+# tree's package (PYTHONPATH=build/python), in the source folder, with the build folder's TMPDIR
+# (tests/test_tmp.h's convention: pytest's tmp_path folders are below it). OFNSIM is the built
+# program. Not marked ASAN: an extension module under AddressSanitizer needs the runtime
+# preloaded into python (the package is not built in the ASan subset).
+function(ofn_pytest name file)
+  cmake_parse_arguments(A "" "TIMEOUT" "LABELS" ${ARGN})
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 600)
+  endif()
+  set(labels python ${A_LABELS})
+  if(NOT A_LABELS)
+    list(APPEND labels unit)
+  endif()
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/tmp)
+  add_test(NAME ${name}
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   --basetemp=${PROJECT_BINARY_DIR}/tmp/pytest_${name} ${file}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES LABELS "${labels}" TIMEOUT ${A_TIMEOUT}
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TMPDIR=${PROJECT_BINARY_DIR}/tmp;OFNSIM=$<TARGET_FILE:ofnsim>;PYTHONDONTWRITEBYTECODE=1")
+endfunction()

@@ -3,6 +3,8 @@
 #include <dlfcn.h>
 
 #include <charconv>
+#include <cstdlib>
+#include <filesystem>
 
 namespace ofn::guidance {
 
@@ -11,6 +13,23 @@ namespace {
 core::ConfigError plugin_error(core::Section& s, const std::string& msg) {
   return core::ConfigError(s.loc_of("plugin"), s.path().empty() ? "plugin" : s.path() + ".plugin",
                            msg);
+}
+
+// The library that flies `python:` plug-ins in a program without a Python interpreter of its
+// own (python/src/py_guidance_embed.cpp): $OFNSIM_PYTHON_PLUGIN, else next to the executable as
+// the build tree has it (python/) or as `cmake --install` puts it (../lib/ofnsim/).
+std::string python_plugin_library(std::string* looked) {
+  if (const char* env = std::getenv("OFNSIM_PYTHON_PLUGIN"); env && *env) return env;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  const char* name = "libofnsim_pyguidance.so";
+  for (const auto& p : {exe.parent_path() / "python" / name,
+                        exe.parent_path().parent_path() / "lib" / "ofnsim" / name}) {
+    *looked += (looked->empty() ? "" : ", ") + p.string();
+    if (std::filesystem::exists(p, ec)) return p.string();
+  }
+  return {};
 }
 
 }  // namespace
@@ -81,6 +100,35 @@ std::unique_ptr<GuidanceInstance> GuidanceInstance::open(
       throw plugin_error(section, "unknown built-in guidance '" + name + "'; known: " + names);
     g->api_ = b->api;
     cfg = b->parse(section);  // validates, throws ConfigError with locations
+  } else if (spec.rfind("python:", 0) == 0) {
+    // A Python class (python/src/py_guidance.h): flown by the host's built-in "python" when it
+    // has one (the Python package), else by the embedding library. The class validates its
+    // section itself, as a shared-library plug-in does.
+    const std::string target = spec.substr(7);
+    if (target.empty())
+      throw plugin_error(section, "expected python:MODULE.CLASS or python:FILE.py:CLASS");
+    for (const auto& bi : builtins)
+      if (bi.name == "python") g->api_ = bi.api;
+    if (!g->api_) {
+      std::string looked;
+      const std::string path = python_plugin_library(&looked);
+      if (path.empty())
+        throw plugin_error(section, "'" + spec + "' needs libofnsim_pyguidance.so (built with " +
+                                        "the Python package, cmake -DOFN_PYTHON=ON); not found " +
+                                        "in " + looked + "; set OFNSIM_PYTHON_PLUGIN to its path");
+      void* lib = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (!lib)
+        throw plugin_error(section,
+                           "cannot load the Python plug-in library '" + path + "': " + ::dlerror());
+      g->library_ = lib;
+      auto entry = reinterpret_cast<ofn_guidance_entry_fn>(::dlsym(lib, OFN_GUIDANCE_ENTRY_SYMBOL));
+      g->api_ = entry ? entry() : nullptr;
+      if (!g->api_) throw plugin_error(section, "'" + path + "' is not an ofnsim plug-in");
+    }
+    cfg = section.node() ? to_json(*section.node()) : nlohmann::json::object();
+    cfg.erase("plugin");
+    section.accept_all();
+    context["python"] = {{"target", target}};
   } else {
     void* lib = ::dlopen(spec.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!lib)

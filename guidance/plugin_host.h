@@ -32,8 +32,12 @@ class GuidanceInstance {
   /// Opens `spec`: "builtin:NAME" (looked up in `builtins`) or a path to a shared library that
   /// exports OFN_GUIDANCE_ENTRY_SYMBOL. For a builtin, `section` is validated by its parser; for
   /// a library, the section is passed as JSON (numbers as numbers, other scalars as strings) and
-  /// the plug-in validates it. Throws core::ConfigError (bad spec, unknown builtin, ABI mismatch,
-  /// create() failure) naming the `guidance.plugin` key.
+  /// the plug-in validates it. "python:TARGET" is a Python class (docs/python.md), flown by the
+  /// builtin named "python" if `builtins` has one (the Python package's), else by the library
+  /// libofnsim_pyguidance.so ($OFNSIM_PYTHON_PLUGIN, or found next to the executable); its
+  /// section is passed as for a library, and the context gets "python": {"target": TARGET}.
+  /// Throws core::ConfigError (bad spec, unknown builtin, ABI mismatch, create() failure)
+  /// naming the `guidance.plugin` key.
   static std::unique_ptr<GuidanceInstance> open(const std::string& spec, core::Section& section,
                                                 const std::vector<BuiltinGuidance>& builtins,
                                                 nlohmann::json context,
