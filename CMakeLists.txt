@@ -38,17 +38,17 @@ add_subdirectory(guidance)
 add_subdirectory(sim)
 ofn_write_module_graph(${PROJECT_BINARY_DIR}/module_graph.md)
 
+if(OFN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
 # The Python package (python/, docs/python.md): on by default when pybind11, Python 3's headers
 # and numpy are found; off in the ASan subset and TSan builds (an extension module under them
 # needs the runtime preloaded into python, and no test of those jobs uses it).
 include(cmake/OfnPython.cmake)
 if(OFN_PYTHON)
   add_subdirectory(python)
-endif()
-
-if(OFN_BUILD_TESTS)
-  enable_testing()
-  add_subdirectory(tests)
 endif()
 if(OFN_FUZZ AND NOT OFN_BUILD_TESTS)
   add_subdirectory(tests/fuzz)  # otherwise tests/CMakeLists.txt adds it

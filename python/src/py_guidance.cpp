@@ -76,8 +76,11 @@ py::object load_class(const std::string& target) {
     const std::string path = py::str(os_path.attr("abspath")(mod_part));
     if (!py::bool_(os_path.attr("isfile")(path)))
       throw std::runtime_error("Python plug-in file not found: " + path);
-    // One module per file, shared by every instance (bench flies six cases at once).
-    const std::string name = "ofnsim_plugin_file:" + path;
+    // One module per file (and modification time), shared by every instance: bench flies six
+    // cases at once; a file edited between two runs of one process is loaded again.
+    const std::string mtime =
+        py::str(py::module_::import("os").attr("stat")(path).attr("st_mtime_ns"));
+    const std::string name = "ofnsim_plugin_file:" + path + ":" + mtime;
     py::dict modules = py::module_::import("sys").attr("modules");
     if (modules.contains(name)) {
       module = modules[name.c_str()];
