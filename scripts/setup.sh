@@ -15,6 +15,8 @@ packages=(
   clang libclang-rt-14-dev
   # figures and replay videos
   python3 python3-matplotlib python3-numpy ffmpeg
+  # the Python package (python/, docs/python.md) and its tests
+  python3-dev pybind11-dev python3-pytest
   # cluster sweeps: a real single-node Slurm for the sweep tests
   slurm-wlm munge
 )
