@@ -52,3 +52,13 @@ install(DIRECTORY examples/ DESTINATION share/ofnsim/python/examples)
 if(OFN_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# The plug-in interface's cost per call (Google Benchmark; not run by ctest).
+if(OFN_BUILD_BENCH)
+  add_executable(bench_py_guidance bench/bench_py_guidance.cpp src/py_guidance.cpp)
+  target_include_directories(bench_py_guidance PRIVATE src ${PROJECT_SOURCE_DIR}/guidance/include)
+  target_link_libraries(bench_py_guidance PRIVATE pybind11::embed nlohmann_json::nlohmann_json
+                                                  benchmark::benchmark)
+  set_target_properties(bench_py_guidance PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+  ofn_warnings(bench_py_guidance)
+endif()
