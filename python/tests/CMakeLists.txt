@@ -6,3 +6,4 @@ ofn_pytest(python.plugin ${CMAKE_CURRENT_SOURCE_DIR}/test_plugin.py LABELS plugi
 ofn_pytest(python.threads ${CMAKE_CURRENT_SOURCE_DIR}/test_threads.py LABELS slow)
 ofn_pytest(python.gym ${CMAKE_CURRENT_SOURCE_DIR}/test_gym.py)
 ofn_pytest(python.sweep ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.py LABELS sweep)
+ofn_pytest(python.install ${CMAKE_CURRENT_SOURCE_DIR}/test_install.py LABELS install)

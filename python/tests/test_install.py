@@ -1,0 +1,29 @@
+"""`cmake --install` into a scratch prefix: the installed package imports and runs, and the
+installed program finds its Python plug-in library (PREFIX/lib/ofnsim)."""
+
+import os
+import subprocess
+import sys
+
+
+def test_the_installed_package_and_program_fly_a_python_plugin(tmp_path):
+    prefix = tmp_path / "prefix"
+    p = subprocess.run([os.environ["CMAKE_COMMAND"], "--install", os.environ["OFN_BUILD_DIR"],
+                        "--prefix", str(prefix)], capture_output=True, text=True)
+    assert p.returncode == 0, p.stdout + p.stderr
+    site = prefix / os.environ["OFN_PYTHON_INSTALL_DIR"]
+    example = prefix / "share/ofnsim/python/examples/potential_field.py"
+    assert (site / "ofnsim" / "__init__.py").is_file() and example.is_file()
+    plugin = 'guidance={plugin: "python:%s:PotentialField"}' % example
+    code = ("import ofnsim; r = ofnsim.run('scenes/benchmark/run_case3.yaml', "
+            f"[{plugin!r}, 'run.duration=4 s']); print(ofnsim.__file__, r.status)")
+    env = dict(os.environ, PYTHONPATH=str(site))
+    env.pop("OFNSIM_PYTHON_PLUGIN", None)
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.split() == [str(site / "ofnsim" / "__init__.py"), "timeout"]
+    p = subprocess.run([str(prefix / "bin/ofnsim"), "run", "scenes/benchmark/run_case3.yaml",
+                        "--set", plugin, "--set", "run.duration=4 s", "--out",
+                        str(tmp_path / "run"), "-q"], capture_output=True, text=True, env=env)
+    assert p.returncode == 0, p.stderr
+    assert '"status": "timeout"' in (tmp_path / "run" / "summary.json").read_text()
