@@ -220,13 +220,19 @@ class Simulation:
         self._force_out = bool(force_out)
         self._tmp = None
         self._sim = None
-        # Validate now: bad input is an exception here, not at reset().
-        _ofnsim.Simulation(self._text, self._is_text, self._sets, None)
+        # Built now, so that bad input is an exception here; the first reset() without a seed
+        # flies this instance.
+        self._spare = _ofnsim.Simulation(self._text, self._is_text, self._sets, None)
 
     def reset(self, seed=None):
         """Starts a new run (seed None: the scenario's run.seed). Returns the state at tick 0."""
         self.close()
-        self._sim = _ofnsim.Simulation(self._text, self._is_text, self._sets, _seed(seed))
+        spare, self._spare = self._spare, None
+        if seed is None and spare is not None:
+            self._sim = spare
+        else:
+            del spare
+            self._sim = _ofnsim.Simulation(self._text, self._is_text, self._sets, _seed(seed))
         if self._out is not None:
             folder = self._out
         else:

@@ -87,6 +87,7 @@ class Env:
         """Starts an episode (seed None: the scenario's run.seed); returns (obs, info)."""
         self.run = None
         self._sim.reset(seed)
+        # The instance of the simulation reset() flies (the latest one created).
         self._plugin = _instances.pop(self.env_id)
         self._goal = np.asarray(self._sim.waypoints[-1], dtype=float)
         obs = self._observe(np.zeros(0, dtype=ofnsim.LIDAR_POINT_DTYPE))
