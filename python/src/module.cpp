@@ -6,7 +6,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <atomic>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -62,6 +64,27 @@ py::array_t<double> quat(const Eigen::Quaterniond& q) {
   return py::array_t<double>(4, wxyz);
 }
 
+// Steps `sim` up to `n` ticks with the GIL released, in chunks between which Python's signal
+// handlers run (Ctrl-C raises KeyboardInterrupt in the main thread). Returns false once the run
+// has ended; throws py::error_already_set when a handler raised.
+bool step_checked(Simulation& sim, long long n) {
+  // 1 s of simulated time at the default base step (1 s of wall time in a --realtime run);
+  // taking the GIL back costs microseconds, 100 ticks at least a millisecond.
+  constexpr long long kChunk = 100;
+  while (n > 0) {
+    const long long k = std::min(n, kChunk);
+    bool going = false;
+    {
+      py::gil_scoped_release release;
+      going = sim.step(k);
+    }
+    if (!going) return false;
+    n -= k;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+  return true;
+}
+
 // A simulation stepped from Python: built, begun into a folder, stepped, finished.
 class PySimulation {
  public:
@@ -85,8 +108,7 @@ class PySimulation {
   }
   bool step(long long n) {
     if (n < 1) throw py::value_error("step(n_ticks): expected n_ticks >= 1");
-    py::gil_scoped_release release;
-    return sim_->step(n);
+    return step_checked(*sim_, n);
   }
   bool done() const { return sim_->done(); }
   py::object finish() {
@@ -138,12 +160,36 @@ class PySimulation {
 
 py::object run(const std::string& scenario, bool is_text, const std::vector<std::string>& sets,
                std::optional<std::uint64_t> seed, const std::string& out, bool force_out) {
+  // Simulation::run's own loop (begin, step to the end, finish), stepped in chunks so that
+  // Ctrl-C is noticed: the run then ends as `interrupted`, its files written, as the program's
+  // does, and KeyboardInterrupt is raised.
+  std::unique_ptr<Simulation> sim;
   ofn::sim::RunResult r;
   {
     py::gil_scoped_release release;
-    Simulation sim(load(scenario, is_text, sets, seed), builtins());
-    r = sim.run(out, nullptr, force_out);
+    sim = std::make_unique<Simulation>(load(scenario, is_text, sets, seed), builtins());
+    sim->begin(out, nullptr, force_out);
   }
+  auto release_and_drop = [&] {
+    py::gil_scoped_release release;
+    sim.reset();  // a Python plug-in's destroy() takes the GIL itself
+  };
+  try {
+    while (step_checked(*sim, std::numeric_limits<long long>::max())) {
+    }
+  } catch (py::error_already_set&) {
+    {
+      py::gil_scoped_release release;
+      sim->finish();
+    }
+    release_and_drop();
+    throw;
+  }
+  {
+    py::gil_scoped_release release;
+    r = sim->finish();
+  }
+  release_and_drop();
   return to_py(r.summary);
 }
 

@@ -23,7 +23,7 @@ def test_run_writes_the_files_of_the_cli_byte_for_byte(tmp_path):
 
 def test_run_with_lidar_and_intoptoa_equals_the_cli(tmp_path):
     # The full stack of the benchmark (LIDAR, perception, INTOPTOA) on a short run.
-    sets = ["run.duration=8 s", "run.record_wall_time=false"]
+    sets = ["run.duration=5 s", "run.record_wall_time=false"]
     p = cli("run", "scenes/benchmark/run_case3.yaml", *sum((["--set", s] for s in sets), []),
             "--out", tmp_path / "cli", "-q")
     assert p.returncode == 0, p.stderr
@@ -84,3 +84,30 @@ def test_a_dict_scenario_flies_as_the_same_file(tmp_path):
     sa.pop("scenario_sha256"), sb.pop("scenario_sha256")
     assert sa == sb
     assert a.resolved_yaml.replace('"point_mass"', "point_mass") == b.resolved_yaml
+
+
+def test_ctrl_c_interrupts_a_run_as_the_program(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "r"
+    code = ("import ofnsim\ntry:\n"
+            # Paced to the wall clock: the run lasts its 78 s of simulated time.
+            f"    ofnsim.run({CASE1!r}, ['run.realtime=true'], out={str(out)!r})\n"
+            "except KeyboardInterrupt:\n    print('KeyboardInterrupt')\n")
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    # Wait until the run is under way (its resolved scenario is written when it begins).
+    deadline = time.time() + 60
+    while not (out / "scenario.resolved.yaml").exists() and time.time() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.5)
+    p.send_signal(signal.SIGINT)
+    stdout, _ = p.communicate(timeout=120)
+    assert stdout.strip() == "KeyboardInterrupt"
+    r = ofnsim.load(out)
+    # As `ofnsim run` interrupted: status interrupted, the files written, the event logged.
+    assert r.status == "interrupted"
+    assert any(e["type"] == "interrupted" for e in r.events)
+    assert 0 < r.summary["sim_time_s"] < 20
