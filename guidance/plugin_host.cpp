@@ -88,6 +88,7 @@ std::unique_ptr<GuidanceInstance> GuidanceInstance::open(
     nlohmann::json context, const ofn_guidance_host* host) {
   std::unique_ptr<GuidanceInstance> g(new GuidanceInstance());
   nlohmann::json cfg;
+  bool python = false;
   if (spec.rfind("builtin:", 0) == 0) {
     const std::string name = spec.substr(8);
     const BuiltinGuidance* b = nullptr;
@@ -129,6 +130,7 @@ std::unique_ptr<GuidanceInstance> GuidanceInstance::open(
     cfg.erase("plugin");
     section.accept_all();
     context["python"] = {{"target", target}};
+    python = true;
   } else {
     void* lib = ::dlopen(spec.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!lib)
@@ -152,6 +154,8 @@ std::unique_ptr<GuidanceInstance> GuidanceInstance::open(
                                     "(this ofnsim speaks version " +
                                     std::to_string(OFN_GUIDANCE_ABI_VERSION) + ")");
   g->name_ = g->api_->name ? g->api_->name : spec;
+  // A Python plug-in is named by its class (events, summaries, error messages).
+  if (python) g->name_ = spec;
   context["guidance"] = cfg;
   g->config_ = context;
   char err[1024] = {0};
