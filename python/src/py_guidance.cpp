@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,11 @@ struct Instance {
   std::string error;
   std::string summary_text;
   const ofn_guidance_host* host = nullptr;
+  std::shared_ptr<const ofn_guidance_host*> host_cell;  ///< the services' view of `host`
   bool log_error_reported = false;
+  ~Instance() {
+    if (host_cell) *host_cell = nullptr;
+  }
 };
 
 void copy_error(const std::string& text, char* err, std::size_t err_len) {
@@ -131,7 +136,28 @@ void* create(const char* config_json, const ofn_guidance_host* host, char* err,
     g->json_mod = py::module_::import("json");
     g->ns = py::module_::import("types").attr("SimpleNamespace");
     py::object config = g->json_mod.attr("loads")(std::string(config_json));
-    g->obj = cls(config);
+    // The host's services, for a class whose constructor takes a second argument:
+    // host.event(dict) appends to events.jsonl; host.output_dir() is the run's folder for the
+    // plug-in's own files (set when the run begins).
+    // They hold the host through a shared cell that destroy() empties: a class that keeps them
+    // past its instance calls nothing.
+    g->host_cell = std::make_shared<const ofn_guidance_host*>(host);
+    std::shared_ptr<const ofn_guidance_host*> cell = g->host_cell;
+    py::object dumps = g->json_mod.attr("dumps");
+    py::cpp_function event([cell, dumps](py::object e) {
+      const ofn_guidance_host* h = *cell;
+      if (!h || !h->event) return;
+      const std::string text = py::str(dumps(e));
+      h->event(h->ctx, text.c_str());
+    });
+    py::cpp_function output_dir([cell]() {
+      const ofn_guidance_host* h = *cell;
+      return std::string(h && h->output_dir ? h->output_dir : "");
+    });
+    py::object services = g->ns("event"_a = event, "output_dir"_a = output_dir);
+    const std::size_t n_args =
+        py::len(py::module_::import("inspect").attr("signature")(cls).attr("parameters"));
+    g->obj = n_args >= 2 ? cls(config, services) : cls(config);
     g->step = method(g->obj, "step");
     g->sample = method(g->obj, "sample");
     if (!g->step || !g->sample)

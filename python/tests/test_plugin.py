@@ -115,3 +115,37 @@ def test_the_plugin_sees_the_inputs_of_the_interface(tmp_path):
     # 3 s at 10 Hz: steps at t = 0, 0.1, ..., 2.9 s.
     assert r.summary["guidance"] == {"steps": 30, "period": 0.1, "key": 7}
     assert r["guidance_steps"][-1] == 30
+
+
+def test_a_plugin_taking_the_host_writes_events_and_files(tmp_path):
+    target = write_plugin(tmp_path, """
+        import os
+        class P:
+            def __init__(self, config, host):
+                self.host = host
+                self.start = config["mission"]["start"]
+            def step(self, inputs):
+                if inputs.t_s == 0.5:
+                    self.host.event({"type": "replanned", "reason": "test"})
+                    os.makedirs(self.host.output_dir(), exist_ok=True)
+                    with open(os.path.join(self.host.output_dir(), "note.txt"), "w") as f:
+                        f.write("mine")
+            def sample(self, t):
+                return (self.start, [0, 0, 0], [0, 0, 0], 0.0, 0.0)
+    """)
+    for program in (False, True):
+        out = tmp_path / ("cli" if program else "py")
+        sets = FAST + ["run.duration=1 s", 'guidance={plugin: "%s"}' % target]
+        if program:
+            assert cli("run", CASE1, *sum((["--set", s] for s in sets), []), "--out", out,
+                       "-q").returncode == 0
+            r = ofnsim.load(out)
+        else:
+            r = ofnsim.run(CASE1, sets, out=out)
+        assert r.status == "timeout"
+        ev = [e for e in r.events if e["type"] == "replanned"]
+        assert ev == [{"t_s": 0.5, "tick": 50, "source": "guidance", "type": "replanned",
+                       "reason": "test"}]
+        assert (out / "guidance" / "note.txt").read_text() == "mine"
+        # The plug-in's file is the run's: listed in the folder's manifest.
+        assert "guidance/note.txt" in (out / ".ofnsim-manifest.json").read_text()
