@@ -10,4 +10,8 @@ double yaw_of(const Eigen::Quaterniond& q) {
   return std::atan2(x_W.y(), x_W.x());
 }
 
+Eigen::Vector3d direction_from_azimuth_elevation(double az, double el) {
+  return {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
+}
+
 }  // namespace ofn::core

@@ -32,6 +32,10 @@ struct VehicleState {
 /// Heading of a body attitude [rad], in (-pi, pi].
 double yaw_of(const Eigen::Quaterniond& q_WB);
 
+/// Unit vector of azimuth `az` (from world x toward y) and elevation `el` (above the horizon)
+/// [rad], world frame z up.
+Eigen::Vector3d direction_from_azimuth_elevation(double az, double el);
+
 /// What the navigation sensor reports (perfect by default: equal to the truth).
 struct NavState {
   double t_s = 0.0;  ///< time of validity [s]

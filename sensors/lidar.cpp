@@ -142,8 +142,7 @@ LidarParams parse_lidar(core::Section& s, const LidarMount& mount) {
         f.number("sun_cone_half_angle", 2.0 * kDeg, Dim::kAngle, Range::closed(0.0, 1.5708),
                  "beams this close to the sun direction are affected");
     q.sun_enabled = q.sun_probability > 0.0;
-    q.sun_direction_W =
-        Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+    q.sun_direction_W = core::direction_from_azimuth_elevation(az, el);
     q.glossy_classes = read_classes(f, "glossy_classes", "classes with a glossy finish");
     q.glossy_max_incidence = f.number("glossy_max_incidence", q.glossy_max_incidence, Dim::kAngle,
                                       Range::closed(0.0, 1.5708),

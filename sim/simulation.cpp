@@ -675,7 +675,7 @@ double Simulation::time_s() const {
   return static_cast<double>(tick()) * sc_.run.h;
 }
 
-const core::VehicleState& Simulation::state() const {
+core::VehicleState Simulation::state() const {
   return impl_->vehicle->state();
 }
 

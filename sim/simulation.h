@@ -100,9 +100,9 @@ class Simulation {
   /// The tick the next step() runs (0 after begin()), and its time [s].
   core::Tick tick() const;
   double time_s() const;
-  /// The vehicle's true state now (at time_s()), the bus (navigation solution, held command)
-  /// as the last tick left it.
-  const core::VehicleState& state() const;
+  /// The vehicle's true state now (at time_s(); a copy), the bus (navigation solution, held
+  /// command) as the last tick left it.
+  core::VehicleState state() const;
   const Bus& bus() const;
   /// The LIDAR points of the scans delivered during the last step() call (every scan's returns,
   /// in order), when keep_lidar(true) was set before it; else empty.

@@ -127,7 +127,7 @@ class PySimulation {
   std::string resolved_yaml() const { return sim_->resolved_yaml(); }
 
   py::dict state() const {
-    const ofn::core::VehicleState& x = sim_->state();
+    const ofn::core::VehicleState x = sim_->state();
     return py::dict("t_s"_a = sim_->time_s(), "p_W"_a = vec(x.p_W), "v_W"_a = vec(x.v_W),
                     "a_W"_a = vec(x.a_W), "q_WB"_a = quat(x.q_WB), "w_B"_a = vec(x.w_B),
                     "rotor_speed_rad_s"_a = x.rotor_speed_rad_s, "power_W"_a = x.power_W,

@@ -35,8 +35,8 @@ TEST(BenchmarkE2E, EveryCaseArrivesWithoutCollisionAndTheReportIsComplete) {
     EXPECT_EQ(c["status"], "arrived");
     EXPECT_EQ(s["collisions"].get<int>(), 0);
     // A guard, not the target (0.2 s, not met: docs/benchmark.md). Back at 3.0 s since
-    // the rotor-speed hedge's deadband (docs/controller.md): without it the governor's steady
-    // 0.3 % droop put case 4 3.93 s in the box; with it 0.56 s.
+    // the rotor-speed hedge's deadband (docs/controller.md): without it the governor's droop
+    // transients (up to 0.32 %) put case 4 3.93 s in the box; with it 0.56 s.
     EXPECT_LE(s["clearance_violation_s"].get<double>(), 3.0);
     EXPECT_EQ(s["vehicle"], "rmax");
     // Ratios against both baselines, and the solver's statistics.

@@ -752,6 +752,17 @@ TEST(ControllerPower, EstimatorIsCalibratedAtHoverAndItsInverseRoundTrips) {
   EXPECT_EQ(e.max_specific_thrust(0.0, Vector3d::Zero()), 0.0);
 }
 
+// `n` controllers of cfg's design reset to the state of `v`: copies that are fed the same
+// signals beside the vehicle's own controller.
+std::vector<AdaptiveController> controllers_beside(const RmaxVehicleConfig& cfg,
+                                                   const RmaxVehicle& v, int n) {
+  std::vector<AdaptiveController> c(
+      static_cast<std::size_t>(n),
+      AdaptiveController(cfg.controller, design_inversion(cfg.design)));
+  for (auto& x : c) x.reset(v.truth_nav(), v.rmax().actuator_positions(), false, -1e9);
+  return c;
+}
+
 // Power is not measured (thesis §3.2.1): with power_source estimated the controller's output
 // must not depend on the true available power it is handed. Three controllers are fed the same
 // sensed and measured signals from one flight (a climb at 80 % power, which saturates the power
@@ -767,9 +778,7 @@ TEST(ControllerPower, NoEstimatedPathReadsTheTrueAvailablePower) {
     InitialCondition ic;
     ic.p_W = Vector3d(0, 0, 50 * kFt);
     ASSERT_TRUE(v.reset(ic).ok);
-    const InversionModel m = design_inversion(cfg.design);
-    std::vector<AdaptiveController> c(3, AdaptiveController(cfg.controller, m));
-    for (auto& x : c) x.reset(v.truth_nav(), v.rmax().actuator_positions(), false, -1e9);
+    std::vector<AdaptiveController> c = controllers_beside(cfg, v, 3);
     const double truth[3] = {std::nan(""), 0.0, 1e9};
     const core::CommandSample cmd = hold(Vector3d(0, 0, 200 * kFt));
     long differ = 0, saturated = 0, limited = 0;
@@ -850,11 +859,10 @@ TEST(ControllerPower, EstimateFindsTheAvailablePowerBySaturating) {
   }
 }
 
-// The rotor-speed hedge's deadband: the governor's own droop (a proportional governor sits
-// ~0.3 % below the governed speed in the benchmark's flights) is not hedged, a droop beyond the
-// deadband is, and the scale is continuous at the edge. Four controllers see the same navigation
-// and command and differ only in the sensed rotor speed: at the governed speed, inside the
-// deadband, just past its edge, and well past it.
+// The rotor-speed hedge's deadband: the governor's own transients (droops of up to 0.32 % in
+// benchmark case 4) are not hedged, a droop beyond the deadband is, and the scale is continuous at
+// the edge. Four controllers see the same navigation and command and differ only in the sensed
+// rotor speed: at the governed speed, inside the deadband, just past its edge, and well past it.
 TEST(ControllerHedge, RotorSpeedDeadbandIgnoresTheGovernorsDroop) {
   for (double deadband : {0.01, 0.0}) {
     RmaxVehicleConfig cfg = base_config();
@@ -863,10 +871,9 @@ TEST(ControllerHedge, RotorSpeedDeadbandIgnoresTheGovernorsDroop) {
     InitialCondition ic;
     ic.p_W = Vector3d(0, 0, 50 * kFt);
     ASSERT_TRUE(v.reset(ic).ok);
-    const InversionModel m = design_inversion(cfg.design);
     const double ratios[4] = {1.0, 0.995, 0.98999, 0.95};
-    std::vector<AdaptiveController> c(4, AdaptiveController(cfg.controller, m));
-    for (auto& x : c) x.reset(v.truth_nav(), v.rmax().actuator_positions(), false, -1e9);
+    const double omega_ref = design_inversion(cfg.design).rotor_speed_ref;
+    std::vector<AdaptiveController> c = controllers_beside(cfg, v, 4);
     const core::CommandSample cmd = hold(Vector3d(0, 0, 60 * kFt));
     double max_diff[4] = {0, 0, 0, 0};
     for (long k = 0; k < 200; ++k) {
@@ -875,7 +882,7 @@ TEST(ControllerHedge, RotorSpeedDeadbandIgnoresTheGovernorsDroop) {
       RmaxControls out[4];
       for (int i = 0; i < 4; ++i) {
         PowerSensing ps;
-        ps.rotor_speed_rad_s = ratios[i] * m.rotor_speed_ref;
+        ps.rotor_speed_rad_s = ratios[i] * omega_ref;
         ASSERT_TRUE(c[i].update(nav.t_s, cmd, nav, false, ps, std::nan(""), out[i]).ok);
         max_diff[i] = std::max(max_diff[i], (c[i].signals().a_h - c[0].signals().a_h).norm());
       }

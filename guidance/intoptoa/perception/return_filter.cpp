@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "core/types.h"
+
 namespace ofn::perception {
 
 using core::Dim;
@@ -27,8 +29,7 @@ ReturnFilterParams parse_return_filter_params(core::Section& s) {
                              "direction to the sun: azimuth from world x toward y");
   const double el = s.number("sun_elevation", 0.5236, Dim::kAngle, Range::closed(-1.5708, 1.5708),
                              "direction to the sun: elevation");
-  p.sun_direction_W =
-      Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  p.sun_direction_W = core::direction_from_azimuth_elevation(az, el);
   p.sun_cone_half_angle =
       s.number("sun_cone_half_angle", p.sun_cone_half_angle, Dim::kAngle,
                Range::closed(0.0, 1.5708), "beams this close to the sun direction are rejected");
@@ -39,8 +40,7 @@ ReturnFilter::ReturnFilter(const ReturnFilterParams& p)
     : p_(p), cos_sun_(std::cos(p.sun_cone_half_angle)) {}
 
 bool ReturnFilter::consistent(std::span<const FilterBeam> beams, std::size_t i) const {
-  const FilterBeam& b = beams[i];
-  const double r = (b.end_W - b.origin_W).norm();
+  const double r = range_[i];
   const double tol = p_.range_tolerance + p_.range_tolerance_fraction * r;
   const auto n = static_cast<std::ptrdiff_t>(beams.size());
   const auto c = static_cast<std::ptrdiff_t>(i);
@@ -51,7 +51,7 @@ bool ReturnFilter::consistent(std::span<const FilterBeam> beams, std::size_t i) 
       // Beam times run monotonically within a scan; a gap means another scan.
       if (std::abs(beams[j].t_s - beams[j - side].t_s) > p_.neighbour_max_dt) break;
       const FilterBeam& q = beams[j];
-      if (q.hit && std::abs((q.end_W - q.origin_W).norm() - r) <= tol) return true;
+      if (q.hit && std::abs(range_[j] - r) <= tol) return true;
     }
   }
   return false;
@@ -59,15 +59,17 @@ bool ReturnFilter::consistent(std::span<const FilterBeam> beams, std::size_t i) 
 
 void ReturnFilter::apply(std::span<const FilterBeam> beams, std::vector<std::uint8_t>& keep) {
   keep.assign(beams.size(), 1);
+  range_.resize(beams.size());
+  for (std::size_t i = 0; i < beams.size(); ++i)
+    range_[i] = (beams[i].end_W - beams[i].origin_W).norm();
   for (std::size_t i = 0; i < beams.size(); ++i) {
     const FilterBeam& b = beams[i];
     if (!b.hit || !b.obstacle) continue;
     ++stats_.obstacle_returns;
     bool ok = true;
     if (p_.sun_rejection) {
-      const Eigen::Vector3d d = b.end_W - b.origin_W;
-      const double len = d.norm();
-      if (len > 0.0 && d.dot(p_.sun_direction_W) >= cos_sun_ * len) {
+      const double len = range_[i];
+      if (len > 0.0 && (b.end_W - b.origin_W).dot(p_.sun_direction_W) >= cos_sun_ * len) {
         ok = false;
         ++stats_.rejected_sun;
       }

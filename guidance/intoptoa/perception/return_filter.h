@@ -72,6 +72,7 @@ class ReturnFilter {
   bool consistent(std::span<const FilterBeam> beams, std::size_t i) const;
   ReturnFilterParams p_;
   double cos_sun_ = 1.0;
+  std::vector<double> range_;  ///< |end - origin| of each beam of the batch being filtered [m]
   ReturnFilterStats stats_;
 };
 
