@@ -109,6 +109,18 @@ void AtomicFile::commit() {
   }
 }
 
+bool is_temp_name_for(std::string_view name, std::string_view final_name) {
+  constexpr std::size_t kHex = 8;
+  const std::size_t want = 1 + final_name.size() + 1 + kHex + 4;
+  if (name.size() != want || name.front() != '.') return false;
+  if (name.substr(1, final_name.size()) != final_name) return false;
+  const std::string_view rest = name.substr(1 + final_name.size());
+  if (rest.front() != '.' || rest.substr(1 + kHex) != ".tmp") return false;
+  for (const char c : rest.substr(1, kHex))
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
+  return true;
+}
+
 void write_file_atomic(const std::filesystem::path& path, std::string_view data, Replace replace) {
   AtomicFile f(path, replace);
   f.write(data);

@@ -64,6 +64,10 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view data,
 /// link + unlink where the file system lacks it). Throws OutputError naming both on failure.
 void rename_no_replace(const std::filesystem::path& from, const std::filesystem::path& to);
 
+/// Whether `name` (a file name, no folder) is the form of an AtomicFile's temporary name for a
+/// file named `final_name`: `.FINAL.XXXXXXXX.tmp`, eight lower-case hex digits.
+bool is_temp_name_for(std::string_view name, std::string_view final_name);
+
 /// Creates a folder (and parents); throws OutputError naming it if it cannot be created or
 /// written to.
 void ensure_writable_dir(const std::filesystem::path& dir);

@@ -40,11 +40,20 @@ bool lstat_of(const fs::path& p, struct stat* st) {
   return ::lstat(p.c_str(), st) == 0;
 }
 
-// Whether `dir` has an entry other than the manifest.
+// Whether `dir` has an entry other than the manifest and the manifest's own temporary files. A
+// process killed while it wrote a new folder's first manifest leaves only such a file (the
+// folder is made, then its manifest is written under a temporary name and renamed): that folder
+// is ofnsim's, and a resumed sweep must be able to open it again.
 bool has_entries(const fs::path& dir) {
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().filename() != OutputDir::kManifestName) return true;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name == OutputDir::kManifestName) continue;
+    if (is_temp_name_for(name, OutputDir::kManifestName) && e.is_regular_file(ec) &&
+        !e.is_symlink(ec))
+      continue;
+    return true;
+  }
   return false;
 }
 
@@ -210,8 +219,41 @@ void OutputDir::flush() {
   if (dirty_) save();
 }
 
+bool OutputDir::claimable(const std::string& rel) const {
+  if (!is_safe_relative(rel) || rel.back() == '/') return false;
+  if (listed(rel)) return true;
+  struct stat st {};
+  return !lstat_of(dir_ / rel, &st);
+}
+
+bool OutputDir::claim(const std::string& rel) {
+  return claim_all({rel});
+}
+
+bool OutputDir::claim_all(const std::vector<std::string>& rels) {
+  for (const auto& r : rels)
+    if (!claimable(r)) return false;
+  bool added = false;
+  for (const auto& r : rels) added |= written_[tool_].insert(r).second;
+  if (added || dirty_) save();
+  return true;
+}
+
+void OutputDir::unclaim(const std::string& rel) {
+  if (written_[tool_].erase(rel) > 0) save();
+}
+
 void OutputFile::commit() {
-  file_.commit();
+  // Listed before the rename: a kill between the two leaves the file listed (the next run here
+  // removes it), never an unlisted file of ofnsim's that no later run may replace.
+  const bool was_listed = dir_->listed(rel_);
+  const bool claimed = dir_->claim(rel_);
+  try {
+    file_.commit();
+  } catch (...) {
+    if (claimed && !was_listed) dir_->unclaim(rel_);
+    throw;
+  }
   dir_->record(rel_);
 }
 

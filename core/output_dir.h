@@ -17,6 +17,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/atomic_file.h"
 
@@ -72,6 +73,17 @@ class OutputDir {
   /// Lists a file something else wrote for this tool (a child process, a plug-in), if it is a
   /// regular file under the folder. `flush` false defers the manifest write to flush().
   void record(const std::string& rel, bool flush = true);
+  /// Lists `rel` before the file is placed there (by this tool, a child process or a plug-in), so
+  /// that a process killed after placing it leaves it listed and the next invocation removes or
+  /// replaces it. Lists nothing and returns false if `rel` is unsafe or names a file that exists
+  /// and is not listed (not ofnsim's: it must not be replaced). The manifest is written before
+  /// this returns. A listed name whose file never appears is harmless.
+  bool claim(const std::string& rel);
+  /// claim() of each name with one manifest write; false (and nothing listed) if any is refused.
+  bool claim_all(const std::vector<std::string>& rels);
+  /// Takes back a claim whose file was not placed (the write failed); only for a name that was
+  /// not listed before its claim.
+  void unclaim(const std::string& rel);
   /// Lists the sub-folder `rel`, which this tool (or a plug-in for it) created.
   void record_dir(const std::string& rel);
   /// Writes the manifest if record(..., false) left it behind.
@@ -89,6 +101,7 @@ class OutputDir {
       const std::filesystem::path& dir);
   void load();
   void save();
+  bool claimable(const std::string& rel) const;
   std::filesystem::path dir_;
   std::string tool_;
   std::map<std::string, std::set<std::string>> written_;  ///< tool -> relative paths

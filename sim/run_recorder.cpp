@@ -97,6 +97,13 @@ RunRecorder::RunRecorder(const std::filesystem::path& dir, bool force_out,
   out_.write("scenario.resolved.yaml", resolved_yaml);
 }
 
+bool RunRecorder::claim_guidance_file(const std::string& rel) {
+  if (!core::is_safe_relative(rel) || rel.back() == '/') return false;
+  // The folder too, if this run made it, so that the next run can remove it once it is empty.
+  if (!guidance_existed_) out_.record_dir("guidance");
+  return out_.claim("guidance/" + rel);
+}
+
 void RunRecorder::begin_timeseries(const std::vector<std::string>& vehicle_columns,
                                    const std::vector<std::string>& guidance_columns) {
   timeseries_.emplace(out_.create("timeseries.csv"));

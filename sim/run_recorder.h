@@ -62,6 +62,9 @@ class RunRecorder {
 
   /// The folder the plug-in writes its own files into (`DIR/guidance`).
   const std::filesystem::path& guidance_dir() const { return guidance_dir_; }
+  /// Lists `guidance/REL` in the run folder's manifest before the plug-in places that file
+  /// (ofn_guidance_host::claim_output). False if REL is unsafe or a file there is not ofnsim's.
+  bool claim_guidance_file(const std::string& rel);
 
   /// Starts timeseries.csv: the kernel's columns, then `vehicle_columns`, then the plug-in's
   /// columns prefixed "guidance_".

@@ -127,6 +127,16 @@ struct Simulation::Impl {
       j = nlohmann::json{{"type", "invalid_event"}, {"text", json_object ? json_object : ""}};
     self->add_event(std::move(j), "guidance");
   }
+  RunRecorder* recorder = nullptr;  ///< the running run's, while one runs with a folder
+  static int host_claim_output(void* ctx, const char* rel) {
+    auto* self = static_cast<Impl*>(ctx);
+    if (!self->recorder || !rel) return 1;
+    try {
+      return self->recorder->claim_guidance_file(rel) ? 0 : 1;
+    } catch (const std::exception&) {
+      return 1;  // the manifest could not be written: the file must not be placed either
+    }
+  }
 };
 
 Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>& builtins)
@@ -204,7 +214,7 @@ Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>
   // Events must name run-time keys of the modules present, with values they accept: checked
   // here, so that a bad event is bad input (exit 2, nothing written), not a failed run.
   std::unique_ptr<guidance::GuidanceInstance> scratch_guidance;
-  ofn_guidance_host scratch_host{nullptr, [](void*, const char*) {}, ""};
+  ofn_guidance_host scratch_host{nullptr, [](void*, const char*) {}, "", nullptr};
   auto num = [](double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%g", v);
@@ -625,7 +635,10 @@ struct Simulation::Running {
       : rec(out_dir, force_out, resolved_yaml), loop(m, sc, mission, rec, interrupt) {}
 };
 
-Simulation::~Simulation() = default;
+Simulation::~Simulation() {
+  // The run (and its recorder) goes before the plug-in: a plug-in's last claim finds none.
+  if (impl_) impl_->recorder = nullptr;
+}
 
 RunResult Simulation::run(const std::filesystem::path& out_dir, const std::atomic<int>* interrupt,
                           bool force_out) {
@@ -643,6 +656,8 @@ void Simulation::begin(const std::filesystem::path& out_dir, const std::atomic<i
       std::make_unique<Running>(m, sc_, mission_, out_dir, force_out, resolved_yaml_, interrupt);
   m.guidance_dir_str = running_->rec.guidance_dir().string();
   m.host.output_dir = m.guidance_dir_str.c_str();
+  m.recorder = &running_->rec;
+  m.host.claim_output = &Impl::host_claim_output;
   running_->loop.start();
 }
 

@@ -14,6 +14,7 @@
 
 #include "core/config.h"
 #include "guidance/intoptoa/modes/flight_mode.h"
+#include "guidance/intoptoa/output_claim.h"
 #include "guidance/intoptoa/perception/perception.h"
 #include "guidance/intoptoa/perception/perception_params.h"
 #include "guidance/intoptoa/planner.h"
@@ -301,10 +302,11 @@ int step(void* self, const ofn_guidance_inputs* in) {
   try {
     if (!I->log_opened && I->host && I->host->output_dir && *I->host->output_dir) {
       I->log_opened = true;
-      I->log = std::make_unique<perception::PerceptionLog>(I->host->output_dir,
-                                                           I->perception.params().grid);
+      I->log = std::make_unique<perception::PerceptionLog>(
+          I->host->output_dir, I->perception.params().grid, output_claimer(I->host));
       if (!I->follower && !I->mode && I->solve_log_params.enabled)
-        I->solve_log = std::make_unique<SolveLog>(I->host->output_dir, I->solve_log_params);
+        I->solve_log = std::make_unique<SolveLog>(I->host->output_dir, I->solve_log_params,
+                                                  output_claimer(I->host));
     }
     if (I->log) I->log->record(I->perception, info, in->t_s);
   } catch (const std::exception& e) {

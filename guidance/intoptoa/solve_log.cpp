@@ -30,9 +30,11 @@ SolveLogParams parse_solve_log_params(core::Section& s) {
   return p;
 }
 
-SolveLog::SolveLog(const std::filesystem::path& dir, const SolveLogParams& params)
+SolveLog::SolveLog(const std::filesystem::path& dir, const SolveLogParams& params,
+                   const std::function<void(const std::string&)>& claim)
     : params_(params) {
   core::ensure_writable_dir(dir);
+  if (claim) claim("solves.csv");
   out_.emplace(dir / "solves.csv");
   out_->write("solve,t_solve_s,x_m,y_m,z_m,t_s,t_active_s,status\n");
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string_view>
 
@@ -39,7 +40,9 @@ SolveLogParams parse_solve_log_params(core::Section& s);
 /// Throws core::OutputError if the folder is unwritable or a write fails.
 class SolveLog {
  public:
-  SolveLog(const std::filesystem::path& dir, const SolveLogParams& params);
+  /// `claim`, if given, is called with "solves.csv" before it is written (see PerceptionLog).
+  SolveLog(const std::filesystem::path& dir, const SolveLogParams& params,
+           const std::function<void(const std::string&)>& claim = {});
   /// A trajectory that became the command at t_active_s; written if the decimation lets it.
   void record(const Trajectory& traj, int solve_index, std::string_view status, double t_active_s);
   /// Renames the file into place (once; later calls do nothing).

@@ -138,7 +138,7 @@ void* create(const char* config_json, const ofn_guidance_host* host, char* err,
     py::object config = g->json_mod.attr("loads")(std::string(config_json));
     // The host's services, for a class whose constructor takes a second argument:
     // host.event(dict) appends to events.jsonl; host.output_dir() is the run's folder for the
-    // plug-in's own files (set when the run begins).
+    // plug-in's own files (set when the run begins); host.claim_output(name) below.
     // They hold the host through a shared cell that destroy() empties: a class that keeps them
     // past its instance calls nothing.
     g->host_cell = std::make_shared<const ofn_guidance_host*>(host);
@@ -154,7 +154,15 @@ void* create(const char* config_json, const ofn_guidance_host* host, char* err,
       const ofn_guidance_host* h = *cell;
       return std::string(h && h->output_dir ? h->output_dir : "");
     });
-    py::object services = g->ns("event"_a = event, "output_dir"_a = output_dir);
+    // host.claim_output(name) -> bool: call before placing a file under output_dir (the host
+    // lists it in the run folder's manifest first; False: the name is taken, do not write it).
+    py::cpp_function claim_output([cell](const std::string& name) {
+      const ofn_guidance_host* h = *cell;
+      if (!h || !h->claim_output || !h->output_dir || !*h->output_dir) return true;
+      return h->claim_output(h->ctx, name.c_str()) == 0;
+    });
+    py::object services =
+        g->ns("event"_a = event, "output_dir"_a = output_dir, "claim_output"_a = claim_output);
     const std::size_t n_args =
         py::len(py::module_::import("inspect").attr("signature")(cls).attr("parameters"));
     g->obj = n_args >= 2 ? cls(config, services) : cls(config);

@@ -13,7 +13,9 @@
 #include <mutex>
 #include <optional>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/output_dir.h"
@@ -127,6 +129,17 @@ bool plot_figures(const std::filesystem::path& run_dir) {
   std::error_code ec;
   const bool plots_existed = std::filesystem::exists(run_dir / "plots", ec);
   core::OutputFile log = dir.create("plots.log");
+  // The figures are listed before the plotting script writes them (a bench killed while it
+  // plots leaves them listed, so the next bench replaces them); a figure's name taken by a file
+  // ofnsim did not write stops the plotting, since the script would replace it.
+  if (!plots_existed) dir.record_dir("plots");
+  const std::vector<std::string> figures = {"plots/top.png", "plots/side.png", "plots/history.png"};
+  if (!dir.claim_all(figures)) {
+    log.write("not plotted: a file in " + (run_dir / "plots").string() +
+              " named top.png, side.png or history.png exists and ofnsim did not write it\n");
+    log.commit();
+    return false;
+  }
   int rc = -1;
   try {
     std::fflush(log.stream());
@@ -140,10 +153,6 @@ bool plot_figures(const std::filesystem::path& run_dir) {
     log.write(std::string(e.what()) + "\n");
   }
   log.commit();
-  if (!plots_existed) dir.record_dir("plots");
-  for (const char* f : {"top", "side", "history"})
-    dir.record(std::string("plots/") + f + ".png", false);
-  dir.flush();
   return rc == 0;
 }
 

@@ -15,6 +15,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "core/config.h"
@@ -637,7 +638,30 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
     return err.empty();
   };
   // `rel` is the image's name relative to the output folder.
-  auto render_at = [&](double t, const std::string& rel) -> bool {
+  // A name is claimed (listed in the manifest) before its file is placed, so a render killed
+  // mid-way leaves no unlisted image that the next render could not replace. `replace` is
+  // whether the name was listed before its claim: only then may an existing file be replaced.
+  auto claim = [&](const std::vector<std::string>& rels) -> bool {
+    try {
+      if (out->claim_all(rels)) return true;
+      std::string taken = rels.front();
+      for (const auto& r : rels) {
+        std::error_code ec;
+        if (!out->listed(r) &&
+            fs::symlink_status(out_dir / r, ec).type() != fs::file_type::not_found) {
+          taken = r;
+          break;
+        }
+      }
+      err = "refusing to replace " + (out_dir / taken).string() +
+            ": it exists and ofnsim did not write it there (it is not in the folder's "
+            ".ofnsim-manifest.json); move it away or choose another output folder";
+    } catch (const core::OutputError& e) {
+      err = e.what();
+    }
+    return false;
+  };
+  auto render_at = [&](double t, const std::string& rel, core::Replace replace) -> bool {
     const fs::path path = out_dir / rel;
     Frame f = build_frame(run, draws, t, style);
     if (scene_only) {
@@ -648,9 +672,12 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
         run.track.t.empty() ? VehicleView{bounds.center(), {}, {}} : vehicle_at(run.track, t);
     const Camera cam = fit_camera(opt.view, bounds, aspect, veh);
     if (!renderer->render(f, cam, &img, &err)) return false;
-    const core::Replace replace = replace_for(rel);
     if (!opt.frames) {
-      if (!write_png(path, img, &err, 6, replace)) return false;
+      if (!claim({rel})) return false;
+      if (!write_png(path, img, &err, 6, replace)) {
+        if (replace == core::Replace::kNever) out->unclaim(rel);
+        return false;
+      }
       out->record(rel);
     } else {
       if (!finish_pending()) return false;
@@ -669,7 +696,7 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
     std::string name = scene_only ? opt.scene_file.stem().string() + "_" + view_name(opt.view)
                                   : std::string("still_") + view_name(opt.view);
     if (opt.time_s) name += "_t" + time_tag(t);
-    if (!render_at(t, name + ".png")) return failed(err);
+    if (!render_at(t, name + ".png", replace_for(name + ".png"))) return failed(err);
   } else {
     if (run.track.t.empty()) return bad("--frames needs a run with a time series");
     const std::string frames_rel = std::string("frames_") + view_name(opt.view);
@@ -685,12 +712,31 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
     const double t0 = run.track.t.front(), t1 = run.track.t.back();
     const auto n = static_cast<long long>(std::floor((t1 - t0) * opt.fps + 1e-9)) + 1;
     std::string written;  // the frame whose encoding is pending
-    for (long long i = 0; i < n; ++i) {
-      const double t = t0 + static_cast<double>(i) / opt.fps;
+    auto frame_rel = [&](long long i) {
       char name[32];
       std::snprintf(name, sizeof(name), "frame_%05lld.png", i);
-      const std::string rel = frames_rel + "/" + name;
-      if (!render_at(t, rel)) {
+      return frames_rel + "/" + name;
+    };
+    constexpr long long kClaimBatch = 100;  // frames claimed per manifest write
+    std::set<std::string> listed_before;    // frame names listed before their claim
+    for (long long i = 0; i < n; ++i) {
+      const double t = t0 + static_cast<double>(i) / opt.fps;
+      const std::string rel = frame_rel(i);
+      if (i % kClaimBatch == 0) {
+        std::vector<std::string> batch;
+        for (long long k = i; k < std::min(n, i + kClaimBatch); ++k) {
+          batch.push_back(frame_rel(k));
+          if (out->listed(batch.back())) listed_before.insert(batch.back());
+        }
+        if (!claim(batch)) {
+          const std::string first = err;
+          if (finish_pending() && !written.empty()) out->record(written);
+          return failed(first);
+        }
+      }
+      const core::Replace replace =
+          listed_before.count(rel) ? core::Replace::kAllowed : core::Replace::kNever;
+      if (!render_at(t, rel, replace)) {
         const std::string first = err;
         if (finish_pending() && !written.empty()) out->record(written);
         return failed(first);
@@ -747,8 +793,13 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
                                                   ") making " + mp4.string()
                                             : spawn_error);
         }
+        const bool mp4_listed = out->listed(mp4_rel);
+        if (!claim({mp4_rel})) {
+          cleanup();
+          return failed(err);
+        }
         try {
-          if (out->listed(mp4_rel)) {
+          if (mp4_listed) {
             if (::rename(tmp.c_str(), mp4.c_str()) != 0)
               throw core::OutputError("cannot rename " + tmp.string() + " to " + mp4.string() +
                                       ": " + std::strerror(errno));
@@ -758,6 +809,7 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
           out->record(mp4_rel);
         } catch (const core::OutputError& e) {
           cleanup();
+          if (!mp4_listed) out->unclaim(mp4_rel);
           return failed(e.what());
         }
         cleanup();

@@ -291,6 +291,65 @@ TEST(OutputDir, ListsWhatItWritesAndRemovesOnlyThat) {
   fs::remove(f / OutputDir::kManifestName);
   EXPECT_THROW(OutputDir::open(f, "run", OutputDir::Foreign::kRefuse), ofn::core::ConfigError);
   EXPECT_NO_THROW(OutputDir::open(f, "run", OutputDir::Foreign::kAllow));
+  // A folder whose first manifest was being written when its process was killed (SIGKILL between
+  // the temporary file and the rename) holds only that temporary file: it is ofnsim's.
+  const fs::path k = temp_dir("output_dir_killed");
+  fs::remove_all(k);
+  fs::create_directories(k);
+  // The temporary name is "." + the manifest's name (itself hidden) + ".XXXXXXXX.tmp".
+  const std::string tmp = std::string(".") + OutputDir::kManifestName + ".0a1b2c3d.tmp";
+  std::ofstream(k / tmp) << "{\"ofnsim_m";
+  EXPECT_TRUE(OutputDir::is_ours_or_empty(k));
+  EXPECT_NO_THROW(OutputDir::open(k, "sweep", OutputDir::Foreign::kRefuse).remove_previous());
+  EXPECT_TRUE(fs::exists(k / tmp));  // not ours to delete
+  // Names that only look like it are other files.
+  for (const char* other :
+       {"..ofnsim-manifest.json.0A1B2C3D.tmp", "..ofnsim-manifest.json.0a1b.tmp",
+        ".run.log.0a1b2c3d.tmp", ".ofnsim-manifest.json.0a1b2c3d.tmp"}) {
+    const fs::path o = temp_dir("output_dir_lookalike");
+    fs::remove_all(o);
+    fs::create_directories(o);
+    std::ofstream(o / other) << "x";
+    EXPECT_FALSE(OutputDir::is_ours_or_empty(o)) << other;
+  }
+  EXPECT_TRUE(ofn::core::is_temp_name_for(".a.json.deadbeef.tmp", "a.json"));
+  EXPECT_FALSE(ofn::core::is_temp_name_for(".a.json.deadbeef.tmpx", "a.json"));
+  EXPECT_FALSE(ofn::core::is_temp_name_for(".b.json.deadbeef.tmp", "a.json"));
+  // A claim lists a name on disk before its file exists (a kill after the file is placed then
+  // leaves it listed); a name taken by a file ofnsim did not write is refused; unclaim takes a
+  // claim back.
+  {
+    auto read_text = [](const fs::path& p) {
+      std::ifstream in(p);
+      return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    const fs::path c = temp_dir("output_dir_claim");
+    fs::remove_all(c);
+    OutputDir o = OutputDir::open(c, "run", OutputDir::Foreign::kRefuse);
+    EXPECT_TRUE(o.claim("later.csv"));
+    EXPECT_FALSE(fs::exists(c / "later.csv"));
+    EXPECT_NE(read_text(c / OutputDir::kManifestName).find("later.csv"), std::string::npos);
+    std::ofstream(c / "users.csv") << "user";
+    EXPECT_FALSE(o.claim("users.csv"));
+    EXPECT_FALSE(o.claim_all({"new.csv", "users.csv"}));
+    EXPECT_FALSE(o.listed("new.csv"));  // all or nothing
+    EXPECT_FALSE(o.claim("../x.csv"));
+    o.unclaim("later.csv");
+    EXPECT_FALSE(o.listed("later.csv"));
+    EXPECT_EQ(read_text(c / OutputDir::kManifestName).find("later.csv"), std::string::npos);
+    // A committed file is listed, and replacing it later is allowed.
+    o.write("out.csv", "1");
+    o.write("out.csv", "2");
+    EXPECT_EQ(read_text(c / "out.csv"), "2");
+    // A file that appears under a name after create() and before commit() is not replaced, and
+    // the name does not stay listed.
+    ofn::core::OutputFile f = o.create("raced.csv");
+    f.write("ours");
+    std::ofstream(c / "raced.csv") << "theirs";
+    EXPECT_THROW(f.commit(), ofn::core::OutputError);
+    EXPECT_EQ(read_text(c / "raced.csv"), "theirs");
+    EXPECT_FALSE(o.listed("raced.csv"));
+  }
   // Manifest entries that leave the folder are ignored.
   EXPECT_FALSE(ofn::core::is_safe_relative("../x"));
   EXPECT_FALSE(ofn::core::is_safe_relative("/etc/passwd"));

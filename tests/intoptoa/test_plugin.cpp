@@ -1,14 +1,17 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "core/config.h"
 #include "guidance/intoptoa/plugin.h"
+#include "tests/test_tmp.h"
 
 namespace ofn::intoptoa {
 namespace {
@@ -33,7 +36,7 @@ TEST(IntoptoaPlugin, FliesWithoutObstaclesAndReportsSolverSummary) {
   const ofn_guidance_api* api = intoptoa_guidance_api();
   ASSERT_EQ(api->abi_version, OFN_GUIDANCE_ABI_VERSION);
   Events ev;
-  ofn_guidance_host host{&ev, &Events::add, ""};
+  ofn_guidance_host host{&ev, &Events::add, "", nullptr};
   const std::string cfg =
       context({{"intoptoa", {{"latency_steps", 1}, {"horizon", {{"clearance", "3 m"}}}}},
                {"perception", nlohmann::json::object()}})
@@ -75,6 +78,81 @@ TEST(IntoptoaPlugin, FliesWithoutObstaclesAndReportsSolverSummary) {
   api->log_values(self, vals.data());
   EXPECT_DOUBLE_EQ(vals[2], 1.0);  // last solve ok
   api->destroy(self);
+}
+
+// The plug-in claims each file it places under the host's output folder before it is there
+// (ofn_guidance_host::claim_output), so that a run killed after the file is in place leaves it
+// listed; a refused claim is an error naming the file, and nothing is written under that name.
+struct Claims {
+  std::filesystem::path dir;
+  std::vector<std::string> names;
+  std::vector<std::string> existed;  // names whose file was already there when claimed
+  std::string refuse;                // a name to refuse
+  static int claim(void* ctx, const char* rel) {
+    auto* c = static_cast<Claims*>(ctx);
+    c->names.push_back(rel);
+    if (std::filesystem::exists(c->dir / rel)) c->existed.push_back(rel);
+    return c->refuse == rel ? 1 : 0;
+  }
+  static void event(void*, const char*) {}
+};
+
+void fly_six_steps(const ofn_guidance_api* api, void* self, bool expect_ok) {
+  ofn_guidance_inputs in{};
+  in.nav.q_WB[0] = 1.0;
+  in.nav.p_W[2] = 10.0;
+  for (int k = 0; k < 6; ++k) {
+    in.t_s = in.nav.t_s = 0.5 * k;
+    const int r = api->step(self, &in);
+    if (!expect_ok) {
+      ASSERT_EQ(r, OFN_GUIDANCE_ERROR);
+      return;
+    }
+    ASSERT_EQ(r, OFN_GUIDANCE_OK) << api->last_error(self);
+  }
+}
+
+TEST(IntoptoaPlugin, ClaimsEachOutputFileBeforePlacingIt) {
+  const std::string cfg =
+      context({{"intoptoa", {{"latency_steps", 1}}}, {"perception", nlohmann::json::object()}})
+          .dump();
+  const ofn_guidance_api* api = intoptoa_guidance_api();
+  Claims claims;
+  claims.dir = ofn::test::fresh_tmp_dir("plugin_claims");
+  std::filesystem::remove_all(claims.dir);
+  const std::string dir = claims.dir.string();
+  ofn_guidance_host host{&claims, &Claims::event, dir.c_str(), &Claims::claim};
+  char err[512] = {0};
+  void* self = api->create(cfg.c_str(), &host, err, sizeof err);
+  ASSERT_NE(self, nullptr) << err;
+  fly_six_steps(api, self, true);
+  (void)api->summary_json(self);  // the host asks for it at the end: the logs are placed
+  api->destroy(self);
+  EXPECT_TRUE(claims.existed.empty()) << claims.existed.front() << " was there before its claim";
+  std::size_t placed = 0;
+  for (const auto& e : std::filesystem::directory_iterator(claims.dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.front() == '.') continue;
+    ++placed;
+    EXPECT_NE(std::find(claims.names.begin(), claims.names.end(), name), claims.names.end())
+        << name << " was placed without a claim";
+  }
+  EXPECT_GE(placed, 4u);  // grid.csv, cuboids.csv, global_path.csv, cuboids.json, solves.csv
+
+  // A refused name: the step fails with a message naming the file, which is not written.
+  Claims refusing;
+  refusing.dir = ofn::test::fresh_tmp_dir("plugin_claims_refused");
+  std::filesystem::remove_all(refusing.dir);
+  refusing.refuse = "cuboids.json";
+  const std::string dir2 = refusing.dir.string();
+  ofn_guidance_host host2{&refusing, &Claims::event, dir2.c_str(), &Claims::claim};
+  void* self2 = api->create(cfg.c_str(), &host2, err, sizeof err);
+  ASSERT_NE(self2, nullptr) << err;
+  fly_six_steps(api, self2, false);
+  EXPECT_NE(std::string(api->last_error(self2)).find("cuboids.json"), std::string::npos)
+      << api->last_error(self2);
+  api->destroy(self2);
+  EXPECT_FALSE(std::filesystem::exists(refusing.dir / "cuboids.json"));
 }
 
 TEST(IntoptoaPlugin, RefusesBadConfiguration) {

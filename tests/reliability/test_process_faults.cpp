@@ -94,6 +94,18 @@ TEST(ProcessFaults, Kill9MidRunLeavesNoPartialGuidanceFile) {
        {"grid.csv", "global_path.csv", "cuboids.csv", "grid_snapshots.bin", "solves.csv"})
     EXPECT_FALSE(fs::exists(out / "guidance" / f)) << f << " left by a killed run";
   EXPECT_FALSE(fs::exists(out / "summary.json"));
+  // cuboids.json is placed mid-run (rewritten as the database grows). It was claimed before it
+  // was placed, so the killed run's copy is listed and a new run into the folder (a sweep's
+  // retry) replaces it; unlisted, it would be refused as a file ofnsim did not write.
+  ASSERT_TRUE(fs::exists(out / "guidance" / "cuboids.json"));
+  EXPECT_NE(read_text(out / ".ofnsim-manifest.json").find("guidance/cuboids.json"),
+            std::string::npos);
+  Child again({ofnsim_binary(), "run", source_path("scenes/benchmark/run_case3.yaml"), "--out",
+               out.string(), "--set", "run.duration=2 s", "--quiet"},
+              dir);
+  ASSERT_TRUE(again.wait(120s));
+  EXPECT_EQ(again.exit_code(), 0) << again.err();
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
 }
 
 TEST(ProcessFaults, Kill9LeavesNoFileClaimingCompleteness) {

@@ -247,6 +247,7 @@ TEST(RunReplay, FramesAreNumberedAndCountMatchesFps) {
   o.fps = 5.0;
   EXPECT_NE(render_run(o, &err, &sum), 0);
   EXPECT_NE(err.find("refusing to replace"), std::string::npos) << err;
+  EXPECT_NE(err.find("frame_00020.png"), std::string::npos) << err;  // the name that is taken
   std::ifstream planted(d / "render/frames_chase/frame_00020.png");
   std::string text;
   std::getline(planted, text);

@@ -1,4 +1,4 @@
-/* ofnsim guidance plug-in interface, version 1.
+/* ofnsim guidance plug-in interface, version 2 (2 added ofn_guidance_host.claim_output).
  *
  * A guidance plug-in turns the vehicle's navigation solution and the latest sensor data into a
  * command trajectory. It is a plain C interface so a plug-in can be built out of tree and loaded
@@ -24,7 +24,7 @@
 extern "C" {
 #endif
 
-#define OFN_GUIDANCE_ABI_VERSION 1u
+#define OFN_GUIDANCE_ABI_VERSION 2u
 
 /* Status codes returned by step(). */
 enum ofn_guidance_status {
@@ -76,6 +76,13 @@ typedef struct ofn_guidance_host {
   void (*event)(void* ctx, const char* json_object);
   /* Folder where the plug-in may write its own files (e.g. snapshots); exists for the run. */
   const char* output_dir;
+  /* Call before a file is placed under output_dir (`rel_path` relative to it, '/'-separated,
+   * no "." or ".." part): the host lists the name in the run folder's manifest first, so a run
+   * killed after the file is in place leaves it listed and the next run in that folder removes
+   * it. Returns 0 if the file may be written, or non-zero (do not write it) if a file by that
+   * name exists and ofnsim did not write it, or the name is unsafe. NULL when there is no run
+   * folder (output_dir is ""). */
+  int (*claim_output)(void* ctx, const char* rel_path);
 } ofn_guidance_host;
 
 typedef struct ofn_guidance_api {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "guidance/intoptoa/output_claim.h"
 
 namespace ofn::intoptoa::modes {
 namespace {
@@ -258,6 +259,7 @@ nlohmann::json TerrainMode::summary() {
     for (const auto& r : plan_log_)
       o << r[0] << ',' << r[1] << ',' << r[2] << ',' << r[3] << ',' << r[4] << '\n';
     try {
+      claim_output(host_, "mode_plans.csv");
       core::write_file_atomic(std::filesystem::path(host_->output_dir) / "mode_plans.csv", o.str());
       out["plan_file"] = "guidance/mode_plans.csv";
     } catch (const std::exception& e) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "guidance/intoptoa/output_claim.h"
 #include "guidance/intoptoa/perception/perception.h"
 
 namespace ofn::intoptoa::modes {
@@ -437,6 +438,7 @@ nlohmann::json TimeOptimalMode::summary() {
       }
     }
     try {
+      claim_output(host_, "mode_plan.csv");
       core::write_file_atomic(std::filesystem::path(host_->output_dir) / "mode_plan.csv", o.str());
       out["plan_file"] = "guidance/mode_plan.csv";
     } catch (const std::exception& e) {

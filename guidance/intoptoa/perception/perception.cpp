@@ -140,9 +140,15 @@ void perception_log_values(const Perception& p, std::vector<double>& out) {
   out[6] = s.empty() ? std::nan("") : p.grid().sample(s.front().p_W.x(), s.front().p_W.y()).h;
 }
 
-PerceptionLog::PerceptionLog(const std::filesystem::path& dir, const GridParams& grid)
+PerceptionLog::PerceptionLog(const std::filesystem::path& dir, const GridParams& grid,
+                             const std::function<void(const std::string&)>& claim)
     : dir_(dir), grid_params_(grid) {
   core::ensure_writable_dir(dir_);
+  if (claim) {
+    for (const char* name : {"grid.csv", "cuboids.csv", "global_path.csv", "cuboids.json"})
+      claim(name);
+    if (grid_params_.snapshot_binary) claim("grid_snapshots.bin");
+  }
   // The kernel has removed an earlier run's files (the run folder's manifest lists them), so an
   // existing name here is not ours: AtomicFile refuses to replace it.
   auto open = [&](std::optional<core::AtomicFile>& f, const char* name, const char* header) {

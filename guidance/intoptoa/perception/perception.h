@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -117,10 +118,13 @@ void perception_log_values(const Perception& p, std::vector<double>& out);
 /// - `cuboids.json`: the database (cuboid_json.h), rewritten atomically when it changed and by
 ///   finish().
 /// Numbers are printed with fixed precision, so the same inputs give byte-identical files.
-/// Throws core::OutputError if the folder is unwritable.
+/// Throws core::OutputError if the folder is unwritable. `claim`, if given, is called with each
+/// file's name before anything is written (the host lists it in the run folder's manifest;
+/// ofn_guidance_host::claim_output) and throws if the name may not be used.
 class PerceptionLog {
  public:
-  explicit PerceptionLog(const std::filesystem::path& dir, const GridParams& grid = GridParams{});
+  explicit PerceptionLog(const std::filesystem::path& dir, const GridParams& grid = GridParams{},
+                         const std::function<void(const std::string&)>& claim = {});
   /// Writes what `info` says was updated at t_s.
   void record(const Perception& p, const PerceptionStepInfo& info, double t_s);
   /// Writes the final database (cuboids.json) and puts the files in place. Until then they are
