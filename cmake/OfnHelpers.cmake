@@ -100,6 +100,19 @@ function(ofn_test name)
     return()
   endif()
   add_executable(${name} ${A_SOURCES})
+  # A test executable's files are compiled a few at a time as one unit (CMake's unity build):
+  # each file alone spends most of its compile time parsing GoogleTest, Eigen and the project's
+  # headers again. Their file-local helpers must therefore have distinct names within an
+  # executable. OFN_TEST_UNITY=OFF compiles them one by one.
+  # The tests' own code is compiled at OFN_TEST_OPT (-O1) in a Release build: what they exercise
+  # is in the libraries, which keep -O3, and -O3 on the test files themselves cost a third more
+  # compile time (measured: 57 test files, 508 s at -O3, 347 s at -O1).
+  if(OFN_TEST_OPT)
+    target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:${OFN_TEST_OPT}>)
+  endif()
+  if(OFN_TEST_UNITY)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${OFN_TEST_UNITY_BATCH})
+  endif()
   target_link_libraries(${name} PRIVATE ${A_LIBS} GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE OFN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              OFN_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -11,15 +11,26 @@ set(OFN_PYTHON_INSTALL_DIR
 set(pkg ${PROJECT_BINARY_DIR}/python/ofnsim)
 file(MAKE_DIRECTORY ${pkg})
 
+# The Python plug-in's bridge (src/py_guidance.cpp), compiled once for the three targets that
+# hold it: the extension module, the embedding library and its benchmark.
+add_library(ofn_py_guidance_obj OBJECT src/py_guidance.cpp)
+target_link_libraries(ofn_py_guidance_obj PRIVATE pybind11::pybind11 nlohmann_json::nlohmann_json)
+target_include_directories(ofn_py_guidance_obj PRIVATE ${PROJECT_SOURCE_DIR}/guidance/include)
+set_target_properties(ofn_py_guidance_obj PROPERTIES POSITION_INDEPENDENT_CODE ON
+                                                     CXX_VISIBILITY_PRESET hidden)
+ofn_warnings(ofn_py_guidance_obj)
+
 # The extension module: the kernel, the program's built-in plug-ins and the Python plug-in
-# (in the process's own interpreter).
-pybind11_add_module(_ofnsim MODULE src/module.cpp src/py_guidance.cpp)
+# (in the process's own interpreter). NO_EXTRAS: without pybind11's link-time optimisation,
+# whose serial link of the whole kernel took about 45 s of every build.
+pybind11_add_module(_ofnsim MODULE NO_EXTRAS src/module.cpp $<TARGET_OBJECTS:ofn_py_guidance_obj>)
 target_link_libraries(_ofnsim PRIVATE ofn::app)
+set_target_properties(_ofnsim PROPERTIES CXX_VISIBILITY_PRESET hidden)
 set_target_properties(_ofnsim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${pkg})
 ofn_warnings(_ofnsim)
 
 # The embedding plug-in library for the ofnsim program (links libpython).
-add_library(ofnsim_pyguidance MODULE src/py_guidance_embed.cpp src/py_guidance.cpp)
+add_library(ofnsim_pyguidance MODULE src/py_guidance_embed.cpp $<TARGET_OBJECTS:ofn_py_guidance_obj>)
 target_link_libraries(ofnsim_pyguidance PRIVATE pybind11::embed nlohmann_json::nlohmann_json)
 target_include_directories(ofnsim_pyguidance PRIVATE ${PROJECT_SOURCE_DIR}/guidance/include)
 set_target_properties(ofnsim_pyguidance PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden
@@ -55,7 +66,7 @@ endif()
 
 # The plug-in interface's cost per call (Google Benchmark; not run by ctest).
 if(OFN_BUILD_BENCH)
-  add_executable(bench_py_guidance bench/bench_py_guidance.cpp src/py_guidance.cpp)
+  add_executable(bench_py_guidance bench/bench_py_guidance.cpp $<TARGET_OBJECTS:ofn_py_guidance_obj>)
   target_include_directories(bench_py_guidance PRIVATE src ${PROJECT_SOURCE_DIR}/guidance/include)
   target_link_libraries(bench_py_guidance PRIVATE pybind11::embed nlohmann_json::nlohmann_json
                                                   benchmark::benchmark)

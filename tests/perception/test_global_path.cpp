@@ -11,7 +11,7 @@
 namespace ofn::perception {
 namespace {
 
-Cuboid box(double x, double y, double hx, double hy, double top, double yaw = 0.0) {
+Cuboid path_box(double x, double y, double hx, double hy, double top, double yaw = 0.0) {
   Cuboid c;
   c.center_W = {x, y};
   c.half_size = {hx, hy};
@@ -111,7 +111,7 @@ TEST(GlobalPath, FreeSpaceGivesTheStraightLine) {
 TEST(GlobalPath, SingleCuboidIsPassedAroundItsCorners) {
   GlobalPathParams p;
   const double ch = p.clearance_horizontal;
-  const std::vector<Cuboid> cs = {box(100, 0, 5, 5, 20)};
+  const std::vector<Cuboid> cs = {path_box(100, 0, 5, 5, 20)};
   const auto path = plan_global_path({0, 0, 10}, {200, 0, 10}, 0.0, cs, p);
   ASSERT_EQ(path.status, PathStatus::kOk);
   // Around: start -> (95 - ch, +-(5 + ch)) -> (105 + ch, same side) -> goal. Over would climb
@@ -128,7 +128,7 @@ TEST(GlobalPath, SingleCuboidIsPassedAroundItsCorners) {
 
 TEST(GlobalPath, LaterallySaturatedCuboidIsPassedOver) {
   GlobalPathParams p;
-  std::vector<Cuboid> cs = {box(100, 0, 5, 5, 20)};
+  std::vector<Cuboid> cs = {path_box(100, 0, 5, 5, 20)};
   cs[0].extends_lateral = true;  // a wall wider than seen (benchmark case 3)
   const auto path = plan_global_path({0, 0, 10}, {200, 0, 10}, 0.0, cs, p);
   ASSERT_EQ(path.status, PathStatus::kOk);
@@ -145,7 +145,7 @@ TEST(GlobalPath, LaterallySaturatedCuboidIsPassedOver) {
 
 TEST(GlobalPath, WallFillingTheViewWithUnseenTopIsADeadEnd) {
   GlobalPathParams p;
-  std::vector<Cuboid> cs = {box(100, 0, 2, 30, 20)};
+  std::vector<Cuboid> cs = {path_box(100, 0, 2, 30, 20)};
   cs[0].extends_lateral = true;
   cs[0].extends_up = true;
   const auto path = plan_global_path({0, 0, 10}, {200, 0, 10}, 0.0, cs, p);
@@ -158,8 +158,8 @@ TEST(GlobalPath, CorridorWithABlockInsideIsFollowedWithoutLeavingIt) {
   const double ch = p.clearance_horizontal;
   // Two tall walls along the leg at y = +-20 (inner faces at +-18) from x = 50 to 150, and a
   // block in the middle of the corridor whose top is not seen (so it cannot be overflown).
-  std::vector<Cuboid> cs = {box(100, 20, 50, 2, 60), box(100, -20, 50, 2, 60),
-                            box(100, 0, 2, 2, 30)};
+  std::vector<Cuboid> cs = {path_box(100, 20, 50, 2, 60), path_box(100, -20, 50, 2, 60),
+                            path_box(100, 0, 2, 2, 30)};
   cs[2].extends_up = true;
   const auto path = plan_global_path({0, 0, 10}, {200, 0, 10}, 0.0, cs, p);
   ASSERT_EQ(path.status, PathStatus::kOk);
@@ -179,8 +179,8 @@ TEST(GlobalPath, DeadEndPocketIsAvoided) {
   GlobalPathParams p;
   // A U open towards the start: side walls at y = +-25 from x = 60 to 120, back wall at x = 120;
   // all with unseen tops. The shortest feasible path goes round the outside of the U.
-  std::vector<Cuboid> cs = {box(90, 25, 30, 2, 40), box(90, -25, 30, 2, 40),
-                            box(122, 0, 2, 27, 40)};
+  std::vector<Cuboid> cs = {path_box(90, 25, 30, 2, 40), path_box(90, -25, 30, 2, 40),
+                            path_box(122, 0, 2, 27, 40)};
   for (auto& c : cs) c.extends_up = true;
   const auto path = plan_global_path({0, 0, 10}, {250, 0, 10}, 0.0, cs, p);
   ASSERT_EQ(path.status, PathStatus::kOk);
@@ -203,7 +203,7 @@ TEST(GlobalPath, NodesInsideOtherCuboidsAreRaisedOverThem) {
   p.merge_distance = 0.0;
   // A low wide slab (top 8 m) with a tall narrow tower standing on it: the tower's side nodes
   // fall inside the slab and are lifted to 8 + cv.
-  const std::vector<Cuboid> cs = {box(100, 0, 40, 40, 8), box(100, 0, 3, 3, 50)};
+  const std::vector<Cuboid> cs = {path_box(100, 0, 40, 40, 8), path_box(100, 0, 3, 3, 50)};
   const PathGraph g = build_path_graph({0, 0, 5}, {200, 0, 5}, 0.0, cs, p);
   int lifted = 0;
   for (const PathNode& n : g.nodes) {
@@ -220,7 +220,7 @@ TEST(GlobalPath, CloseNodesAreMerged) {
   p.merge_distance = 3.0;
   // Two boxes whose gap is 2 ch + 1 m: their facing corner nodes lie 1 m apart and are merged.
   const double gap = 2.0 * p.clearance_horizontal + 1.0;
-  const std::vector<Cuboid> cs = {box(100, 0, 5, 5, 20), box(100, 10.0 + gap, 5, 5, 20)};
+  const std::vector<Cuboid> cs = {path_box(100, 0, 5, 5, 20), path_box(100, 10.0 + gap, 5, 5, 20)};
   const PathGraph g = build_path_graph({0, 0, 10}, {200, 0, 10}, 0.0, cs, p);
   EXPECT_GT(g.nodes_merged, 0);
   for (std::size_t a = 0; a < g.nodes.size(); ++a)
@@ -231,7 +231,7 @@ TEST(GlobalPath, CloseNodesAreMerged) {
 TEST(GlobalPath, FastestObjectiveCountsClimbTime) {
   GlobalPathParams p;
   p.objective = PathObjective::kFastest;
-  std::vector<Cuboid> cs = {box(100, 0, 5, 5, 20)};
+  std::vector<Cuboid> cs = {path_box(100, 0, 5, 5, 20)};
   cs[0].extends_lateral = true;  // must climb over
   const auto path = plan_global_path({0, 0, 10}, {200, 0, 10}, 0.0, cs, p);
   ASSERT_EQ(path.status, PathStatus::kOk);
@@ -249,7 +249,7 @@ TEST(GlobalPath, RotatedLegAndCuboidGiveTheRotatedAnswer) {
   const double leg = 0.6;
   const Eigen::Vector2d u(std::cos(leg), std::sin(leg));
   const Eigen::Vector2d c = 100.0 * u;
-  const std::vector<Cuboid> cs = {box(c.x(), c.y(), 5, 5, 20, leg)};
+  const std::vector<Cuboid> cs = {path_box(c.x(), c.y(), 5, 5, 20, leg)};
   const Eigen::Vector2d goal = 200.0 * u;
   const auto path = plan_global_path({0, 0, 10}, {goal.x(), goal.y(), 10}, leg, cs, p);
   ASSERT_EQ(path.status, PathStatus::kOk);
@@ -265,7 +265,7 @@ TEST(GlobalPath, DynamicProgrammingMatchesDijkstraOnRandomFields) {
     core::Rng rng(seed, "test.field");
     std::vector<Cuboid> cs;
     for (int k = 0; k < 25; ++k) {
-      Cuboid c = box(rng.uniform(30, 370), rng.uniform(-80, 80), rng.uniform(2, 12),
+      Cuboid c = path_box(rng.uniform(30, 370), rng.uniform(-80, 80), rng.uniform(2, 12),
                      rng.uniform(2, 12), rng.uniform(5, 40), rng.uniform(-0.5, 0.5));
       c.extends_up = rng.bernoulli(0.2);
       cs.push_back(c);
@@ -302,7 +302,7 @@ TEST(GlobalPath, DynamicProgrammingMatchesDijkstraOnRandomFields) {
 TEST(GlobalPath, StartInsideTheClearanceMayLeaveItButNotCrossTheObstacle) {
   GlobalPathParams p;
   p.accel_margin = 100.0;  // geometry only
-  const std::vector<Cuboid> cs = {box(100, 0, 5, 5, 20)};
+  const std::vector<Cuboid> cs = {path_box(100, 0, 5, 5, 20)};
   // 5 m in front of the face, 3 m off the axis: inside the grown box. The straight line to the
   // goal would cross the cuboid and is refused; the path leaves sideways, past the far corner
   // (the first leg grazes the cuboid's corner by 0.13 m: it only has to miss the bare cuboid).

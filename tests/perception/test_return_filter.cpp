@@ -13,7 +13,7 @@
 namespace ofn::perception {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDegree = std::numbers::pi / 180.0;
 const Eigen::Vector3d kOrigin(0.0, 0.0, 20.0);
 
 // One vertical scan (x-z plane) of `n` beams 0.5 deg apart from -27.5 deg, 0.2 ms apart, each
@@ -23,7 +23,7 @@ std::vector<FilterBeam> scan(const std::vector<double>& ranges, double t0 = 0.0,
                              const std::vector<int>& false_beams = {}) {
   std::vector<FilterBeam> out;
   for (std::size_t i = 0; i < ranges.size(); ++i) {
-    const double el = (-27.5 + 0.5 * static_cast<double>(i)) * kDeg;
+    const double el = (-27.5 + 0.5 * static_cast<double>(i)) * kDegree;
     const Eigen::Vector3d d(std::cos(el), 0.0, std::sin(el));
     const bool hit = ranges[i] > 0.0;
     int cls = 0;
@@ -52,7 +52,7 @@ TEST(ReturnFilter, KeepsAWallAtObliqueIncidence) {
   // A vertical wall x = 30 m seen by the whole scan: the range along a beam at elevation e is
   // 30 / cos(e); adjacent beams differ by ~30 tan(e) * 0.5 deg <= 0.15 m at 27.5 deg.
   std::vector<double> r;
-  for (int i = 0; i < 111; ++i) r.push_back(30.0 / std::cos((-27.5 + 0.5 * i) * kDeg));
+  for (int i = 0; i < 111; ++i) r.push_back(30.0 / std::cos((-27.5 + 0.5 * i) * kDegree));
   ReturnFilter f(consistency_on());
   std::vector<std::uint8_t> keep;
   f.apply(scan(r), keep);
@@ -123,8 +123,8 @@ TEST(ReturnFilter, SunConeRejectsBeamsTowardTheSun) {
   // (beam i at -27.5 + 0.5 i deg: i = 70..80, edges at exactly 3 deg included).
   ReturnFilterParams p;
   p.sun_rejection = true;
-  p.sun_direction_W = Eigen::Vector3d(std::cos(10 * kDeg), 0.0, std::sin(10 * kDeg));
-  p.sun_cone_half_angle = 3.0 * kDeg;
+  p.sun_direction_W = Eigen::Vector3d(std::cos(10 * kDegree), 0.0, std::sin(10 * kDegree));
+  p.sun_cone_half_angle = 3.0 * kDegree;
   ReturnFilter f(p);
   std::vector<double> r(111, 40.0);
   std::vector<std::uint8_t> keep;

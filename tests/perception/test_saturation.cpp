@@ -12,7 +12,7 @@
 namespace ofn::perception {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDegrees = std::numbers::pi / 180.0;
 
 struct Beam {
   Eigen::Vector3d origin, end;
@@ -27,7 +27,7 @@ std::vector<Beam> scan_wall(double half_width, double top) {
   const Eigen::Vector3d o(0, 0, 10);
   for (int a = -20; a <= 20; ++a) {
     for (int e = -15; e <= 15; ++e) {
-      const double az = a * kDeg, el = e * kDeg;
+      const double az = a * kDegrees, el = e * kDegrees;
       const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
                               std::sin(el));
       double t = 80.0;
@@ -56,9 +56,9 @@ SaturationReport run(const std::vector<Beam>& beams, SaturationParams p = {}) {
 TEST(Saturation, WallThatFillsTheViewSaturatesLaterallyAndVertically) {
   const SaturationReport r = run(scan_wall(100.0, 40.0));
   EXPECT_EQ(r.beams, 41 * 31);
-  EXPECT_NEAR(r.az_min, -20 * kDeg, 1e-12);
-  EXPECT_NEAR(r.az_max, 20 * kDeg, 1e-12);
-  EXPECT_NEAR(r.el_max, 15 * kDeg, 1e-12);
+  EXPECT_NEAR(r.az_min, -20 * kDegrees, 1e-12);
+  EXPECT_NEAR(r.az_max, 20 * kDegrees, 1e-12);
+  EXPECT_NEAR(r.el_max, 15 * kDegrees, 1e-12);
   EXPECT_TRUE(r.lateral);
   EXPECT_TRUE(r.top_unseen);
   // The top band (2 deg wide, inclusive: el = 13, 14, 15 deg) x 41 azimuths all hit the wall.
@@ -115,7 +115,7 @@ TEST(Saturation, NarrowSweepGivesNoLateralVerdict) {
   std::vector<Beam> beams;
   for (const Beam& b : scan_wall(100.0, 40.0)) {
     const double az = std::atan2(b.end.y() - b.origin.y(), b.end.x() - b.origin.x());
-    if (std::abs(az) <= 2.5 * kDeg) beams.push_back(b);
+    if (std::abs(az) <= 2.5 * kDegrees) beams.push_back(b);
   }
   EXPECT_FALSE(run(beams).lateral);
 }
@@ -130,21 +130,21 @@ TEST(Saturation, ScanAnglesAndMissesWithoutEndPoints) {
   for (int a : {-10, 0, 10}) {
     for (int e = -30; e <= 30; ++e) {
       const bool hit = e <= 20;
-      det.add(hit ? a * kDeg : std::nan(""), e * kDeg, hit && e > -5, 0.0);
+      det.add(hit ? a * kDegrees : std::nan(""), e * kDegrees, hit && e > -5, 0.0);
     }
   }
   const SaturationReport& r = det.evaluate(0.0);
-  EXPECT_NEAR(r.el_max, 30 * kDeg, 1e-12);  // from the misses
-  EXPECT_NEAR(r.az_min, -10 * kDeg, 1e-12);
-  EXPECT_NEAR(r.az_max, 10 * kDeg, 1e-12);
+  EXPECT_NEAR(r.el_max, 30 * kDegrees, 1e-12);  // from the misses
+  EXPECT_NEAR(r.az_min, -10 * kDegrees, 1e-12);
+  EXPECT_NEAR(r.az_max, 10 * kDegrees, 1e-12);
   EXPECT_TRUE(r.lateral);
   EXPECT_FALSE(r.top_unseen);  // the top band (28..30 deg) holds only misses
-  EXPECT_EQ(det.classify(20 * kDeg, true), kCellLateralEdge);
+  EXPECT_EQ(det.classify(20 * kDegrees, true), kCellLateralEdge);
   // Hits reaching the top of the scan: the top is not seen.
-  for (int a : {-10, 0, 10}) det.add(a * kDeg, 29.5 * kDeg, true, 0.1);
+  for (int a : {-10, 0, 10}) det.add(a * kDegrees, 29.5 * kDegrees, true, 0.1);
   EXPECT_TRUE(det.evaluate(0.1).top_unseen);
-  EXPECT_EQ(det.classify(29.5 * kDeg, true), kCellTopUnseen | kCellLateralEdge);
-  EXPECT_EQ(det.classify(29.5 * kDeg, false), 0);
+  EXPECT_EQ(det.classify(29.5 * kDegrees, true), kCellTopUnseen | kCellLateralEdge);
+  EXPECT_EQ(det.classify(29.5 * kDegrees, false), 0);
 }
 
 TEST(Saturation, FlagsReachTheGridAndTheCuboid) {
@@ -155,7 +155,7 @@ TEST(Saturation, FlagsReachTheGridAndTheCuboid) {
   // The top-row hit gets both flags; a mid hit only the lateral one; a ground hit none.
   const Eigen::Vector3d o(0, 0, 10);
   EXPECT_EQ(det.classify(
-                o, o + 31.06 * Eigen::Vector3d(std::cos(15 * kDeg), 0, std::sin(15 * kDeg)), 0.0),
+                o, o + 31.06 * Eigen::Vector3d(std::cos(15 * kDegrees), 0, std::sin(15 * kDegrees)), 0.0),
             kCellTopUnseen | kCellLateralEdge);
   EXPECT_EQ(det.classify(o, {30, 0, 10}, 0.0), kCellLateralEdge);
   EXPECT_EQ(det.classify(o, {20, 0, 0}, 0.0), 0);
@@ -180,7 +180,7 @@ TEST(Saturation, FlagsReachTheGridAndTheCuboid) {
   // raised by unseen_top_extra.
   const Eigen::Vector2d u = g.grid_coords({30.0, 0.0});
   const int i = static_cast<int>(u.x()), j = static_cast<int>(u.y());
-  EXPECT_NEAR(g.raw(i, j), 10.0 + 30.0 * std::tan(15 * kDeg), 0.05);
+  EXPECT_NEAR(g.raw(i, j), 10.0 + 30.0 * std::tan(15 * kDegrees), 0.05);
   EXPECT_EQ(g.flags(i, j), kCellTopUnseen | kCellLateralEdge);
   EXPECT_DOUBLE_EQ(g.effective(i, j), g.raw(i, j) + gp.unseen_top_extra);
 }

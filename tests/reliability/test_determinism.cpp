@@ -47,7 +47,11 @@ TEST(Determinism, BenchOneWorkerEqualsTwoWorkers) {
     Child c({ofnsim_binary(), "bench", "--cases", "2,3", "--jobs", jobs, "--no-images", "--vehicle",
              "point_mass", "--out", (dir / jobs).string(), "--set", "run.record_wall_time=false",
              // 2 Hz replanning (bench.yaml's is 10 Hz): a fifth of the solves under ASan.
-             "--set", "run.rates.guidance=2"},
+             "--set", "run.rates.guidance=2",
+             // The first 40 s of each flight: both cases meet their obstacle by then (closest
+             // approach 8-9 m), and the two workers solve side by side all that time; the
+             // whole flights took 170 s of the ASan job's 280 s of tests.
+             "--set", "run.duration=40 s"},
             dir);
     ASSERT_TRUE(c.wait(600s));
     ASSERT_EQ(c.exit_code(), 0) << c.err();

@@ -85,7 +85,7 @@ std::vector<ofn::guidance::BuiltinGuidance> builtins_with_recorder() {
 }
 
 // Hover at (0, 0, 10) heading +x over flat ground, guidance every base step (h = 0.01 s).
-const char* kScenario = R"(
+const char* kWiringScenario = R"(
 scene: {ground: {height: 0 m}}
 mission: {start: [0, 0, 10], waypoints: [[100, 0, 10]]}
 vehicle: {include: vehicle.yaml}
@@ -125,7 +125,7 @@ std::vector<ofn_lidar_point> all_points(const Recorder& r) {
 
 TEST(KernelLidarMount, VehicleFileMountIsUsed) {
   const Recorder r =
-      run_case("mount_vehicle", std::string(kScenario) + "sensors: {lidar: {}}\n", kVehicleFile);
+      run_case("mount_vehicle", std::string(kWiringScenario) + "sensors: {lidar: {}}\n", kVehicleFile);
   const auto pts = all_points(r);
   ASSERT_FALSE(pts.empty());
   for (const auto& p : pts) {
@@ -140,7 +140,7 @@ TEST(KernelLidarMount, VehicleFileMountIsUsed) {
 TEST(KernelLidarMount, ScenarioMountOverridesTheVehicleFileKeyByKey) {
   const Recorder r = run_case(
       "mount_override",
-      std::string(kScenario) + "sensors: {lidar: {mount: {position: [0, 0, -1]}}}\n", kVehicleFile);
+      std::string(kWiringScenario) + "sensors: {lidar: {mount: {position: [0, 0, -1]}}}\n", kVehicleFile);
   const auto pts = all_points(r);
   ASSERT_FALSE(pts.empty());
   for (const auto& p : pts) {
@@ -151,7 +151,7 @@ TEST(KernelLidarMount, ScenarioMountOverridesTheVehicleFileKeyByKey) {
   // Overriding the roll too restores the vertical scan: beams below the horizon hit the ground.
   const Recorder v = run_case(
       "mount_override2",
-      std::string(kScenario) + "sensors: {lidar: {mount: {position: [0, 0, -1], roll_deg: 0}}}\n",
+      std::string(kWiringScenario) + "sensors: {lidar: {mount: {position: [0, 0, -1], roll_deg: 0}}}\n",
       kVehicleFile);
   const auto vp = all_points(v);
   ASSERT_FALSE(vp.empty());
@@ -161,7 +161,7 @@ TEST(KernelLidarMount, ScenarioMountOverridesTheVehicleFileKeyByKey) {
 }
 
 TEST(KernelLidarMount, NoMountAnywhereKeepsTheDefault) {
-  const Recorder r = run_case("mount_default", std::string(kScenario) + "sensors: {lidar: {}}\n",
+  const Recorder r = run_case("mount_default", std::string(kWiringScenario) + "sensors: {lidar: {}}\n",
                               "model: point_mass\n");
   const auto pts = all_points(r);
   ASSERT_FALSE(pts.empty());
@@ -178,7 +178,7 @@ lidar_mount:
   yaw_deg: 400
 )";
   try {
-    run_case("mount_bad", std::string(kScenario) + "sensors: {lidar: {}}\n", bad);
+    run_case("mount_bad", std::string(kWiringScenario) + "sensors: {lidar: {}}\n", bad);
     FAIL() << "expected a ConfigError";
   } catch (const ofn::core::ConfigError& e) {
     const std::string w = e.what();
@@ -188,7 +188,7 @@ lidar_mount:
   g_rec = nullptr;
   const char* bad_pos = "model: point_mass\nlidar_mount: {position: [1, 2]}\n";
   try {
-    run_case("mount_bad2", std::string(kScenario) + "sensors: {lidar: {}}\n", bad_pos);
+    run_case("mount_bad2", std::string(kWiringScenario) + "sensors: {lidar: {}}\n", bad_pos);
     FAIL() << "expected a ConfigError";
   } catch (const ofn::core::ConfigError& e) {
     const std::string w = e.what();
@@ -203,7 +203,7 @@ lidar_mount:
 // FIFO), so the delay between a scan's last beam and the guidance step that receives it is in
 // [latency, latency + h).
 TEST(KernelLidarLatency, TimedEventChangesTheDelayAtTheEvent) {
-  const std::string scenario = std::string(kScenario) + R"(sensors: {lidar: {latency: 0.2 s}}
+  const std::string scenario = std::string(kWiringScenario) + R"(sensors: {lidar: {latency: 0.2 s}}
 events:
   - {t: 2 s, set: {sensors.lidar.latency_s: 1.0}}
 )";

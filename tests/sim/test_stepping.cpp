@@ -21,7 +21,7 @@ using ofn::test::write_text;
 namespace {
 
 // The waypoint follower on a point mass, with a LIDAR looking at a wall: every module steps.
-const char* kScenario = R"(
+const char* kSteppingScenario = R"(
 scene:
   ground: {height: 0 m}
   objects:
@@ -34,7 +34,7 @@ run: {duration: 20 s, record_wall_time: false}
 )";
 
 ofn::sim::Simulation build(const fs::path& dir, const std::vector<std::string>& sets = {}) {
-  write_text(dir / "s.yaml", kScenario);
+  write_text(dir / "s.yaml", kSteppingScenario);
   return ofn::sim::Simulation(ofn::sim::load_scenario(dir / "s.yaml", sets, std::nullopt, false),
                               ofn::app::builtin_guidance());
 }
@@ -107,7 +107,7 @@ TEST(KernelStepping, MisuseIsALogicError) {
 TEST(KernelStepping, ScenarioAsTextIsTheScenarioFile) {
   const fs::path dir = fresh_dir("stepping_text");
   const auto from_file = build(dir).run(dir / "file", nullptr);
-  ofn::sim::Simulation t(ofn::sim::load_scenario_text(kScenario, "<text>", {}, std::nullopt, false),
+  ofn::sim::Simulation t(ofn::sim::load_scenario_text(kSteppingScenario, "<text>", {}, std::nullopt, false),
                          ofn::app::builtin_guidance());
   const auto from_text = t.run(dir / "text", nullptr);
   EXPECT_EQ(read_text(dir / "file" / "timeseries.csv"), read_text(dir / "text" / "timeseries.csv"));
