@@ -356,30 +356,10 @@ void AdaptiveController::propagate_actuators(const std::array<double, 4>& cmd, d
   }
 }
 
-core::StepStatus AdaptiveController::update(double t, const core::CommandSample& cmd_in,
-                                            const core::NavState& nav, bool weight_on_skids,
-                                            const PowerSensing& sensed,
-                                            double oracle_available_power_W, RmaxControls& out) {
-  double dt = started_ ? t - t_last_ : p_.nominal_dt;
-  if (!(dt > 0.0)) dt = p_.nominal_dt;
-  started_ = true;
-  t_last_ = t;
-
-  const Vector3d p = nav.p_W, v = nav.v_W, w = nav.w_B;
-  const Quaterniond q = nav.q_WB.normalized();
-  const double g = m_.gravity;
-  const Vector3d ez = Vector3d::UnitZ();
-  const double height = p.z() - ground_height_;
-  // Sensed power state (rotor speed, throttle) and the measured states: the estimator.
-  pe_.update(dt, sensed, v, nav.a_W);
-  const double omega_ratio = sensed.rotor_speed_rad_s / m_.rotor_speed_ref;
-  // Droop within the deadband is the governor's to correct; below it, thrust ~ Omega^2 from the
-  // edge of the deadband (continuous: no step in the hedge when the droop crosses it).
-  const double hedge_ratio = omega_ratio / (1.0 - p_.rotor_speed_hedge_deadband);
-  const double thrust_scale =
-      p_.rotor_speed_hedge && hedge_ratio > 0.0 ? std::min(hedge_ratio * hedge_ratio, 1.0) : 1.0;
-
-  // ---- Mode logic and the effective command.
+// ---- Mode logic and the effective command.
+AdaptiveController::EffectiveCommand AdaptiveController::effective_command(
+    double t, double dt, const core::CommandSample& cmd_in, const Vector3d& p, const Quaterniond& q,
+    bool weight_on_skids) {
   FlightMode mode = sig_.mode;
   if (req_land_ && mode != FlightMode::kGround) {
     mode = FlightMode::kLanding;
@@ -402,16 +382,15 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
     mode = FlightMode::kTrack;
     t_track_ = t;
   }
-  Vector3d p_c = hold_p_, v_c = Vector3d::Zero(), a_c = Vector3d::Zero();
-  double yaw_c = hold_yaw_, yaw_rate_c = 0.0;
+  EffectiveCommand c{hold_p_, Vector3d::Zero(), Vector3d::Zero(), hold_yaw_, 0.0};
   switch (mode) {
     case FlightMode::kGround:
       break;
     case FlightMode::kTakeoff: {
       const double z_top = ground_height_ + p_.takeoff_height + m_.skid_depth;
       hold_p_.z() = std::min(hold_p_.z() + p_.takeoff_speed * dt, z_top);
-      p_c = hold_p_;
-      v_c.z() = hold_p_.z() < z_top ? p_.takeoff_speed : 0.0;
+      c.p = hold_p_;
+      c.v.z() = hold_p_.z() < z_top ? p_.takeoff_speed : 0.0;
       if (!weight_on_skids && p.z() > z_top - 0.3) {
         mode = cmd_in.valid ? FlightMode::kTrack : FlightMode::kHover;
         t_track_ = t;
@@ -422,24 +401,24 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
     case FlightMode::kHover:
       break;
     case FlightMode::kTrack:
-      p_c = cmd_in.p_W;
-      v_c = cmd_in.v_W;
-      a_c = cmd_in.a_W;
-      yaw_c = cmd_in.yaw;
-      yaw_rate_c = cmd_in.yaw_rate;
+      c.p = cmd_in.p_W;
+      c.v = cmd_in.v_W;
+      c.a = cmd_in.a_W;
+      c.yaw = cmd_in.yaw;
+      c.yaw_rate = cmd_in.yaw_rate;
       hold_p_ = p;
       hold_yaw_ = core::yaw_of(q);
       if (p_.yaw_osc_enabled && p_.yaw_frequency > 0.0) {
         const double om = 2.0 * M_PI * p_.yaw_frequency;
         const double amp = 0.5 * p_.yaw_sweep;
-        yaw_c += amp * std::sin(om * (t - t_track_));
-        yaw_rate_c += amp * om * std::cos(om * (t - t_track_));
+        c.yaw += amp * std::sin(om * (t - t_track_));
+        c.yaw_rate += amp * om * std::cos(om * (t - t_track_));
       }
       break;
     case FlightMode::kLanding:
       hold_p_.z() -= p_.landing_speed * dt;
-      p_c = hold_p_;
-      v_c.z() = -p_.landing_speed;
+      c.p = hold_p_;
+      c.v.z() = -p_.landing_speed;
       if (weight_on_skids) {
         if (t_ground_contact_ < 0.0) t_ground_contact_ = t;
         if (t - t_ground_contact_ > 1.0) mode = FlightMode::kGround;
@@ -449,69 +428,71 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
       break;
   }
   sig_.mode = mode;
-  yaw_rate_c = clampd(yaw_rate_c, -p_.max_yaw_rate, p_.max_yaw_rate);
-  (void)height;
+  c.yaw_rate = clampd(c.yaw_rate, -p_.max_yaw_rate, p_.max_yaw_rate);
+  return c;
+}
 
-  if (mode == FlightMode::kGround) {
-    // Resting: collective down, cyclics and pedal at trim, reference models at the state.
-    std::array<double, 4> c = {m_.actuators[0].min, m_.trim.lon_cyclic, m_.trim.lat_cyclic,
-                               m_.trim.pedal};
-    propagate_actuators(c, dt);
-    p_rm_ = p;
-    v_rm_ = v;
-    q_rm_ = q;
-    w_rm_ = w;
-    hold_p_ = p;
-    hold_yaw_ = core::yaw_of(q);
-    out = RmaxControls::from_array(c);
-    sig_.delta_cmd = c;
-    sig_.delta_hat = delta_hat_;
-    sig_.p_rm = p_rm_;
-    sig_.v_rm = v_rm_;
-    sig_.a_rm.setZero();
-    sig_.a_pd.setZero();
-    sig_.a_ad.setZero();
-    sig_.a_h.setZero();
-    sig_.al_rm.setZero();
-    sig_.al_pd.setZero();
-    sig_.al_ad.setZero();
-    sig_.al_h.setZero();
-    return core::StepStatus::good();
-  }
-  const bool grounded = weight_on_skids;  // take-off roll / touch-down: horizontal hold only
-  if (grounded) {
-    p_rm_.head<2>() = p.head<2>();
-    v_rm_.head<2>() = v.head<2>();
-    p_c.head<2>() = p.head<2>();
-    v_c.head<2>().setZero();
-    a_c.head<2>().setZero();
-  }
+// Resting: collective down, cyclics and pedal at trim, reference models at the state.
+void AdaptiveController::rest_on_ground(double dt, const core::NavState& nav, const Quaterniond& q,
+                                        RmaxControls& out) {
+  std::array<double, 4> c = {m_.actuators[0].min, m_.trim.lon_cyclic, m_.trim.lat_cyclic,
+                             m_.trim.pedal};
+  propagate_actuators(c, dt);
+  p_rm_ = nav.p_W;
+  v_rm_ = nav.v_W;
+  q_rm_ = q;
+  w_rm_ = nav.w_B;
+  hold_p_ = nav.p_W;
+  hold_yaw_ = core::yaw_of(q);
+  out = RmaxControls::from_array(c);
+  sig_.delta_cmd = c;
+  sig_.delta_hat = delta_hat_;
+  sig_.p_rm = p_rm_;
+  sig_.v_rm = v_rm_;
+  sig_.a_rm.setZero();
+  sig_.a_pd.setZero();
+  sig_.a_ad.setZero();
+  sig_.a_h.setZero();
+  sig_.al_rm.setZero();
+  sig_.al_pd.setZero();
+  sig_.al_ad.setZero();
+  sig_.al_h.setZero();
+}
 
-  // ---- Outer reference model (velocity-limited second order, acceleration-limited).
-  const double yaw_now = core::yaw_of(q);
-  const Matrix3d R_H = Eigen::AngleAxisd(yaw_now, ez).toRotationMatrix();
-  Vector3d v_des = v_c + (rm_kp_o_.cwiseQuotient(rm_kd_o_)).cwiseProduct(p_c - p_rm_);
+// ---- Outer reference model (velocity-limited second order, acceleration-limited).
+Vector3d AdaptiveController::outer_reference_acceleration(const EffectiveCommand& cmd) const {
+  Vector3d v_des = cmd.v + (rm_kp_o_.cwiseQuotient(rm_kd_o_)).cwiseProduct(cmd.p - p_rm_);
   {
     const double vh = v_des.head<2>().norm();
     if (vh > p_.max_speed_horizontal) v_des.head<2>() *= p_.max_speed_horizontal / vh;
     v_des.z() = clampd(v_des.z(), -p_.max_descent_rate, p_.max_climb_rate);
   }
-  Vector3d a_rm = a_c + rm_kd_o_.cwiseProduct(v_des - v_rm_);
+  Vector3d a_rm = cmd.a + rm_kd_o_.cwiseProduct(v_des - v_rm_);
   {
     const double ah = a_rm.head<2>().norm();
     if (ah > p_.max_accel_horizontal) a_rm.head<2>() *= p_.max_accel_horizontal / ah;
     a_rm.z() = clampd(a_rm.z(), -p_.max_accel_vertical, p_.max_accel_vertical);
   }
-  // ---- Errors, training signal, network.
-  const Vector3d e_o = p_rm_ - p, ed_o = v_rm_ - v;
-  const Vector3d e_i = rotvec(q.conjugate() * q_rm_), ed_i = w_rm_ - w;
-  const Vector3d e_oH = R_H.transpose() * e_o, ed_oH = R_H.transpose() * ed_o;
-  for (int k = 0; k < 3; ++k) {
-    r_nn_[k] = p12_[k] * e_oH[k] + p22_[k] * ed_oH[k];
-    r_nn_[k + 3] = p12_[k + 3] * e_i[k] + p22_[k + 3] * ed_i[k];
+  return a_rm;
+}
+
+// ---- Errors, training signal, network.
+AdaptiveController::Tracking AdaptiveController::tracking_and_network(const core::NavState& nav,
+                                                                      const Quaterniond& q,
+                                                                      const Matrix3d& R_H) {
+  const Vector3d p = nav.p_W, v = nav.v_W, w = nav.w_B;
+  Tracking k;
+  k.e_o = p_rm_ - p;
+  k.ed_o = v_rm_ - v;
+  k.e_i = rotvec(q.conjugate() * q_rm_);
+  k.ed_i = w_rm_ - w;
+  const Vector3d e_oH = R_H.transpose() * k.e_o, ed_oH = R_H.transpose() * k.ed_o;
+  for (int i = 0; i < 3; ++i) {
+    r_nn_[i] = p12_[i] * e_oH[i] + p22_[i] * ed_oH[i];
+    r_nn_[i + 3] = p12_[i + 3] * k.e_i[i] + p22_[i + 3] * k.ed_i[i];
   }
-  const double e_norm =
-      std::sqrt(e_o.squaredNorm() + ed_o.squaredNorm() + e_i.squaredNorm() + ed_i.squaredNorm());
+  k.e_norm = std::sqrt(k.e_o.squaredNorm() + k.ed_o.squaredNorm() + k.e_i.squaredNorm() +
+                       k.ed_i.squaredNorm());
   const Vector3d v_B = q.conjugate() * v;
   const Vector3d eul = rmax_euler(q);
   x_nn_.segment<3>(0) = v_B / 10.0;
@@ -524,48 +505,24 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
   }
   x_nn_.segment<3>(12) = (R_H.transpose() * a_des_prev_) / 5.0;
   x_nn_.segment<3>(15) = al_des_prev_ / 20.0;
-  Vector3d a_ad = Vector3d::Zero(), al_ad = Vector3d::Zero();
+  k.a_ad = Vector3d::Zero();
+  k.al_ad = Vector3d::Zero();
   if (p_.nn_enabled) {
     const Eigen::VectorXd& y = nn_.evaluate(x_nn_);
     nn_.robust_term(r_nn_, rob_);
-    a_ad = R_H * (y.head<3>() + rob_.head<3>());
-    al_ad = y.tail<3>() + rob_.tail<3>();
+    k.a_ad = R_H * (y.head<3>() + rob_.head<3>());
+    k.al_ad = y.tail<3>() + rob_.tail<3>();
   }
+  return k;
+}
 
-  // ---- Outer loop: PD, pseudo-control, inversion.
-  const Vector3d a_pd = pd_kp_o_.cwiseProduct(e_o) + pd_kd_o_.cwiseProduct(ed_o);
-  const Vector3d a_des = a_rm + a_pd - a_ad;
-  Vector3d f_W = a_des + g * ez;  // specific thrust wanted
-  if (f_W.z() < 0.2 * g) f_W.z() = 0.2 * g;
-  {
-    const double fh = f_W.head<2>().norm();
-    const double fh_max = f_W.z() * std::tan(p_.max_tilt);
-    if (fh > fh_max) f_W.head<2>() *= fh_max / fh;
-  }
-  const Vector3d zd = f_W.normalized();
-  const Vector3d xh(std::cos(yaw_c), std::sin(yaw_c), 0.0);
-  Vector3d yd = zd.cross(xh);
-  if (yd.norm() < 1e-6) yd = Vector3d::UnitY();
-  yd.normalize();
-  const Vector3d xd = yd.cross(zd);
-  Matrix3d R_align;
-  R_align << xd, yd, zd;
-  const Quaterniond q_des = (Quaterniond(R_align) * m_.q_trim).normalized();
-  // Thrust axis of the actual attitude (body z rotated back by the hover-trim offset).
-  const Vector3d t_axis = q * (m_.q_trim.conjugate() * ez);
-  const double f_along = f_W.dot(t_axis);
-  std::array<double, 4> c{};
-  c[0] = m_.trim.collective + (f_along - g) / m_.z_collective;
-
-  // ---- Inner loop: reference model, PD, inversion.
-  const Vector3d w_des = q_rm_.conjugate() * Vector3d(0.0, 0.0, yaw_rate_c);
-  const Vector3d e_rm = rotvec(q_rm_.conjugate() * q_des);
-  const Vector3d al_rm = rm_kp_i_.cwiseProduct(e_rm) + rm_kd_i_.cwiseProduct(w_des - w_rm_);
-  const Vector3d al_pd = pd_kp_i_.cwiseProduct(e_i) + pd_kd_i_.cwiseProduct(ed_i);
-  const Vector3d al_des = al_rm + al_pd - al_ad;
-  c[0] = clampd(c[0], m_.actuators[0].min, m_.actuators[0].max);
-  // ---- Power bound on the effective collective: part of the actuator model, so it limits the
-  // command (over-pitching a power-limited rotor only droops the rotor speed) and feeds the hedge.
+// ---- Power bound on the effective collective: part of the actuator model, so it limits the
+// command (over-pitching a power-limited rotor only droops the rotor speed) and feeds the hedge.
+double AdaptiveController::power_bounded_collective(double collective, const Vector3d& v,
+                                                    const Vector3d& a_ad, const Vector3d& t_axis,
+                                                    double thrust_scale, double omega_ratio,
+                                                    double oracle_available_power_W) {
+  const double g = m_.gravity;
   sig_.power_limited = false;
   sig_.collective_power_bound = m_.actuators[0].max;
   const bool oracle = p_.power_source == ControllerParams::PowerSource::kOracle;
@@ -587,12 +544,146 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
     const double bound =
         m_.trim.collective + (f_max / thrust_scale - a_ad.dot(t_axis) - g) / m_.z_collective;
     sig_.collective_power_bound = bound;
-    if (c[0] > bound) {
-      c[0] = std::max(bound, m_.actuators[0].min);
+    if (collective > bound) {
+      collective = std::max(bound, m_.actuators[0].min);
       sig_.power_limited = true;
     }
   }
-  const Vector3d rhs = al_des - m_.a_w * w - m_.b.col(0) * (c[0] - m_.trim.collective);
+  return collective;
+}
+
+// ---- The numerical guard: the first non-finite quantity of the update, named.
+core::StepStatus AdaptiveController::check_finite(double t, const core::NavState& nav,
+                                                  const Outputs& o,
+                                                  const std::array<double, 4>& c) const {
+  auto bad = [&](const char* what) {
+    return core::StepStatus::fail(std::string("controller: non-finite ") + what +
+                                  " at t=" + std::to_string(t));
+  };
+  if (!nav.p_W.allFinite() || !nav.v_W.allFinite() || !nav.w_B.allFinite() ||
+      !nav.q_WB.coeffs().allFinite())
+    return bad("navigation input");
+  if (!o.a_rm.allFinite() || !p_rm_.allFinite() || !v_rm_.allFinite())
+    return bad("outer reference model");
+  if (!o.a_pd.allFinite()) return bad("outer PD output");
+  if (!o.a_ad.allFinite() || !o.al_ad.allFinite() || !nn_.finite()) return bad("network output");
+  if (!o.a_h.allFinite()) return bad("outer hedge");
+  if (!q_rm_.coeffs().allFinite() || !w_rm_.allFinite()) return bad("inner reference model");
+  if (!o.al_pd.allFinite()) return bad("inner PD output");
+  if (!o.al_h.allFinite()) return bad("inner hedge");
+  for (double x : c)
+    if (!std::isfinite(x)) return bad("actuator command");
+  if (std::sqrt(sig_.w_norm * sig_.w_norm + sig_.v_norm * sig_.v_norm) > p_.nn.weight_limit)
+    return core::StepStatus::fail("controller: network weight norm above weight_limit at t=" +
+                                  std::to_string(t));
+  return core::StepStatus::good();
+}
+
+void AdaptiveController::publish_signals(const Outputs& o, const Quaterniond& q_des,
+                                         const std::array<double, 4>& c, double e_o_norm,
+                                         double e_i_norm) {
+  sig_.p_rm = p_rm_;
+  sig_.v_rm = v_rm_;
+  sig_.a_rm = o.a_rm;
+  sig_.a_pd = o.a_pd;
+  sig_.a_ad = o.a_ad;
+  sig_.a_h = o.a_h;
+  sig_.a_des = o.a_des;
+  sig_.att_rm = rmax_euler(q_rm_);
+  sig_.att_des = rmax_euler(q_des);
+  sig_.w_rm = w_rm_;
+  sig_.al_rm = o.al_rm;
+  sig_.al_pd = o.al_pd;
+  sig_.al_ad = o.al_ad;
+  sig_.al_h = o.al_h;
+  sig_.al_des = o.al_des;
+  sig_.delta_cmd = c;
+  sig_.delta_hat = delta_hat_;
+  sig_.w_norm = nn_.w_norm();
+  sig_.v_norm = nn_.v_norm();
+  sig_.e_outer = e_o_norm;
+  sig_.e_inner = e_i_norm;
+}
+
+core::StepStatus AdaptiveController::update(double t, const core::CommandSample& cmd_in,
+                                            const core::NavState& nav, bool weight_on_skids,
+                                            const PowerSensing& sensed,
+                                            double oracle_available_power_W, RmaxControls& out) {
+  double dt = started_ ? t - t_last_ : p_.nominal_dt;
+  if (!(dt > 0.0)) dt = p_.nominal_dt;
+  started_ = true;
+  t_last_ = t;
+
+  const Vector3d p = nav.p_W, v = nav.v_W, w = nav.w_B;
+  const Quaterniond q = nav.q_WB.normalized();
+  const double g = m_.gravity;
+  const Vector3d ez = Vector3d::UnitZ();
+  // Sensed power state (rotor speed, throttle) and the measured states: the estimator.
+  pe_.update(dt, sensed, v, nav.a_W);
+  const double omega_ratio = sensed.rotor_speed_rad_s / m_.rotor_speed_ref;
+  // Droop within the deadband is the governor's to correct; below it, thrust ~ Omega^2 from the
+  // edge of the deadband (continuous: no step in the hedge when the droop crosses it).
+  const double hedge_ratio = omega_ratio / (1.0 - p_.rotor_speed_hedge_deadband);
+  const double thrust_scale =
+      p_.rotor_speed_hedge && hedge_ratio > 0.0 ? std::min(hedge_ratio * hedge_ratio, 1.0) : 1.0;
+
+  EffectiveCommand cmd = effective_command(t, dt, cmd_in, p, q, weight_on_skids);
+  if (sig_.mode == FlightMode::kGround) {
+    rest_on_ground(dt, nav, q, out);
+    return core::StepStatus::good();
+  }
+  const bool grounded = weight_on_skids;  // take-off roll / touch-down: horizontal hold only
+  if (grounded) {
+    p_rm_.head<2>() = p.head<2>();
+    v_rm_.head<2>() = v.head<2>();
+    cmd.p.head<2>() = p.head<2>();
+    cmd.v.head<2>().setZero();
+    cmd.a.head<2>().setZero();
+  }
+
+  Outputs o;
+  o.a_rm = outer_reference_acceleration(cmd);
+  const double yaw_now = core::yaw_of(q);
+  const Matrix3d R_H = Eigen::AngleAxisd(yaw_now, ez).toRotationMatrix();
+  const Tracking k = tracking_and_network(nav, q, R_H);
+  o.a_ad = k.a_ad;
+  o.al_ad = k.al_ad;
+
+  // ---- Outer loop: PD, pseudo-control, inversion.
+  o.a_pd = pd_kp_o_.cwiseProduct(k.e_o) + pd_kd_o_.cwiseProduct(k.ed_o);
+  o.a_des = o.a_rm + o.a_pd - o.a_ad;
+  Vector3d f_W = o.a_des + g * ez;  // specific thrust wanted
+  if (f_W.z() < 0.2 * g) f_W.z() = 0.2 * g;
+  {
+    const double fh = f_W.head<2>().norm();
+    const double fh_max = f_W.z() * std::tan(p_.max_tilt);
+    if (fh > fh_max) f_W.head<2>() *= fh_max / fh;
+  }
+  const Vector3d zd = f_W.normalized();
+  const Vector3d xh(std::cos(cmd.yaw), std::sin(cmd.yaw), 0.0);
+  Vector3d yd = zd.cross(xh);
+  if (yd.norm() < 1e-6) yd = Vector3d::UnitY();
+  yd.normalize();
+  const Vector3d xd = yd.cross(zd);
+  Matrix3d R_align;
+  R_align << xd, yd, zd;
+  const Quaterniond q_des = (Quaterniond(R_align) * m_.q_trim).normalized();
+  // Thrust axis of the actual attitude (body z rotated back by the hover-trim offset).
+  const Vector3d t_axis = q * (m_.q_trim.conjugate() * ez);
+  const double f_along = f_W.dot(t_axis);
+  std::array<double, 4> c{};
+  c[0] = m_.trim.collective + (f_along - g) / m_.z_collective;
+
+  // ---- Inner loop: reference model, PD, inversion.
+  const Vector3d w_des = q_rm_.conjugate() * Vector3d(0.0, 0.0, cmd.yaw_rate);
+  const Vector3d e_rm = rotvec(q_rm_.conjugate() * q_des);
+  o.al_rm = rm_kp_i_.cwiseProduct(e_rm) + rm_kd_i_.cwiseProduct(w_des - w_rm_);
+  o.al_pd = pd_kp_i_.cwiseProduct(k.e_i) + pd_kd_i_.cwiseProduct(k.ed_i);
+  o.al_des = o.al_rm + o.al_pd - o.al_ad;
+  c[0] = clampd(c[0], m_.actuators[0].min, m_.actuators[0].max);
+  c[0] = power_bounded_collective(c[0], v, o.a_ad, t_axis, thrust_scale, omega_ratio,
+                                  oracle_available_power_W);
+  const Vector3d rhs = o.al_des - m_.a_w * w - m_.b.col(0) * (c[0] - m_.trim.collective);
   const Vector3d u3 = m_.b3_inv * rhs;
   c[1] = m_.trim.lon_cyclic + u3[0];
   c[2] = m_.trim.lat_cyclic + u3[1];
@@ -604,7 +695,7 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
   std::array<double, 4> d_eff = delta_hat_;
   const Vector3d a_hat =
       t_axis * (thrust_scale * (g + m_.z_collective * (d_eff[0] - m_.trim.collective))) - g * ez;
-  Vector3d a_h = a_des - a_hat;
+  o.a_h = o.a_des - a_hat;
   Eigen::Vector4d dd;
   for (int i = 0; i < 4; ++i) {
     const double tr =
@@ -613,69 +704,27 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
     dd[i] = d_eff[i] - tr;
   }
   const Vector3d al_hat = m_.a_w * w + m_.b * dd;
-  Vector3d al_h = al_des - al_hat;
+  o.al_h = o.al_des - al_hat;
   if (grounded) {
-    a_h.head<2>().setZero();
-    al_h.setZero();
+    o.a_h.head<2>().setZero();
+    o.al_h.setZero();
   }
 
   // ---- Network adaptation (frozen with weight on the skids).
-  if (p_.nn_enabled && !grounded) nn_.adapt(r_nn_, e_norm, dt);
+  if (p_.nn_enabled && !grounded) nn_.adapt(r_nn_, k.e_norm, dt);
 
   // ---- Reference-model propagation with the hedge.
-  v_rm_ += (a_rm - a_h) * dt;
+  v_rm_ += (o.a_rm - o.a_h) * dt;
   p_rm_ += v_rm_ * dt;
-  w_rm_ += (al_rm - al_h) * dt;
+  w_rm_ += (o.al_rm - o.al_h) * dt;
   q_rm_ = (q_rm_ * expq(w_rm_ * dt)).normalized();
 
-  a_des_prev_ = a_des;
-  al_des_prev_ = al_des;
+  a_des_prev_ = o.a_des;
+  al_des_prev_ = o.al_des;
   out = RmaxControls::from_array(c);
 
-  // ---- Signals and the numerical guard.
-  sig_.p_rm = p_rm_;
-  sig_.v_rm = v_rm_;
-  sig_.a_rm = a_rm;
-  sig_.a_pd = a_pd;
-  sig_.a_ad = a_ad;
-  sig_.a_h = a_h;
-  sig_.a_des = a_des;
-  sig_.att_rm = rmax_euler(q_rm_);
-  sig_.att_des = rmax_euler(q_des);
-  sig_.w_rm = w_rm_;
-  sig_.al_rm = al_rm;
-  sig_.al_pd = al_pd;
-  sig_.al_ad = al_ad;
-  sig_.al_h = al_h;
-  sig_.al_des = al_des;
-  sig_.delta_cmd = c;
-  sig_.delta_hat = delta_hat_;
-  sig_.w_norm = nn_.w_norm();
-  sig_.v_norm = nn_.v_norm();
-  sig_.e_outer = e_o.norm();
-  sig_.e_inner = e_i.norm();
-
-  auto bad = [&](const char* what) {
-    return core::StepStatus::fail(std::string("controller: non-finite ") + what +
-                                  " at t=" + std::to_string(t));
-  };
-  if (!nav.p_W.allFinite() || !nav.v_W.allFinite() || !nav.w_B.allFinite() ||
-      !nav.q_WB.coeffs().allFinite())
-    return bad("navigation input");
-  if (!a_rm.allFinite() || !p_rm_.allFinite() || !v_rm_.allFinite())
-    return bad("outer reference model");
-  if (!a_pd.allFinite()) return bad("outer PD output");
-  if (!a_ad.allFinite() || !al_ad.allFinite() || !nn_.finite()) return bad("network output");
-  if (!a_h.allFinite()) return bad("outer hedge");
-  if (!q_rm_.coeffs().allFinite() || !w_rm_.allFinite()) return bad("inner reference model");
-  if (!al_pd.allFinite()) return bad("inner PD output");
-  if (!al_h.allFinite()) return bad("inner hedge");
-  for (double x : c)
-    if (!std::isfinite(x)) return bad("actuator command");
-  if (std::sqrt(sig_.w_norm * sig_.w_norm + sig_.v_norm * sig_.v_norm) > p_.nn.weight_limit)
-    return core::StepStatus::fail("controller: network weight norm above weight_limit at t=" +
-                                  std::to_string(t));
-  return core::StepStatus::good();
+  publish_signals(o, q_des, c, k.e_o.norm(), k.e_i.norm());
+  return check_finite(t, nav, o, c);
 }
 
 std::vector<std::string> AdaptiveController::log_columns() {

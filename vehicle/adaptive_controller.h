@@ -205,6 +205,42 @@ class AdaptiveController {
   void append_log_values(std::vector<double>& out) const;
 
  private:
+  // The parts of update(), in its order.
+  struct EffectiveCommand {  ///< what the reference models follow in this update (W)
+    Eigen::Vector3d p, v, a;
+    double yaw = 0.0, yaw_rate = 0.0;
+  };
+  struct Tracking {  ///< reference-model errors and the network's output
+    Eigen::Vector3d e_o, ed_o, e_i, ed_i;
+    double e_norm = 0.0;
+    Eigen::Vector3d a_ad, al_ad;
+  };
+  struct Outputs {  ///< the pseudo-control terms of both loops (W outer, B inner)
+    Eigen::Vector3d a_rm, a_pd, a_ad, a_des, a_h;
+    Eigen::Vector3d al_rm, al_pd, al_ad, al_des, al_h;
+  };
+  /// The mode (requests, take-off, landing; sig_.mode) and the command it gives.
+  EffectiveCommand effective_command(double t, double dt, const core::CommandSample& cmd,
+                                     const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
+                                     bool weight_on_skids);
+  /// Mode Ground: collective down, the rest at trim, reference models at the state.
+  void rest_on_ground(double dt, const core::NavState& nav, const Eigen::Quaterniond& q,
+                      RmaxControls& out);
+  /// The outer reference model's acceleration (speed- and acceleration-limited).
+  Eigen::Vector3d outer_reference_acceleration(const EffectiveCommand& cmd) const;
+  /// The errors, the training signal r, the network's inputs and its output.
+  Tracking tracking_and_network(const core::NavState& nav, const Eigen::Quaterniond& q,
+                                const Eigen::Matrix3d& R_H);
+  /// The collective under the power bound (sets the power signals).
+  double power_bounded_collective(double collective, const Eigen::Vector3d& v,
+                                  const Eigen::Vector3d& a_ad, const Eigen::Vector3d& t_axis,
+                                  double thrust_scale, double omega_ratio,
+                                  double oracle_available_power_W);
+  void publish_signals(const Outputs& o, const Eigen::Quaterniond& q_des,
+                       const std::array<double, 4>& c, double e_o_norm, double e_i_norm);
+  /// The first non-finite quantity of the update, named; or a weight norm over its limit.
+  core::StepStatus check_finite(double t, const core::NavState& nav, const Outputs& o,
+                                const std::array<double, 4>& c) const;
   void propagate_actuators(const std::array<double, 4>& cmd, double dt);
 
   ControllerParams p_;

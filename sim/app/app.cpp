@@ -8,7 +8,12 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <iostream>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/interrupt.h"
@@ -110,6 +115,308 @@ std::string schema_markdown() {
   return out + rec.markdown();
 }
 
+// ---- The subcommands ------------------------------------------------------------------------
+// Each subcommand is its options, the function that declares them on the command line (in the
+// order `--help` lists them) and the function that runs it once they are parsed. bench, baseline
+// and sweep keep their own files (bench.h, baseline_cmd.h, sweep.h).
+
+struct RunCmd {
+  std::string file, out;
+  std::vector<std::string> sets;
+  std::optional<std::uint64_t> seed;
+  bool realtime = false, quiet = false, force_out = false;
+
+  CLI::App* add(CLI::App& app) {
+    auto* run = app.add_subcommand("run", "Run one scenario headless and write its outputs");
+    run->add_option("FILE", file, "scenario (or scene) YAML file")->required();
+    run->add_option("--set", sets, "override a key: --set guidance.cruise_speed=10ft/s")
+        ->type_name("KEY=VALUE");
+    run->add_option("--seed", seed, "seed of every random process (overrides run.seed)")
+        ->check(CLI::Validator(
+            [](std::string& v) -> std::string {
+              // The range of run.seed (integers exact in a double, as JSON readers keep them).
+              char* end = nullptr;
+              errno = 0;
+              const long long n = std::strtoll(v.c_str(), &end, 10);
+              if (v.empty() || *end != '\0' || errno != 0 || n < 0 || n > 9'007'199'254'740'991LL)
+                return "expected an integer in [0, 9007199254740991], got '" + v + "'";
+              return "";
+            },
+            "SEED"));
+    run->add_option("--out", out,
+                    "output folder: summary.json, timeseries.csv, events.jsonl, "
+                    "scenario.resolved.yaml; new, empty, or an earlier ofnsim run's (whose files, "
+                    "as its .ofnsim-manifest.json lists them, are replaced)")
+        ->required();
+    run->add_flag("--force-out", force_out,
+                  "write into a non-empty folder that ofnsim did not write (nothing in it is "
+                  "removed or replaced; a clash of names is an error)");
+    run->add_flag("--realtime", realtime, "pace the simulation to the wall clock");
+    run->add_flag("--quiet,-q", quiet, "print nothing on success");
+    return run;
+  }
+
+  int exec() const {
+    install_signal_handlers();
+    sim::Scenario sc = sim::load_scenario(file, sets, seed, realtime);
+    sim::Simulation simulation(std::move(sc), builtin_guidance());
+    const sim::RunResult r = simulation.run(out, &interrupt_flag(), force_out);
+    if (!quiet) print_outcome(r.summary);
+    return kExitOk;
+  }
+
+  void print_outcome(const nlohmann::json& s) const {
+    std::printf("%s: %s", file.c_str(), s["status"].get<std::string>().c_str());
+    if (!s["time_to_goal_s"].is_null())
+      std::printf(", time to goal %.2f s", s["time_to_goal_s"].get<double>());
+    std::printf(", min clearance %.2f m, %d collision(s); outputs in %s\n",
+                s["min_clearance_m"].get<double>(), s["collisions"].get<int>(), out.c_str());
+    if (s.contains("error"))
+      std::printf("error in %s at t = %.3f s: %s\n",
+                  s["error"]["module"].get<std::string>().c_str(), s["error"]["t_s"].get<double>(),
+                  s["error"]["message"].get<std::string>().c_str());
+  }
+};
+
+struct ValidateCmd {
+  std::string file;
+  std::vector<std::string> sets;
+  bool schema = false, resolved = false;
+
+  CLI::App* add(CLI::App& app) {
+    auto* val = app.add_subcommand("validate", "Check a scenario without running it");
+    val->add_option("FILE", file, "scenario (or scene) YAML file");
+    val->add_option("--set", sets, "override a key before validating")->type_name("KEY=VALUE");
+    val->add_flag("--schema", schema, "print the documented schema of scenario keys");
+    val->add_flag("--resolved", resolved,
+                  "print the resolved scenario (every effective value, defaults included, in SI "
+                  "with units): what `run` writes as scenario.resolved.yaml");
+    return val;
+  }
+
+  int exec() const {
+    if (schema) {
+      std::fputs(schema_markdown().c_str(), stdout);
+      return kExitOk;
+    }
+    if (file.empty())
+      throw core::ConfigError({"ofnsim validate", 0, 0}, "FILE",
+                              "expected a scenario file (or --schema)");
+    sim::Scenario sc = sim::load_scenario(file, sets, std::nullopt, false);
+    sim::Simulation simulation(std::move(sc), builtin_guidance());
+    if (resolved) {
+      std::fputs(simulation.resolved_yaml().c_str(), stdout);
+      return kExitOk;
+    }
+    // The model as the vehicle factory reads it (default rmax).
+    std::string model = "rmax";
+    if (const core::ConfigNode* v = simulation.scenario().root.find("vehicle"))
+      if (const core::ConfigNode* m = v->find("model")) model = m->text();
+    std::printf("%s: valid (%zu waypoint(s), %lld ticks of %.4g s, vehicle %s)\n", file.c_str(),
+                simulation.mission().waypoints.size(),
+                static_cast<long long>(simulation.scenario().run.n_ticks),
+                simulation.scenario().run.h, model.c_str());
+    return kExitOk;
+  }
+};
+
+struct BenchCmd {
+  BenchOptions opt;
+  std::string cases;
+  bool no_images = false;
+
+  CLI::App* add(CLI::App& app) {
+    auto* bench = app.add_subcommand("bench", "Run the benchmark cases 1-6 and write a report");
+    bench->add_option("--cases", cases, "comma-separated case numbers (default 1,2,3,4,5,6)");
+    bench->add_option("--jobs,-j", opt.jobs, "parallel runs (default: number of cores)")
+        ->check(CLI::Range(1, 256));
+    bench->add_option("--out", opt.out_dir,
+                      "report folder (default bench-out): new, empty, or an earlier bench's");
+    bench->add_flag("--force-out", opt.force_out,
+                    "write into a non-empty folder that ofnsim did not write (nothing in it is "
+                    "removed or replaced)");
+    bench->add_option("--set", opt.sets, "override a key in every case")->type_name("KEY=VALUE");
+    bench->add_option("--vehicle", opt.vehicle, "vehicle model for every case (point_mass, ...)");
+    bench->add_option("--guidance", opt.guidance, "guidance plug-in for every case");
+    bench->add_flag("--no-images", no_images, "skip the still images and figures");
+    return bench;
+  }
+
+  int exec() {
+    install_signal_handlers();
+    opt.cases = parse_case_list(cases);
+    opt.images = !no_images;
+    return run_bench(opt, builtin_guidance(), &interrupt_flag());
+  }
+};
+
+struct TrimCmd {
+  std::string vehicle, speed = "0", climb = "0", weight, power;
+  std::vector<std::string> sets;
+  bool curve = false;
+
+  CLI::App* add(CLI::App& app) {
+    auto* trim = app.add_subcommand(
+        "trim",
+        "Trim the RMAX-class helicopter, or print its power-required and climb curve (JSON)");
+    trim->add_option("--vehicle", vehicle, "vehicle file (default vehicle/data/rmax.yaml)");
+    trim->add_option("--speed", speed, "forward airspeed [m/s] (units allowed: '30 ft/s')");
+    trim->add_option("--climb", climb, "climb rate [m/s] (units allowed)");
+    trim->add_option("--weight", weight, "flight mass [kg] (units allowed: '200 lb')");
+    trim->add_option("--power", power, "available power [W] (units allowed: '11500 lbf*ft/s')");
+    trim->add_option("--set", sets, "override a vehicle-file key")->type_name("KEY=VALUE");
+    trim->add_flag("--curve", curve,
+                   "power required from hover to 60 ft/s, max_climb_rate_mps, "
+                   "max_climb_rate_forward_mps");
+    return trim;
+  }
+
+  // A command-line quantity in SI within its physical range.
+  static double quantity(const std::string& opt, const std::string& text, core::Dim d,
+                         core::Range range) {
+    const auto v = core::parse_quantity(text, d);
+    if (!v || !std::isfinite(*v) || !range.contains(*v))
+      throw core::ConfigError({opt + " " + core::quote_value(text), 0, 0}, opt.substr(2),
+                              std::string("expected a number ") + range.str() + " " +
+                                  core::dim_si_unit(d) + " (a unit may follow)");
+    return *v;
+  }
+
+  int exec() const {
+    // Each value has a physical range (an RMAX-class helicopter: a flight mass up to a tonne,
+    // up to 1 MW of power, trims up to 100 m/s forward and 50 m/s vertical).
+    const std::string file = vehicle.empty() ? data_dir() + "/vehicle/data/rmax.yaml" : vehicle;
+    const auto params = vehicle::load_rmax_params(file, sets);
+    std::optional<double> mass, available_power;
+    if (!weight.empty())
+      mass = quantity("--weight", weight, core::Dim::kMass, {0.0, 1000.0, true, false});
+    if (!power.empty())
+      available_power = quantity("--power", power, core::Dim::kPower, {0.0, 1e6, true, false});
+    nlohmann::json out;
+    if (curve) {
+      vehicle::CurveRequest c;
+      c.mass = mass;
+      c.available_power_W = available_power;
+      out = vehicle::performance_json(params, c);
+    } else {
+      vehicle::TrimRequest r;
+      r.speed = quantity("--speed", speed, core::Dim::kSpeed, core::Range::closed(0.0, 100.0));
+      r.climb = quantity("--climb", climb, core::Dim::kSpeed, core::Range::closed(-50.0, 50.0));
+      r.mass = mass;
+      r.available_power_W = available_power;
+      out = vehicle::trim_json(params, r);
+    }
+    std::printf("%s\n", out.dump(2).c_str());
+    return kExitOk;
+  }
+};
+
+struct RenderCmd {
+  std::string run, scene, view = "iso", size = "1280x720", out, layers;
+  std::optional<double> time;
+  bool frames = false;
+  double fps = 10.0;
+
+  CLI::App* add(CLI::App& app) {
+    auto* rend = app.add_subcommand(
+        "render", "Render a run (still or frames, MP4 with ffmpeg) or a scene off-screen (OSMesa)");
+    rend->add_option("RUN_DIR", run, "run folder written by `ofnsim run`");
+    rend->add_option("--scene", scene, "render this scene (or scenario) file alone");
+    rend->add_option("--view", view, "iso | top | side | chase | follow")->capture_default_str();
+    rend->add_option("--time", time, "still at this run time [s] (default: the last sample)");
+    rend->add_flag("--frames", frames, "numbered PNG frames over the run (and an MP4 if ffmpeg)");
+    rend->add_option("--fps", fps, "frame rate of --frames [1/s]")
+        ->check(CLI::Range(0.1, 120.0))
+        ->capture_default_str();
+    rend->add_option("--size", size, "image size WxH in pixels")->capture_default_str();
+    rend->add_option("--out", out, "output folder (default RUN_DIR/render, or . with --scene)");
+    rend->add_option("--layers", layers,
+                     "switch layers, e.g. -lidar,-grid (scene, vehicle, trajectory, commands, "
+                     "lidar, grid, cuboids, path, text, ...)");
+    return rend;
+  }
+
+  // The options checked and converted; throws core::ConfigError naming the bad one.
+  render::RenderOptions options() const {
+    render::RenderOptions ro;
+    ro.run_dir = run;
+    ro.scene_file = scene;
+    if (run.empty() == scene.empty())
+      throw core::ConfigError({"ofnsim render", 0, 0}, "RUN_DIR",
+                              "expected either a RUN_DIR or --scene FILE");
+    const auto v = render::parse_view(view);
+    if (!v)
+      throw core::ConfigError({"--view " + view, 0, 0}, "view",
+                              "expected iso, top, side, chase or follow");
+    ro.view = *v;
+    int w = 0, hgt = 0;
+    char x = 0;
+    if (std::sscanf(size.c_str(), "%d%c%d", &w, &x, &hgt) != 3 || x != 'x' || w < 16 || hgt < 16 ||
+        w > 8192 || hgt > 8192)
+      throw core::ConfigError({"--size " + size, 0, 0}, "size",
+                              "expected WxH with 16 <= W, H <= 8192, e.g. 1280x720");
+    ro.width = w;
+    ro.height = hgt;
+    if (time && !(std::isfinite(*time) && *time >= 0.0 && *time <= 1e7))
+      throw core::ConfigError({"--time " + std::to_string(*time), 0, 0}, "time",
+                              "expected a run time in [0, 1e7] s");
+    ro.time_s = time;
+    ro.frames = frames;
+    ro.fps = fps;
+    ro.out_dir = out;
+    if (!layers.empty()) {
+      const auto l = render::parse_layers(layers);
+      if (!l)
+        throw core::ConfigError({"--layers " + layers, 0, 0}, "layers",
+                                "expected a comma-separated list of [+|-]LAYER");
+      ro.layers = *l;
+    }
+    ro.log = &std::cerr;
+    return ro;
+  }
+
+  int exec() const {
+    const render::RenderOptions ro = options();
+    std::string err;
+    render::RenderSummary sum;
+    const int rc = render::render_run(ro, &err, &sum);
+    if (rc != 0) {
+      std::fprintf(stderr, "ofnsim: error: %s\n", err.c_str());
+      return rc == 2 ? kExitBadInput : kExitInternal;
+    }
+    // A few names: all of a still's, the first and last of frames.
+    const bool many = sum.images.size() > 3;
+    for (const auto& img :
+         many ? std::vector<std::filesystem::path>{sum.images.front(), sum.images.back()}
+              : sum.images)
+      std::printf("%s\n", img.c_str());
+    if (many) std::printf("(%zu frames)\n", sum.images.size());
+    if (!sum.video.empty()) std::printf("%s\n", sum.video.c_str());
+    return kExitOk;
+  }
+};
+
+CLI::App* add_sweep_subcommand(CLI::App& app, SweepOptions& o) {
+  auto* sweep = app.add_subcommand(
+      "sweep", "Run a parameter sweep: one `ofnsim run` per combination, locally or on Slurm");
+  add_sweep_options(*sweep, o);
+  return sweep;
+}
+
+// An unknown subcommand, named with the known ones (CLI11 would only say that one is
+// required); empty if argv[1] is an option or a known subcommand.
+std::string unknown_subcommand(const CLI::App& app, int argc, char** argv) {
+  if (argc <= 1 || argv[1][0] == '-') return {};
+  bool known = false;
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    known = known || sub->check_name(argv[1]);
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
+  if (known) return {};
+  return "unknown subcommand " + core::quote_value(argv[1]) + "; expected one of: " + names;
+}
+
 }  // namespace
 
 int main_with_args(int argc, char** argv) {
@@ -121,128 +428,31 @@ int main_with_args(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(core::kVersion));
 
-  // run
-  auto* run = app.add_subcommand("run", "Run one scenario headless and write its outputs");
-  std::string run_file, run_out;
-  std::vector<std::string> run_sets;
-  std::optional<std::uint64_t> run_seed;
-  bool run_realtime = false, run_quiet = false, run_force_out = false;
-  run->add_option("FILE", run_file, "scenario (or scene) YAML file")->required();
-  run->add_option("--set", run_sets, "override a key: --set guidance.cruise_speed=10ft/s")
-      ->type_name("KEY=VALUE");
-  run->add_option("--seed", run_seed, "seed of every random process (overrides run.seed)")
-      ->check(CLI::Validator(
-          [](std::string& v) -> std::string {
-            // The range of run.seed (integers exact in a double, as JSON readers keep them).
-            char* end = nullptr;
-            errno = 0;
-            const long long n = std::strtoll(v.c_str(), &end, 10);
-            if (v.empty() || *end != '\0' || errno != 0 || n < 0 || n > 9'007'199'254'740'991LL)
-              return "expected an integer in [0, 9007199254740991], got '" + v + "'";
-            return "";
-          },
-          "SEED"));
-  run->add_option("--out", run_out,
-                  "output folder: summary.json, timeseries.csv, events.jsonl, "
-                  "scenario.resolved.yaml; new, empty, or an earlier ofnsim run's (whose files, "
-                  "as its .ofnsim-manifest.json lists them, are replaced)")
-      ->required();
-  run->add_flag("--force-out", run_force_out,
-                "write into a non-empty folder that ofnsim did not write (nothing in it is "
-                "removed or replaced; a clash of names is an error)");
-  run->add_flag("--realtime", run_realtime, "pace the simulation to the wall clock");
-  run->add_flag("--quiet,-q", run_quiet, "print nothing on success");
+  // In `--help` order.
+  RunCmd run;
+  ValidateCmd validate;
+  BenchCmd bench;
+  BaselineOptions baseline;  // sim/app/baseline_cmd.h, docs/benchmark.md
+  SweepOptions sweep;        // sim/app/sweep.h, docs/sweeps.md
+  TrimCmd trim;
+  RenderCmd render;
+  const std::vector<std::pair<CLI::App*, std::function<int()>>> commands = {
+      {run.add(app), [&] { return run.exec(); }},
+      {validate.add(app), [&] { return validate.exec(); }},
+      {bench.add(app), [&] { return bench.exec(); }},
+      {add_baseline_subcommand(app, baseline), [&] { return run_baseline(baseline); }},
+      {add_sweep_subcommand(app, sweep),
+       [&] {
+         install_signal_handlers();
+         return run_sweep(sweep, &interrupt_flag());
+       }},
+      {trim.add(app), [&] { return trim.exec(); }},
+      {render.add(app), [&] { return render.exec(); }},
+  };
 
-  // validate
-  auto* val = app.add_subcommand("validate", "Check a scenario without running it");
-  std::string val_file;
-  std::vector<std::string> val_sets;
-  bool val_schema = false, val_resolved = false;
-  val->add_option("FILE", val_file, "scenario (or scene) YAML file");
-  val->add_option("--set", val_sets, "override a key before validating")->type_name("KEY=VALUE");
-  val->add_flag("--schema", val_schema, "print the documented schema of scenario keys");
-  val->add_flag("--resolved", val_resolved,
-                "print the resolved scenario (every effective value, defaults included, in SI "
-                "with units): what `run` writes as scenario.resolved.yaml");
-
-  // bench
-  auto* bench = app.add_subcommand("bench", "Run the benchmark cases 1-6 and write a report");
-  BenchOptions bo;
-  std::string cases_text;
-  bench->add_option("--cases", cases_text, "comma-separated case numbers (default 1,2,3,4,5,6)");
-  bench->add_option("--jobs,-j", bo.jobs, "parallel runs (default: number of cores)")
-      ->check(CLI::Range(1, 256));
-  bench->add_option("--out", bo.out_dir,
-                    "report folder (default bench-out): new, empty, or an earlier bench's");
-  bench->add_flag("--force-out", bo.force_out,
-                  "write into a non-empty folder that ofnsim did not write (nothing in it is "
-                  "removed or replaced)");
-  bench->add_option("--set", bo.sets, "override a key in every case")->type_name("KEY=VALUE");
-  bench->add_option("--vehicle", bo.vehicle, "vehicle model for every case (point_mass, ...)");
-  bench->add_option("--guidance", bo.guidance, "guidance plug-in for every case");
-  bool no_images = false;
-  bench->add_flag("--no-images", no_images, "skip the still images and figures");
-
-  // baseline (sim/app/baseline_cmd.h, docs/benchmark.md)
-  BaselineOptions base_opt;
-  auto* base = add_baseline_subcommand(app, base_opt);
-
-  // sweep (sim/app/sweep.h, docs/sweeps.md)
-  auto* sweep = app.add_subcommand(
-      "sweep", "Run a parameter sweep: one `ofnsim run` per combination, locally or on Slurm");
-  SweepOptions so;
-  add_sweep_options(*sweep, so);
-
-  // trim
-  auto* trim = app.add_subcommand(
-      "trim", "Trim the RMAX-class helicopter, or print its power-required and climb curve (JSON)");
-  std::string t_vehicle, t_speed = "0", t_climb = "0", t_weight, t_power;
-  std::vector<std::string> t_sets;
-  bool t_curve = false;
-  trim->add_option("--vehicle", t_vehicle, "vehicle file (default vehicle/data/rmax.yaml)");
-  trim->add_option("--speed", t_speed, "forward airspeed [m/s] (units allowed: '30 ft/s')");
-  trim->add_option("--climb", t_climb, "climb rate [m/s] (units allowed)");
-  trim->add_option("--weight", t_weight, "flight mass [kg] (units allowed: '200 lb')");
-  trim->add_option("--power", t_power, "available power [W] (units allowed: '11500 lbf*ft/s')");
-  trim->add_option("--set", t_sets, "override a vehicle-file key")->type_name("KEY=VALUE");
-  trim->add_flag("--curve", t_curve,
-                 "power required from hover to 60 ft/s, max_climb_rate_mps, "
-                 "max_climb_rate_forward_mps");
-
-  // render
-  auto* rend = app.add_subcommand(
-      "render", "Render a run (still or frames, MP4 with ffmpeg) or a scene off-screen (OSMesa)");
-  std::string r_run, r_scene, r_view = "iso", r_size = "1280x720", r_out, r_layers;
-  std::optional<double> r_time;
-  bool r_frames = false;
-  double r_fps = 10.0;
-  rend->add_option("RUN_DIR", r_run, "run folder written by `ofnsim run`");
-  rend->add_option("--scene", r_scene, "render this scene (or scenario) file alone");
-  rend->add_option("--view", r_view, "iso | top | side | chase | follow")->capture_default_str();
-  rend->add_option("--time", r_time, "still at this run time [s] (default: the last sample)");
-  rend->add_flag("--frames", r_frames, "numbered PNG frames over the run (and an MP4 if ffmpeg)");
-  rend->add_option("--fps", r_fps, "frame rate of --frames [1/s]")
-      ->check(CLI::Range(0.1, 120.0))
-      ->capture_default_str();
-  rend->add_option("--size", r_size, "image size WxH in pixels")->capture_default_str();
-  rend->add_option("--out", r_out, "output folder (default RUN_DIR/render, or . with --scene)");
-  rend->add_option("--layers", r_layers,
-                   "switch layers, e.g. -lidar,-grid (scene, vehicle, trajectory, commands, "
-                   "lidar, grid, cuboids, path, text, ...)");
-
-  // An unknown subcommand is named (CLI11 would only say that one is required).
-  if (argc > 1 && argv[1][0] != '-') {
-    bool known = false;
-    std::string names;
-    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
-      known = known || sub->check_name(argv[1]);
-      names += (names.empty() ? "" : ", ") + sub->get_name();
-    }
-    if (!known) {
-      std::fprintf(stderr, "ofnsim: error: unknown subcommand %s; expected one of: %s\n",
-                   core::quote_value(argv[1]).c_str(), names.c_str());
-      return kExitBadInput;
-    }
+  if (const std::string unknown = unknown_subcommand(app, argc, argv); !unknown.empty()) {
+    std::fprintf(stderr, "ofnsim: error: %s\n", unknown.c_str());
+    return kExitBadInput;
   }
   try {
     app.parse(argc, argv);
@@ -250,160 +460,8 @@ int main_with_args(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
   }
-
-  if (run->parsed()) {
-    return guarded([&] {
-      install_signal_handlers();
-      sim::Scenario sc = sim::load_scenario(run_file, run_sets, run_seed, run_realtime);
-      sim::Simulation simulation(std::move(sc), builtin_guidance());
-      const sim::RunResult r = simulation.run(run_out, &interrupt_flag(), run_force_out);
-      if (!run_quiet) {
-        const auto& s = r.summary;
-        std::printf("%s: %s", run_file.c_str(), s["status"].get<std::string>().c_str());
-        if (!s["time_to_goal_s"].is_null())
-          std::printf(", time to goal %.2f s", s["time_to_goal_s"].get<double>());
-        std::printf(", min clearance %.2f m, %d collision(s); outputs in %s\n",
-                    s["min_clearance_m"].get<double>(), s["collisions"].get<int>(),
-                    run_out.c_str());
-        if (s.contains("error"))
-          std::printf(
-              "error in %s at t = %.3f s: %s\n", s["error"]["module"].get<std::string>().c_str(),
-              s["error"]["t_s"].get<double>(), s["error"]["message"].get<std::string>().c_str());
-      }
-      return kExitOk;
-    });
-  }
-  if (val->parsed()) {
-    return guarded([&] {
-      if (val_schema) {
-        std::fputs(schema_markdown().c_str(), stdout);
-        return kExitOk;
-      }
-      if (val_file.empty()) throw CLI::RequiredError("FILE");
-      sim::Scenario sc = sim::load_scenario(val_file, val_sets, std::nullopt, false);
-      sim::Simulation simulation(std::move(sc), builtin_guidance());
-      if (val_resolved) {
-        std::fputs(simulation.resolved_yaml().c_str(), stdout);
-        return kExitOk;
-      }
-      // The model as the vehicle factory reads it (default rmax).
-      std::string model = "rmax";
-      if (const core::ConfigNode* v = simulation.scenario().root.find("vehicle"))
-        if (const core::ConfigNode* m = v->find("model")) model = m->text();
-      std::printf("%s: valid (%zu waypoint(s), %lld ticks of %.4g s, vehicle %s)\n",
-                  val_file.c_str(), simulation.mission().waypoints.size(),
-                  static_cast<long long>(simulation.scenario().run.n_ticks),
-                  simulation.scenario().run.h, model.c_str());
-      return kExitOk;
-    });
-  }
-  if (trim->parsed()) {
-    return guarded([&] {
-      // Each value has a physical range (an RMAX-class helicopter: a flight mass up to a tonne,
-      // up to 1 MW of power, trims up to 100 m/s forward and 50 m/s vertical).
-      auto qty = [](const std::string& opt, const std::string& text, core::Dim d,
-                    core::Range range) {
-        const auto v = core::parse_quantity(text, d);
-        if (!v || !std::isfinite(*v) || !range.contains(*v))
-          throw core::ConfigError({opt + " " + core::quote_value(text), 0, 0}, opt.substr(2),
-                                  std::string("expected a number ") + range.str() + " " +
-                                      core::dim_si_unit(d) + " (a unit may follow)");
-        return *v;
-      };
-      const std::string file =
-          t_vehicle.empty() ? data_dir() + "/vehicle/data/rmax.yaml" : t_vehicle;
-      const auto params = vehicle::load_rmax_params(file, t_sets);
-      std::optional<double> mass, power;
-      if (!t_weight.empty())
-        mass = qty("--weight", t_weight, core::Dim::kMass, {0.0, 1000.0, true, false});
-      if (!t_power.empty())
-        power = qty("--power", t_power, core::Dim::kPower, {0.0, 1e6, true, false});
-      nlohmann::json out;
-      if (t_curve) {
-        vehicle::CurveRequest c;
-        c.mass = mass;
-        c.available_power_W = power;
-        out = vehicle::performance_json(params, c);
-      } else {
-        vehicle::TrimRequest r;
-        r.speed = qty("--speed", t_speed, core::Dim::kSpeed, core::Range::closed(0.0, 100.0));
-        r.climb = qty("--climb", t_climb, core::Dim::kSpeed, core::Range::closed(-50.0, 50.0));
-        r.mass = mass;
-        r.available_power_W = power;
-        out = vehicle::trim_json(params, r);
-      }
-      std::printf("%s\n", out.dump(2).c_str());
-      return kExitOk;
-    });
-  }
-  if (rend->parsed()) {
-    return guarded([&] {
-      render::RenderOptions ro;
-      ro.run_dir = r_run;
-      ro.scene_file = r_scene;
-      if (r_run.empty() == r_scene.empty())
-        throw core::ConfigError({"ofnsim render", 0, 0}, "RUN_DIR",
-                                "expected either a RUN_DIR or --scene FILE");
-      const auto view = render::parse_view(r_view);
-      if (!view)
-        throw core::ConfigError({"--view " + r_view, 0, 0}, "view",
-                                "expected iso, top, side, chase or follow");
-      ro.view = *view;
-      int w = 0, hgt = 0;
-      char x = 0;
-      if (std::sscanf(r_size.c_str(), "%d%c%d", &w, &x, &hgt) != 3 || x != 'x' || w < 16 ||
-          hgt < 16 || w > 8192 || hgt > 8192)
-        throw core::ConfigError({"--size " + r_size, 0, 0}, "size",
-                                "expected WxH with 16 <= W, H <= 8192, e.g. 1280x720");
-      ro.width = w;
-      ro.height = hgt;
-      if (r_time && !(std::isfinite(*r_time) && *r_time >= 0.0 && *r_time <= 1e7))
-        throw core::ConfigError({"--time " + std::to_string(*r_time), 0, 0}, "time",
-                                "expected a run time in [0, 1e7] s");
-      ro.time_s = r_time;
-      ro.frames = r_frames;
-      ro.fps = r_fps;
-      ro.out_dir = r_out;
-      if (!r_layers.empty()) {
-        const auto layers = render::parse_layers(r_layers);
-        if (!layers)
-          throw core::ConfigError({"--layers " + r_layers, 0, 0}, "layers",
-                                  "expected a comma-separated list of [+|-]LAYER");
-        ro.layers = *layers;
-      }
-      ro.log = &std::cerr;
-      std::string err;
-      render::RenderSummary sum;
-      const int rc = render::render_run(ro, &err, &sum);
-      if (rc != 0) {
-        std::fprintf(stderr, "ofnsim: error: %s\n", err.c_str());
-        return rc == 2 ? kExitBadInput : kExitInternal;
-      }
-      for (const auto& img :
-           sum.images.size() > 3
-               ? std::vector<std::filesystem::path>{sum.images.front(), sum.images.back()}
-               : sum.images)
-        std::printf("%s\n", img.c_str());
-      if (sum.images.size() > 3) std::printf("(%zu frames)\n", sum.images.size());
-      if (!sum.video.empty()) std::printf("%s\n", sum.video.c_str());
-      return kExitOk;
-    });
-  }
-  if (bench->parsed()) {
-    return guarded([&] {
-      install_signal_handlers();
-      bo.cases = parse_case_list(cases_text);
-      bo.images = !no_images;
-      return run_bench(bo, builtin_guidance(), &interrupt_flag());
-    });
-  }
-  if (base->parsed()) return guarded([&] { return run_baseline(base_opt); });
-  if (sweep->parsed()) {
-    return guarded([&] {
-      install_signal_handlers();
-      return run_sweep(so, &interrupt_flag());
-    });
-  }
+  for (const auto& [sub, exec] : commands)
+    if (sub->parsed()) return guarded(exec);
   return kExitBadInput;
 }
 

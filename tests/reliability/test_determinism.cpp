@@ -48,10 +48,11 @@ TEST(Determinism, BenchOneWorkerEqualsTwoWorkers) {
              "point_mass", "--out", (dir / jobs).string(), "--set", "run.record_wall_time=false",
              // 2 Hz replanning (bench.yaml's is 10 Hz): a fifth of the solves under ASan.
              "--set", "run.rates.guidance=2",
-             // The first 40 s of each flight: both cases meet their obstacle by then (closest
-             // approach 8-9 m), and the two workers solve side by side all that time; the
-             // whole flights took 170 s of the ASan job's 280 s of tests.
-             "--set", "run.duration=40 s"},
+             // The first 20 s of each ~40 s flight: the closest approach to the obstacle is in
+             // them (9.1 m and 8.2 m; 9.0 m and 8.0 m over the whole flights), and the two
+             // workers solve side by side all that time. The whole flights took 170 s of the
+             // ASan job's 290 s of tests.
+             "--set", "run.duration=20 s"},
             dir);
     ASSERT_TRUE(c.wait(600s));
     ASSERT_EQ(c.exit_code(), 0) << c.err();

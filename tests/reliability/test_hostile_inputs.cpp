@@ -143,6 +143,8 @@ TEST(HostileInputs, AbsurdValuesAndWeakSpotsAreClearErrors) {
       // a quoted 'true' was "expected true or false, got 'true'".
       {{"run", s, "--seed", "-1", "--out", (d / "o").string()}, 2, "got '-1'"},
       {{"frobnicate"}, 2, "unknown subcommand 'frobnicate'"},
+      // `validate` without a file was "internal error: FILE is required", exit 1.
+      {{"validate"}, 2, "expected a scenario file (or --schema)"},
       {{"validate", s, "--set", "run.realtime='true'"}, 2, "quoted text 'true'"},
   };
   for (const auto& c : cases) {
