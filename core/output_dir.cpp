@@ -230,9 +230,12 @@ bool OutputDir::claim(const std::string& rel) {
   return claim_all({rel});
 }
 
-bool OutputDir::claim_all(const std::vector<std::string>& rels) {
+bool OutputDir::claim_all(const std::vector<std::string>& rels, std::string* refused) {
   for (const auto& r : rels)
-    if (!claimable(r)) return false;
+    if (!claimable(r)) {
+      if (refused) *refused = r;
+      return false;
+    }
   bool added = false;
   for (const auto& r : rels) added |= written_[tool_].insert(r).second;
   if (added || dirty_) save();

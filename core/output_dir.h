@@ -79,8 +79,9 @@ class OutputDir {
   /// and is not listed (not ofnsim's: it must not be replaced). The manifest is written before
   /// this returns. A listed name whose file never appears is harmless.
   bool claim(const std::string& rel);
-  /// claim() of each name with one manifest write; false (and nothing listed) if any is refused.
-  bool claim_all(const std::vector<std::string>& rels);
+  /// claim() of each name with one manifest write; false (and nothing listed) if any is refused,
+  /// with the first refused name in `*refused` if given.
+  bool claim_all(const std::vector<std::string>& rels, std::string* refused = nullptr);
   /// Takes back a claim whose file was not placed (the write failed); only for a name that was
   /// not listed before its claim.
   void unclaim(const std::string& rel);

@@ -98,8 +98,8 @@ RunRecorder::RunRecorder(const std::filesystem::path& dir, bool force_out,
 }
 
 bool RunRecorder::claim_guidance_file(const std::string& rel) {
-  if (!core::is_safe_relative(rel) || rel.back() == '/') return false;
-  // The folder too, if this run made it, so that the next run can remove it once it is empty.
+  // OutputDir::claim refuses an unsafe name (or a folder's). The folder is listed too if this
+  // run made it, so that the next run can remove it once it is empty.
   if (!guidance_existed_) out_.record_dir("guidance");
   return out_.claim("guidance/" + rel);
 }

@@ -643,16 +643,8 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
   // whether the name was listed before its claim: only then may an existing file be replaced.
   auto claim = [&](const std::vector<std::string>& rels) -> bool {
     try {
-      if (out->claim_all(rels)) return true;
-      std::string taken = rels.front();
-      for (const auto& r : rels) {
-        std::error_code ec;
-        if (!out->listed(r) &&
-            fs::symlink_status(out_dir / r, ec).type() != fs::file_type::not_found) {
-          taken = r;
-          break;
-        }
-      }
+      std::string taken;
+      if (out->claim_all(rels, &taken)) return true;
       err = "refusing to replace " + (out_dir / taken).string() +
             ": it exists and ofnsim did not write it there (it is not in the folder's "
             ".ofnsim-manifest.json); move it away or choose another output folder";

@@ -266,7 +266,7 @@ TEST(GlobalPath, DynamicProgrammingMatchesDijkstraOnRandomFields) {
     std::vector<Cuboid> cs;
     for (int k = 0; k < 25; ++k) {
       Cuboid c = path_box(rng.uniform(30, 370), rng.uniform(-80, 80), rng.uniform(2, 12),
-                     rng.uniform(2, 12), rng.uniform(5, 40), rng.uniform(-0.5, 0.5));
+                          rng.uniform(2, 12), rng.uniform(5, 40), rng.uniform(-0.5, 0.5));
       c.extends_up = rng.bernoulli(0.2);
       cs.push_back(c);
     }

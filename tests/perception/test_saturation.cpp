@@ -154,9 +154,10 @@ TEST(Saturation, FlagsReachTheGridAndTheCuboid) {
   det.evaluate(1.0);
   // The top-row hit gets both flags; a mid hit only the lateral one; a ground hit none.
   const Eigen::Vector3d o(0, 0, 10);
-  EXPECT_EQ(det.classify(
-                o, o + 31.06 * Eigen::Vector3d(std::cos(15 * kDegrees), 0, std::sin(15 * kDegrees)), 0.0),
-            kCellTopUnseen | kCellLateralEdge);
+  EXPECT_EQ(
+      det.classify(
+          o, o + 31.06 * Eigen::Vector3d(std::cos(15 * kDegrees), 0, std::sin(15 * kDegrees)), 0.0),
+      kCellTopUnseen | kCellLateralEdge);
   EXPECT_EQ(det.classify(o, {30, 0, 10}, 0.0), kCellLateralEdge);
   EXPECT_EQ(det.classify(o, {20, 0, 0}, 0.0), 0);
 

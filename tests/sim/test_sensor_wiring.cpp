@@ -124,8 +124,8 @@ std::vector<ofn_lidar_point> all_points(const Recorder& r) {
 }  // namespace
 
 TEST(KernelLidarMount, VehicleFileMountIsUsed) {
-  const Recorder r =
-      run_case("mount_vehicle", std::string(kWiringScenario) + "sensors: {lidar: {}}\n", kVehicleFile);
+  const Recorder r = run_case(
+      "mount_vehicle", std::string(kWiringScenario) + "sensors: {lidar: {}}\n", kVehicleFile);
   const auto pts = all_points(r);
   ASSERT_FALSE(pts.empty());
   for (const auto& p : pts) {
@@ -138,9 +138,10 @@ TEST(KernelLidarMount, VehicleFileMountIsUsed) {
 }
 
 TEST(KernelLidarMount, ScenarioMountOverridesTheVehicleFileKeyByKey) {
-  const Recorder r = run_case(
-      "mount_override",
-      std::string(kWiringScenario) + "sensors: {lidar: {mount: {position: [0, 0, -1]}}}\n", kVehicleFile);
+  const Recorder r =
+      run_case("mount_override",
+               std::string(kWiringScenario) + "sensors: {lidar: {mount: {position: [0, 0, -1]}}}\n",
+               kVehicleFile);
   const auto pts = all_points(r);
   ASSERT_FALSE(pts.empty());
   for (const auto& p : pts) {
@@ -149,10 +150,11 @@ TEST(KernelLidarMount, ScenarioMountOverridesTheVehicleFileKeyByKey) {
     EXPECT_NEAR(p.point_W[2], 9.0, 1e-9);  // roll_deg 90 still from the vehicle file
   }
   // Overriding the roll too restores the vertical scan: beams below the horizon hit the ground.
-  const Recorder v = run_case(
-      "mount_override2",
-      std::string(kWiringScenario) + "sensors: {lidar: {mount: {position: [0, 0, -1], roll_deg: 0}}}\n",
-      kVehicleFile);
+  const Recorder v =
+      run_case("mount_override2",
+               std::string(kWiringScenario) +
+                   "sensors: {lidar: {mount: {position: [0, 0, -1], roll_deg: 0}}}\n",
+               kVehicleFile);
   const auto vp = all_points(v);
   ASSERT_FALSE(vp.empty());
   EXPECT_TRUE(std::any_of(vp.begin(), vp.end(), [](const ofn_lidar_point& p) {
@@ -161,8 +163,9 @@ TEST(KernelLidarMount, ScenarioMountOverridesTheVehicleFileKeyByKey) {
 }
 
 TEST(KernelLidarMount, NoMountAnywhereKeepsTheDefault) {
-  const Recorder r = run_case("mount_default", std::string(kWiringScenario) + "sensors: {lidar: {}}\n",
-                              "model: point_mass\n");
+  const Recorder r =
+      run_case("mount_default", std::string(kWiringScenario) + "sensors: {lidar: {}}\n",
+               "model: point_mass\n");
   const auto pts = all_points(r);
   ASSERT_FALSE(pts.empty());
   for (const auto& p : pts) {

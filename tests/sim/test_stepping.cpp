@@ -107,8 +107,9 @@ TEST(KernelStepping, MisuseIsALogicError) {
 TEST(KernelStepping, ScenarioAsTextIsTheScenarioFile) {
   const fs::path dir = fresh_dir("stepping_text");
   const auto from_file = build(dir).run(dir / "file", nullptr);
-  ofn::sim::Simulation t(ofn::sim::load_scenario_text(kSteppingScenario, "<text>", {}, std::nullopt, false),
-                         ofn::app::builtin_guidance());
+  ofn::sim::Simulation t(
+      ofn::sim::load_scenario_text(kSteppingScenario, "<text>", {}, std::nullopt, false),
+      ofn::app::builtin_guidance());
   const auto from_text = t.run(dir / "text", nullptr);
   EXPECT_EQ(read_text(dir / "file" / "timeseries.csv"), read_text(dir / "text" / "timeseries.csv"));
   EXPECT_EQ(from_file.summary["status"], from_text.summary["status"]);
