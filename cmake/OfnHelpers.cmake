@@ -93,9 +93,12 @@ endfunction()
 # AddressSanitizer subset: a build with OFN_ASAN_SUBSET=ON (scripts/test.sh's ASan job) builds and
 # registers only the executables marked ASAN (the parsers, files, processes, the kernel, the
 # solvers' and the plug-in ABI's memory handling), not the closed-loop studies, which the other
-# jobs run.
+# jobs run. ASAN_SKIP Suite.Name ... leaves those tests of an ASAN executable out of that subset
+# (they are not registered there; every other build registers them): whole closed-loop flights
+# whose code the subset's shorter flights already cover, so the ASan job is not spent on them
+# twice (the UBSan job runs them).
 function(ofn_test name)
-  cmake_parse_arguments(A "ASAN" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(A "ASAN" "TIMEOUT" "SOURCES;LIBS;LABELS;ASAN_SKIP" ${ARGN})
   if(OFN_ASAN_SUBSET AND NOT A_ASAN)
     return()
   endif()
@@ -128,7 +131,12 @@ function(ofn_test name)
   # its own folder below it), so suites in two build folders can run at once.
   file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/tmp)
   target_link_libraries(${name} PRIVATE ofn::testsupport)
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  set(filter)
+  if(OFN_ASAN_SUBSET AND A_ASAN_SKIP)
+    list(JOIN A_ASAN_SKIP ":" skip)
+    set(filter TEST_FILTER "-${skip}")
+  endif()
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} ${filter}
                        PROPERTIES LABELS "${labels}" TIMEOUT ${A_TIMEOUT}
                        ENVIRONMENT "TMPDIR=${PROJECT_BINARY_DIR}/tmp"
                        DISCOVERY_TIMEOUT 60)

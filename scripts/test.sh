@@ -16,9 +16,19 @@ jobs=${OFN_JOBS:-$(nproc)}
 "$root/scripts/setup.sh"
 
 step() { echo; echo "=== $* ($(date +%H:%M:%S))"; }
+# A new build folder gets the measured test durations of its job (tests/ctest_costs/), so that
+# `ctest -j` starts the longest tests first rather than last; ctest keeps its own afterwards.
+seed_costs() {
+  local dst="$1/Testing/Temporary/CTestCostData.txt"
+  if [[ ! -f "$dst" && -f "$root/tests/ctest_costs/$2.txt" ]]; then
+    mkdir -p "$(dirname "$dst")"
+    cp "$root/tests/ctest_costs/$2.txt" "$dst"
+  fi
+}
 
 step "Release build with UndefinedBehaviorSanitizer, the whole suite"
 "$root/scripts/build.sh" "$root/build-test" -DOFN_SANITIZE=undefined
+seed_costs "$root/build-test" ubsan
 (cd "$root/build-test" && UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --output-on-failure -j "$jobs" --timeout 900)
 
@@ -31,6 +41,7 @@ step "AddressSanitizer: the ASAN-marked tests and the fuzz corpora"
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DOFN_SANITIZE=address -DOFN_ASAN_SUBSET=ON -DOFN_BUILD_BENCH=OFF
+seed_costs "$root/build-asan" asan
 (cd "$root/build-asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
   LSAN_OPTIONS=suppressions="$root/tests/lsan.supp":print_suppressions=0 \
   ctest --output-on-failure -j "$jobs" --timeout 1800 -LE "slow|no_asan")

@@ -40,5 +40,10 @@ fi
 cmake --build "$build" --target "${targets[@]}" -j "$jobs"
 # ctest would report the unbuilt executables of other modules as failures: run only the label.
 cd "$build"
+# A new folder gets the measured test durations (tests/ctest_costs/): the longest start first.
+if [[ ! -f Testing/Temporary/CTestCostData.txt && -f "$root/tests/ctest_costs/tsan.txt" ]]; then
+  mkdir -p Testing/Temporary
+  cp "$root/tests/ctest_costs/tsan.txt" Testing/Temporary/CTestCostData.txt
+fi
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 ${TSAN_OPTIONS:-}" \
   ctest --output-on-failure -L tsan --timeout 900 -j "$jobs"

@@ -8,7 +8,9 @@ import numpy as np
 import ofnsim
 
 CASE = "scenes/benchmark/run_case3.yaml"
-SETS = ["run.duration=20 s", "run.record_wall_time=false"]
+# 8 s of flight: each run still takes seconds (the checks below need > 0.5 s), and two of them
+# overlap; 20 s made this the suite's second-longest test.
+SETS = ["run.duration=8 s", "run.record_wall_time=false"]
 
 
 def test_python_runs_while_a_simulation_runs():

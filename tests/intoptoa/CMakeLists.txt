@@ -5,7 +5,13 @@
 file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 list(FILTER tests EXCLUDE REGEX "test_solves_run\\.cpp$")
 if(tests AND TARGET ofn_intoptoa)
-  ofn_test(test_intoptoa SOURCES ${tests} LIBS ofn::intoptoa ASAN)
+  # Left out of the ASan subset: the whole climb over a LIDAR-seen wall (~50 s under ASan;
+  # PlannerGuess.FliesOverTheWallFromTheGlobalPathGuess flies the same planner over a wall
+  # there) and the second of the two failing-solve runs (the same solves as the first, with
+  # max_plan_age 0).
+  ofn_test(test_intoptoa SOURCES ${tests} LIBS ofn::intoptoa ASAN
+           ASAN_SKIP IntoptoaPlugin.ClimbsOverAWallSeenByLidar
+                     PlannerFallback.MaxPlanAgeZeroKeepsTheOldBehaviour)
 endif()
 if(TARGET ofn_app AND TARGET ofn_intoptoa)
   ofn_test(test_intoptoa_run SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_solves_run.cpp LIBS ofn::app)

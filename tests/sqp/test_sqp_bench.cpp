@@ -37,7 +37,11 @@ TEST(SqpBench, TwoWorkersMatchOneWorker) {
                       (dir / jobs).string(), "--set", "guidance.intoptoa.solver.backend=sqp",
                       "--set", "run.record_wall_time=false",
                       // 2 Hz replanning (bench.yaml's is 10 Hz): a fifth of the solves under TSan.
-                      "--set", "run.rates.guidance=2"}),
+                      "--set", "run.rates.guidance=2",
+                      // The first 20 s of each ~40 s flight (as Determinism.Bench... does): the
+                      // closest approach is in them, and both workers solve all that time. The
+                      // whole flights took 85 s of the TSan job's 94 s of tests, one core idle.
+                      "--set", "run.duration=20 s"}),
               0);
   }
   for (const char* c : {"case2", "case3"}) {
