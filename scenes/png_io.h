@@ -17,11 +17,14 @@ struct GrayImage {
   std::vector<double> values;  ///< width * height
 };
 
-/// Reads an 8- or 16-bit grayscale PNG (1, 2, 4-bit gray are expanded to 8). Returns false and
-/// sets `error` for a missing file, a file that is not a PNG, or a colour image.
+/// Reads an 8- or 16-bit grayscale PNG (1, 2, 4-bit gray are expanded to 8) through core/png.h:
+/// samples as stored, unless the file carries colour-space chunks (gAMA, sRGB, iCCP), which
+/// libpng applies (8-bit values as sRGB, 16-bit as linear). Returns false and sets `error` for a
+/// missing file, a file that is not a PNG, or a colour image.
 bool read_png_gray(const std::filesystem::path& path, GrayImage& out, std::string& error);
 
-/// Writes a 16-bit grayscale PNG; `samples` is row-major, row 0 on top. Returns false on error.
+/// Writes a 16-bit grayscale PNG (core/png.h), atomically and never over an existing file;
+/// `samples` is row-major, row 0 on top. Returns false on error.
 bool write_png_gray16(const std::filesystem::path& path, int width, int height,
                       const std::vector<std::uint16_t>& samples, std::string& error);
 

@@ -5,6 +5,6 @@ file(GLOB render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # (linking it cost every ofnsim process ~70 ms of start-up relocating libLLVM; see gl_api.h).
 # Only its headers (include directories) are used at build time.
 ofn_library(render SOURCES ${render_sources} DEPS ofn::core ofn::scenes
-            PRIVATE_DEPS PNG::PNG nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+            PRIVATE_DEPS nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_include_directories(ofn_render PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_compile_definitions(ofn_render PRIVATE GL_GLEXT_PROTOTYPES)

@@ -39,15 +39,16 @@ struct Image {
   void blend(int x, int y, Rgba c);
 };
 
-/// Writes `img` as an 8-bit RGB PNG, atomically (core::AtomicFile: a fresh temporary name, then
-/// rename). `zlib_level` 0..9 trades size for speed (1 is about 3x faster than 6 on replay
-/// frames). An existing `path` is replaced only with Replace::kAllowed. Returns false and sets
-/// `error` on failure (the temporary file is removed).
+/// Writes `img` as an 8-bit RGB PNG (core/png.h), atomically (core::AtomicFile: a fresh
+/// temporary name, then rename). `zlib_level` <= 3 uses libpng's fast mode (no filtering,
+/// lighter compression: replay frames), a higher one its default compression (stills). An
+/// existing `path` is replaced only with Replace::kAllowed. Returns false and sets `error` on
+/// failure (the temporary file is removed).
 bool write_png(const std::filesystem::path& path, const Image& img, std::string* error,
                int zlib_level = 3, core::Replace replace = core::Replace::kNever);
 
-/// Reads an 8-bit (or 16-bit, grey or palette, with or without alpha) PNG as RGB. Returns an
-/// empty image and sets `error` on failure.
+/// Reads any PNG (grey, palette, 16-bit, alpha composited onto black) as 8-bit sRGB RGB
+/// (core/png.h). Returns an empty image and sets `error` on failure.
 Image read_png(const std::filesystem::path& path, std::string* error);
 
 /// Differences between two images of equal size: mean absolute channel difference [0..255] and

@@ -7,8 +7,10 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <string>
 
 #include "sim/render/renderer.h"
 #include "sim/render/run_replay.h"
@@ -19,14 +21,42 @@ using namespace ofn::render;
 
 namespace {
 
+// This process's own folder (a fresh mkdtemp name, removed at exit): two benchmark runs at once
+// do not collide, and no file the benchmark did not make is touched.
+struct BenchTmp {
+  fs::path dir;
+  BenchTmp() {
+    std::string t = (fs::temp_directory_path() / "ofn_bench_render_XXXXXX").string();
+    if (::mkdtemp(t.data()) == nullptr) {
+      std::perror("bench_render: mkdtemp");
+      std::exit(1);
+    }
+    dir = t;
+  }
+  ~BenchTmp() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
+const fs::path& bench_tmp() {
+  static const BenchTmp t;
+  return t.dir;
+}
+
 const fs::path& run_dir() {
   static const fs::path d = [] {
-    const fs::path p = fs::temp_directory_path() / "ofn_bench_render_run";
-    fs::remove_all(p);
+    const fs::path p = bench_tmp() / "run";
     testing::write_synthetic_run(p, true);
     return p;
   }();
   return d;
+}
+
+// A new file name in the folder for each write (outputs never replace a file), removed after.
+fs::path next_png(const char* stem) {
+  static int n = 0;
+  return bench_tmp() / (std::string(stem) + std::to_string(n++) + ".png");
 }
 
 // CPU time of the whole process (all threads, llvmpipe's included) [s]. Per frame it bounds the
@@ -112,22 +142,25 @@ void BM_RenderAndWritePng(benchmark::State& state) {
   if (!setup(&s, static_cast<int>(state.range(1)), state)) return;
   FrameStyle style;
   const Bounds b = run_bounds(s.run);
-  const fs::path out = fs::temp_directory_path() / "ofn_bench_render_frame.png";
   Image img;
   std::string err;
   double t = 0.0;
+  std::uintmax_t bytes = 0;
   for (auto _ : state) {
     const Frame f = build_frame(s.run, s.draws, t, style);
     s.renderer->render(f, fit_camera(View::kIso, b, 1280.0 / 720.0), &img, &err);
+    const fs::path out = next_png("frame");
     if (!write_png(out, img, &err, static_cast<int>(state.range(0)))) {
       state.SkipWithError(err.c_str());
       return;
     }
+    bytes = fs::file_size(out);
+    fs::remove(out);
     t = t + 0.1 > 40.0 ? 0.0 : t + 0.1;
   }
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["png_bytes"] = static_cast<double>(fs::file_size(out));
+  state.counters["png_bytes"] = static_cast<double>(bytes);
 }
 BENCHMARK(BM_RenderAndWritePng)
     ->UseRealTime()
@@ -144,14 +177,17 @@ void BM_EncodePng(benchmark::State& state) {
   std::string err;
   s.renderer->render(build_frame(s.run, s.draws, 25.0, FrameStyle{}),
                      fit_camera(View::kIso, run_bounds(s.run), 1280.0 / 720.0), &img, &err);
-  const fs::path out = fs::temp_directory_path() / "ofn_bench_render_encode.png";
+  std::uintmax_t bytes = 0;
   for (auto _ : state) {
+    const fs::path out = next_png("encode");
     if (!write_png(out, img, &err, static_cast<int>(state.range(0)))) {
       state.SkipWithError(err.c_str());
       return;
     }
+    bytes = fs::file_size(out);
+    fs::remove(out);
   }
-  state.counters["png_bytes"] = static_cast<double>(fs::file_size(out));
+  state.counters["png_bytes"] = static_cast<double>(bytes);
 }
 BENCHMARK(BM_EncodePng)->UseRealTime()->Arg(1)->Arg(6)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
@@ -163,7 +199,7 @@ void BM_Replay40sAt10Fps(benchmark::State& state) {
   o.frames = true;
   o.fps = 10.0;
   o.video = state.range(0) != 0;
-  o.out_dir = fs::temp_directory_path() / "ofn_bench_render_replay";
+  o.out_dir = bench_tmp() / ("replay" + std::to_string(state.range(0)));
   RenderSummary sum;
   std::string err;
   rusage c0{};

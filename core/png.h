@@ -1,0 +1,55 @@
+// The one PNG wrapper: reading and writing through libpng's simplified API (png_image_*), for
+// the terrain height fields (scenes) and the rendered images (render).
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace ofn::core {
+
+/// Pixel layouts: 8-bit grey, 16-bit grey (native-endian samples), 8-bit RGB.
+enum class PngFormat { kGray8, kGray16, kRgb8 };
+
+/// What a PNG file holds, before any conversion.
+struct PngInfo {
+  int width = 0;
+  int height = 0;
+  bool color = false;        ///< colour channels (an RGB or palette image of colours)
+  bool alpha = false;        ///< an alpha channel or transparency
+  bool colormap = false;     ///< a palette image
+  bool sixteen_bit = false;  ///< 16 bits per channel
+};
+
+/// Decoded pixels, row-major, row 0 the image's top row.
+struct PngPixels {
+  int width = 0;
+  int height = 0;
+  PngFormat format = PngFormat::kRgb8;
+  std::vector<std::uint8_t> bytes;     ///< kGray8 (w*h) and kRgb8 (3*w*h)
+  std::vector<std::uint16_t> samples;  ///< kGray16 (w*h)
+};
+
+/// Chooses the layout to decode a file to from its own layout, or refuses the file by setting
+/// its string argument to the reason.
+using PngChooser = std::function<PngFormat(const PngInfo&, std::string& refused)>;
+
+/// Reads the PNG file at `path` and decodes it to the layout `choose` returns. libpng converts
+/// between layouts and applies the file's colour-space information (gAMA, sRGB, iCCP): 8-bit
+/// output is sRGB-encoded, 16-bit output linear, as the simplified API defines; a file without
+/// such information is taken as sRGB when 8-bit and linear when 16-bit, so its samples come back
+/// as stored. Alpha is composited onto black. False with `error` set: "cannot open file", "not a
+/// PNG file", libpng's message, the refusal, or a side outside 1..max_side.
+bool read_png_file(const std::filesystem::path& path, int max_side, const PngChooser& choose,
+                   PngPixels* out, std::string* error);
+
+/// Writes `pixels` (width*height samples of `format`, row 0 on top) as a PNG to an open stream.
+/// `fast`: libpng's fast mode (PNG_IMAGE_FLAG_FAST: no filtering, lighter compression; for
+/// replay frames), otherwise its defaults. False with `error` set.
+bool write_png_stream(std::FILE* f, int width, int height, PngFormat format, const void* pixels,
+                      bool fast, std::string* error);
+
+}  // namespace ofn::core
