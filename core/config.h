@@ -16,6 +16,10 @@
 #include <string_view>
 #include <vector>
 
+namespace YAML {
+class Emitter;
+}
+
 namespace ofn::core {
 
 /// Where a configuration value came from: a file and a 1-based line and column, or an origin
@@ -81,14 +85,15 @@ class ConfigNode {
   /// Deep merge: maps merge key by key, anything else in `over` replaces.
   void merge_from(const ConfigNode& over);
 
-  /// Block-style YAML text of the tree (resolved scenarios are written with this). Scalars that
-  /// a Section read as file paths are written as the absolute path they resolved to.
+  /// Block-style YAML text of the tree, written by yaml-cpp's emitter (resolved scenarios are
+  /// written with this); sequences of scalars in flow style. Scalars that a Section read as file
+  /// paths are written as the absolute path they resolved to.
   std::string to_yaml() const;
   /// Set by Section::file_path(): the absolute path this scalar resolved to.
   void set_resolved_path(std::string p) const { resolved_path_ = std::move(p); }
 
  private:
-  void emit(std::string& out, int indent, bool in_sequence) const;
+  void emit(YAML::Emitter& e, bool flow) const;
   Kind kind_ = Kind::kNull;
   bool quoted_ = false;
   std::string text_;

@@ -176,121 +176,68 @@ bool needs_quotes(const std::string& s) {
   return false;
 }
 
-std::string quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned char>(c));
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
-std::string scalar_text(const ConfigNode& n) {
-  const std::string& t = n.text();
-  // Quoted scalars stay quoted so "yes" or "1" keep being strings.
-  if (n.quoted() || needs_quotes(t)) return quote(t);
-  return t;
-}
-
 bool all_scalars(const ConfigNode& n) {
   for (const auto& i : n.items())
     if (!i.is_scalar() && !(i.is_sequence() && all_scalars(i) && !i.items().empty())) return false;
   return true;
 }
 
-void emit_flow(const ConfigNode& n, std::string& out) {
-  if (n.is_scalar()) {
-    out += scalar_text(n);
-    return;
-  }
-  out += "[";
-  for (std::size_t i = 0; i < n.items().size(); ++i) {
-    if (i) out += ", ";
-    emit_flow(n.items()[i], out);
-  }
-  out += "]";
+// A scalar as written: double-quoted when it was quoted in its source (so "yes" or "1" stay
+// strings), when it needs quotes to parse back (needs_quotes), and for a resolved path; plain
+// otherwise.
+void emit_scalar(YAML::Emitter& e, const std::string& text, bool force_quotes) {
+  if (force_quotes || needs_quotes(text))
+    e << YAML::DoubleQuoted << text;
+  else
+    e << text;
 }
 
 }  // namespace
 
-void ConfigNode::emit(std::string& out, int indent, bool in_sequence) const {
-  const std::string pad(static_cast<std::size_t>(indent), ' ');
-  if (kind_ == Kind::kMap) {
-    bool first = true;
-    for (const auto& [k, v] : entries_) {
-      if (!(first && in_sequence)) out += pad;
-      first = false;
-      out += (needs_quotes(k) ? quote(k) : k) + ":";
-      if (v.kind_ == Kind::kScalar) {
-        out += " " + (v.resolved_path_.empty() ? scalar_text(v) : quote(v.resolved_path_)) + "\n";
-      } else if (v.kind_ == Kind::kNull) {
-        out += " null\n";
-      } else if (v.kind_ == Kind::kMap && v.entries_.empty()) {
-        out += " {}\n";
-      } else if (v.kind_ == Kind::kSequence && (v.items_.empty() || all_scalars(v))) {
-        out += " ";
-        emit_flow(v, out);
-        out += "\n";
-      } else {
-        out += "\n";
-        v.emit(out, v.kind_ == Kind::kSequence ? indent : indent + 2, false);
+// The tree through yaml-cpp's emitter: block maps and sequences, except that a sequence of
+// scalars (or of such sequences) is written in flow style, [a, b, c].
+void ConfigNode::emit(YAML::Emitter& e, bool flow) const {
+  switch (kind_) {
+    case Kind::kMap:
+      if (entries_.empty()) {
+        e << YAML::Flow << YAML::BeginMap << YAML::EndMap;
+        return;
       }
-    }
-  } else if (kind_ == Kind::kSequence) {
-    for (const auto& item : items_) {
-      out += pad + "- ";
-      if (item.kind_ == Kind::kScalar) {
-        out +=
-            (item.resolved_path_.empty() ? scalar_text(item) : quote(item.resolved_path_)) + "\n";
-      } else if (item.kind_ == Kind::kNull) {
-        out += "null\n";
-      } else if (item.kind_ == Kind::kMap && item.entries_.empty()) {
-        out += "{}\n";
-      } else if (item.kind_ == Kind::kSequence && (item.items_.empty() || all_scalars(item))) {
-        emit_flow(item, out);
-        out += "\n";
-      } else if (item.kind_ == Kind::kSequence) {
-        out += "\n";
-        item.emit(out, indent + 2, false);
-      } else {
-        item.emit(out, indent + 2, true);
+      e << YAML::BeginMap;
+      for (const auto& [k, v] : entries_) {
+        e << YAML::Key;
+        emit_scalar(e, k, false);
+        e << YAML::Value;
+        v.emit(e, false);
       }
-    }
-  } else if (kind_ == Kind::kScalar) {
-    out += pad + scalar_text(*this) + "\n";
-  } else {
-    out += pad + "null\n";
+      e << YAML::EndMap;
+      return;
+    case Kind::kSequence:
+      if (flow || items_.empty() || all_scalars(*this)) e << YAML::Flow;
+      e << YAML::BeginSeq;
+      for (const auto& item : items_) item.emit(e, flow || all_scalars(*this));
+      e << YAML::EndSeq;
+      return;
+    case Kind::kScalar:
+      if (!resolved_path_.empty())
+        emit_scalar(e, resolved_path_, true);
+      else
+        emit_scalar(e, text_, quoted_);
+      return;
+    case Kind::kNull:
+      e << YAML::Null;
+      return;
   }
 }
 
 std::string ConfigNode::to_yaml() const {
-  std::string out;
-  if (kind_ == Kind::kMap && entries_.empty()) return "{}\n";
-  emit(out, 0, false);
-  return out;
+  YAML::Emitter e;
+  e.SetIndent(2);
+  e.SetNullFormat(YAML::LowerNull);
+  emit(e, false);
+  if (!e.good())
+    throw std::logic_error("ConfigNode::to_yaml: yaml-cpp's emitter failed: " + e.GetLastError());
+  return std::string(e.c_str()) + "\n";
 }
 
 }  // namespace ofn::core
