@@ -131,46 +131,64 @@ bool segment_hits_cuboid(const Cuboid& c, const Eigen::Vector3d& a_W, const Eige
   return segment_hits(box, a_W, b_W);
 }
 
-PathGraph build_path_graph(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W,
-                           double leg_angle, const std::vector<Cuboid>& cuboids,
-                           const GlobalPathParams& p, bool accel_soft) {
-  PathGraph g;
-  const Eigen::Vector2d u(std::cos(leg_angle), std::sin(leg_angle));
-  const Eigen::Vector2d n(-u.y(), u.x());
-  auto along = [&](const Eigen::Vector3d& q) { return (q - start_W).head<2>().dot(u); };
-  auto cross_of = [&](const Eigen::Vector3d& q) { return (q - start_W).head<2>().dot(n); };
-  const double s_goal = along(goal_W);
-  const double ch = p.clearance_horizontal, cv = p.clearance_vertical;
-  const double z_floor = p.ground_height + p.min_node_height;
-  auto z_nominal = [&](double s) {
+namespace {
+
+// The leg from the start to the goal: its frame (s along, y across, from the start) and the
+// nominal height of a side node.
+struct Leg {
+  Leg(const Eigen::Vector3d& start, const Eigen::Vector3d& goal, double leg_angle,
+      const GlobalPathParams& p)
+      : start_W(start),
+        goal_W(goal),
+        u(std::cos(leg_angle), std::sin(leg_angle)),
+        n(-u.y(), u.x()),
+        s_goal(along(goal)),
+        z_floor(p.ground_height + p.min_node_height) {}
+  Eigen::Vector3d start_W, goal_W;
+  Eigen::Vector2d u, n;
+  double s_goal;
+  double z_floor;
+  double along(const Eigen::Vector3d& q) const { return (q - start_W).head<2>().dot(u); }
+  double cross_of(const Eigen::Vector3d& q) const { return (q - start_W).head<2>().dot(n); }
+  double z_nominal(double s) const {
     const double f = s_goal > 0.0 ? std::clamp(s / s_goal, 0.0, 1.0) : 0.0;
     return std::max(z_floor, start_W.z() + f * (goal_W.z() - start_W.z()));
-  };
+  }
+};
 
-  // Feasibility boxes.
+// The cuboids grown by grow_h / grow_v for the checks (laterally extended ones further across
+// the leg).
+std::vector<CheckBox> check_boxes(const std::vector<Cuboid>& cuboids, double grow_h, double grow_v,
+                                  const GlobalPathParams& p, const Leg& leg) {
   std::vector<CheckBox> boxes;
   boxes.reserve(cuboids.size());
   for (const Cuboid& c : cuboids) {
-    boxes.push_back(make_box(c, p.check_fraction * ch, p.check_fraction * cv,
-                             c.extends_lateral ? p.lateral_extension : 0.0, u, cv));
+    boxes.push_back(make_box(c, grow_h, grow_v, c.extends_lateral ? p.lateral_extension : 0.0,
+                             leg.u, p.clearance_vertical));
   }
+  return boxes;
+}
 
-  // Step 1: nodes around and on top of every cuboid.
+// Step 1: nodes around and on top of every cuboid, only those strictly between the start and
+// the goal along the leg (only they can be on a forward path).
+std::vector<PathNode> candidate_nodes(const std::vector<Cuboid>& cuboids, const Leg& leg,
+                                      const GlobalPathParams& p) {
+  const double ch = p.clearance_horizontal, cv = p.clearance_vertical;
   std::vector<PathNode> cand;
   cand.reserve(cuboids.size() * 8);
   for (std::size_t k = 0; k < cuboids.size(); ++k) {
     const Cuboid& c = cuboids[k];
     const Eigen::Vector2d ex(std::cos(c.yaw), std::sin(c.yaw)), ey(-ex.y(), ex.x());
     const double ax = c.half_size.x() + ch, ay = c.half_size.y() + ch;
-    const bool x_along = std::abs(ex.dot(u)) >= std::abs(ey.dot(u));
+    const bool x_along = std::abs(ex.dot(leg.u)) >= std::abs(ey.dot(leg.u));
     auto add = [&](double lx, double ly, NodeKind kind, double z) {
       PathNode nd;
       const Eigen::Vector2d xy = c.center_W + lx * ex + ly * ey;
       nd.p_W = {xy.x(), xy.y(), z};
       nd.kind = kind;
       nd.cuboid = static_cast<int>(k);
-      nd.s = along(nd.p_W);
-      if (kind == NodeKind::kSide) nd.p_W.z() = z_nominal(nd.s);
+      nd.s = leg.along(nd.p_W);
+      if (kind == NodeKind::kSide) nd.p_W.z() = leg.z_nominal(nd.s);
       cand.push_back(nd);
     };
     if (!c.extends_lateral) {
@@ -189,10 +207,15 @@ PathGraph build_path_graph(const Eigen::Vector3d& start_W, const Eigen::Vector3d
       }
     }
   }
-  // Only nodes strictly between the start and the goal along the leg can be on a forward path.
+  const double s_goal = leg.s_goal;
   std::erase_if(cand, [&](const PathNode& nd) { return !(nd.s > 1e-6 && nd.s < s_goal - 1e-6); });
+  return cand;
+}
 
-  // Steps 2-3: sort by distance from the start, keep one node of every close group.
+// Steps 2-3: sort by distance from the start, keep one node of every close group.
+std::vector<PathNode> merge_close(std::vector<PathNode> cand, const Leg& leg,
+                                  const GlobalPathParams& p, int* merged) {
+  const Eigen::Vector3d& start_W = leg.start_W;
   std::stable_sort(cand.begin(), cand.end(), [&](const PathNode& a, const PathNode& b) {
     return (a.p_W - start_W).squaredNorm() < (b.p_W - start_W).squaredNorm();
   });
@@ -208,13 +231,17 @@ PathGraph build_path_graph(const Eigen::Vector3d& start_W, const Eigen::Vector3d
       }
     }
     if (close) {
-      ++g.nodes_merged;
+      ++*merged;
     } else {
       kept.push_back(nd);
     }
   }
+  return kept;
+}
 
-  // Step 4: raise nodes that are inside other cuboids over them (drop if the top is unseen).
+// Step 4: raise nodes that are inside other cuboids over them (drop if the top is unseen); the
+// nodes that remain go to g.nodes.
+void lift_nodes(std::vector<PathNode> kept, const std::vector<CheckBox>& boxes, PathGraph* g) {
   std::vector<char> drop(kept.size(), 0);
   for (std::size_t k = 0; k < kept.size(); ++k) {
     for (int pass = 0; pass < 16; ++pass) {
@@ -235,132 +262,188 @@ PathGraph build_path_graph(const Eigen::Vector3d& start_W, const Eigen::Vector3d
     bool still_inside = false;
     for (const CheckBox& b : boxes) still_inside = still_inside || inside(b, kept[k].p_W);
     if (drop[k] || still_inside) {
-      ++g.nodes_dropped;
+      ++g->nodes_dropped;
       continue;
     }
-    g.nodes.push_back(kept[k]);
+    g->nodes.push_back(kept[k]);
   }
+}
 
-  // Step 5: start, goal, and the order along the leg.
+// Step 5: start, goal, and the order along the leg.
+void add_start_goal(const Leg& leg, PathGraph* g) {
   PathNode ns, ng;
-  ns.p_W = start_W;
+  ns.p_W = leg.start_W;
   ns.kind = NodeKind::kStart;
   ns.s = 0.0;
-  ng.p_W = goal_W;
+  ng.p_W = leg.goal_W;
   ng.kind = NodeKind::kGoal;
-  ng.s = s_goal;
-  std::stable_sort(g.nodes.begin(), g.nodes.end(),
+  ng.s = leg.s_goal;
+  std::stable_sort(g->nodes.begin(), g->nodes.end(),
                    [](const PathNode& a, const PathNode& b) { return a.s < b.s; });
-  g.nodes.insert(g.nodes.begin(), ns);
-  g.nodes.push_back(ng);
-  g.start = 0;
-  g.goal = static_cast<int>(g.nodes.size()) - 1;
+  g->nodes.insert(g->nodes.begin(), ns);
+  g->nodes.push_back(ng);
+  g->start = 0;
+  g->goal = static_cast<int>(g->nodes.size()) - 1;
+}
 
+// A box's bounds in the leg frame (s along, y across, relative to the start).
+struct LegBounds {
+  double s_lo, s_hi, y_lo, y_hi, z_lo, z_hi;
+};
+
+// What the edges are checked against.
+struct Obstacles {
+  std::vector<CheckBox> boxes;
   // A box the start or the goal lies in (the vehicle is already within the clearance) is
   // replaced, for that node's own edges, by the bare cuboid: those edges may not cross the
   // obstacle itself but may leave the clearance zone.
   std::vector<CheckBox> bare;
-  bare.reserve(cuboids.size());
-  for (const Cuboid& c : cuboids) {
-    bare.push_back(make_box(c, 0.0, 0.0, c.extends_lateral ? p.lateral_extension : 0.0, u, cv));
-  }
-  std::vector<char> start_in(boxes.size()), goal_in(boxes.size());
-  for (std::size_t b = 0; b < boxes.size(); ++b) {
-    start_in[b] = inside(boxes[b], start_W);
-    goal_in[b] = inside(boxes[b], goal_W);
-  }
+  std::vector<char> start_in, goal_in;
+  // Broad phase: each box's bounds in the leg frame, box indices sorted by s_lo. A segment only
+  // needs the exact test against boxes whose s range it spans and whose y and z ranges it
+  // crosses there (exact for leg-aligned boxes).
+  std::vector<LegBounds> lb;
+  std::vector<int> order;
+};
 
-  // Broad phase: each box's bounds in the leg frame (s along, y across, relative to the start),
-  // box indices sorted by s_lo. A segment only needs the exact test against boxes whose s range
-  // it spans and whose y and z ranges it crosses there (exact for leg-aligned boxes).
-  struct LegBounds {
-    double s_lo, s_hi, y_lo, y_hi, z_lo, z_hi;
-  };
-  std::vector<LegBounds> lb(boxes.size());
-  for (std::size_t k = 0; k < boxes.size(); ++k) {
-    const CheckBox& b = boxes[k];
-    const Eigen::Vector2d c = b.c - start_W.head<2>();
+Obstacles make_obstacles(std::vector<CheckBox> boxes, const std::vector<Cuboid>& cuboids,
+                         const Leg& leg, const GlobalPathParams& p) {
+  Obstacles ob;
+  ob.boxes = std::move(boxes);
+  ob.bare = check_boxes(cuboids, 0.0, 0.0, p, leg);
+  const std::size_t nb = ob.boxes.size();
+  ob.start_in.resize(nb);
+  ob.goal_in.resize(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    ob.start_in[b] = inside(ob.boxes[b], leg.start_W);
+    ob.goal_in[b] = inside(ob.boxes[b], leg.goal_W);
+  }
+  const Eigen::Vector2d &u = leg.u, &n = leg.n;
+  ob.lb.resize(nb);
+  for (std::size_t k = 0; k < nb; ++k) {
+    const CheckBox& b = ob.boxes[k];
+    const Eigen::Vector2d c = b.c - leg.start_W.head<2>();
     const double rs = std::abs(b.ex.dot(u)) * b.hx + std::abs(b.ey.dot(u)) * b.hy;
     const double ry = std::abs(b.ex.dot(n)) * b.hx + std::abs(b.ey.dot(n)) * b.hy;
-    lb[k] = {c.dot(u) - rs, c.dot(u) + rs, c.dot(n) - ry, c.dot(n) + ry, b.z_lo, b.z_hi};
+    ob.lb[k] = {c.dot(u) - rs, c.dot(u) + rs, c.dot(n) - ry, c.dot(n) + ry, b.z_lo, b.z_hi};
   }
-  std::vector<int> order(boxes.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return lb[static_cast<std::size_t>(a)].s_lo < lb[static_cast<std::size_t>(b)].s_lo;
+  ob.order.resize(nb);
+  std::iota(ob.order.begin(), ob.order.end(), 0);
+  std::stable_sort(ob.order.begin(), ob.order.end(), [&](int a, int b) {
+    return ob.lb[static_cast<std::size_t>(a)].s_lo < ob.lb[static_cast<std::size_t>(b)].s_lo;
   });
-  std::vector<int> near_boxes;
-  near_boxes.reserve(boxes.size());
+  return ob;
+}
 
-  // Step 6: costs of feasible forward pairs.
+// A candidate edge a -> b, with its lateral and vertical rise in the leg frame.
+struct Segment {
+  const PathNode& a;
+  const PathNode& b;
+  bool from_start, to_goal;
+  double ya, dy, dz, inv_ds;
+};
+
+// (a) Line-cuboid intersection of the segment with box k.
+bool blocks(const Obstacles& ob, const Segment& sg, int k) {
+  const PathNode &a = sg.a, &b = sg.b;
+  const std::size_t kk = static_cast<std::size_t>(k);
+  if ((sg.from_start && ob.start_in[kk]) || (sg.to_goal && ob.goal_in[kk])) {
+    return segment_hits(ob.bare[kk], a.p_W, b.p_W);
+  }
+  const LegBounds& q = ob.lb[kk];
+  const double s1 = std::max(a.s, q.s_lo), s2 = std::min(b.s, q.s_hi);
+  if (!(s1 < s2)) return false;
+  const double f1 = (s1 - a.s) * sg.inv_ds, f2 = (s2 - a.s) * sg.inv_ds;
+  const double y1 = sg.ya + f1 * sg.dy, y2 = sg.ya + f2 * sg.dy;
+  if (std::max(y1, y2) <= q.y_lo || std::min(y1, y2) >= q.y_hi) return false;
+  const double z1 = a.p_W.z() + f1 * sg.dz, z2 = a.p_W.z() + f2 * sg.dz;
+  if (std::max(z1, z2) <= q.z_lo || std::min(z1, z2) >= q.z_hi) return false;
+  return segment_hits(ob.boxes[kk], a.p_W, b.p_W);
+}
+
+// Whether any of `near_boxes` (in s_lo order) blocks the segment; the box that blocked the
+// previous pair from this node (`*last_hit`) is tried first (neighbouring targets are usually
+// blocked by the same cuboid).
+bool blocked(const Obstacles& ob, const Segment& sg, const std::vector<int>& near_boxes,
+             int* last_hit) {
+  bool hit = *last_hit >= 0 && blocks(ob, sg, *last_hit);
+  for (std::size_t m = 0; m < near_boxes.size() && !hit; ++m) {
+    const int k = near_boxes[m];
+    if (ob.lb[static_cast<std::size_t>(k)].s_lo >= sg.b.s) break;
+    if (k == *last_hit) continue;
+    if (blocks(ob, sg, k)) {
+      hit = true;
+      *last_hit = k;
+    }
+  }
+  return hit;
+}
+
+// Step 6: costs of feasible forward pairs.
+void add_edges(const Obstacles& ob, const Leg& leg, const GlobalPathParams& p, bool accel_soft,
+               PathGraph* g) {
+  std::vector<int> near_boxes;
+  near_boxes.reserve(ob.boxes.size());
   const double a_lim = p.accel_max * p.accel_margin;
-  const int nn = static_cast<int>(g.nodes.size());
-  g.edge_begin.assign(static_cast<std::size_t>(nn) + 1, 0);
+  const int nn = static_cast<int>(g->nodes.size());
+  g->edge_begin.assign(static_cast<std::size_t>(nn) + 1, 0);
   for (int i = 0; i < nn; ++i) {
-    g.edge_begin[static_cast<std::size_t>(i)] = static_cast<int>(g.edge_to.size());
-    const PathNode& a = g.nodes[static_cast<std::size_t>(i)];
-    if (i == g.goal) continue;
-    const double ya = cross_of(a.p_W);
+    g->edge_begin[static_cast<std::size_t>(i)] = static_cast<int>(g->edge_to.size());
+    const PathNode& a = g->nodes[static_cast<std::size_t>(i)];
+    if (i == g->goal) continue;
+    const double ya = leg.cross_of(a.p_W);
     // Boxes that end ahead of this node, in s_lo order.
     near_boxes.clear();
-    for (int k : order) {
-      if (lb[static_cast<std::size_t>(k)].s_hi > a.s) near_boxes.push_back(k);
+    for (int k : ob.order) {
+      if (ob.lb[static_cast<std::size_t>(k)].s_hi > a.s) near_boxes.push_back(k);
     }
     int last_hit = -1;
     for (int j = i + 1; j < nn; ++j) {
-      const PathNode& b = g.nodes[static_cast<std::size_t>(j)];
+      const PathNode& b = g->nodes[static_cast<std::size_t>(j)];
       const double ds = b.s - a.s;
       if (!(ds > 1e-9)) continue;
       // (b) Eq. 93, laterally and vertically.
-      const double yb = cross_of(b.p_W);
+      const double yb = leg.cross_of(b.p_W);
       const double dy = yb - ya;
       const double dz = b.p_W.z() - a.p_W.z();
       const bool too_hard = cubic_peak_accel(ds, dy, p.speed) > a_lim ||
                             (p.check_vertical_accel && cubic_peak_accel(ds, dz, p.speed) > a_lim);
       if (too_hard) {
-        ++g.rejected_accel;
+        ++g->rejected_accel;
         if (!accel_soft) continue;
       }
-      const double inv_ds = 1.0 / ds;
-      // (a) line-cuboid intersection; the box that blocked the previous pair from this node is
-      // tried first (neighbouring targets are usually blocked by the same cuboid).
-      auto blocks = [&](int k) {
-        const std::size_t kk = static_cast<std::size_t>(k);
-        if ((i == g.start && start_in[kk]) || (j == g.goal && goal_in[kk])) {
-          return segment_hits(bare[kk], a.p_W, b.p_W);
-        }
-        const LegBounds& q = lb[kk];
-        const double s1 = std::max(a.s, q.s_lo), s2 = std::min(b.s, q.s_hi);
-        if (!(s1 < s2)) return false;
-        const double f1 = (s1 - a.s) * inv_ds, f2 = (s2 - a.s) * inv_ds;
-        const double y1 = ya + f1 * dy, y2 = ya + f2 * dy;
-        if (std::max(y1, y2) <= q.y_lo || std::min(y1, y2) >= q.y_hi) return false;
-        const double z1 = a.p_W.z() + f1 * dz, z2 = a.p_W.z() + f2 * dz;
-        if (std::max(z1, z2) <= q.z_lo || std::min(z1, z2) >= q.z_hi) return false;
-        return segment_hits(boxes[kk], a.p_W, b.p_W);
-      };
-      bool hit = last_hit >= 0 && blocks(last_hit);
-      for (std::size_t m = 0; m < near_boxes.size() && !hit; ++m) {
-        const int k = near_boxes[m];
-        if (lb[static_cast<std::size_t>(k)].s_lo >= b.s) break;
-        if (k == last_hit) continue;
-        if (blocks(k)) {
-          hit = true;
-          last_hit = k;
-        }
-      }
-      if (hit) {
-        ++g.rejected_intersection;
+      const Segment sg{a, b, i == g->start, j == g->goal, ya, dy, dz, 1.0 / ds};
+      if (blocked(ob, sg, near_boxes, &last_hit)) {
+        ++g->rejected_intersection;
         continue;
       }
-      g.edge_to.push_back(j);
-      g.edge_cost.push_back((p.objective == PathObjective::kShortest ? (b.p_W - a.p_W).norm()
-                                                                     : edge_time(a.p_W, b.p_W, p)) +
-                            (too_hard ? p.accel_penalty : 0.0));
-      g.edge_accel_violation.push_back(too_hard ? 1 : 0);
+      g->edge_to.push_back(j);
+      g->edge_cost.push_back((p.objective == PathObjective::kShortest
+                                  ? (b.p_W - a.p_W).norm()
+                                  : edge_time(a.p_W, b.p_W, p)) +
+                             (too_hard ? p.accel_penalty : 0.0));
+      g->edge_accel_violation.push_back(too_hard ? 1 : 0);
     }
   }
-  g.edge_begin[static_cast<std::size_t>(nn)] = static_cast<int>(g.edge_to.size());
+  g->edge_begin[static_cast<std::size_t>(nn)] = static_cast<int>(g->edge_to.size());
+}
+
+}  // namespace
+
+PathGraph build_path_graph(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W,
+                           double leg_angle, const std::vector<Cuboid>& cuboids,
+                           const GlobalPathParams& p, bool accel_soft) {
+  PathGraph g;
+  const Leg leg(start_W, goal_W, leg_angle, p);
+  // Feasibility boxes.
+  std::vector<CheckBox> boxes = check_boxes(cuboids, p.check_fraction * p.clearance_horizontal,
+                                            p.check_fraction * p.clearance_vertical, p, leg);
+  std::vector<PathNode> kept =
+      merge_close(candidate_nodes(cuboids, leg, p), leg, p, &g.nodes_merged);
+  lift_nodes(std::move(kept), boxes, &g);
+  add_start_goal(leg, &g);
+  const Obstacles ob = make_obstacles(std::move(boxes), cuboids, leg, p);
+  add_edges(ob, leg, p, accel_soft, &g);
   return g;
 }
 
