@@ -246,16 +246,10 @@ core::NavState to_nav(const ofn_nav_state& n) {
 // Time without any LIDAR return after which the plug-in warns that it flies blind [s].
 constexpr double kBlindWarningS = 2.0;
 
-int step(void* self, const ofn_guidance_inputs* in) {
-  auto* I = static_cast<Instance*>(self);
-  const core::NavState nav = to_nav(in->nav);
-  if (in->points && in->n_points) {
-    I->any_points = true;
-    I->perception.add_points({in->points, in->n_points});
-  }
-  // Flying blind is allowed (a study may want it) but never silent: the kernel passes every
-  // beam, hit or not, so no return at all for kBlindWarningS means no LIDAR, a LIDAR delayed
-  // beyond that, or one blacked out from the start.
+// Flying blind is allowed (a study may want it) but never silent: the kernel passes every
+// beam, hit or not, so no return at all for kBlindWarningS means no LIDAR, a LIDAR delayed
+// beyond that, or one blacked out from the start.
+void warn_if_blind(Instance* I, const ofn_guidance_inputs* in) {
   if (!I->any_points && !I->warned_blind && in->t_s >= kBlindWarningS && I->host &&
       I->host->event) {
     I->warned_blind = true;
@@ -267,22 +261,27 @@ int step(void* self, const ofn_guidance_inputs* in) {
                        "sensors.lidar set?)"}};
     I->host->event(I->host->ctx, j.dump().c_str());
   }
-  if (I->debug_nan_grid) {
-    // A return 1e308 m high, 5 m ahead: finite, so the grid maps it, and its filter overflows.
-    I->debug_nan_grid = false;
-    ofn_lidar_point bad{};
-    bad.t_s = in->t_s;
-    for (int i = 0; i < 3; ++i) bad.origin_W[i] = in->nav.p_W[i];
-    bad.point_W[0] = in->nav.p_W[0] + 5.0 * std::cos(I->planner.waypoints().frame().heading);
-    bad.point_W[1] = in->nav.p_W[1] + 5.0 * std::sin(I->planner.waypoints().frame().heading);
-    bad.point_W[2] = 1e308;
-    bad.range = 1e308;
-    bad.hit = 1;
-    bad.object_class = -1;
-    I->perception.add_points({&bad, 1});
-  }
+}
+
+// A return 1e308 m high, 5 m ahead: finite, so the grid maps it, and its filter overflows.
+void inject_absurd_return(Instance* I, const ofn_guidance_inputs* in) {
+  I->debug_nan_grid = false;
+  ofn_lidar_point bad{};
+  bad.t_s = in->t_s;
+  for (int i = 0; i < 3; ++i) bad.origin_W[i] = in->nav.p_W[i];
+  bad.point_W[0] = in->nav.p_W[0] + 5.0 * std::cos(I->planner.waypoints().frame().heading);
+  bad.point_W[1] = in->nav.p_W[1] + 5.0 * std::sin(I->planner.waypoints().frame().heading);
+  bad.point_W[2] = 1e308;
+  bad.range = 1e308;
+  bad.hit = 1;
+  bad.object_class = -1;
+  I->perception.add_points({&bad, 1});
+}
+
+// Steps perception on the leg it works in (the planner's, or in perception-only mode the
+// follower's) and writes the perception log; false with I->error set on a failure.
+bool perceive(Instance* I, const ofn_guidance_inputs* in, const core::NavState& nav) {
   const WaypointManager& wm = I->planner.waypoints();
-  // The leg perception works in: the planner's, or in perception-only mode the follower's.
   double heading = wm.frame().heading;
   Eigen::Vector3d goal = wm.target_W();
   if (I->follower) {
@@ -297,7 +296,7 @@ int step(void* self, const ofn_guidance_inputs* in) {
   const core::StepStatus st = I->perception.step(in->t_s, nav.p_W, heading, goal, &info);
   if (!st.ok) {
     I->error = "perception: " + st.what;
-    return OFN_GUIDANCE_ERROR;
+    return false;
   }
   try {
     if (!I->log_opened && I->host && I->host->output_dir && *I->host->output_dir) {
@@ -311,59 +310,55 @@ int step(void* self, const ofn_guidance_inputs* in) {
     if (I->log) I->log->record(I->perception, info, in->t_s);
   } catch (const std::exception& e) {
     I->error = std::string("perception log: ") + e.what();
-    return OFN_GUIDANCE_ERROR;
+    return false;
   }
-  if (I->follower) return I->follower->step(*in);
-  if (I->mode) {
-    const int r = I->mode->step(*in, nav, I->perception);
-    if (r == OFN_GUIDANCE_ERROR) I->error = I->mode->error();
-    return r;
+  return true;
+}
+
+// At the first planning step: starts recording the horizon problems if asked; false with
+// I->error set on a failure.
+bool start_recorder(Instance* I) {
+  if (I->recorder_started) return true;
+  // Recorded problems are named after the run folder (RUN/guidance is the output folder).
+  I->recorder_started = true;
+  if (I->record_problems.empty()) return true;
+  std::string tag = "run";
+  if (I->host && I->host->output_dir && *I->host->output_dir) {
+    const std::filesystem::path run = std::filesystem::path(I->host->output_dir).parent_path();
+    if (!run.filename().empty()) tag = run.filename().string();
   }
-  if (!I->recorder_started) {
-    // Recorded problems are named after the run folder (RUN/guidance is the output folder).
-    I->recorder_started = true;
-    if (!I->record_problems.empty()) {
-      std::string tag = "run";
-      if (I->host && I->host->output_dir && *I->host->output_dir) {
-        const std::filesystem::path run = std::filesystem::path(I->host->output_dir).parent_path();
-        if (!run.filename().empty()) tag = run.filename().string();
-      }
-      try {
-        I->planner.record_problems_to(I->record_problems, tag);
-      } catch (const std::exception& e) {
-        I->error = std::string("record_problems: ") + e.what();
-        return OFN_GUIDANCE_ERROR;
-      }
-    }
+  try {
+    I->planner.record_problems_to(I->record_problems, tag);
+  } catch (const std::exception& e) {
+    I->error = std::string("record_problems: ") + e.what();
+    return false;
   }
-  const core::Tick tick = std::llround(in->t_s / I->period_s);
-  const perception::GlobalPath& gp = I->perception.global_path();
-  static const std::vector<Eigen::Vector3d> kNone;
-  const std::vector<Eigen::Vector3d>& path = (gp.status == perception::PathStatus::kOk ||
-                                              gp.status == perception::PathStatus::kAccelLimited)
-                                                 ? gp.waypoints_W
-                                                 : kNone;
-  // Obstacle horizon (Eq. 87): the farthest hit ahead along the leg, above the ground by more
-  // than 1 m, in the latest points (kept while no new points arrive; reset on a leg change).
+  return true;
+}
+
+// Obstacle horizon (Eq. 87): the farthest hit ahead along the leg, above the ground by more
+// than 1 m, in the latest points (kept while no new points arrive; reset on a leg change).
+void update_obstacle_range(Instance* I, const ofn_guidance_inputs* in, const core::NavState& nav) {
+  const WaypointManager& wm = I->planner.waypoints();
   if (wm.leg() != I->leg) {
     I->leg = wm.leg();
     I->obstacle_range = -1.0;
   }
-  if (in->points && in->n_points) {
-    const double x0 = wm.frame().to_guidance(nav.p_W).x();
-    const double ground = I->perception.params().grid.ground_height;
-    double far = -1.0;
-    for (std::size_t i = 0; i < in->n_points; ++i) {
-      const ofn_lidar_point& pt = in->points[i];
-      if (!pt.hit || pt.point_W[2] < ground + 1.0) continue;
-      const double d =
-          wm.frame().to_guidance({pt.point_W[0], pt.point_W[1], pt.point_W[2]}).x() - x0;
-      if (d > 0.0) far = std::max(far, d);
-    }
-    I->obstacle_range = far;
+  if (!(in->points && in->n_points)) return;
+  const double x0 = wm.frame().to_guidance(nav.p_W).x();
+  const double ground = I->perception.params().grid.ground_height;
+  double far = -1.0;
+  for (std::size_t i = 0; i < in->n_points; ++i) {
+    const ofn_lidar_point& pt = in->points[i];
+    if (!pt.hit || pt.point_W[2] < ground + 1.0) continue;
+    const double d = wm.frame().to_guidance({pt.point_W[0], pt.point_W[1], pt.point_W[2]}).x() - x0;
+    if (d > 0.0) far = std::max(far, d);
   }
-  I->planner.set_climb_limit_cap(in->climb_limit_hint_mps);
-  I->planner.update_climb_limit(I->period_s, I->planner.command(in->t_s), nav);
+  I->obstacle_range = far;
+}
+
+// The surface the horizon problem evaluates.
+const HeightMap* solve_map(Instance* I) {
   const HeightMap* map = &I->perception.height_map();
   if (I->planner.params_threaded()) {
     // The solve thread reads its own copy of the grid, replaced only between solves.
@@ -371,23 +366,31 @@ int step(void* self, const ofn_guidance_inputs* in) {
     map = &*I->grid_snapshot;
   }
   if (I->debug_nan_optimiser) map = &I->nan_map;
-  I->planner.step(tick, in->t_s, nav, map, path, I->obstacle_range);
-  // A trajectory that became the command in this step (at most one per step) is logged.
-  if (I->planner.activations() != I->activations_seen) {
-    I->activations_seen = I->planner.activations();
-    try {
-      if (I->solve_log)
-        I->solve_log->record(I->planner.active(), I->planner.active_solve_index(),
-                             to_string(I->planner.active_status()), in->t_s);
-    } catch (const std::exception& e) {
-      I->error = std::string("solves log: ") + e.what();
-      return OFN_GUIDANCE_ERROR;
-    }
+  return map;
+}
+
+// A trajectory that became the command in this step (at most one per step) is logged; false
+// with I->error set on a failure.
+bool log_activation(Instance* I, const ofn_guidance_inputs* in) {
+  if (I->planner.activations() == I->activations_seen) return true;
+  I->activations_seen = I->planner.activations();
+  try {
+    if (I->solve_log)
+      I->solve_log->record(I->planner.active(), I->planner.active_solve_index(),
+                           to_string(I->planner.active_status()), in->t_s);
+  } catch (const std::exception& e) {
+    I->error = std::string("solves log: ") + e.what();
+    return false;
   }
-  // Forward new planner events to the run's event log. A solve that ended on a non-finite
-  // value of the horizon problem (Ipopt's invalid_number: a NaN or infinity at a point it could
-  // not step back from) is a numerical error, not a solver failure to fly through: the run
-  // stops with status error (issue 12). Other failures keep the previous trajectory/fallback.
+  return true;
+}
+
+// Forward new planner events to the run's event log. A solve that ended on a non-finite
+// value of the horizon problem (Ipopt's invalid_number: a NaN or infinity at a point it could
+// not step back from) is a numerical error, not a solver failure to fly through: the run
+// stops with status error (issue 12), here false with I->error set. Other failures keep the
+// previous trajectory/fallback.
+bool forward_events(Instance* I, const ofn_guidance_inputs* in) {
   const auto& ev = I->planner.events();
   bool invalid_number = false;
   for (; I->events_sent < ev.size(); ++I->events_sent) {
@@ -398,13 +401,29 @@ int step(void* self, const ofn_guidance_inputs* in) {
       I->host->event(I->host->ctx, j.dump().c_str());
     }
   }
-  if (invalid_number) {
-    I->error =
-        "optimiser: non-finite value in the horizon problem (Ipopt invalid_number) in the solve "
-        "at t = " +
-        std::to_string(in->t_s) + " s";
-    return OFN_GUIDANCE_ERROR;
-  }
+  if (!invalid_number) return true;
+  I->error =
+      "optimiser: non-finite value in the horizon problem (Ipopt invalid_number) in the solve "
+      "at t = " +
+      std::to_string(in->t_s) + " s";
+  return false;
+}
+
+// The planner's step: global path, obstacle horizon, climb limit, solve, logs and events.
+int plan(Instance* I, const ofn_guidance_inputs* in, const core::NavState& nav) {
+  const core::Tick tick = std::llround(in->t_s / I->period_s);
+  const perception::GlobalPath& gp = I->perception.global_path();
+  static const std::vector<Eigen::Vector3d> kNone;
+  const std::vector<Eigen::Vector3d>& path = (gp.status == perception::PathStatus::kOk ||
+                                              gp.status == perception::PathStatus::kAccelLimited)
+                                                 ? gp.waypoints_W
+                                                 : kNone;
+  update_obstacle_range(I, in, nav);
+  I->planner.set_climb_limit_cap(in->climb_limit_hint_mps);
+  I->planner.update_climb_limit(I->period_s, I->planner.command(in->t_s), nav);
+  const HeightMap* map = solve_map(I);
+  I->planner.step(tick, in->t_s, nav, map, path, I->obstacle_range);
+  if (!log_activation(I, in) || !forward_events(I, in)) return OFN_GUIDANCE_ERROR;
   // Finished means within waypoints.arrival_radius (the planner stops solving and holds the
   // last trajectory, which ends at rest on the goal with stop_at_goal); arrived is the
   // mission's own criterion.
@@ -413,6 +432,26 @@ int step(void* self, const ofn_guidance_inputs* in) {
       nav.v_W.norm() <= I->arrival_speed)
     return OFN_GUIDANCE_ARRIVED;
   return OFN_GUIDANCE_OK;
+}
+
+int step(void* self, const ofn_guidance_inputs* in) {
+  auto* I = static_cast<Instance*>(self);
+  const core::NavState nav = to_nav(in->nav);
+  if (in->points && in->n_points) {
+    I->any_points = true;
+    I->perception.add_points({in->points, in->n_points});
+  }
+  warn_if_blind(I, in);
+  if (I->debug_nan_grid) inject_absurd_return(I, in);
+  if (!perceive(I, in, nav)) return OFN_GUIDANCE_ERROR;
+  if (I->follower) return I->follower->step(*in);
+  if (I->mode) {
+    const int r = I->mode->step(*in, nav, I->perception);
+    if (r == OFN_GUIDANCE_ERROR) I->error = I->mode->error();
+    return r;
+  }
+  if (!start_recorder(I)) return OFN_GUIDANCE_ERROR;
+  return plan(I, in, nav);
 }
 
 int sample(void* self, double t_s, ofn_command_sample* out) {
