@@ -316,6 +316,15 @@ struct Renderer::Impl {
   std::vector<PointVertex> point_data;
   std::vector<std::uint8_t> readback;
 
+  // The steps of Renderer::render, in order.
+  void begin_frame(const Frame& frame, const Eigen::Matrix4f& vp, int w, int h) const;
+  void draw_mesh(const GpuMesh& g, const Eigen::Matrix4f& model, Rgba color, float grid,
+                 RenderStats* stats) const;
+  void draw_opaque(const Frame& frame, const Eigen::Matrix4f* heli_model, RenderStats* stats) const;
+  void draw_lines(const Frame& frame, const Eigen::Matrix4f& vp, int w, int h, RenderStats* stats);
+  void draw_points(const Frame& frame, const Eigen::Matrix4f& vp, RenderStats* stats);
+  void draw_translucent(const Frame& frame, const Eigen::Matrix4f* heli_model, RenderStats* stats);
+  GLenum read_back(int w, int h);
   bool make_current(int w, int h) {
     return gl::fns().OSMesaMakeCurrent(ctx, color_buffer.data(), GL_UNSIGNED_BYTE, w, h) == GL_TRUE;
   }
@@ -491,6 +500,222 @@ void Renderer::clear_meshes() {
   impl_->meshes.clear();
 }
 
+namespace {
+
+bool shown(const Frame& frame, std::uint32_t layer) {
+  return (frame.layers & layer) != 0;
+}
+
+// The vehicle's model matrix (body and rotor meshes).
+Eigen::Matrix4f vehicle_model(const VehicleDraw& v) {
+  Eigen::Affine3d T = Eigen::Affine3d::Identity();
+  T.translate(v.p_W).rotate(v.q_WB.normalized());
+  T.scale(v.scale);
+  return T.matrix().cast<float>();
+}
+
+// GL rows are bottom-up; the image is top-down.
+void copy_rows(const std::vector<std::uint8_t>& rgba, int w, int h, Image* out) {
+  if (out->width != w || out->height != h) *out = Image(w, h);
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* src = rgba.data() + static_cast<std::size_t>(h - 1 - y) * w * 4;
+    std::uint8_t* dst = out->rgb.data() + static_cast<std::size_t>(y) * w * 3;
+    for (int x = 0; x < w; ++x) {
+      dst[3 * x] = src[4 * x];
+      dst[3 * x + 1] = src[4 * x + 1];
+      dst[3 * x + 2] = src[4 * x + 2];
+    }
+  }
+}
+
+}  // namespace
+
+// Clears the frame, sets the opaque state and the mesh program's per-frame uniforms.
+void Renderer::Impl::begin_frame(const Frame& frame, const Eigen::Matrix4f& vp, int w,
+                                 int h) const {
+  const Eigen::Vector3f light = kLightDirW;
+  gl::fns().glBindFramebuffer(GL_FRAMEBUFFER, samples > 0 ? msaa_fbo : 0);
+  gl::fns().glViewport(0, 0, w, h);
+  const Eigen::Vector4f bg = to_vec4(frame.background);
+  gl::fns().glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
+  gl::fns().glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  gl::fns().glEnable(GL_DEPTH_TEST);
+  gl::fns().glDepthFunc(GL_LEQUAL);
+  gl::fns().glDisable(GL_CULL_FACE);
+  gl::fns().glDisable(GL_BLEND);
+  gl::fns().glDepthMask(GL_TRUE);
+
+  gl::fns().glUseProgram(mesh_prog);
+  gl::fns().glUniformMatrix4fv(m_vp, 1, GL_FALSE, vp.data());
+  gl::fns().glUniform3fv(m_light, 1, light.data());
+}
+
+void Renderer::Impl::draw_mesh(const GpuMesh& g, const Eigen::Matrix4f& model, Rgba color,
+                               float grid, RenderStats* stats) const {
+  const Eigen::Matrix3f nrm = model.block<3, 3>(0, 0).inverse().transpose();
+  gl::fns().glUniformMatrix4fv(m_model, 1, GL_FALSE, model.data());
+  gl::fns().glUniformMatrix3fv(m_nrm, 1, GL_FALSE, nrm.data());
+  gl::fns().glUniform4fv(m_color, 1, to_vec4(color).data());
+  gl::fns().glUniform1i(m_vcol, g.vcol ? 1 : 0);
+  gl::fns().glUniform1f(m_grid, grid);
+  gl::fns().glBindVertexArray(g.vao);
+  gl::fns().glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+  stats->triangles += static_cast<std::size_t>(g.count / 3);
+}
+
+// Opaque pass: ground, static meshes, vehicle body (when `heli_model` is given).
+void Renderer::Impl::draw_opaque(const Frame& frame, const Eigen::Matrix4f* heli_model,
+                                 RenderStats* stats) const {
+  if (frame.ground && shown(frame, kLayerGround)) {
+    const GroundPlane& gp = *frame.ground;
+    Eigen::Matrix4f model = Eigen::Matrix4f::Identity();
+    model(0, 0) = model(1, 1) = gp.half_size;
+    model(0, 3) = gp.center.x();
+    model(1, 3) = gp.center.y();
+    model(2, 3) = gp.z;
+    // Pull the ground slightly back in depth so that lines and objects on it win.
+    gl::fns().glEnable(GL_POLYGON_OFFSET_FILL);
+    gl::fns().glPolygonOffset(1.0f, 2.0f);
+    draw_mesh(ground_quad, model, gp.color, gp.grid_m, stats);
+    gl::fns().glDisable(GL_POLYGON_OFFSET_FILL);
+  }
+  for (const auto& d : frame.meshes)
+    if (shown(frame, d.layer) && d.color.a == 255)
+      draw_mesh(meshes[d.mesh], d.model, d.color, 0.0f, stats);
+  if (heli_model) draw_mesh(heli_body, *heli_model, frame.vehicle->color, 0.0f, stats);
+}
+
+// Lines: all strips in one streamed buffer (x, y, z and the arc length for dashes).
+void Renderer::Impl::draw_lines(const Frame& frame, const Eigen::Matrix4f& vp, int w, int h,
+                                RenderStats* stats) {
+  gl::fns().glUseProgram(line_prog);
+  gl::fns().glUniformMatrix4fv(l_vp, 1, GL_FALSE, vp.data());
+  gl::fns().glUniform2f(l_viewport, static_cast<float>(w), static_cast<float>(h));
+  line_data.clear();
+  for (const auto& l : frame.lines) {
+    if (!shown(frame, l.layer)) continue;
+    float s = 0.0f;
+    for (std::size_t i = 0; i < l.points.size(); ++i) {
+      if (i > 0 && !l.segments) s += (l.points[i] - l.points[i - 1]).norm();
+      if (l.segments) s = (i % 2) ? (l.points[i] - l.points[i - 1]).norm() : 0.0f;
+      line_data.insert(line_data.end(), {l.points[i].x(), l.points[i].y(), l.points[i].z(), s});
+    }
+  }
+  if (line_data.empty()) return;
+  gl::fns().glBindVertexArray(line_vao);
+  gl::fns().glBindBuffer(GL_ARRAY_BUFFER, line_vbo);
+  gl::fns().glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(line_data.size() * sizeof(float)),
+                         line_data.data(), GL_STREAM_DRAW);
+  GLint first = 0;
+  for (const auto& l : frame.lines) {
+    if (!shown(frame, l.layer)) continue;
+    const auto n = static_cast<GLsizei>(l.points.size());
+    if (n >= 2) {
+      gl::fns().glUniform1f(l_width, l.width_px);
+      gl::fns().glUniform1f(l_dash, l.dash_m);
+      gl::fns().glUniform4fv(l_color, 1, to_vec4(l.color).data());
+      const bool blend = l.color.a < 255;
+      // Translucent lines write no depth, so an opaque line drawn along them later (the
+      // flown part over the faint whole track) is not broken by depth ties.
+      if (blend) {
+        gl::fns().glEnable(GL_BLEND);
+        gl::fns().glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+        gl::fns().glDepthMask(GL_FALSE);
+      }
+      gl::fns().glDrawArrays(l.segments ? GL_LINES : GL_LINE_STRIP, first, n);
+      if (blend) {
+        gl::fns().glDisable(GL_BLEND);
+        gl::fns().glDepthMask(GL_TRUE);
+      }
+    }
+    first += n;
+    stats->line_vertices += static_cast<std::size_t>(n);
+  }
+}
+
+// Points: all clouds in one streamed buffer.
+void Renderer::Impl::draw_points(const Frame& frame, const Eigen::Matrix4f& vp,
+                                 RenderStats* stats) {
+  gl::fns().glUseProgram(point_prog);
+  gl::fns().glEnable(GL_PROGRAM_POINT_SIZE);
+  gl::fns().glUniformMatrix4fv(p_vp, 1, GL_FALSE, vp.data());
+  point_data.clear();
+  for (const auto& pc : frame.points) {
+    if (!shown(frame, pc.layer)) continue;
+    for (std::size_t i = 0; i < pc.points.size(); ++i) {
+      const Rgba c = pc.colors.size() == pc.points.size() ? pc.colors[i] : pc.color;
+      point_data.push_back(
+          {{pc.points[i].x(), pc.points[i].y(), pc.points[i].z()}, {c.r, c.g, c.b, c.a}});
+    }
+  }
+  if (point_data.empty()) return;
+  gl::fns().glBindVertexArray(point_vao);
+  gl::fns().glBindBuffer(GL_ARRAY_BUFFER, point_vbo);
+  gl::fns().glBufferData(GL_ARRAY_BUFFER,
+                         static_cast<GLsizeiptr>(point_data.size() * sizeof(PointVertex)),
+                         point_data.data(), GL_STREAM_DRAW);
+  GLint first = 0;
+  for (const auto& pc : frame.points) {
+    if (!shown(frame, pc.layer)) continue;
+    const auto n = static_cast<GLsizei>(pc.points.size());
+    gl::fns().glUniform1f(p_size, pc.size_px);
+    gl::fns().glDrawArrays(GL_POINTS, first, n);
+    first += n;
+    stats->points += static_cast<std::size_t>(n);
+  }
+}
+
+// Translucent pass: translucent static meshes, per-frame surfaces, rotor discs; no depth writes.
+void Renderer::Impl::draw_translucent(const Frame& frame, const Eigen::Matrix4f* heli_model,
+                                      RenderStats* stats) {
+  gl::fns().glEnable(GL_BLEND);
+  gl::fns().glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  gl::fns().glDepthMask(GL_FALSE);
+  gl::fns().glUseProgram(mesh_prog);
+  for (const auto& d : frame.meshes)
+    if (shown(frame, d.layer) && d.color.a < 255)
+      draw_mesh(meshes[d.mesh], d.model, d.color, 0.0f, stats);
+  for (const auto& s : frame.surfaces) {
+    if (!shown(frame, s.layer) || !mesh_consistent(s.mesh)) continue;
+    fill_vertices(s.mesh, &scratch);
+    gl::fns().glBindVertexArray(surf_vao);
+    gl::fns().glBindBuffer(GL_ARRAY_BUFFER, surf_vbo);
+    gl::fns().glBufferData(GL_ARRAY_BUFFER,
+                           static_cast<GLsizeiptr>(scratch.size() * sizeof(MeshVertex)),
+                           scratch.data(), GL_STREAM_DRAW);
+    gl::fns().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, surf_ebo);
+    gl::fns().glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                           static_cast<GLsizeiptr>(s.mesh.indices.size() * sizeof(std::uint32_t)),
+                           s.mesh.indices.data(), GL_STREAM_DRAW);
+    GpuMesh g;
+    g.vao = surf_vao;
+    g.count = static_cast<GLsizei>(s.mesh.indices.size());
+    g.vcol = !s.mesh.colors.empty();
+    draw_mesh(g, Eigen::Matrix4f::Identity(), s.color, 0.0f, stats);
+  }
+  if (heli_model) {
+    Rgba rotor{60, 60, 60, 110};
+    draw_mesh(heli_rotor, *heli_model, rotor, 0.0f, stats);
+  }
+  gl::fns().glDepthMask(GL_TRUE);
+  gl::fns().glDisable(GL_BLEND);
+  gl::fns().glBindVertexArray(0);
+}
+
+// Resolves the multisampled buffer and reads the pixels into `readback`; the GL error state.
+GLenum Renderer::Impl::read_back(int w, int h) {
+  if (samples > 0) {
+    gl::fns().glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);
+    gl::fns().glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    gl::fns().glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    gl::fns().glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
+  readback.resize(static_cast<std::size_t>(w) * h * 4);
+  gl::fns().glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl::fns().glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
+  return gl::fns().glGetError();
+}
+
 bool Renderer::render(const Frame& frame, const Camera& camera, Image* out, std::string* error) {
   Impl& I = *impl_;
   auto fail = [&](const std::string& m) {
@@ -501,203 +726,27 @@ bool Renderer::render(const Frame& frame, const Camera& camera, Image* out, std:
   while (gl::fns().glGetError() != GL_NO_ERROR) {
   }
   stats_ = RenderStats{};
-  const auto on = [&](std::uint32_t layer) { return (frame.layers & layer) != 0; };
 
   const double aspect = double(width_) / double(height_);
   const Eigen::Matrix4f vp = (camera.projection(aspect) * camera.view()).cast<float>();
-  const Eigen::Vector3f light = kLightDirW;
-
-  gl::fns().glBindFramebuffer(GL_FRAMEBUFFER, I.samples > 0 ? I.msaa_fbo : 0);
-  gl::fns().glViewport(0, 0, width_, height_);
-  const Eigen::Vector4f bg = to_vec4(frame.background);
-  gl::fns().glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
-  gl::fns().glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  gl::fns().glEnable(GL_DEPTH_TEST);
-  gl::fns().glDepthFunc(GL_LEQUAL);
-  gl::fns().glDisable(GL_CULL_FACE);
-  gl::fns().glDisable(GL_BLEND);
-  gl::fns().glDepthMask(GL_TRUE);
-
-  gl::fns().glUseProgram(I.mesh_prog);
-  gl::fns().glUniformMatrix4fv(I.m_vp, 1, GL_FALSE, vp.data());
-  gl::fns().glUniform3fv(I.m_light, 1, light.data());
-  auto draw_mesh = [&](const GpuMesh& g, const Eigen::Matrix4f& model, Rgba color, float grid) {
-    const Eigen::Matrix3f nrm = model.block<3, 3>(0, 0).inverse().transpose();
-    gl::fns().glUniformMatrix4fv(I.m_model, 1, GL_FALSE, model.data());
-    gl::fns().glUniformMatrix3fv(I.m_nrm, 1, GL_FALSE, nrm.data());
-    gl::fns().glUniform4fv(I.m_color, 1, to_vec4(color).data());
-    gl::fns().glUniform1i(I.m_vcol, g.vcol ? 1 : 0);
-    gl::fns().glUniform1f(I.m_grid, grid);
-    gl::fns().glBindVertexArray(g.vao);
-    gl::fns().glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
-    stats_.triangles += static_cast<std::size_t>(g.count / 3);
-  };
+  I.begin_frame(frame, vp, width_, height_);
   for (const auto& d : frame.meshes)
     if (d.mesh < 0 || d.mesh >= static_cast<MeshId>(I.meshes.size()))
       return fail("mesh id " + std::to_string(d.mesh) + " was not added to this renderer");
 
-  // Opaque pass: ground, static meshes, vehicle body.
-  if (frame.ground && on(kLayerGround)) {
-    const GroundPlane& gp = *frame.ground;
-    Eigen::Matrix4f model = Eigen::Matrix4f::Identity();
-    model(0, 0) = model(1, 1) = gp.half_size;
-    model(0, 3) = gp.center.x();
-    model(1, 3) = gp.center.y();
-    model(2, 3) = gp.z;
-    // Pull the ground slightly back in depth so that lines and objects on it win.
-    gl::fns().glEnable(GL_POLYGON_OFFSET_FILL);
-    gl::fns().glPolygonOffset(1.0f, 2.0f);
-    draw_mesh(I.ground_quad, model, gp.color, gp.grid_m);
-    gl::fns().glDisable(GL_POLYGON_OFFSET_FILL);
-  }
-  for (const auto& d : frame.meshes)
-    if (on(d.layer) && d.color.a == 255) draw_mesh(I.meshes[d.mesh], d.model, d.color, 0.0f);
-  Eigen::Matrix4f heli_model = Eigen::Matrix4f::Identity();
-  const bool show_vehicle = frame.vehicle && on(kLayerVehicle);
-  if (show_vehicle) {
-    Eigen::Affine3d T = Eigen::Affine3d::Identity();
-    T.translate(frame.vehicle->p_W).rotate(frame.vehicle->q_WB.normalized());
-    T.scale(frame.vehicle->scale);
-    heli_model = T.matrix().cast<float>();
-    draw_mesh(I.heli_body, heli_model, frame.vehicle->color, 0.0f);
-  }
-
-  // Lines.
-  gl::fns().glUseProgram(I.line_prog);
-  gl::fns().glUniformMatrix4fv(I.l_vp, 1, GL_FALSE, vp.data());
-  gl::fns().glUniform2f(I.l_viewport, static_cast<float>(width_), static_cast<float>(height_));
-  I.line_data.clear();
-  for (const auto& l : frame.lines) {
-    if (!on(l.layer)) continue;
-    float s = 0.0f;
-    for (std::size_t i = 0; i < l.points.size(); ++i) {
-      if (i > 0 && !l.segments) s += (l.points[i] - l.points[i - 1]).norm();
-      if (l.segments) s = (i % 2) ? (l.points[i] - l.points[i - 1]).norm() : 0.0f;
-      I.line_data.insert(I.line_data.end(), {l.points[i].x(), l.points[i].y(), l.points[i].z(), s});
-    }
-  }
-  if (!I.line_data.empty()) {
-    gl::fns().glBindVertexArray(I.line_vao);
-    gl::fns().glBindBuffer(GL_ARRAY_BUFFER, I.line_vbo);
-    gl::fns().glBufferData(GL_ARRAY_BUFFER,
-                           static_cast<GLsizeiptr>(I.line_data.size() * sizeof(float)),
-                           I.line_data.data(), GL_STREAM_DRAW);
-    GLint first = 0;
-    for (const auto& l : frame.lines) {
-      if (!on(l.layer)) continue;
-      const auto n = static_cast<GLsizei>(l.points.size());
-      if (n >= 2) {
-        gl::fns().glUniform1f(I.l_width, l.width_px);
-        gl::fns().glUniform1f(I.l_dash, l.dash_m);
-        gl::fns().glUniform4fv(I.l_color, 1, to_vec4(l.color).data());
-        const bool blend = l.color.a < 255;
-        // Translucent lines write no depth, so an opaque line drawn along them later (the
-        // flown part over the faint whole track) is not broken by depth ties.
-        if (blend) {
-          gl::fns().glEnable(GL_BLEND);
-          gl::fns().glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-          gl::fns().glDepthMask(GL_FALSE);
-        }
-        gl::fns().glDrawArrays(l.segments ? GL_LINES : GL_LINE_STRIP, first, n);
-        if (blend) {
-          gl::fns().glDisable(GL_BLEND);
-          gl::fns().glDepthMask(GL_TRUE);
-        }
-      }
-      first += n;
-      stats_.line_vertices += static_cast<std::size_t>(n);
-    }
-  }
-
-  // Points.
-  gl::fns().glUseProgram(I.point_prog);
-  gl::fns().glEnable(GL_PROGRAM_POINT_SIZE);
-  gl::fns().glUniformMatrix4fv(I.p_vp, 1, GL_FALSE, vp.data());
-  I.point_data.clear();
-  for (const auto& pc : frame.points) {
-    if (!on(pc.layer)) continue;
-    for (std::size_t i = 0; i < pc.points.size(); ++i) {
-      const Rgba c = pc.colors.size() == pc.points.size() ? pc.colors[i] : pc.color;
-      I.point_data.push_back(
-          {{pc.points[i].x(), pc.points[i].y(), pc.points[i].z()}, {c.r, c.g, c.b, c.a}});
-    }
-  }
-  if (!I.point_data.empty()) {
-    gl::fns().glBindVertexArray(I.point_vao);
-    gl::fns().glBindBuffer(GL_ARRAY_BUFFER, I.point_vbo);
-    gl::fns().glBufferData(GL_ARRAY_BUFFER,
-                           static_cast<GLsizeiptr>(I.point_data.size() * sizeof(Impl::PointVertex)),
-                           I.point_data.data(), GL_STREAM_DRAW);
-    GLint first = 0;
-    for (const auto& pc : frame.points) {
-      if (!on(pc.layer)) continue;
-      const auto n = static_cast<GLsizei>(pc.points.size());
-      gl::fns().glUniform1f(I.p_size, pc.size_px);
-      gl::fns().glDrawArrays(GL_POINTS, first, n);
-      first += n;
-      stats_.points += static_cast<std::size_t>(n);
-    }
-  }
-
-  // Translucent pass: translucent static meshes, per-frame surfaces, rotor discs; no depth writes.
-  gl::fns().glEnable(GL_BLEND);
-  gl::fns().glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  gl::fns().glDepthMask(GL_FALSE);
-  gl::fns().glUseProgram(I.mesh_prog);
-  for (const auto& d : frame.meshes)
-    if (on(d.layer) && d.color.a < 255) draw_mesh(I.meshes[d.mesh], d.model, d.color, 0.0f);
-  for (const auto& s : frame.surfaces) {
-    if (!on(s.layer) || !mesh_consistent(s.mesh)) continue;
-    fill_vertices(s.mesh, &I.scratch);
-    gl::fns().glBindVertexArray(I.surf_vao);
-    gl::fns().glBindBuffer(GL_ARRAY_BUFFER, I.surf_vbo);
-    gl::fns().glBufferData(GL_ARRAY_BUFFER,
-                           static_cast<GLsizeiptr>(I.scratch.size() * sizeof(MeshVertex)),
-                           I.scratch.data(), GL_STREAM_DRAW);
-    gl::fns().glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, I.surf_ebo);
-    gl::fns().glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-                           static_cast<GLsizeiptr>(s.mesh.indices.size() * sizeof(std::uint32_t)),
-                           s.mesh.indices.data(), GL_STREAM_DRAW);
-    GpuMesh g;
-    g.vao = I.surf_vao;
-    g.count = static_cast<GLsizei>(s.mesh.indices.size());
-    g.vcol = !s.mesh.colors.empty();
-    draw_mesh(g, Eigen::Matrix4f::Identity(), s.color, 0.0f);
-  }
-  if (show_vehicle) {
-    Rgba rotor{60, 60, 60, 110};
-    draw_mesh(I.heli_rotor, heli_model, rotor, 0.0f);
-  }
-  gl::fns().glDepthMask(GL_TRUE);
-  gl::fns().glDisable(GL_BLEND);
-  gl::fns().glBindVertexArray(0);
-
-  // Resolve and read back (GL rows are bottom-up; the image is top-down).
-  if (I.samples > 0) {
-    gl::fns().glBindFramebuffer(GL_READ_FRAMEBUFFER, I.msaa_fbo);
-    gl::fns().glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    gl::fns().glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
-                                GL_NEAREST);
-    gl::fns().glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  }
-  I.readback.resize(static_cast<std::size_t>(width_) * height_ * 4);
-  gl::fns().glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  gl::fns().glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, I.readback.data());
-  const GLenum e = gl::fns().glGetError();
+  const bool show_vehicle = frame.vehicle && shown(frame, kLayerVehicle);
+  const Eigen::Matrix4f heli_model =
+      show_vehicle ? vehicle_model(*frame.vehicle) : Eigen::Matrix4f::Identity();
+  const Eigen::Matrix4f* heli = show_vehicle ? &heli_model : nullptr;
+  I.draw_opaque(frame, heli, &stats_);
+  I.draw_lines(frame, vp, width_, height_, &stats_);
+  I.draw_points(frame, vp, &stats_);
+  I.draw_translucent(frame, heli, &stats_);
+  const GLenum e = I.read_back(width_, height_);
   if (e != GL_NO_ERROR) return fail(std::string("GL error ") + gl_error_name(e));
 
-  if (out->width != width_ || out->height != height_) *out = Image(width_, height_);
-  for (int y = 0; y < height_; ++y) {
-    const std::uint8_t* src =
-        I.readback.data() + static_cast<std::size_t>(height_ - 1 - y) * width_ * 4;
-    std::uint8_t* dst = out->rgb.data() + static_cast<std::size_t>(y) * width_ * 3;
-    for (int x = 0; x < width_; ++x) {
-      dst[3 * x] = src[4 * x];
-      dst[3 * x + 1] = src[4 * x + 1];
-      dst[3 * x + 2] = src[4 * x + 2];
-    }
-  }
-  if (on(kLayerText) && !frame.text.empty()) {
+  copy_rows(I.readback, width_, height_, out);
+  if (shown(frame, kLayerText) && !frame.text.empty()) {
     const int scale = frame.text_scale > 0 ? frame.text_scale : std::max(1, height_ / 240);
     draw_text_block(*out, frame.text, scale, Rgba{255, 255, 255, 255}, Rgba{0, 0, 0, 150},
                     std::max(4, height_ / 90));
