@@ -176,181 +176,235 @@ fs::path find_on_path(const std::string& name) {
   return {};
 }
 
-bool load_run(const fs::path& dir, RunData* run, std::string* error) {
-  *run = RunData{};
-  run->dir = dir;
-  auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
-  // Track.
-  CsvTable ts;
+namespace {
+
+// Velocities from vx/vy/vz_mps, else finite differences of the positions.
+void read_velocities(const CsvTable& ts, RunTrack* tr) {
+  const std::size_t n = tr->t.size();
   std::string err;
-  if (!ts.load(dir / "timeseries.csv", &err)) return fail(err);
-  std::vector<double> t, x, y, z;
-  for (auto [name, dst] : {std::pair{"t_s", &t}, {"x_m", &x}, {"y_m", &y}, {"z_m", &z}}) {
-    auto c = ts.numbers(name, &err);
-    if (!c) return fail(err);
-    *dst = std::move(*c);
-  }
-  if (t.empty()) return fail((dir / "timeseries.csv").string() + ": no rows");
-  for (std::size_t i = 1; i < t.size(); ++i)
-    if (t[i] < t[i - 1])
-      return fail((dir / "timeseries.csv").string() + ": t_s decreases at row " +
-                  std::to_string(i + 1));
-  RunTrack& tr = run->track;
-  const std::size_t n = t.size();
-  tr.t = t;
-  tr.p.resize(n);
-  for (std::size_t i = 0; i < n; ++i) tr.p[i] = Eigen::Vector3d(x[i], y[i], z[i]);
   bool bad = false;
   auto vx = ts.numbers_opt("vx_mps", &err, &bad);
   auto vy = ts.numbers_opt("vy_mps", &err, &bad);
   auto vz = ts.numbers_opt("vz_mps", &err, &bad);
-  tr.v.assign(n, Eigen::Vector3d::Zero());
+  tr->v.assign(n, Eigen::Vector3d::Zero());
   if (vx && vy && vz) {
-    for (std::size_t i = 0; i < n; ++i) tr.v[i] = Eigen::Vector3d((*vx)[i], (*vy)[i], (*vz)[i]);
+    for (std::size_t i = 0; i < n; ++i) tr->v[i] = Eigen::Vector3d((*vx)[i], (*vy)[i], (*vz)[i]);
   } else {
+    const std::vector<double>& t = tr->t;
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t a = i > 0 ? i - 1 : 0, b = std::min(i + 1, n - 1);
-      if (t[b] > t[a]) tr.v[i] = (tr.p[b] - tr.p[a]) / (t[b] - t[a]);
+      if (t[b] > t[a]) tr->v[i] = (tr->p[b] - tr->p[a]) / (t[b] - t[a]);
     }
   }
+}
+
+// Attitude from qw/qx/qy/qz, else a heading along the horizontal velocity.
+void read_attitude(const CsvTable& ts, RunTrack* tr) {
+  const std::size_t n = tr->t.size();
+  std::string err;
+  bool bad = false;
   auto qw = ts.numbers_opt("qw", &err, &bad);
   auto qx = ts.numbers_opt("qx", &err, &bad);
   auto qy = ts.numbers_opt("qy", &err, &bad);
   auto qz = ts.numbers_opt("qz", &err, &bad);
-  tr.q.assign(n, Eigen::Quaterniond::Identity());
+  tr->q.assign(n, Eigen::Quaterniond::Identity());
   if (qw && qx && qy && qz) {
-    tr.has_attitude = true;
+    tr->has_attitude = true;
     for (std::size_t i = 0; i < n; ++i) {
       Eigen::Quaterniond q((*qw)[i], (*qx)[i], (*qy)[i], (*qz)[i]);
-      tr.q[i] = q.norm() > 1e-9 ? q.normalized() : Eigen::Quaterniond::Identity();
+      tr->q[i] = q.norm() > 1e-9 ? q.normalized() : Eigen::Quaterniond::Identity();
     }
   } else {
     // Heading along the horizontal velocity; held while hovering.
     double yaw = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      if (tr.v[i].head<2>().norm() > 0.3) yaw = std::atan2(tr.v[i].y(), tr.v[i].x());
-      tr.q[i] = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+      if (tr->v[i].head<2>().norm() > 0.3) yaw = std::atan2(tr->v[i].y(), tr->v[i].x());
+      tr->q[i] = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
     }
   }
+}
+
+// Speed (|v| if no speed_mps column), per-row status, clearance-box flags.
+void read_speed_and_status(const CsvTable& ts, RunTrack* tr) {
+  const std::size_t n = tr->t.size();
+  std::string err;
+  bool bad = false;
   auto sp = ts.numbers_opt("speed_mps", &err, &bad);
   if (sp) {
-    tr.speed = std::move(*sp);
+    tr->speed = std::move(*sp);
   } else {
-    tr.speed.resize(n);
-    for (std::size_t i = 0; i < n; ++i) tr.speed[i] = tr.v[i].norm();
+    tr->speed.resize(n);
+    for (std::size_t i = 0; i < n; ++i) tr->speed[i] = tr->v[i].norm();
   }
-  if (auto st = ts.strings("status")) tr.status = std::move(*st);
+  if (auto st = ts.strings("status")) tr->status = std::move(*st);
   if (auto box = ts.numbers_opt("in_clearance_box", &err, &bad)) {
-    tr.in_clearance_box.resize(n);
-    for (std::size_t i = 0; i < n; ++i) tr.in_clearance_box[i] = (*box)[i] != 0.0;
+    tr->in_clearance_box.resize(n);
+    for (std::size_t i = 0; i < n; ++i) tr->in_clearance_box[i] = (*box)[i] != 0.0;
   }
-  // The run's final status from summary.json (the kernel writes it there, not per row).
-  {
-    std::ifstream in(dir / "summary.json");
-    if (in) {
-      const auto j = nlohmann::json::parse(in, nullptr, false);
-      if (!j.is_discarded() && j.is_object() && j.contains("status") && j["status"].is_string())
-        tr.final_status = j["status"].get<std::string>();
+}
+
+// The run's final status from summary.json (the kernel writes it there, not per row).
+std::string read_final_status(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  if (in) {
+    const auto j = nlohmann::json::parse(in, nullptr, false);
+    if (!j.is_discarded() && j.is_object() && j.contains("status") && j["status"].is_string())
+      return j["status"].get<std::string>();
+  }
+  return {};
+}
+
+// The track from timeseries.csv (times and positions required) and summary.json.
+bool read_track(const fs::path& dir, RunTrack* tr, std::string* error) {
+  CsvTable ts;
+  if (!ts.load(dir / "timeseries.csv", error)) return false;
+  std::vector<double> t, x, y, z;
+  for (auto [name, dst] : {std::pair{"t_s", &t}, {"x_m", &x}, {"y_m", &y}, {"z_m", &z}}) {
+    auto c = ts.numbers(name, error);
+    if (!c) return false;
+    *dst = std::move(*c);
+  }
+  if (t.empty()) {
+    *error = (dir / "timeseries.csv").string() + ": no rows";
+    return false;
+  }
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (t[i] < t[i - 1]) {
+      *error =
+          (dir / "timeseries.csv").string() + ": t_s decreases at row " + std::to_string(i + 1);
+      return false;
     }
   }
+  const std::size_t n = t.size();
+  tr->t = t;
+  tr->p.resize(n);
+  for (std::size_t i = 0; i < n; ++i) tr->p[i] = Eigen::Vector3d(x[i], y[i], z[i]);
+  read_velocities(ts, tr);
+  read_attitude(ts, tr);
+  read_speed_and_status(ts, tr);
+  if (std::string s = read_final_status(dir); !s.empty()) tr->final_status = std::move(s);
+  return true;
+}
 
-  // Scenario: scene and waypoints.
+// Scenario: scene and waypoints (both optional, with a note when there is no scene).
+bool read_scenario(const fs::path& dir, RunData* run, std::string* error) {
   const fs::path scen = dir / "scenario.resolved.yaml";
   std::error_code ec;
-  if (fs::exists(scen, ec)) {
-    core::ConfigNode root;
-    try {
-      root = core::load_yaml_file(scen);
-    } catch (const core::ConfigError& e) {
-      return fail(e.what());
-    }
-    run->waypoints = read_waypoints(root);
-    if (const core::ConfigNode* sn = root.is_map() ? root.find("scene") : nullptr) {
-      scenes::SceneDesc scene;
-      if (!load_scene_node(*sn, dir, &scene, &err)) return fail(err);
-      run->scene = scene_geometry(scene);
-      run->scene_name = scene.name;
-      run->scene_outline = scene_outline_json(scene);
-      if (run->waypoints.empty() && scene.benchmark) run->waypoints = scene.benchmark->waypoints();
-    } else {
-      run->notes.push_back("scenario.resolved.yaml has no 'scene' key: no scene drawn");
-    }
-  } else {
+  if (!fs::exists(scen, ec)) {
     run->notes.push_back("no scenario.resolved.yaml: no scene drawn");
+    return true;
   }
+  core::ConfigNode root;
+  try {
+    root = core::load_yaml_file(scen);
+  } catch (const core::ConfigError& e) {
+    *error = e.what();
+    return false;
+  }
+  run->waypoints = read_waypoints(root);
+  if (const core::ConfigNode* sn = root.is_map() ? root.find("scene") : nullptr) {
+    scenes::SceneDesc scene;
+    if (!load_scene_node(*sn, dir, &scene, error)) return false;
+    run->scene = scene_geometry(scene);
+    run->scene_name = scene.name;
+    run->scene_outline = scene_outline_json(scene);
+    if (run->waypoints.empty() && scene.benchmark) run->waypoints = scene.benchmark->waypoints();
+  } else {
+    run->notes.push_back("scenario.resolved.yaml has no 'scene' key: no scene drawn");
+  }
+  return true;
+}
 
-  // LIDAR hits.
+// LIDAR hits, sorted by time so that windows are contiguous.
+void read_lidar(const fs::path& dir, RunData* run) {
   CsvTable t_hits;
-  if (read_optional(dir / "lidar_hits.csv", &t_hits, &run->notes)) {
-    std::vector<std::vector<double>> c;
-    if (columns(t_hits, {"t_s", "x_m", "y_m", "z_m"}, &c, "lidar_hits.csv", &run->notes)) {
-      run->lidar_t = c[0];
-      run->lidar_p.resize(t_hits.rows());
-      for (std::size_t r = 0; r < t_hits.rows(); ++r)
-        run->lidar_p[r] = Eigen::Vector3d(c[1][r], c[2][r], c[3][r]).cast<float>();
-      // Sort by time so that windows are contiguous.
-      std::vector<std::size_t> order(t_hits.rows());
-      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-      std::stable_sort(order.begin(), order.end(),
-                       [&](std::size_t a, std::size_t b) { return c[0][a] < c[0][b]; });
-      std::vector<double> ts2(order.size());
-      std::vector<Eigen::Vector3f> ps2(order.size());
-      for (std::size_t i = 0; i < order.size(); ++i) {
-        ts2[i] = run->lidar_t[order[i]];
-        ps2[i] = run->lidar_p[order[i]];
-      }
-      run->lidar_t = std::move(ts2);
-      run->lidar_p = std::move(ps2);
-    }
+  if (!read_optional(dir / "lidar_hits.csv", &t_hits, &run->notes)) return;
+  std::vector<std::vector<double>> c;
+  if (!columns(t_hits, {"t_s", "x_m", "y_m", "z_m"}, &c, "lidar_hits.csv", &run->notes)) return;
+  run->lidar_t = c[0];
+  run->lidar_p.resize(t_hits.rows());
+  for (std::size_t r = 0; r < t_hits.rows(); ++r)
+    run->lidar_p[r] = Eigen::Vector3d(c[1][r], c[2][r], c[3][r]).cast<float>();
+  std::vector<std::size_t> order(t_hits.rows());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return c[0][a] < c[0][b]; });
+  std::vector<double> ts2(order.size());
+  std::vector<Eigen::Vector3f> ps2(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    ts2[i] = run->lidar_t[order[i]];
+    ps2[i] = run->lidar_p[order[i]];
   }
+  run->lidar_t = std::move(ts2);
+  run->lidar_p = std::move(ps2);
+}
 
-  // Guidance outputs.
+// guidance/cuboids.csv: one snapshot per distinct time.
+void read_cuboids(const CsvTable& tab, RunData* run) {
+  std::vector<std::vector<double>> c;
+  if (!columns(tab, {"t_s", "cx_m", "cy_m", "hx_m", "hy_m", "yaw_rad", "z_min_m", "z_max_m"}, &c,
+               "guidance/cuboids.csv", &run->notes))
+    return;
+  for (std::size_t r = 0; r < tab.rows(); ++r) {
+    if (run->cuboids.empty() || run->cuboids.back().t_s != c[0][r])
+      run->cuboids.push_back(CuboidSnapshot{c[0][r], {}});
+    run->cuboids.back().boxes.push_back(
+        CuboidBox{{c[1][r], c[2][r]}, {c[3][r], c[4][r]}, c[5][r], c[6][r], c[7][r]});
+  }
+}
+
+// guidance/grid.csv: one snapshot per distinct time.
+void read_grids(const CsvTable& tab, RunData* run) {
+  std::vector<std::vector<double>> c;
+  if (!columns(tab, {"t_s", "x_m", "y_m", "h_m"}, &c, "guidance/grid.csv", &run->notes)) return;
+  std::string err;
+  bool bad = false;
+  auto cell = tab.numbers_opt("cell_m", &err, &bad);
+  auto yaw = tab.numbers_opt("yaw_rad", &err, &bad);
+  for (std::size_t r = 0; r < tab.rows(); ++r) {
+    if (run->grids.empty() || run->grids.back().t_s != c[0][r])
+      run->grids.push_back(
+          GridSnapshot{c[0][r], cell ? (*cell)[r] : 0.0, yaw ? (*yaw)[r] : 0.0, {}});
+    run->grids.back().cells.emplace_back(static_cast<float>(c[1][r]), static_cast<float>(c[2][r]),
+                                         static_cast<float>(c[3][r]));
+  }
+  // Cell size from the smallest spacing of x values when not given.
+  for (auto& s : run->grids) {
+    if (s.cell_m > 0.0) continue;
+    std::vector<float> xs;
+    for (const auto& p : s.cells) xs.push_back(p.x());
+    std::sort(xs.begin(), xs.end());
+    double best = 1e30;
+    for (std::size_t i = 1; i < xs.size(); ++i)
+      if (xs[i] - xs[i - 1] > 1e-4f) best = std::min(best, double(xs[i] - xs[i - 1]));
+    s.cell_m = best < 1e29 ? best : 1.0;
+  }
+}
+
+// Guidance outputs: command trajectories, global paths, cuboids, grid.
+void read_guidance(const fs::path& dir, RunData* run) {
   const fs::path g = dir / "guidance";
   CsvTable tab;
   if (read_optional(g / "solves.csv", &tab, &run->notes))
     run->solves = read_polylines(tab, "solve", "t_solve_s", "guidance/solves.csv", &run->notes);
   if (read_optional(g / "global_path.csv", &tab, &run->notes))
     run->global_paths = read_polylines(tab, "plan", "t_s", "guidance/global_path.csv", &run->notes);
-  if (read_optional(g / "cuboids.csv", &tab, &run->notes)) {
-    std::vector<std::vector<double>> c;
-    if (columns(tab, {"t_s", "cx_m", "cy_m", "hx_m", "hy_m", "yaw_rad", "z_min_m", "z_max_m"}, &c,
-                "guidance/cuboids.csv", &run->notes)) {
-      for (std::size_t r = 0; r < tab.rows(); ++r) {
-        if (run->cuboids.empty() || run->cuboids.back().t_s != c[0][r])
-          run->cuboids.push_back(CuboidSnapshot{c[0][r], {}});
-        run->cuboids.back().boxes.push_back(
-            CuboidBox{{c[1][r], c[2][r]}, {c[3][r], c[4][r]}, c[5][r], c[6][r], c[7][r]});
-      }
-    }
+  if (read_optional(g / "cuboids.csv", &tab, &run->notes)) read_cuboids(tab, run);
+  if (read_optional(g / "grid.csv", &tab, &run->notes)) read_grids(tab, run);
+}
+
+}  // namespace
+
+bool load_run(const fs::path& dir, RunData* run, std::string* error) {
+  *run = RunData{};
+  run->dir = dir;
+  std::string err;
+  if (!read_track(dir, &run->track, &err) || !read_scenario(dir, run, &err)) {
+    if (error) *error = err;
+    return false;
   }
-  if (read_optional(g / "grid.csv", &tab, &run->notes)) {
-    std::vector<std::vector<double>> c;
-    if (columns(tab, {"t_s", "x_m", "y_m", "h_m"}, &c, "guidance/grid.csv", &run->notes)) {
-      auto cell = tab.numbers_opt("cell_m", &err, &bad);
-      auto yaw = tab.numbers_opt("yaw_rad", &err, &bad);
-      for (std::size_t r = 0; r < tab.rows(); ++r) {
-        if (run->grids.empty() || run->grids.back().t_s != c[0][r])
-          run->grids.push_back(
-              GridSnapshot{c[0][r], cell ? (*cell)[r] : 0.0, yaw ? (*yaw)[r] : 0.0, {}});
-        run->grids.back().cells.emplace_back(
-            static_cast<float>(c[1][r]), static_cast<float>(c[2][r]), static_cast<float>(c[3][r]));
-      }
-      // Cell size from the smallest spacing of x values when not given.
-      for (auto& s : run->grids) {
-        if (s.cell_m > 0.0) continue;
-        std::vector<float> xs;
-        for (const auto& p : s.cells) xs.push_back(p.x());
-        std::sort(xs.begin(), xs.end());
-        double best = 1e30;
-        for (std::size_t i = 1; i < xs.size(); ++i)
-          if (xs[i] - xs[i - 1] > 1e-4f) best = std::min(best, double(xs[i] - xs[i - 1]));
-        s.cell_m = best < 1e29 ? best : 1.0;
-      }
-    }
-  }
+  read_lidar(dir, run);
+  read_guidance(dir, run);
   return true;
 }
 
@@ -543,56 +597,122 @@ std::string time_tag(double t) {
   return buf;
 }
 
-}  // namespace
+constexpr int kBadInput = 2;  // render_run's exit codes
+constexpr int kFailed = 3;
 
-int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summary) {
-  RenderSummary local;
-  RenderSummary& sum = summary ? *summary : local;
-  sum = RenderSummary{};
-  auto bad = [&](const std::string& m) {
-    if (error) *error = m;
-    return 2;
-  };
-  auto failed = [&](const std::string& m) {
-    if (error) *error = m;
-    return 3;
-  };
+// What is wrong with the options (the first problem), or empty.
+std::string option_error(const RenderOptions& opt) {
   if (opt.width < 1 || opt.height < 1 || opt.width > kMaxImageSide || opt.height > kMaxImageSide)
-    return bad("--size " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
-               ": each side must be 1.." + std::to_string(kMaxImageSide));
+    return "--size " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
+           ": each side must be 1.." + std::to_string(kMaxImageSide);
   if (opt.frames && !(opt.fps > 0.0 && opt.fps <= 1000.0))
-    return bad("--fps " + std::to_string(opt.fps) + ": expected 0 < fps <= 1000");
+    return "--fps " + std::to_string(opt.fps) + ": expected 0 < fps <= 1000";
   if (opt.run_dir.empty() == opt.scene_file.empty())
-    return bad("give either a run folder or --scene SCENE");
-  if (opt.frames && opt.time_s) return bad("--time and --frames exclude each other");
+    return "give either a run folder or --scene SCENE";
+  if (opt.frames && opt.time_s) return "--time and --frames exclude each other";
+  return {};
+}
 
-  RunData run;
-  std::string err;
-  const bool scene_only = !opt.scene_file.empty();
-  if (scene_only) {
-    scenes::SceneDesc scene;
-    try {
-      scene = scenes::load_scene_file(opt.scene_file);
-    } catch (const core::ConfigError& e) {
-      return bad(std::string("scene: ") + e.what());
-    }
-    run.scene = scene_geometry(scene);
-    run.scene_name = scene.name;
-    run.scene_outline = scene_outline_json(scene);
-    if (scene.benchmark) run.waypoints = scene.benchmark->waypoints();
-    if (scene.benchmark) run.waypoints.insert(run.waypoints.begin(), scene.benchmark->start_W);
-    if (scene.course) run.waypoints = scene.course->waypoints_W;
-  } else if (!load_run(opt.run_dir, &run, &err)) {
-    return bad(err);
+// The run of `--scene SCENE`: the scene alone, with its waypoints (no track).
+bool load_scene_run(const fs::path& scene_file, RunData* run, std::string* error) {
+  scenes::SceneDesc scene;
+  try {
+    scene = scenes::load_scene_file(scene_file);
+  } catch (const core::ConfigError& e) {
+    *error = std::string("scene: ") + e.what();
+    return false;
   }
-  sum.notes = run.notes;
-  for (const auto& n : run.notes) note(opt, n);
+  run->scene = scene_geometry(scene);
+  run->scene_name = scene.name;
+  run->scene_outline = scene_outline_json(scene);
+  if (scene.benchmark) run->waypoints = scene.benchmark->waypoints();
+  if (scene.benchmark) run->waypoints.insert(run->waypoints.begin(), scene.benchmark->start_W);
+  if (scene.course) run->waypoints = scene.course->waypoints_W;
+  return true;
+}
 
-  const fs::path out_dir =
+// The name of frame i inside the frames folder `frames_rel`.
+std::string frame_rel(const std::string& frames_rel, long long i) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "frame_%05lld.png", i);
+  return frames_rel + "/" + name;
+}
+
+// Encodes the numbered frames of `frames_dir` into `tmp` with ffmpeg; the error, or empty.
+std::string run_ffmpeg(const fs::path& ffmpeg, const fs::path& frames_dir, double fps,
+                       const fs::path& tmp, const fs::path& mp4) {
+  std::string pattern;
+  for (const char c : (fs::absolute(frames_dir) / "frame_").string())
+    pattern += c == '%' ? std::string("%%") : std::string(1, c);
+  pattern += "%05d.png";
+  int rc = -1;
+  std::string spawn_error;
+  try {
+    rc = core::run_process({ffmpeg.string(), "-nostdin", "-loglevel", "error", "-framerate",
+                            fmt("%g", fps), "-i", pattern, "-c:v", "libx264", "-preset",
+                            "ultrafast", "-crf", "20", "-pix_fmt", "yuv420p", "-vf",
+                            "pad=ceil(iw/2)*2:ceil(ih/2)*2", tmp.string()});
+  } catch (const core::SpawnError& e) {
+    spawn_error = e.what();
+  }
+  if (rc == 0) return {};
+  return spawn_error.empty()
+             ? "ffmpeg failed (exit code " + std::to_string(rc) + ") making " + mp4.string()
+             : spawn_error;
+}
+
+// One render after its options are checked and its run is read: the output folder, the
+// renderer, and the encoding of a frame on a second thread while the next one renders. Its
+// steps return 0, or kBadInput / kFailed with `err` set.
+struct RenderJob {
+  RenderJob(const RenderOptions& o, const RunData& r, bool scene, RenderSummary& s)
+      : opt(o), run(r), scene_only(scene), sum(s) {}
+
+  const RenderOptions& opt;
+  const RunData& run;
+  const bool scene_only;
+  RenderSummary& sum;
+  std::string err;
+  fs::path out_dir;
+  std::optional<core::OutputDir> out;
+  std::unique_ptr<Renderer> renderer;
+  std::vector<MeshDraw> draws;
+  FrameStyle style;
+  double aspect = 1.0;
+  Bounds bounds;
+  Image img;
+  // Frames are encoded on a second thread while the next one renders (at 1280x720, PNG
+  // encoding takes about as long as rendering). The bytes written are the same either way.
+  Image encoding;
+  std::future<std::string> pending;
+
+  int bad(const std::string& m) {
+    err = m;
+    return kBadInput;
+  }
+  int failed(const std::string& m) {
+    err = m;
+    return kFailed;
+  }
+  core::Replace replace_for(const std::string& rel) const {
+    return out->listed(rel) ? core::Replace::kAllowed : core::Replace::kNever;
+  }
+
+  int open();
+  bool finish_pending();
+  bool claim(const std::vector<std::string>& rels);
+  bool render_at(double t, const std::string& rel, core::Replace replace);
+  int render_still();
+  int render_frames();
+  int make_video(const fs::path& frames_dir);
+};
+
+// Opens the output folder, creates the renderer, uploads the scene and writes its outline.
+int RenderJob::open() {
+  out_dir =
       !opt.out_dir.empty() ? opt.out_dir : (scene_only ? fs::path(".") : opt.run_dir / "render");
   // Render adds images to a folder (which may be the current one): it never removes or replaces
   // what it did not write there (core::OutputDir).
-  std::optional<core::OutputDir> out;
   try {
     out.emplace(core::OutputDir::open(out_dir, "render", core::OutputDir::Foreign::kAllow));
   } catch (const core::ConfigError& e) {
@@ -600,15 +720,10 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
   } catch (const core::OutputError& e) {
     return failed(e.what());
   }
-  auto replace_for = [&](const std::string& rel) {
-    return out->listed(rel) ? core::Replace::kAllowed : core::Replace::kNever;
-  };
-
   const int msaa = opt.msaa_samples >= 0 ? opt.msaa_samples : (opt.frames ? 0 : 4);
-  auto renderer = Renderer::create(opt.width, opt.height, &err, msaa);
+  renderer = Renderer::create(opt.width, opt.height, &err, msaa);
   if (!renderer) return failed(err);
-  const std::vector<MeshDraw> draws =
-      run.scene ? upload_scene(*renderer, *run.scene) : std::vector<MeshDraw>{};
+  if (run.scene) draws = upload_scene(*renderer, *run.scene);
   if (!run.scene_outline.empty()) {
     sum.outline_json = out_dir / "scene_outline.json";
     try {
@@ -617,201 +732,206 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
       return failed(e.what());
     }
   }
-
-  FrameStyle style;
   style.layers = opt.layers;
   style.view = opt.view;
   style.vehicle_scale = opt.vehicle_scale;
   style.lidar_window_s = opt.lidar_window_s;
-  const double aspect = double(opt.width) / double(opt.height);
-  const Bounds bounds = run_bounds(run);
-  const auto t_start = std::chrono::steady_clock::now();
-  Image img;
+  aspect = double(opt.width) / double(opt.height);
+  bounds = run_bounds(run);
+  return 0;
+}
 
-  // Frames are encoded on a second thread while the next one renders (at 1280x720, PNG
-  // encoding takes about as long as rendering). The bytes written are the same either way.
-  Image encoding;
-  std::future<std::string> pending;
-  auto finish_pending = [&]() -> bool {
-    if (!pending.valid()) return true;
-    err = pending.get();
-    return err.empty();
-  };
-  // `rel` is the image's name relative to the output folder.
-  // A name is claimed (listed in the manifest) before its file is placed, so a render killed
-  // mid-way leaves no unlisted image that the next render could not replace. `replace` is
-  // whether the name was listed before its claim: only then may an existing file be replaced.
-  auto claim = [&](const std::vector<std::string>& rels) -> bool {
-    try {
-      std::string taken;
-      if (out->claim_all(rels, &taken)) return true;
-      err = "refusing to replace " + (out_dir / taken).string() +
-            ": it exists and ofnsim did not write it there (it is not in the folder's "
-            ".ofnsim-manifest.json); move it away or choose another output folder";
-    } catch (const core::OutputError& e) {
-      err = e.what();
-    }
-    return false;
-  };
-  auto render_at = [&](double t, const std::string& rel, core::Replace replace) -> bool {
-    const fs::path path = out_dir / rel;
-    Frame f = build_frame(run, draws, t, style);
-    if (scene_only) {
-      f.vehicle.reset();
-      f.text = {"scene " + run.scene_name, "view  " + std::string(view_name(opt.view))};
-    }
-    const VehicleView veh =
-        run.track.t.empty() ? VehicleView{bounds.center(), {}, {}} : vehicle_at(run.track, t);
-    const Camera cam = fit_camera(opt.view, bounds, aspect, veh);
-    if (!renderer->render(f, cam, &img, &err)) return false;
-    if (!opt.frames) {
-      if (!claim({rel})) return false;
-      if (!write_png(path, img, &err, 6, replace)) {
-        if (replace == core::Replace::kNever) out->unclaim(rel);
-        return false;
-      }
-      out->record(rel);
-    } else {
-      if (!finish_pending()) return false;
-      std::swap(img, encoding);
-      pending = std::async(std::launch::async, [&encoding, path, replace] {
-        std::string e;
-        return write_png(path, encoding, &e, 1, replace) ? std::string() : e;
-      });
-    }
-    sum.images.push_back(path);
-    return true;
-  };
+bool RenderJob::finish_pending() {
+  if (!pending.valid()) return true;
+  err = pending.get();
+  return err.empty();
+}
 
-  if (!opt.frames) {
-    const double t = opt.time_s ? *opt.time_s : (run.track.t.empty() ? 0.0 : run.track.t.back());
-    std::string name = scene_only ? opt.scene_file.stem().string() + "_" + view_name(opt.view)
-                                  : std::string("still_") + view_name(opt.view);
-    if (opt.time_s) name += "_t" + time_tag(t);
-    if (!render_at(t, name + ".png", replace_for(name + ".png"))) return failed(err);
-  } else {
-    if (run.track.t.empty()) return bad("--frames needs a run with a time series");
-    const std::string frames_rel = std::string("frames_") + view_name(opt.view);
-    const fs::path frames_dir = out_dir / frames_rel;
-    // Old frames would be picked up by the video encoder: remove those an earlier render wrote
-    // (and only those; a frame name taken by another file is an error when it is written).
-    try {
-      out->remove_previous(frames_rel + "/");
-      out->make_subdir(frames_rel);
-    } catch (const core::OutputError& e) {
-      return failed(e.what());
-    }
-    const double t0 = run.track.t.front(), t1 = run.track.t.back();
-    const auto n = static_cast<long long>(std::floor((t1 - t0) * opt.fps + 1e-9)) + 1;
-    std::string written;  // the frame whose encoding is pending
-    auto frame_rel = [&](long long i) {
-      char name[32];
-      std::snprintf(name, sizeof(name), "frame_%05lld.png", i);
-      return frames_rel + "/" + name;
-    };
-    constexpr long long kClaimBatch = 100;  // frames claimed per manifest write
-    std::set<std::string> listed_before;    // frame names listed before their claim
-    for (long long i = 0; i < n; ++i) {
-      const double t = t0 + static_cast<double>(i) / opt.fps;
-      const std::string rel = frame_rel(i);
-      if (i % kClaimBatch == 0) {
-        std::vector<std::string> batch;
-        for (long long k = i; k < std::min(n, i + kClaimBatch); ++k) {
-          batch.push_back(frame_rel(k));
-          if (out->listed(batch.back())) listed_before.insert(batch.back());
-        }
-        if (!claim(batch)) {
-          const std::string first = err;
-          if (finish_pending() && !written.empty()) out->record(written);
-          return failed(first);
-        }
-      }
-      const core::Replace replace =
-          listed_before.count(rel) ? core::Replace::kAllowed : core::Replace::kNever;
-      if (!render_at(t, rel, replace)) {
-        const std::string first = err;
-        if (finish_pending() && !written.empty()) out->record(written);
-        return failed(first);
-      }
-      // render_at waited for the previous frame's encoding: it is on disk now.
-      if (!written.empty()) out->record(written, (i % 100) == 0);
-      written = rel;
-      if (opt.log && (i + 1) % 100 == 0)
-        note(opt, std::to_string(i + 1) + "/" + std::to_string(n) + " frames");
-    }
-    if (!finish_pending()) return failed(err);
-    if (!written.empty()) out->record(written);
-    out->flush();
-    if (opt.video) {
-      const fs::path ffmpeg = find_on_path("ffmpeg");
-      if (ffmpeg.empty()) {
-        sum.notes.push_back("ffmpeg not on PATH: no MP4 made (frames are in " +
-                            frames_dir.string() + ")");
-        note(opt, sum.notes.back());
-      } else {
-        const std::string mp4_rel = std::string("replay_") + view_name(opt.view) + ".mp4";
-        const fs::path mp4 = out_dir / mp4_rel;
-        // ffmpeg writes into a private folder of ours (mkdtemp: new, mode 0700), so it cannot be
-        // led to a planted file; the video is then renamed into place. Paths are absolute (a name
-        // starting with '-' or holding ':' is not an option or a protocol), and '%' in the
-        // folder's name is escaped for the image-sequence pattern.
-        std::string tmpl = (fs::absolute(out_dir) / ".replay.XXXXXX").string();
-        if (!::mkdtemp(tmpl.data()))
-          return failed("cannot create a temporary folder in " + out_dir.string() + ": " +
-                        std::strerror(errno));
-        const fs::path tmp_dir = tmpl;
-        const fs::path tmp = tmp_dir / "replay.mp4";
-        std::string pattern;
-        for (const char c : (fs::absolute(frames_dir) / "frame_").string())
-          pattern += c == '%' ? std::string("%%") : std::string(1, c);
-        pattern += "%05d.png";
-        int rc = -1;
-        std::string spawn_error;
-        try {
-          rc = core::run_process({ffmpeg.string(), "-nostdin", "-loglevel", "error", "-framerate",
-                                  fmt("%g", opt.fps), "-i", pattern, "-c:v", "libx264", "-preset",
-                                  "ultrafast", "-crf", "20", "-pix_fmt", "yuv420p", "-vf",
-                                  "pad=ceil(iw/2)*2:ceil(ih/2)*2", tmp.string()});
-        } catch (const core::SpawnError& e) {
-          spawn_error = e.what();
-        }
-        auto cleanup = [&] {
-          ::unlink(tmp.c_str());
-          ::rmdir(tmp_dir.c_str());
-        };
-        if (rc != 0) {
-          cleanup();
-          return failed(spawn_error.empty() ? "ffmpeg failed (exit code " + std::to_string(rc) +
-                                                  ") making " + mp4.string()
-                                            : spawn_error);
-        }
-        const bool mp4_listed = out->listed(mp4_rel);
-        if (!claim({mp4_rel})) {
-          cleanup();
-          return failed(err);
-        }
-        try {
-          if (mp4_listed) {
-            if (::rename(tmp.c_str(), mp4.c_str()) != 0)
-              throw core::OutputError("cannot rename " + tmp.string() + " to " + mp4.string() +
-                                      ": " + std::strerror(errno));
-          } else {
-            core::rename_no_replace(tmp, mp4);
-          }
-          out->record(mp4_rel);
-        } catch (const core::OutputError& e) {
-          cleanup();
-          if (!mp4_listed) out->unclaim(mp4_rel);
-          return failed(e.what());
-        }
-        cleanup();
-        sum.video = mp4;
-      }
-    }
+// `rel` is the image's name relative to the output folder.
+// A name is claimed (listed in the manifest) before its file is placed, so a render killed
+// mid-way leaves no unlisted image that the next render could not replace. `replace` is
+// whether the name was listed before its claim: only then may an existing file be replaced.
+bool RenderJob::claim(const std::vector<std::string>& rels) {
+  try {
+    std::string taken;
+    if (out->claim_all(rels, &taken)) return true;
+    err = "refusing to replace " + (out_dir / taken).string() +
+          ": it exists and ofnsim did not write it there (it is not in the folder's "
+          ".ofnsim-manifest.json); move it away or choose another output folder";
+  } catch (const core::OutputError& e) {
+    err = e.what();
   }
+  return false;
+}
+
+bool RenderJob::render_at(double t, const std::string& rel, core::Replace replace) {
+  const fs::path path = out_dir / rel;
+  Frame f = build_frame(run, draws, t, style);
+  if (scene_only) {
+    f.vehicle.reset();
+    f.text = {"scene " + run.scene_name, "view  " + std::string(view_name(opt.view))};
+  }
+  const VehicleView veh =
+      run.track.t.empty() ? VehicleView{bounds.center(), {}, {}} : vehicle_at(run.track, t);
+  const Camera cam = fit_camera(opt.view, bounds, aspect, veh);
+  if (!renderer->render(f, cam, &img, &err)) return false;
+  if (!opt.frames) {
+    if (!claim({rel})) return false;
+    if (!write_png(path, img, &err, 6, replace)) {
+      if (replace == core::Replace::kNever) out->unclaim(rel);
+      return false;
+    }
+    out->record(rel);
+  } else {
+    if (!finish_pending()) return false;
+    std::swap(img, encoding);
+    pending = std::async(std::launch::async, [&encoding = encoding, path, replace] {
+      std::string e;
+      return write_png(path, encoding, &e, 1, replace) ? std::string() : e;
+    });
+  }
+  sum.images.push_back(path);
+  return true;
+}
+
+int RenderJob::render_still() {
+  const double t = opt.time_s ? *opt.time_s : (run.track.t.empty() ? 0.0 : run.track.t.back());
+  std::string name = scene_only ? opt.scene_file.stem().string() + "_" + view_name(opt.view)
+                                : std::string("still_") + view_name(opt.view);
+  if (opt.time_s) name += "_t" + time_tag(t);
+  if (!render_at(t, name + ".png", replace_for(name + ".png"))) return failed(err);
+  return 0;
+}
+
+int RenderJob::render_frames() {
+  if (run.track.t.empty()) return bad("--frames needs a run with a time series");
+  const std::string frames_rel = std::string("frames_") + view_name(opt.view);
+  const fs::path frames_dir = out_dir / frames_rel;
+  // Old frames would be picked up by the video encoder: remove those an earlier render wrote
+  // (and only those; a frame name taken by another file is an error when it is written).
+  try {
+    out->remove_previous(frames_rel + "/");
+    out->make_subdir(frames_rel);
+  } catch (const core::OutputError& e) {
+    return failed(e.what());
+  }
+  const double t0 = run.track.t.front(), t1 = run.track.t.back();
+  const auto n = static_cast<long long>(std::floor((t1 - t0) * opt.fps + 1e-9)) + 1;
+  std::string written;  // the frame whose encoding is pending
+  // A failure after a frame was written: that frame is recorded once its encoding is done.
+  auto failed_after = [&](const std::string& first) {
+    if (finish_pending() && !written.empty()) out->record(written);
+    return failed(first);
+  };
+  constexpr long long kClaimBatch = 100;  // frames claimed per manifest write
+  std::set<std::string> listed_before;    // frame names listed before their claim
+  for (long long i = 0; i < n; ++i) {
+    const double t = t0 + static_cast<double>(i) / opt.fps;
+    const std::string rel = frame_rel(frames_rel, i);
+    if (i % kClaimBatch == 0) {
+      std::vector<std::string> batch;
+      for (long long k = i; k < std::min(n, i + kClaimBatch); ++k) {
+        batch.push_back(frame_rel(frames_rel, k));
+        if (out->listed(batch.back())) listed_before.insert(batch.back());
+      }
+      if (!claim(batch)) return failed_after(std::string(err));
+    }
+    const core::Replace replace =
+        listed_before.count(rel) ? core::Replace::kAllowed : core::Replace::kNever;
+    if (!render_at(t, rel, replace)) return failed_after(std::string(err));
+    // render_at waited for the previous frame's encoding: it is on disk now.
+    if (!written.empty()) out->record(written, (i % 100) == 0);
+    written = rel;
+    if (opt.log && (i + 1) % 100 == 0)
+      note(opt, std::to_string(i + 1) + "/" + std::to_string(n) + " frames");
+  }
+  if (!finish_pending()) return failed(err);
+  if (!written.empty()) out->record(written);
+  out->flush();
+  return opt.video ? make_video(frames_dir) : 0;
+}
+
+// Encodes the frames into replay_VIEW.mp4 (a note instead when ffmpeg is not on PATH).
+int RenderJob::make_video(const fs::path& frames_dir) {
+  const fs::path ffmpeg = find_on_path("ffmpeg");
+  if (ffmpeg.empty()) {
+    sum.notes.push_back("ffmpeg not on PATH: no MP4 made (frames are in " + frames_dir.string() +
+                        ")");
+    note(opt, sum.notes.back());
+    return 0;
+  }
+  const std::string mp4_rel = std::string("replay_") + view_name(opt.view) + ".mp4";
+  const fs::path mp4 = out_dir / mp4_rel;
+  // ffmpeg writes into a private folder of ours (mkdtemp: new, mode 0700), so it cannot be
+  // led to a planted file; the video is then renamed into place. Paths are absolute (a name
+  // starting with '-' or holding ':' is not an option or a protocol), and '%' in the
+  // folder's name is escaped for the image-sequence pattern.
+  std::string tmpl = (fs::absolute(out_dir) / ".replay.XXXXXX").string();
+  if (!::mkdtemp(tmpl.data()))
+    return failed("cannot create a temporary folder in " + out_dir.string() + ": " +
+                  std::strerror(errno));
+  const fs::path tmp_dir = tmpl;
+  const fs::path tmp = tmp_dir / "replay.mp4";
+  auto cleanup = [&] {
+    ::unlink(tmp.c_str());
+    ::rmdir(tmp_dir.c_str());
+  };
+  if (const std::string e = run_ffmpeg(ffmpeg, frames_dir, opt.fps, tmp, mp4); !e.empty()) {
+    cleanup();
+    return failed(e);
+  }
+  const bool mp4_listed = out->listed(mp4_rel);
+  if (!claim({mp4_rel})) {
+    cleanup();
+    return failed(err);
+  }
+  try {
+    if (mp4_listed) {
+      if (::rename(tmp.c_str(), mp4.c_str()) != 0)
+        throw core::OutputError("cannot rename " + tmp.string() + " to " + mp4.string() + ": " +
+                                std::strerror(errno));
+    } else {
+      core::rename_no_replace(tmp, mp4);
+    }
+    out->record(mp4_rel);
+  } catch (const core::OutputError& e) {
+    cleanup();
+    if (!mp4_listed) out->unclaim(mp4_rel);
+    return failed(e.what());
+  }
+  cleanup();
+  sum.video = mp4;
+  return 0;
+}
+
+}  // namespace
+
+int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summary) {
+  RenderSummary local;
+  RenderSummary& sum = summary ? *summary : local;
+  sum = RenderSummary{};
+  auto fail = [&](int code, const std::string& m) {
+    if (error) *error = m;
+    return code;
+  };
+  if (const std::string e = option_error(opt); !e.empty()) return fail(kBadInput, e);
+
+  RunData run;
+  std::string err;
+  const bool scene_only = !opt.scene_file.empty();
+  if (scene_only ? !load_scene_run(opt.scene_file, &run, &err) : !load_run(opt.run_dir, &run, &err))
+    return fail(kBadInput, err);
+  sum.notes = run.notes;
+  for (const auto& n : run.notes) note(opt, n);
+
+  RenderJob job(opt, run, scene_only, sum);
+  if (const int rc = job.open(); rc != 0) return fail(rc, job.err);
+  const auto t_start = std::chrono::steady_clock::now();
+  if (const int rc = opt.frames ? job.render_frames() : job.render_still(); rc != 0)
+    return fail(rc, job.err);
   sum.render_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  note(opt, "wrote " + std::to_string(sum.images.size()) + " image(s) to " + out_dir.string() +
+  note(opt, "wrote " + std::to_string(sum.images.size()) + " image(s) to " + job.out_dir.string() +
                 (sum.video.empty() ? "" : " and " + sum.video.string()));
   return 0;
 }
