@@ -195,7 +195,16 @@ std::vector<std::string> GuidanceInstance::log_columns() const {
   std::vector<std::string> cols;
   if (!api_->log_column_count) return cols;
   const std::size_t n = api_->log_column_count(self_);
-  for (std::size_t i = 0; i < n; ++i) cols.emplace_back(api_->log_column_name(self_, i));
+  for (std::size_t i = 0; i < n; ++i) {
+    // A name must stay one CSV field of the timeseries.csv header: a comma, a quote or a
+    // control character in it becomes '_', a missing name "column_I" (found by
+    // fuzz_plugin_json: a name with a comma shifted every later column).
+    const char* name = api_->log_column_name(self_, i);
+    std::string c = name && *name ? name : "column_" + std::to_string(i);
+    for (char& ch : c)
+      if (ch == ',' || ch == '"' || static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '_';
+    cols.push_back(std::move(c));
+  }
   return cols;
 }
 

@@ -53,6 +53,8 @@ class GuidanceInstance {
   /// Samples the command trajectory at t; returns an invalid sample on failure.
   core::CommandSample sample(double t_s) const;
   bool set_runtime(const std::string& key, double value);
+  /// The plug-in's log column names, each one CSV field: ',', '"' and control characters
+  /// become '_', a null or empty name is "column_I".
   std::vector<std::string> log_columns() const;
   void log_values(std::vector<double>& out) const;
   nlohmann::json summary() const;

@@ -160,7 +160,9 @@ void RunRecorder::finish(const std::vector<std::string>& event_lines,
         out_.record(std::filesystem::relative(f, out_.path()).generic_string(), false);
     out_.flush();
   }
-  out_.write("summary.json", summary.dump(2) + "\n");
+  // A plug-in's error message need not be UTF-8: bad bytes become U+FFFD (fuzz_plugin_json).
+  out_.write("summary.json",
+             summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 }  // namespace ofn::sim

@@ -115,10 +115,15 @@ struct Simulation::Impl {
   ofn_guidance_host host{};
   std::string guidance_dir_str;  ///< the plug-in's output folder, as the host gives it
 
+  // The host's keys win over the event's own (a plug-in's event cannot set its time or pose as
+  // the kernel), and text that is not UTF-8 (a plug-in's invalid event or error message) is
+  // written with U+FFFD in place of the bad bytes instead of throwing (found by
+  // fuzz_plugin_json).
   void add_event(nlohmann::json e, const char* source) {
-    nlohmann::json line = {{"t_s", now_s}, {"tick", now_tick}, {"source", source}};
-    line.update(e);
-    event_lines.push_back(line.dump());
+    e["t_s"] = now_s;
+    e["tick"] = now_tick;
+    e["source"] = source;
+    event_lines.push_back(e.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   }
   static void host_event(void* ctx, const char* json_object) {
     auto* self = static_cast<Impl*>(ctx);
