@@ -1,0 +1,4 @@
+base: base.yaml
+parameters:
+  - key: guidance.plugin
+    values: ["builtin:waypoints", 'a "quoted" \ value', plain text, ~, "", '#x']
