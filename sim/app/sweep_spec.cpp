@@ -201,6 +201,14 @@ ParamReader begin_param(Section& p, const std::string& source, std::set<std::str
       r.key.back() == '.' || r.key.find("..") != std::string::npos)
     p.fail("key", "expected a dotted scenario key such as guidance.cruise_speed, got " +
                       core::quote_value(r.key));
+  // The key must be one `--set` accepts, or every run fails after the spec was accepted (found
+  // by fuzz_sweep_spec: key "2 m").
+  try {
+    ConfigNode scratch = ConfigNode::map(r.loc);
+    core::apply_override(scratch, r.key + "=0");
+  } catch (const ConfigError& e) {
+    p.fail("key", "expected a dotted scenario key such as guidance.cruise_speed: " + e.detail());
+  }
   if (!seen.insert(r.key).second) p.fail("key", "parameter '" + r.key + "' is given twice");
   r.unit = p.string("unit", "", "unit of the numbers given without one (e.g. ft/s)");
   if (!r.unit.empty() && (dims_of("1 " + r.unit) & ~1u) == 0)

@@ -181,6 +181,9 @@ TEST(SweepSpec, EachClassOfBadSpecNamesFileLineAndKey) {
       {"duplicate", "parameters:\n  - {key: a.b, values: [1]}\n  - {key: a.b, values: [2]}\n",
        "spec.yaml:4|parameters.1.key|given twice"},
       {"bad_key", "parameters:\n  - {key: a..b, values: [1]}\n", "parameters.0.key|dotted"},
+      // A key --set rejects would fail every run (found by fuzz_sweep_spec).
+      {"key_not_a_set_key", "parameters:\n  - {key: 2 m, values: [1]}\n",
+       "spec.yaml:3|parameters.0.key|dotted|may only hold letters"},
       {"too_many", "parameters:\n  - {key: a.b, range: {start: 0, stop: 1e9, step: 1}}\n",
        "parameters.0.range.step|more than 100000"},
       {"grid_too_big",

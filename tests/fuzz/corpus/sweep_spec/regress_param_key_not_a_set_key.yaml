@@ -1,0 +1,15 @@
+# Turbulence intensity on benchmark case 4 (the cube), Monte Carlo over seeds: 4 intensities x
+# 10 seeded samples of run.seed (the same 10 seeds vteae ry intensity: common random numbers).
+# The keys are accepted now. With the default waypoint follower the vehicle flies into the cube;
+# add guidance.plugin=builtin:intoptoa to `set` for avoidance.
+name: case4_wind_seeds
+base: base.yaml
+set: [vehicle.model=rmax, vehicle.wind.turbulence.enabled=true]
+parameters:
+  - key: vehicle.wind.turbulence.wind_speed_20ft
+    values: [base.yaml, 2012, [[100, 100], 100], 45 kn]
+samples:
+  count: 10
+  seed: 2012
+  parameters:
+    - {key: 2 m, integer: [1, 1000000]}
