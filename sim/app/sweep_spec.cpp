@@ -79,8 +79,17 @@ std::string fmt_number(double v) {
 std::string to_flow(const ConfigNode& n) {
   if (n.is_scalar()) {
     if (!n.quoted()) return n.text();
+    // Control characters as \xNN escapes: raw, a NUL made the override unreadable and a
+    // newline would be folded into a space (found by fuzz_sweep_spec: a listed "\x00").
     std::string q = "\"";
     for (char c : n.text()) {
+      const auto u = static_cast<unsigned char>(c);
+      if (u < 0x20 || u == 0x7f) {
+        char esc[5];
+        std::snprintf(esc, sizeof esc, "\\x%02x", u);
+        q += esc;
+        continue;
+      }
       if (c == '"' || c == '\\') q += '\\';
       q += c;
     }

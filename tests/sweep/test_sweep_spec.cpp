@@ -138,6 +138,24 @@ TEST(SweepSpec, UnitAppliesToBareNumbersAndStringsAndCollectionsPassThrough) {
   EXPECT_EQ(p.runs[0].sets[2], "mission.waypoints=[[0, 0, 10], [50 ft, 0, 10]]");
 }
 
+// Control characters in a quoted value reach the run as YAML escapes: a raw NUL made the
+// override unreadable (found by fuzz_sweep_spec), a raw newline was folded into a space.
+TEST(SweepSpec, ControlCharactersInAQuotedValueAreEscapedInTheOverride) {
+  const SweepPlan p = plan_of("control", R"(parameters:
+  - {key: guidance.note, values: ["a\x00b", "line\nbreak", "tab\tq\"x"]}
+)");
+  ASSERT_EQ(p.runs.size(), 3u);
+  EXPECT_EQ(p.runs[0].sets[0], "guidance.note=\"a\\x00b\"");
+  EXPECT_EQ(p.runs[1].sets[0], "guidance.note=\"line\\x0abreak\"");
+  EXPECT_EQ(p.runs[2].sets[0], "guidance.note=\"tab\\x09q\\\"x\"");
+  for (std::size_t i = 0; i < p.runs.size(); ++i) {
+    ofn::core::ConfigNode tree = ofn::core::ConfigNode::map({});
+    ASSERT_NO_THROW(ofn::core::apply_override(tree, p.runs[i].sets[0])) << p.runs[i].sets[0];
+    EXPECT_EQ(tree.find("guidance")->find("note")->text(), p.runs[i].params["guidance.note"])
+        << p.runs[i].sets[0];
+  }
+}
+
 TEST(SweepSpec, NoParametersIsOneRunOfTheBase) {
   const SweepPlan p = plan_of("none", "name: just_base\n");
   ASSERT_EQ(p.runs.size(), 1u);

@@ -1,0 +1,4 @@
+base: base.yaml
+parameters:
+  - key: guidance.plugin
+    values: [builtin ft/s:waypoints, a "quoCed" \ value, plain text, ~, {center: [[[[050, 0, 10]], [[1010, 0, 10], [100, 0, {base: base.yaml, set: [guidance.plugin=builtin:intoptoa], parameters: [{key: "\x01�+++++++++++++++++++++++++++++++��step:", range: {start: 100 ft, stop: 300 ft, step: 50 ft}}]}, 0, {key: {shape: 10, parameters: 1}, values: [[[100, 0, 10]], [[10, "\x00", {extends: {set: {run: {start: {height: {vehicle: {radius: {png: {normal: {vehicle: {rates: {sensors: 9223372036854775808}}}}}}}}}}}}], [100, 0, 10 ft, 0], [{vehicle: {radius: {png: 4294967296}, name: {key: mission.waypointsv, a lues: [[0], 90 deg]}}}, 0, 10]]]}], [{base: base.yaml, parameters: [{key: guidance.plugin, values: [builtin ft/s:waypoints, a "quoCed" \ value, plain text, ~, 0, 2]}]}, 0, 10]]]]}, 2]
