@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <string_view>
 
 #include "core/rng.h"
 #include "sim/app/sweep.h"
@@ -75,38 +76,56 @@ std::string fmt_number(double v) {
   return b;
 }
 
-// YAML flow text of a node, for passing a collection through `--set KEY=VALUE`.
-std::string to_flow(const ConfigNode& n) {
-  if (n.is_scalar()) {
-    if (!n.quoted()) return n.text();
-    // Control characters as \xNN escapes: raw, a NUL made the override unreadable and a
-    // newline would be folded into a space (found by fuzz_sweep_spec: a listed "\x00").
-    std::string q = "\"";
-    for (char c : n.text()) {
-      const auto u = static_cast<unsigned char>(c);
-      if (u < 0x20 || u == 0x7f) {
-        char esc[5];
-        std::snprintf(esc, sizeof esc, "\\x%02x", u);
-        q += esc;
-        continue;
-      }
-      if (c == '"' || c == '\\') q += '\\';
-      q += c;
+// A scalar as a YAML double-quoted string. Control characters as \xNN escapes: raw, a NUL
+// made the override unreadable and a newline would be folded into a space (found by
+// fuzz_sweep_spec: a listed "\x00").
+std::string double_quoted(const std::string& text) {
+  std::string q = "\"";
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      char esc[5];
+      std::snprintf(esc, sizeof esc, "\\x%02x", u);
+      q += esc;
+      continue;
     }
-    return q + "\"";
+    if (c == '"' || c == '\\') q += '\\';
+    q += c;
+  }
+  return q + "\"";
+}
+
+// Whether a plain scalar of the spec stays the same plain scalar inside a flow collection: in a
+// block a plain scalar may hold ',', brackets or braces, which end it in a flow collection
+// (found by fuzz_sweep_spec: "illegal flow end" in every run's override).
+bool plain_in_flow(const std::string& t) {
+  if (t.empty() || t.front() == ' ' || t.back() == ' ' || t.back() == ':') return false;
+  if (std::string_view("?:,[]{}#&*!|>'\"%@`").find(t.front()) != std::string_view::npos &&
+      !(t.size() > 1 && (t.front() == '?' || t.front() == ':') && t[1] != ' '))
+    return false;
+  if (t.find_first_of(",[]{}") != std::string::npos) return false;
+  return t.find(": ") == std::string::npos && t.find(" #") == std::string::npos;
+}
+
+// YAML flow text of a node, for passing a collection through `--set KEY=VALUE`.
+std::string to_flow(const ConfigNode& n, bool nested = false) {
+  if (n.is_scalar()) {
+    if (!n.quoted() && (!nested || plain_in_flow(n.text()))) return n.text();
+    return double_quoted(n.text());
   }
   std::string out;
   if (n.is_sequence()) {
     out = "[";
     for (std::size_t i = 0; i < n.items().size(); ++i)
-      out += (i ? ", " : "") + to_flow(n.items()[i]);
+      out += (i ? ", " : "") + to_flow(n.items()[i], true);
     return out + "]";
   }
   if (n.is_map()) {
     out = "{";
     bool first = true;
     for (const auto& [k, v] : n.entries()) {
-      out += (first ? "" : ", ") + k + ": " + to_flow(v);
+      out +=
+          (first ? "" : ", ") + (plain_in_flow(k) ? k : double_quoted(k)) + ": " + to_flow(v, true);
       first = false;
     }
     return out + "}";

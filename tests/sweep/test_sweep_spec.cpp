@@ -156,6 +156,26 @@ TEST(SweepSpec, ControlCharactersInAQuotedValueAreEscapedInTheOverride) {
   }
 }
 
+// A plain scalar or key of a block collection may hold ',', brackets or braces, which end it in
+// the flow text of the override: those are quoted there (found by fuzz_sweep_spec).
+TEST(SweepSpec, PlainTextWithFlowIndicatorsInACollectionIsQuotedInTheOverride) {
+  const SweepPlan p = plan_of("flow", R"(parameters:
+  - key: guidance.list
+    values:
+      - - a,b
+        - x]y
+        - 5 ft
+      - {"k]": v}
+)");
+  ASSERT_EQ(p.runs.size(), 2u);
+  EXPECT_EQ(p.runs[0].sets[0], "guidance.list=[\"a,b\", \"x]y\", 5 ft]");
+  EXPECT_EQ(p.runs[1].sets[0], "guidance.list={\"k]\": v}");
+  for (const auto& r : p.runs) {
+    ofn::core::ConfigNode tree = ofn::core::ConfigNode::map({});
+    EXPECT_NO_THROW(ofn::core::apply_override(tree, r.sets[0])) << r.sets[0];
+  }
+}
+
 TEST(SweepSpec, NoParametersIsOneRunOfTheBase) {
   const SweepPlan p = plan_of("none", "name: just_base\n");
   ASSERT_EQ(p.runs.size(), 1u);
