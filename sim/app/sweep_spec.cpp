@@ -414,6 +414,11 @@ void add_run(SweepPlan& plan, const std::vector<std::string>& fixed,
   run.params = nlohmann::ordered_json::object();
   for (std::size_t p = 0; p < params.size(); ++p) {
     const Value& v = params[p]->values[idx[p]];
+    // A NaN or an infinity (given, or a range or sample beyond the double range) is written as
+    // null in plan.json and the table, so a resumed sweep would read another plan (found by
+    // fuzz_sweep_spec).
+    if (v.table.is_number_float() && !std::isfinite(v.table.get<double>()))
+      params[p]->fail(params[p]->loc, "value '" + v.text + "' is not a finite number");
     run.sets.push_back(params[p]->key + "=" + v.text);
     run.params[params[p]->column()] = v.table;
   }
