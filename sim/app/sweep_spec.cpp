@@ -238,6 +238,12 @@ ParamReader begin_param(Section& p, const std::string& source, std::set<std::str
     p.fail("key", "expected a dotted scenario key such as guidance.cruise_speed: " + e.detail());
   }
   if (!seen.insert(r.key).second) p.fail("key", "parameter '" + r.key + "' is given twice");
+  // One parameter inside another ('a' and 'a.c'): setting a scalar 'a' makes 'a.c' fail in
+  // every run (found by fuzz_sweep_spec).
+  for (const std::string& other : seen)
+    if (other != r.key && (other.rfind(r.key + ".", 0) == 0 || r.key.rfind(other + ".", 0) == 0))
+      p.fail("key", "parameter '" + r.key + "' and parameter '" + other +
+                        "' overlap (one lies inside the other)");
   r.unit = p.string("unit", "", "unit of the numbers given without one (e.g. ft/s)");
   if (!r.unit.empty() && (dims_of("1 " + r.unit) & ~1u) == 0)
     p.fail("unit", "expected a known unit (m, ft, m/s, ft/s, s, deg, kg, hp, Hz, %, ...), got '" +

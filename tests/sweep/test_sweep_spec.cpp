@@ -219,6 +219,8 @@ TEST(SweepSpec, EachClassOfBadSpecNamesFileLineAndKey) {
       {"duplicate", "parameters:\n  - {key: a.b, values: [1]}\n  - {key: a.b, values: [2]}\n",
        "spec.yaml:4|parameters.1.key|given twice"},
       {"bad_key", "parameters:\n  - {key: a..b, values: [1]}\n", "parameters.0.key|dotted"},
+      {"overlapping_keys", "parameters:\n  - {key: a, values: [1]}\n  - {key: a.c, values: [2]}\n",
+       "spec.yaml:4|parameters.1.key|'a.c' and parameter 'a' overlap"},
       // NaN is written as null in plan.json: a resumed sweep read another plan (fuzz_sweep_spec).
       {"nan_value", "parameters:\n  - {key: a.b, values: [1 m, nan m]}\n",
        "spec.yaml:3|parameters.0|'nan m' is not a finite number"},
