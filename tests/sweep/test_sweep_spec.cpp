@@ -138,6 +138,44 @@ TEST(SweepSpec, UnitAppliesToBareNumbersAndStringsAndCollectionsPassThrough) {
   EXPECT_EQ(p.runs[0].sets[2], "mission.waypoints=[[0, 0, 10], [50 ft, 0, 10]]");
 }
 
+// Control characters in a quoted value reach the run as YAML escapes: a raw NUL made the
+// override unreadable (found by fuzz_sweep_spec), a raw newline was folded into a space.
+TEST(SweepSpec, ControlCharactersInAQuotedValueAreEscapedInTheOverride) {
+  const SweepPlan p = plan_of("control", R"(parameters:
+  - {key: guidance.note, values: ["a\x00b", "line\nbreak", "tab\tq\"x"]}
+)");
+  ASSERT_EQ(p.runs.size(), 3u);
+  EXPECT_EQ(p.runs[0].sets[0], "guidance.note=\"a\\x00b\"");
+  EXPECT_EQ(p.runs[1].sets[0], "guidance.note=\"line\\x0abreak\"");
+  EXPECT_EQ(p.runs[2].sets[0], "guidance.note=\"tab\\x09q\\\"x\"");
+  for (std::size_t i = 0; i < p.runs.size(); ++i) {
+    ofn::core::ConfigNode tree = ofn::core::ConfigNode::map({});
+    ASSERT_NO_THROW(ofn::core::apply_override(tree, p.runs[i].sets[0])) << p.runs[i].sets[0];
+    EXPECT_EQ(tree.find("guidance")->find("note")->text(), p.runs[i].params["guidance.note"])
+        << p.runs[i].sets[0];
+  }
+}
+
+// A plain scalar or key of a block collection may hold ',', brackets or braces, which end it in
+// the flow text of the override: those are quoted there (found by fuzz_sweep_spec).
+TEST(SweepSpec, PlainTextWithFlowIndicatorsInACollectionIsQuotedInTheOverride) {
+  const SweepPlan p = plan_of("flow", R"(parameters:
+  - key: guidance.list
+    values:
+      - - a,b
+        - x]y
+        - 5 ft
+      - {"k]": v}
+)");
+  ASSERT_EQ(p.runs.size(), 2u);
+  EXPECT_EQ(p.runs[0].sets[0], "guidance.list=[\"a,b\", \"x]y\", 5 ft]");
+  EXPECT_EQ(p.runs[1].sets[0], "guidance.list={\"k]\": v}");
+  for (const auto& r : p.runs) {
+    ofn::core::ConfigNode tree = ofn::core::ConfigNode::map({});
+    EXPECT_NO_THROW(ofn::core::apply_override(tree, r.sets[0])) << r.sets[0];
+  }
+}
+
 TEST(SweepSpec, NoParametersIsOneRunOfTheBase) {
   const SweepPlan p = plan_of("none", "name: just_base\n");
   ASSERT_EQ(p.runs.size(), 1u);
@@ -181,6 +219,14 @@ TEST(SweepSpec, EachClassOfBadSpecNamesFileLineAndKey) {
       {"duplicate", "parameters:\n  - {key: a.b, values: [1]}\n  - {key: a.b, values: [2]}\n",
        "spec.yaml:4|parameters.1.key|given twice"},
       {"bad_key", "parameters:\n  - {key: a..b, values: [1]}\n", "parameters.0.key|dotted"},
+      {"overlapping_keys", "parameters:\n  - {key: a, values: [1]}\n  - {key: a.c, values: [2]}\n",
+       "spec.yaml:4|parameters.1.key|'a.c' and parameter 'a' overlap"},
+      // NaN is written as null in plan.json: a resumed sweep read another plan (fuzz_sweep_spec).
+      {"nan_value", "parameters:\n  - {key: a.b, values: [1 m, nan m]}\n",
+       "spec.yaml:3|parameters.0|'nan m' is not a finite number"},
+      // A key --set rejects would fail every run (found by fuzz_sweep_spec).
+      {"key_not_a_set_key", "parameters:\n  - {key: 2 m, values: [1]}\n",
+       "spec.yaml:3|parameters.0.key|dotted|may only hold letters"},
       {"too_many", "parameters:\n  - {key: a.b, range: {start: 0, stop: 1e9, step: 1}}\n",
        "parameters.0.range.step|more than 100000"},
       {"grid_too_big",
