@@ -38,6 +38,17 @@ TEST(Determinism, BenchmarkCaseTwiceIsByteIdentical) {
   EXPECT_NE(read_text(dir / "a" / "summary.json").find("\"wall_time_s\": null"), std::string::npos);
 }
 
+// The first 20 s of each ~40 s flight: the closest approach to the obstacle is in them (9.1 m
+// and 8.2 m; 9.0 m and 8.0 m over the whole flights), and the two workers solve side by side all
+// that time. Under AddressSanitizer the first 8 s: the workers still solve side by side with the
+// obstacle in the map from t = 1 s, which is what the memory check needs (20 s took 108 s there,
+// the ASan job's longest test; the whole flights 170 s).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr const char* kBenchFlight = "run.duration=8 s";
+#else
+constexpr const char* kBenchFlight = "run.duration=20 s";
+#endif
+
 TEST(Determinism, BenchOneWorkerEqualsTwoWorkers) {
   const fs::path dir = fresh_dir("determinism_bench");
   for (const char* jobs : {"1", "2"}) {
@@ -47,12 +58,7 @@ TEST(Determinism, BenchOneWorkerEqualsTwoWorkers) {
     Child c({ofnsim_binary(), "bench", "--cases", "2,3", "--jobs", jobs, "--no-images", "--vehicle",
              "point_mass", "--out", (dir / jobs).string(), "--set", "run.record_wall_time=false",
              // 2 Hz replanning (bench.yaml's is 10 Hz): a fifth of the solves under ASan.
-             "--set", "run.rates.guidance=2",
-             // The first 20 s of each ~40 s flight: the closest approach to the obstacle is in
-             // them (9.1 m and 8.2 m; 9.0 m and 8.0 m over the whole flights), and the two
-             // workers solve side by side all that time. The whole flights took 170 s of the
-             // ASan job's 290 s of tests.
-             "--set", "run.duration=20 s"},
+             "--set", "run.rates.guidance=2", "--set", kBenchFlight},
             dir);
     ASSERT_TRUE(c.wait(600s));
     ASSERT_EQ(c.exit_code(), 0) << c.err();

@@ -29,6 +29,16 @@ std::string read(const fs::path& p) {
   return ss.str();
 }
 
+// The first 20 s of each ~40 s flight: the closest approach is in them, and both workers solve
+// all that time. Under ThreadSanitizer (30x slower) the first 8 s: the two workers solve side by
+// side with the obstacle in the map from t = 1 s, which is what the race check needs; the whole
+// flights took 85 s of the TSan job's 94 s of tests, with one core idle.
+#if defined(__SANITIZE_THREAD__)
+constexpr const char* kFlight = "run.duration=8 s";
+#else
+constexpr const char* kFlight = "run.duration=20 s";
+#endif
+
 TEST(SqpBench, TwoWorkersMatchOneWorker) {
   const fs::path dir = fs::path(OFN_BINARY_DIR) / "test_out" / "sqp_bench";
   fs::remove_all(dir);
@@ -37,11 +47,7 @@ TEST(SqpBench, TwoWorkersMatchOneWorker) {
                       (dir / jobs).string(), "--set", "guidance.intoptoa.solver.backend=sqp",
                       "--set", "run.record_wall_time=false",
                       // 2 Hz replanning (bench.yaml's is 10 Hz): a fifth of the solves under TSan.
-                      "--set", "run.rates.guidance=2",
-                      // The first 20 s of each ~40 s flight (as Determinism.Bench... does): the
-                      // closest approach is in them, and both workers solve all that time. The
-                      // whole flights took 85 s of the TSan job's 94 s of tests, one core idle.
-                      "--set", "run.duration=20 s"}),
+                      "--set", "run.rates.guidance=2", "--set", kFlight}),
               0);
   }
   for (const char* c : {"case2", "case3"}) {
