@@ -212,12 +212,14 @@ void ConfigNode::emit(YAML::Emitter& e, bool flow) const {
       }
       e << YAML::EndMap;
       return;
-    case Kind::kSequence:
-      if (flow || items_.empty() || all_scalars(*this)) e << YAML::Flow;
+    case Kind::kSequence: {
+      const bool as_flow = flow || items_.empty() || all_scalars(*this);
+      if (as_flow) e << YAML::Flow;
       e << YAML::BeginSeq;
-      for (const auto& item : items_) item.emit(e, flow || all_scalars(*this));
+      for (const auto& item : items_) item.emit(e, as_flow);
       e << YAML::EndSeq;
       return;
+    }
     case Kind::kScalar:
       if (!resolved_path_.empty())
         emit_scalar(e, resolved_path_, true);

@@ -1,5 +1,7 @@
 #include "core/png.h"
 
+#include "core/read_file.h"
+
 #include <png.h>
 
 #include <cstring>
@@ -39,6 +41,9 @@ bool read_png_file(const std::filesystem::path& path, int max_side, const PngCho
     if (error) *error = m;
     return false;
   };
+  // A FIFO or a device would block or never end: only a readable regular file is opened.
+  if (std::string why; !is_readable_regular_file(path, &why))
+    return fail("cannot open file: " + why);
   std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
   if (!f) return fail("cannot open file");
   // The signature is checked here so that any other file is named as such, not by libpng's

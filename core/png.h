@@ -41,8 +41,9 @@ using PngChooser = std::function<PngFormat(const PngInfo&, std::string& refused)
 /// between layouts and applies the file's colour-space information (gAMA, sRGB, iCCP): 8-bit
 /// output is sRGB-encoded, 16-bit output linear, as the simplified API defines; a file without
 /// such information is taken as sRGB when 8-bit and linear when 16-bit, so its samples come back
-/// as stored. Alpha is composited onto black. False with `error` set: "cannot open file", "not a
-/// PNG file", libpng's message, the refusal, or a side outside 1..max_side.
+/// as stored. Alpha is composited onto black. Only a readable regular file is opened. False with
+/// `error` set: "cannot open file: WHY", "not a PNG file", libpng's message, the refusal, or a
+/// side outside 1..max_side.
 bool read_png_file(const std::filesystem::path& path, int max_side, const PngChooser& choose,
                    PngPixels* out, std::string* error);
 

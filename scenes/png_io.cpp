@@ -1,15 +1,10 @@
 #include "scenes/png_io.h"
 #include "core/atomic_file.h"
 #include "core/png.h"
-#include "core/read_file.h"
 
 namespace ofn::scenes {
 
 bool read_png_gray(const std::filesystem::path& path, GrayImage& out, std::string& error) {
-  if (std::string why; !core::is_readable_regular_file(path, &why)) {
-    error = "cannot open PNG file " + path.string() + ": " + why;
-    return false;
-  }
   core::PngPixels px;
   std::string err;
   // A height field is one grey channel: 8-bit (1, 2 and 4-bit grey are widened to 8) or 16-bit,
@@ -23,8 +18,13 @@ bool read_png_gray(const std::filesystem::path& path, GrayImage& out, std::strin
       },
       &px, &err);
   if (!ok) {
-    error = err == "not a PNG file" ? "not a PNG file: " + path.string()
-                                    : "cannot read PNG file " + path.string() + ": " + err;
+    static const std::string kOpen = "cannot open file: ";
+    if (err.rfind(kOpen, 0) == 0)
+      error = "cannot open PNG file " + path.string() + ": " + err.substr(kOpen.size());
+    else if (err == "not a PNG file")
+      error = "not a PNG file: " + path.string();
+    else
+      error = "cannot read PNG file " + path.string() + ": " + err;
     return false;
   }
   out.width = px.width;

@@ -69,10 +69,6 @@ int run_program(const std::vector<std::string>& args, std::string* out_text, Tic
   return core::exit_code_of(status);
 }
 
-std::string trim(const std::string& s) {
-  return std::string(core::trim(s));
-}
-
 }  // namespace
 
 namespace sweep_detail {
@@ -133,7 +129,7 @@ int sweep_slurm(const SweepPlan& plan, const fs::path& out, const SweepOptions& 
     (void)interrupt;
   });
   progress.end();
-  text = trim(text);
+  text = std::string(core::trim(text));
   if (!opt.wait) {
     if (rc != 0) {
       std::fprintf(stderr, "ofnsim: error: sbatch failed (exit %d): %s\n", rc, text.c_str());

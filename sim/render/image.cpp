@@ -29,7 +29,7 @@ void Image::blend(int x, int y, Rgba c) {
 }
 
 bool write_png(const std::filesystem::path& path, const Image& img, std::string* error,
-               int zlib_level, core::Replace replace) {
+               PngSpeed speed, core::Replace replace) {
   auto fail = [&](const std::string& m) {
     if (error) *error = "write_png " + path.string() + ": " + m;
     return false;
@@ -40,7 +40,7 @@ bool write_png(const std::filesystem::path& path, const Image& img, std::string*
     core::AtomicFile out(path, replace);
     std::string err;
     if (!core::write_png_stream(out.stream(), img.width, img.height, core::PngFormat::kRgb8,
-                                img.rgb.data(), zlib_level <= 3, &err))
+                                img.rgb.data(), speed == PngSpeed::kFast, &err))
       return fail(err);
     out.commit();
   } catch (const core::OutputError& e) {

@@ -39,13 +39,15 @@ struct Image {
   void blend(int x, int y, Rgba c);
 };
 
+/// How hard the PNG encoder works: kFast is libpng's fast mode (no filtering, lighter
+/// compression: replay frames), kSmall its default compression (stills).
+enum class PngSpeed { kFast, kSmall };
+
 /// Writes `img` as an 8-bit RGB PNG (core/png.h), atomically (core::AtomicFile: a fresh
-/// temporary name, then rename). `zlib_level` <= 3 uses libpng's fast mode (no filtering,
-/// lighter compression: replay frames), a higher one its default compression (stills). An
-/// existing `path` is replaced only with Replace::kAllowed. Returns false and sets `error` on
-/// failure (the temporary file is removed).
+/// temporary name, then rename). An existing `path` is replaced only with Replace::kAllowed.
+/// Returns false and sets `error` on failure (the temporary file is removed).
 bool write_png(const std::filesystem::path& path, const Image& img, std::string* error,
-               int zlib_level = 3, core::Replace replace = core::Replace::kNever);
+               PngSpeed speed = PngSpeed::kFast, core::Replace replace = core::Replace::kNever);
 
 /// Reads any PNG (grey, palette, 16-bit, alpha composited onto black) as 8-bit sRGB RGB
 /// (core/png.h). Returns an empty image and sets `error` on failure.

@@ -777,7 +777,7 @@ bool RenderJob::render_at(double t, const std::string& rel, core::Replace replac
   if (!renderer->render(f, cam, &img, &err)) return false;
   if (!opt.frames) {
     if (!claim({rel})) return false;
-    if (!write_png(path, img, &err, 6, replace)) {
+    if (!write_png(path, img, &err, PngSpeed::kSmall, replace)) {
       if (replace == core::Replace::kNever) out->unclaim(rel);
       return false;
     }
@@ -787,7 +787,7 @@ bool RenderJob::render_at(double t, const std::string& rel, core::Replace replac
     std::swap(img, encoding);
     pending = std::async(std::launch::async, [&encoding = encoding, path, replace] {
       std::string e;
-      return write_png(path, encoding, &e, 1, replace) ? std::string() : e;
+      return write_png(path, encoding, &e, PngSpeed::kFast, replace) ? std::string() : e;
     });
   }
   sum.images.push_back(path);

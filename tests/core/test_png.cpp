@@ -1,6 +1,7 @@
 // core/png.h, the one PNG wrapper: files written by it are checked by reading their chunks
 // directly, and files assembled here by hand (zlib and CRC, no libpng) are decoded by it.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <zlib.h>
 
 #include <cstdint>
@@ -158,7 +159,11 @@ TEST(Png, BadFilesAreErrorsNotCrashes) {
   std::string err;
   const fs::path dir = ofn::test::fresh_tmp_dir("png_bad");
   EXPECT_FALSE(ofn::core::read_png_file(dir / "missing.png", 64, as_stored, &px, &err));
-  EXPECT_EQ(err, "cannot open file");
+  EXPECT_EQ(err, "cannot open file: not found");
+  // A FIFO is refused, not opened (opening it would block).
+  ASSERT_EQ(::mkfifo((dir / "fifo.png").c_str(), 0600), 0);
+  EXPECT_FALSE(ofn::core::read_png_file(dir / "fifo.png", 64, as_stored, &px, &err));
+  EXPECT_EQ(err.rfind("cannot open file: ", 0), 0u) << err;
   std::ofstream(dir / "text.png") << "not an image at all";
   EXPECT_FALSE(ofn::core::read_png_file(dir / "text.png", 64, as_stored, &px, &err));
   EXPECT_EQ(err, "not a PNG file");

@@ -136,7 +136,8 @@ BENCHMARK(BM_RenderFrame)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 
-// Render plus PNG encoding to a file: /<zlib level>/<msaa samples> (replay frames: 1, 0).
+// Render plus PNG encoding to a file: /<0 fast, 1 small>/<msaa samples> (replay frames: 0, 0;
+// stills: 1, 4).
 void BM_RenderAndWritePng(benchmark::State& state) {
   Setup s;
   if (!setup(&s, static_cast<int>(state.range(1)), state)) return;
@@ -150,7 +151,7 @@ void BM_RenderAndWritePng(benchmark::State& state) {
     const Frame f = build_frame(s.run, s.draws, t, style);
     s.renderer->render(f, fit_camera(View::kIso, b, 1280.0 / 720.0), &img, &err);
     const fs::path out = next_png("frame");
-    if (!write_png(out, img, &err, static_cast<int>(state.range(0)))) {
+    if (!write_png(out, img, &err, state.range(0) == 0 ? PngSpeed::kFast : PngSpeed::kSmall)) {
       state.SkipWithError(err.c_str());
       return;
     }
@@ -164,12 +165,12 @@ void BM_RenderAndWritePng(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderAndWritePng)
     ->UseRealTime()
-    ->Args({1, 0})
-    ->Args({6, 4})
+    ->Args({0, 0})
+    ->Args({1, 4})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 
-// PNG encoding alone of a rendered 1280x720 frame: /<zlib level>.
+// PNG encoding alone of a rendered 1280x720 frame: /<0 fast, 1 small>.
 void BM_EncodePng(benchmark::State& state) {
   Setup s;
   if (!setup(&s, 0, state)) return;
@@ -180,7 +181,7 @@ void BM_EncodePng(benchmark::State& state) {
   std::uintmax_t bytes = 0;
   for (auto _ : state) {
     const fs::path out = next_png("encode");
-    if (!write_png(out, img, &err, static_cast<int>(state.range(0)))) {
+    if (!write_png(out, img, &err, state.range(0) == 0 ? PngSpeed::kFast : PngSpeed::kSmall)) {
       state.SkipWithError(err.c_str());
       return;
     }
@@ -189,7 +190,7 @@ void BM_EncodePng(benchmark::State& state) {
   }
   state.counters["png_bytes"] = static_cast<double>(bytes);
 }
-BENCHMARK(BM_EncodePng)->UseRealTime()->Arg(1)->Arg(6)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_EncodePng)->UseRealTime()->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 // The whole replay: 40 s at 10 fps, 401 frames, chase view, with the MP4 when ffmpeg exists.
 void BM_Replay40sAt10Fps(benchmark::State& state) {

@@ -215,7 +215,7 @@ TEST(Image, PngRoundTripIsExactAndAtomic) {
   // An existing file is replaced only when the caller says it wrote it.
   EXPECT_FALSE(write_png(dir / "a.png", img, &err));
   EXPECT_NE(err.find("refusing to replace"), std::string::npos) << err;
-  EXPECT_TRUE(write_png(dir / "a.png", img, &err, 3, core::Replace::kAllowed)) << err;
+  EXPECT_TRUE(write_png(dir / "a.png", img, &err, PngSpeed::kFast, core::Replace::kAllowed)) << err;
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_FALSE(e.path().filename().string().ends_with(".tmp")) << e.path();
   std::ofstream(dir / "junk.png") << "not a png";
