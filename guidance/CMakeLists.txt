@@ -1,6 +1,7 @@
 # ofn::guidance: the plug-in interface (include/ofnsim/guidance_plugin.h), the plug-in host and
 # loader, and the waypoint follower. INTOPTOA lives in intoptoa/ as its own libraries:
-#   ofn::nlp            the solver-independent NLP interface (intoptoa/nlp.h, header only)
+#   ofn::nlp            the solver-independent NLP interface (intoptoa/nlp.h) and the one
+#                       derivative layer, hyper-dual numbers (intoptoa/hyperdual.h); header only
 #   ofn::perception     obstacle grid, cuboid database, global path (intoptoa/perception)
 #   ofn::intoptoa_ipopt the Ipopt adapter, the only code that sees Ipopt (intoptoa/ipopt)
 #   ofn::sqp            the dense SQP and Goldfarb–Idnani QP solvers (sqp/); Eigen and nlp.h only
@@ -16,7 +17,7 @@ ofn_library(guidance SOURCES ${guidance_sources} DEPS ofn::core ${CMAKE_DL_LIBS}
 target_include_directories(ofn_guidance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 install(FILES include/ofnsim/guidance_plugin.h DESTINATION include/ofnsim)
 
-ofn_library(nlp INTERFACE HEADERS intoptoa/nlp.h)
+ofn_library(nlp INTERFACE HEADERS intoptoa/nlp.h intoptoa/hyperdual.h)
 file(GLOB perception_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/perception/*.cpp)
 # height_map.h, the height-map interface the grid implements and the horizon problem reads, is
 # the perception library's.
@@ -41,7 +42,7 @@ list(REMOVE_ITEM intoptoa_sources ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/bspline.c
 file(GLOB intoptoa_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/*.h
      ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/modes/*.h)
 list(REMOVE_ITEM intoptoa_headers ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/bspline.h
-     ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/nlp.h ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/height_map.h)
+     ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/nlp.h ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/hyperdual.h ${CMAKE_CURRENT_SOURCE_DIR}/intoptoa/height_map.h)
 ofn_library(intoptoa SOURCES ${intoptoa_sources} HEADERS ${intoptoa_headers}
             DEPS ofn::core ofn::guidance ofn::nlp ofn::bspline ofn::perception
                  ofn::intoptoa_ipopt ofn::sqp ofn::chapter3)
@@ -49,4 +50,4 @@ ofn_library(intoptoa SOURCES ${intoptoa_sources} HEADERS ${intoptoa_headers}
 file(GLOB baseline_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/baseline/*.cpp)
 file(GLOB baseline_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/baseline/*.h)
 ofn_library(baseline SOURCES ${baseline_sources} HEADERS ${baseline_headers}
-            DEPS ofn::core ofn::scenes ofn::intoptoa ofn::perception ofn::intoptoa_ipopt)
+            DEPS ofn::core ofn::nlp ofn::scenes ofn::intoptoa ofn::perception ofn::intoptoa_ipopt)

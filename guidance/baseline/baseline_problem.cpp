@@ -1,7 +1,10 @@
 // The baseline's rest-to-rest leg problem (see baseline_problem.h).
 #include "guidance/baseline/baseline_problem.h"
 
+#include "guidance/intoptoa/hyperdual.h"
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -21,54 +24,60 @@ double sgn(double v) {
 
 }  // namespace
 
-double footprint_distance(const Obstacle& o, const Eigen::Vector2d& p, Eigen::Vector2d* grad) {
-  const Eigen::Vector2d d = p - o.center_W;
-  if (o.footprint == Obstacle::Footprint::kDisc) {
-    const double r = std::sqrt(d.squaredNorm() + kDiscEps * kDiscEps);
-    if (grad) *grad = d / r;
-    return r - o.radius;
-  }
+namespace {
+
+using intoptoa::value;
+
+// The footprint distance and the clearance measure, written once for double and for the
+// hyper-dual numbers of the rows' derivatives.
+template <class S>
+S footprint_distance_t(const Obstacle& o, const S& px, const S& py) {
+  using std::sqrt;
+  const S dx = px - o.center_W.x(), dy = py - o.center_W.y();
+  if (o.footprint == Obstacle::Footprint::kDisc)
+    return sqrt(dx * dx + dy * dy + kDiscEps * kDiscEps) - o.radius;
   const double c = std::cos(o.yaw), s = std::sin(o.yaw);
-  const Eigen::Vector2d q(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
-  const double ax = std::abs(q.x()) - o.half_size.x();
-  const double ay = std::abs(q.y()) - o.half_size.y();
-  double dist = 0.0;
-  Eigen::Vector2d gl = Eigen::Vector2d::Zero();
-  if (ax > 0.0 || ay > 0.0) {
-    const double ox = std::max(ax, 0.0), oy = std::max(ay, 0.0);
-    dist = std::hypot(ox, oy);
-    gl = Eigen::Vector2d(sgn(q.x()) * ox / dist, sgn(q.y()) * oy / dist);
-  } else if (ax > ay) {
-    dist = ax;
-    gl = Eigen::Vector2d(sgn(q.x()), 0.0);
-  } else {
-    dist = ay;
-    gl = Eigen::Vector2d(0.0, sgn(q.y()));
-  }
-  if (grad) *grad = Eigen::Vector2d(c * gl.x() - s * gl.y(), s * gl.x() + c * gl.y());
-  return dist;
+  const S qx = c * dx + s * dy;
+  const S qy = -s * dx + c * dy;
+  const S ax = sgn(value(qx)) * qx - o.half_size.x();
+  const S ay = sgn(value(qy)) * qy - o.half_size.y();
+  if (value(ax) > 0.0 && value(ay) > 0.0) return sqrt(ax * ax + ay * ay);    // off a corner
+  if (value(ax) > 0.0 || value(ay) > 0.0) return value(ax) > 0.0 ? ax : ay;  // off a face
+  return value(ax) > value(ay) ? ax : ay;  // inside: the nearer face
+}
+
+template <class S>
+S clearance_measure_t(const Obstacle& o, const S& x, const S& y, const S& z, double R, double V,
+                      double k) {
+  using std::exp;
+  using std::log;
+  const S u = footprint_distance_t(o, x, y) * (1.0 / R);
+  const bool above = o.grounded || value(z) - o.z_max >= o.z_min - value(z);
+  const S w = (above ? z - o.z_max : o.z_min - z) * (1.0 / V);
+  // smax_k(u, w) = m + ln(e^(k (u - m)) + e^(k (w - m))) / k with m = max(u, w) held constant
+  // (it cancels in every derivative).
+  const double m = std::max(value(u), value(w));
+  return m + log(exp(k * (u - m)) + exp(k * (w - m))) * (1.0 / k);
+}
+
+}  // namespace
+
+double footprint_distance(const Obstacle& o, const Eigen::Vector2d& p, Eigen::Vector2d* grad) {
+  if (grad == nullptr) return footprint_distance_t<double>(o, p.x(), p.y());
+  using H = intoptoa::HD<2>;
+  const H d = footprint_distance_t(o, H::variable(p.x(), 0), H::variable(p.y(), 1));
+  *grad = Eigen::Vector2d(d.g[0], d.g[1]);
+  return d.v;
 }
 
 double clearance_measure(const Obstacle& o, const Eigen::Vector3d& p, double R, double V, double k,
                          Eigen::Vector3d* grad) {
-  Eigen::Vector2d gxy;
-  const double u = footprint_distance(o, p.head<2>(), &gxy) / R;
-  double dz = 0.0, gz = 1.0;
-  if (o.grounded || p.z() - o.z_max >= o.z_min - p.z()) {
-    dz = p.z() - o.z_max;
-  } else {
-    dz = o.z_min - p.z();
-    gz = -1.0;
-  }
-  const double w = dz / V;
-  const double m = std::max(u, w);
-  const double eu = std::exp(k * (u - m)), ew = std::exp(k * (w - m));
-  const double S = eu + ew;
-  if (grad) {
-    const double su = eu / S, sw = ew / S;
-    *grad = Eigen::Vector3d(su * gxy.x() / R, su * gxy.y() / R, sw * gz / V);
-  }
-  return m + std::log(S) / k;
+  if (grad == nullptr) return clearance_measure_t<double>(o, p.x(), p.y(), p.z(), R, V, k);
+  using H = intoptoa::HD<3>;
+  const H c = clearance_measure_t(o, H::variable(p.x(), 0), H::variable(p.y(), 1),
+                                  H::variable(p.z(), 2), R, V, k);
+  *grad = Eigen::Vector3d(c.g[0], c.g[1], c.g[2]);
+  return c.v;
 }
 
 BaselineProblem::BaselineProblem(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W,
@@ -277,8 +286,7 @@ bool BaselineProblem::eval_grad_f(const double*, double* grad) const {
   return true;
 }
 
-bool BaselineProblem::row_local(const Row& r, const double* x, double* q, double* phi,
-                                Eigen::VectorXd* grad, Eigen::MatrixXd* hess) const {
+int BaselineProblem::row_quantities(const Row& r, const double* x, double* q) const {
   const int k = basis_.order();
   const int na = num_axes(r.kind);
   for (int a = 0; a < na; ++a) {
@@ -286,90 +294,92 @@ bool BaselineProblem::row_local(const Row& r, const double* x, double* q, double
     for (int i = 0; i < k; ++i) s += r.w[i] * x[r.vars[a * k + i]];
     q[a] = s;
   }
-  const double T = x[3 * p_];
-  const int nq = na + (uses_t(r.kind) ? 1 : 0);
-  if (uses_t(r.kind)) q[na] = T;
-  if (grad) grad->setZero(nq);
-  if (hess) hess->setZero(nq, nq);
+  if (!uses_t(r.kind)) return na;
+  q[na] = x[3 * p_];
+  return na + 1;
+}
+
+// The row's value as a function of its quantities q (axis values of the row's derivative, then
+// T), for double and for hyper-dual numbers.
+template <class S>
+S BaselineProblem::row_phi(const Row& r, const S* q) const {
   switch (r.kind) {
-    case Kind::kSpeedH: {
-      const double S = q[0] * q[0] + q[1] * q[1];
-      const double T2 = T * T, T3 = T2 * T, T4 = T3 * T;
-      *phi = S / T2;
-      if (grad) *grad << 2 * q[0] / T2, 2 * q[1] / T2, -2 * S / T3;
-      if (hess) {
-        (*hess)(0, 0) = (*hess)(1, 1) = 2 / T2;
-        (*hess)(0, 2) = (*hess)(2, 0) = -4 * q[0] / T3;
-        (*hess)(1, 2) = (*hess)(2, 1) = -4 * q[1] / T3;
-        (*hess)(2, 2) = 6 * S / T4;
-      }
-      break;
-    }
-    case Kind::kSpeedV: {
-      *phi = q[0] / T;
-      if (grad) *grad << 1 / T, -q[0] / (T * T);
-      if (hess) {
-        (*hess)(0, 1) = (*hess)(1, 0) = -1 / (T * T);
-        (*hess)(1, 1) = 2 * q[0] / (T * T * T);
-      }
-      break;
-    }
+    case Kind::kSpeedH:
+      return (q[0] * q[0] + q[1] * q[1]) / (q[2] * q[2]);
+    case Kind::kSpeedV:
+      return q[0] / q[1];
     case Kind::kAccel: {
-      const double S = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
-      const double T4 = T * T * T * T, T5 = T4 * T, T6 = T5 * T;
-      *phi = S / T4;
-      if (grad) *grad << 2 * q[0] / T4, 2 * q[1] / T4, 2 * q[2] / T4, -4 * S / T5;
-      if (hess) {
-        for (int a = 0; a < 3; ++a) {
-          (*hess)(a, a) = 2 / T4;
-          (*hess)(a, 3) = (*hess)(3, a) = -8 * q[a] / T5;
-        }
-        (*hess)(3, 3) = 20 * S / T6;
-      }
-      break;
+      const S T2 = q[3] * q[3];
+      return (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]) / (T2 * T2);
     }
-    case Kind::kClearance: {
-      const Obstacle& o = obstacles_[r.obstacle];
-      const Eigen::Vector3d p(q[0], q[1], q[2]);
-      Eigen::Vector3d g;
-      *phi = clearance_measure(o, p, R_, V_, settings_.sharpness, &g);
-      if (grad) *grad = g;
-      if (hess) {
-        const double h = settings_.hessian_step;
-        for (int a = 0; a < 3; ++a) {
-          Eigen::Vector3d pp = p, pm = p, gp, gm;
-          pp[a] += h;
-          pm[a] -= h;
-          clearance_measure(o, pp, R_, V_, settings_.sharpness, &gp);
-          clearance_measure(o, pm, R_, V_, settings_.sharpness, &gm);
-          hess->col(a) = (gp - gm) / (2 * h);
-        }
-        *hess = 0.5 * (*hess + hess->transpose()).eval();
-      }
-      break;
-    }
+    case Kind::kClearance:
+      return clearance_measure_t(obstacles_[r.obstacle], q[0], q[1], q[2], R_, V_,
+                                 settings_.sharpness);
   }
+  return S(0.0);
+}
+
+// Value, gradient dphi/dq and Hessian d2phi/dq2 (row-major nq x nq) of a row at x.
+template <int N, int O>
+void BaselineProblem::row_derivatives(const Row& r, const double* q, double* phi, double* grad,
+                                      double* hess) const {
+  std::array<intoptoa::HD<N, O>, N> s;
+  for (int i = 0; i < N; ++i) s[i] = intoptoa::HD<N, O>::variable(q[i], i);
+  const intoptoa::HD<N, O> f = row_phi(r, s.data());
+  *phi = f.v;
+  std::copy(f.g.begin(), f.g.end(), grad);
+  if constexpr (O == 2) std::copy(f.h.begin(), f.h.end(), hess);
+}
+
+template <int O>
+void BaselineProblem::row_of_order(const Row& r, const double* q, int nq, double* phi, double* grad,
+                                   double* hess) const {
+  switch (nq) {
+    case 2:
+      row_derivatives<2, O>(r, q, phi, grad, hess);
+      break;
+    case 3:
+      row_derivatives<3, O>(r, q, phi, grad, hess);
+      break;
+    default:
+      row_derivatives<4, O>(r, q, phi, grad, hess);
+      break;
+  }
+}
+
+bool BaselineProblem::row_local(const Row& r, const double* x, double* phi, double* grad,
+                                double* hess) const {
+  double q[kMaxQ];
+  const int nq = row_quantities(r, x, q);
+  // Without a Hessian to fill, first-order numbers (the same value and gradient, bit for bit).
+  if (hess)
+    row_of_order<2>(r, q, nq, phi, grad, hess);
+  else
+    row_of_order<1>(r, q, nq, phi, grad, nullptr);
   return std::isfinite(*phi);
 }
 
 bool BaselineProblem::eval_g(const double* x, double* g) const {
-  double q[4];
-  for (std::size_t j = 0; j < rows_.size(); ++j)
-    if (!row_local(rows_[j], x, q, &g[j], nullptr, nullptr)) return false;
+  double q[kMaxQ];
+  for (std::size_t j = 0; j < rows_.size(); ++j) {
+    row_quantities(rows_[j], x, q);
+    g[j] = row_phi(rows_[j], q);
+    if (!std::isfinite(g[j])) return false;
+  }
   return true;
 }
 
 bool BaselineProblem::eval_jac_g(const double* x, double* values) const {
   const int k = basis_.order();
-  double q[4], phi = 0.0;
-  Eigen::VectorXd grad;
+  double phi = 0.0, grad[kMaxQ];
   for (const Row& r : rows_) {
-    if (!row_local(r, x, q, &phi, &grad, nullptr)) return false;
+    if (!row_local(r, x, &phi, grad, nullptr)) return false;
     const int na = num_axes(r.kind);
     for (int a = 0; a < na; ++a)
       for (int i = 0; i < k; ++i) values[r.jac_offset + a * k + i] = grad[a] * r.w[i];
     if (uses_t(r.kind)) values[r.jac_offset + na * k] = grad[na];
-    if (!grad.allFinite()) return false;
+    for (std::size_t v = 0; v < r.vars.size(); ++v)
+      if (!std::isfinite(values[r.jac_offset + v])) return false;
   }
   return true;
 }
@@ -379,31 +389,22 @@ bool BaselineProblem::eval_h(const double* x, double obj_factor, const double* l
   (void)obj_factor;  // the cost T is linear
   std::fill(values, values + hessian_nnz(), 0.0);
   const int k = basis_.order();
-  double q[4], phi = 0.0;
-  Eigen::MatrixXd H;
-  std::vector<int> qi;
-  std::vector<double> ji;
+  double phi = 0.0, grad[kMaxQ], H[kMaxQ * kMaxQ];
   for (std::size_t j = 0; j < rows_.size(); ++j) {
     const Row& r = rows_[j];
     if (lambda[j] == 0.0) continue;
-    if (!row_local(r, x, q, &phi, nullptr, &H)) return false;
+    if (!row_local(r, x, &phi, grad, H)) return false;
     const int na = num_axes(r.kind);
+    const int nq = na + (uses_t(r.kind) ? 1 : 0);
     const int n = static_cast<int>(r.vars.size());
-    qi.resize(n);
-    ji.resize(n);
-    for (int v = 0; v < n; ++v) {
-      if (v < na * k) {
-        qi[v] = v / k;
-        ji[v] = r.w[v % k];
-      } else {
-        qi[v] = na;
-        ji[v] = 1.0;
-      }
-    }
+    // Local variable v is coefficient v % k of axis v / k (weight w[v % k]), or T (weight 1).
+    const auto quantity = [&](int v) { return v < na * k ? v / k : na; };
+    const auto weight = [&](int v) { return v < na * k ? r.w[v % k] : 1.0; };
     int t = 0;
     for (int a = 0; a < n; ++a)
       for (int b = 0; b <= a; ++b, ++t)
-        values[r.hess_idx[t]] += lambda[j] * ji[a] * H(qi[a], qi[b]) * ji[b];
+        values[r.hess_idx[t]] +=
+            lambda[j] * weight(a) * H[quantity(a) * nq + quantity(b)] * weight(b);
   }
   for (int i = 0; i < hessian_nnz(); ++i)
     if (!std::isfinite(values[i])) return false;

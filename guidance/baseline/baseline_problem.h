@@ -24,8 +24,11 @@
 //     max <= smax_k <= max + ln(2) / k, the row implies max(d_xy / R, d_z / V) >= 1, i.e. the
 //     point is outside the clearance box of the obstacle (exact at a corner, conservative by at
 //     most ln(2) / k of the clearance on a face).
-// Gradients are analytic; the Hessian of the Lagrangian is analytic for the limit rows and, for
-// the clearance rows, central differences of the analytic position gradient (3 x 3 per point).
+// Derivatives: each row is written once as a function of its 2 to 4 quantities (the axis values of
+// the row's derivative of the curve, and T; the clearance rows: the position) and evaluated on
+// hyper-dual numbers (guidance/intoptoa/hyperdual.h), which give its exact gradient and Hessian;
+// both are chained to the coefficients through the basis weights. The footprint distance is
+// exact off a face (Hessian 0), off a corner (the distance to a point) and on a disc.
 #pragma once
 
 #include <Eigen/Core>
@@ -74,7 +77,6 @@ struct ProblemSettings {
   double min_height = 1.0;                 ///< every z coefficient >= this (convex hull) [m]
   double t_min = 1.0;                      ///< bounds of T [s]
   double t_max = 1000.0;
-  double hessian_step = 1e-4;  ///< central-difference step of the clearance Hessian [m]
 };
 
 /// Signed clearance measure of a point against one obstacle: smax_k(d_xy / R, d_z / V) and its
@@ -154,9 +156,19 @@ class BaselineProblem : public intoptoa::SparseNlp {
   };
   int num_axes(Kind k) const;
   bool uses_t(Kind k) const { return k != Kind::kClearance; }
-  // q (axis values, then T), the row value, its gradient dphi/dq and Hessian d2phi/dq2.
-  bool row_local(const Row& r, const double* x, double* q, double* phi, Eigen::VectorXd* grad,
-                 Eigen::MatrixXd* hess) const;
+  static constexpr int kMaxQ = 4;  // quantities of a row: at most 3 axes and T
+  // The row's quantities q at x (axis values, then T if the row uses it); returns their number.
+  int row_quantities(const Row& r, const double* x, double* q) const;
+  template <class S>
+  S row_phi(const Row& r, const S* q) const;
+  template <int N, int O>
+  void row_derivatives(const Row& r, const double* q, double* phi, double* grad,
+                       double* hess) const;
+  template <int O>
+  void row_of_order(const Row& r, const double* q, int nq, double* phi, double* grad,
+                    double* hess) const;
+  // The row value, its gradient dphi/dq and (if hess) Hessian d2phi/dq2, row-major nq x nq.
+  bool row_local(const Row& r, const double* x, double* phi, double* grad, double* hess) const;
   Eigen::Vector3d start_, goal_;
   std::vector<Obstacle> obstacles_;
   Limits limits_;

@@ -5,8 +5,10 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 #include "guidance/intoptoa/perception/global_path.h"
 
@@ -423,6 +425,7 @@ BaselineResult solve_baseline(const scenes::SceneDesc& scene, const BaselineSett
   const std::vector<Obstacle> all = obstacles_from_scene(scene, world);
   res.obstacles = all;
   intoptoa::IpoptSolver solver(settings.solver);
+  std::unique_ptr<intoptoa::IpoptSolver> fallback;  // monotone mu, made when first needed
   std::vector<Eigen::Vector3d> points{m.start_W};
   for (const auto& w : m.waypoints()) points.push_back(w);
   res.ok = true;
@@ -436,40 +439,55 @@ BaselineResult solve_baseline(const scenes::SceneDesc& scene, const BaselineSett
     const double ground = world.ground_height(a.x(), a.y());
     const std::vector<Guess> guesses = make_guesses(a, b, obs, settings, ground);
     int best = -1;
-    for (const Guess& g : guesses) {
-      if (!settings.guesses.empty() && std::find(settings.guesses.begin(), settings.guesses.end(),
-                                                 g.name) == settings.guesses.end())
-        continue;
-      Attempt at;
-      at.leg = static_cast<int>(leg);
-      at.guess = g.name;
-      const std::vector<double> x0 = guess_variables(prob, g.path_W);
-      const intoptoa::SolveResult r = solve_active_set(prob, solver, x0, settings, at);
-      at.status = intoptoa::to_string(r.status);
-      res.cpu_s += at.cpu_s;
-      if (!r.x.empty()) {
-        at.time_s = r.x[prob.t_index()];
-        at.violation = prob.max_violation(r.x.data());
-      } else {
-        at.violation = std::numeric_limits<double>::infinity();
+    // Ipopt's path on this non-convex problem turns on the last bits of its derivatives (a
+    // 1e-7 m change of the clearance margin moves case 6 between two local optima, and a
+    // rounding-level change of the limit rows' derivatives made case 1's return leg fail under
+    // the adaptive barrier update). A leg that no guess solves is solved again from every
+    // guess under the monotone update (pass 1); legs that pass 0 solves are unchanged.
+    for (int pass = 0; pass < 2 && best < 0; ++pass) {
+      if (pass == 1 && settings.solver.mu_strategy != "adaptive") break;
+      if (pass == 1 && !fallback) {
+        intoptoa::SolverOptions o = settings.solver;
+        o.mu_strategy = "monotone";
+        fallback = std::make_unique<intoptoa::IpoptSolver>(o);
       }
-      at.feasible = r.usable() && at.violation <= std::max(settings.solver.constr_viol_tol, 1e-6);
-      res.attempts.push_back(at);
-      if (at.feasible) {
-        const int idx = static_cast<int>(res.attempts.size()) - 1;
-        if (best < 0 || at.time_s < res.attempts[best].time_s - 1e-9) {
-          best = idx;
-          LegTrajectory lt;
-          lt.spec = settings.problem.spline;
-          const int p = prob.num_coefficients();
-          lt.cx.assign(r.x.begin(), r.x.begin() + p);
-          lt.cy.assign(r.x.begin() + p, r.x.begin() + 2 * p);
-          lt.cz.assign(r.x.begin() + 2 * p, r.x.begin() + 3 * p);
-          lt.duration = r.x[prob.t_index()];
-          if (res.trajectory.legs.size() > leg)
-            res.trajectory.legs[leg] = lt;
-          else
-            res.trajectory.legs.push_back(lt);
+      intoptoa::IpoptSolver& with = pass == 0 ? solver : *fallback;
+      const std::string suffix = pass == 0 ? "" : "/monotone";
+      for (const Guess& g : guesses) {
+        if (!settings.guesses.empty() && std::find(settings.guesses.begin(), settings.guesses.end(),
+                                                   g.name) == settings.guesses.end())
+          continue;
+        Attempt at;
+        at.leg = static_cast<int>(leg);
+        at.guess = g.name + suffix;
+        const std::vector<double> x0 = guess_variables(prob, g.path_W);
+        const intoptoa::SolveResult r = solve_active_set(prob, with, x0, settings, at);
+        at.status = intoptoa::to_string(r.status);
+        res.cpu_s += at.cpu_s;
+        if (!r.x.empty()) {
+          at.time_s = r.x[prob.t_index()];
+          at.violation = prob.max_violation(r.x.data());
+        } else {
+          at.violation = std::numeric_limits<double>::infinity();
+        }
+        at.feasible = r.usable() && at.violation <= std::max(settings.solver.constr_viol_tol, 1e-6);
+        res.attempts.push_back(at);
+        if (at.feasible) {
+          const int idx = static_cast<int>(res.attempts.size()) - 1;
+          if (best < 0 || at.time_s < res.attempts[best].time_s - 1e-9) {
+            best = idx;
+            LegTrajectory lt;
+            lt.spec = settings.problem.spline;
+            const int p = prob.num_coefficients();
+            lt.cx.assign(r.x.begin(), r.x.begin() + p);
+            lt.cy.assign(r.x.begin() + p, r.x.begin() + 2 * p);
+            lt.cz.assign(r.x.begin() + 2 * p, r.x.begin() + 3 * p);
+            lt.duration = r.x[prob.t_index()];
+            if (res.trajectory.legs.size() > leg)
+              res.trajectory.legs[leg] = lt;
+            else
+              res.trajectory.legs.push_back(lt);
+          }
         }
       }
     }

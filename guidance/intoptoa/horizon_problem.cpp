@@ -1,10 +1,14 @@
 #include "guidance/intoptoa/horizon_problem.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
+
+#include "guidance/intoptoa/hyperdual.h"
 
 namespace ofn::intoptoa {
 namespace {
@@ -345,143 +349,134 @@ void HorizonProblem::height_guidance(double x_G, double y_G, double* h, double* 
   hess[2] = s * s * hxx - 2 * c * s * hxy + c * c * hyy;
 }
 
-double HorizonProblem::row_value(const Row& r, const double* q, double* gq) const {
-  std::fill(gq, gq + kQ, 0.0);
-  const Eigen::Vector3d& m = params_.accel_max;
+HorizonProblem::Slots HorizonProblem::row_slots(const Row& r) {
   switch (r.kind) {
-    case RowKind::kClearance: {
-      if (in_.map == nullptr) {
-        gq[2] = 1.0;
-        return q[2] + in_.frame.origin_W.z();
-      }
-      double h, hx, hy;
-      height_guidance(q[0], q[1], &h, &hx, &hy, nullptr);
-      gq[0] = -hx;
-      gq[1] = -hy;
-      gq[2] = 1.0;
-      return q[2] + in_.frame.origin_W.z() - h;  // world height above the surface
-    }
+    case RowKind::kClearance:
+      return {3, {0, 1, 2}};
     case RowKind::kVelocity:
     case RowKind::kInitialVelocity:
     case RowKind::kFinalW:
     case RowKind::kFinalVelocity:
-      gq[3 + r.axis] = 1.0;
-      return q[3 + r.axis];
+      return {1, {3 + r.axis}};
     case RowKind::kHorizontalSpeedSq:
-      gq[3] = 2.0 * q[3];
-      gq[4] = 2.0 * q[4];
-      return q[3] * q[3] + q[4] * q[4];
-    case RowKind::kSpeedSq: {
-      double s = 0.0;
-      for (int d = 0; d < 3; ++d) {
-        gq[3 + d] = 2.0 * q[3 + d];
-        s += q[3 + d] * q[3 + d];
-      }
-      return s;
-    }
-    case RowKind::kAccelEllipsoid: {
-      double s = 0.0;
-      for (int d = 0; d < 3; ++d) {
-        const double w = 1.0 / (m[d] * m[d]);
-        gq[6 + d] = 2.0 * q[6 + d] * w;
-        s += q[6 + d] * q[6 + d] * w;
-      }
-      return s;
-    }
-    case RowKind::kCommandAccelEllipsoid: {
-      double s = 0.0;
-      for (int d = 0; d < 3; ++d) {
-        const double w = 1.0 / (m[d] * m[d]);
-        const double tau = params_.lag_tau[d];
-        const double ac = q[6 + d] + tau * q[9 + d];
-        gq[6 + d] = 2.0 * ac * w;
-        gq[9 + d] = 2.0 * tau * ac * w;
-        s += ac * ac * w;
-      }
-      return s;
-    }
+      return {2, {3, 4}};
+    case RowKind::kSpeedSq:
+      return {3, {3, 4, 5}};
+    case RowKind::kAccelEllipsoid:
+      return {3, {6, 7, 8}};
+    case RowKind::kCommandAccelEllipsoid:
+      return {6, {6, 7, 8, 9, 10, 11}};
     case RowKind::kInitialPosition:
     case RowKind::kFinalX:
     case RowKind::kFinalZ:
     case RowKind::kFinalY:
-      gq[r.axis] = 1.0;
-      return q[r.axis];
+      return {1, {r.axis}};
     case RowKind::kInitialAccel:
     case RowKind::kFinalAccel:
-      gq[6 + r.axis] = 1.0;
-      return q[6 + r.axis];
+      return {1, {6 + r.axis}};
   }
-  return 0.0;
+  return {1, {0}};
 }
 
-void HorizonProblem::add_row_hessian(const Row& r, const double* q, double weight,
-                                     double* G) const {
+template <class S>
+S HorizonProblem::row_phi(const Row& r, const S* v, bool curvature) const {
   const Eigen::Vector3d& m = params_.accel_max;
   switch (r.kind) {
-    case RowKind::kClearance: {
-      if (in_.map == nullptr) return;
-      double h, hx, hy, H[3];
-      height_guidance(q[0], q[1], &h, &hx, &hy, H);
-      G[0 * kQ + 0] -= weight * H[0];
-      G[0 * kQ + 1] -= weight * H[1];
-      G[1 * kQ + 0] -= weight * H[1];
-      G[1 * kQ + 1] -= weight * H[2];
-      return;
-    }
-    case RowKind::kSpeedSq:
-      for (int d = 0; d < 3; ++d) G[(3 + d) * kQ + 3 + d] += 2.0 * weight;
-      return;
-    case RowKind::kHorizontalSpeedSq:
-      for (int d = 0; d < 2; ++d) G[(3 + d) * kQ + 3 + d] += 2.0 * weight;
-      return;
-    case RowKind::kAccelEllipsoid:
-      for (int d = 0; d < 3; ++d) G[(6 + d) * kQ + 6 + d] += 2.0 * weight / (m[d] * m[d]);
-      return;
-    case RowKind::kCommandAccelEllipsoid:
-      for (int d = 0; d < 3; ++d) {
-        const double w = 2.0 * weight / (m[d] * m[d]);
-        const double tau = params_.lag_tau[d];
-        G[(6 + d) * kQ + 6 + d] += w;
-        G[(6 + d) * kQ + 9 + d] += w * tau;
-        G[(9 + d) * kQ + 6 + d] += w * tau;
-        G[(9 + d) * kQ + 9 + d] += w * tau * tau;
+    case RowKind::kClearance: {  // v = x, y, z: world height above the surface
+      const S z_W = v[2] + in_.frame.origin_W.z();
+      if (in_.map == nullptr) return z_W;
+      double h, hx, hy, H[3] = {0.0, 0.0, 0.0};
+      height_guidance(value(v[0]), value(v[1]), &h, &hx, &hy, curvature ? H : nullptr);
+      if constexpr (std::is_same_v<S, double>) {
+        return z_W - h;
+      } else {
+        return z_W - compose2(v[0], v[1], h, hx, hy, H[0], H[1], H[2]);
       }
-      return;
+    }
+    case RowKind::kHorizontalSpeedSq:
+      return v[0] * v[0] + v[1] * v[1];
+    case RowKind::kSpeedSq:
+      return v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    case RowKind::kAccelEllipsoid: {
+      S s(0.0);
+      for (int d = 0; d < 3; ++d) s = s + v[d] * v[d] * (1.0 / (m[d] * m[d]));
+      return s;
+    }
+    case RowKind::kCommandAccelEllipsoid: {  // v = a, then da/dt: a_c = a + tau da/dt
+      S s(0.0);
+      for (int d = 0; d < 3; ++d) {
+        const S ac = v[d] + params_.lag_tau[d] * v[3 + d];
+        s = s + ac * ac * (1.0 / (m[d] * m[d]));
+      }
+      return s;
+    }
     default:
-      return;  // linear in q
+      return v[0];  // one quantity (a position, velocity or acceleration component)
   }
 }
 
-double HorizonProblem::node_cost(int j, const double* q, double* gq, double* G) const {
-  if (gq) std::fill(gq, gq + kQ, 0.0);
-  if (params_.cost != CostKind::kTracking) return 0.0;
-  const double mu = mu_[j], tau = tau_[j], T = q[12];
-  double L = 0.0, dL = 0.0, ddL = 0.0;
-  double e[3], w[3];
+template <class S>
+S HorizonProblem::cost_phi(int j, const S* v) const {
+  // v = x, y, z, T: mu_j T sum_d ((p_d - (p_T0,d + v_T,d tau_j T)) / R_d)^2
+  const S& T = v[3];
+  S L(0.0);
   for (int d = 0; d < 3; ++d) {
     const double R = params_.cost_scale[d];
-    w[d] = 1.0 / (R * R);
-    const double vt = in_.target_velocity_G[d] * tau;  // d(target)/dT
-    e[d] = q[d] - (in_.target_G[d] + vt * T);
-    L += e[d] * e[d] * w[d];
-    dL += -2.0 * e[d] * vt * w[d];
-    ddL += 2.0 * vt * vt * w[d];
+    const S e = v[d] - (in_.target_G[d] + (in_.target_velocity_G[d] * tau_[j]) * T);
+    L = L + e * e * (1.0 / (R * R));
   }
-  if (gq) {
-    for (int d = 0; d < 3; ++d) gq[d] = 2.0 * mu * T * e[d] * w[d];
-    gq[12] = mu * L + mu * T * dL;
+  return mu_[j] * T * L;
+}
+
+template <int N, int O>
+double HorizonProblem::term_derivatives(const Row* r, int j, const double* q, const Slots& s,
+                                        double w, double* gq, double* G) const {
+  // Six slots whatever N (row_phi reads as many as the row's kind has: N of them).
+  std::array<HD<N, O>, 6> v{};
+  for (int i = 0; i < N; ++i) v[i] = HD<N, O>::variable(q[s.idx[i]], i);
+  const HD<N, O> f = r ? row_phi(*r, v.data(), O == 2) : cost_phi(j, v.data());
+  for (int a = 0; a < N; ++a) gq[s.idx[a]] += w * f.g[a];
+  if constexpr (O == 2) {
+    for (int a = 0; a < N; ++a)
+      for (int b = 0; b < N; ++b) G[s.idx[a] * kQ + s.idx[b]] += w * f.h[a * N + b];
   }
-  if (G) {
-    for (int d = 0; d < 3; ++d) {
-      const double vt = in_.target_velocity_G[d] * tau;
-      G[d * kQ + d] += 2.0 * mu * T * w[d];
-      const double c = 2.0 * mu * w[d] * (e[d] - T * vt);
-      G[d * kQ + 12] += c;
-      G[12 * kQ + d] += c;
-    }
-    G[12 * kQ + 12] += 2.0 * mu * dL + mu * T * ddL;
+  return f.v;
+}
+
+template <int O>
+double HorizonProblem::term_of_order(const Row* r, int j, const double* q, double w, double* gq,
+                                     double* G) const {
+  const Slots s = r ? row_slots(*r) : Slots{4, {0, 1, 2, 12}};
+  switch (s.n) {
+    case 1:
+      return term_derivatives<1, O>(r, j, q, s, w, gq, G);
+    case 2:
+      return term_derivatives<2, O>(r, j, q, s, w, gq, G);
+    case 3:
+      return term_derivatives<3, O>(r, j, q, s, w, gq, G);
+    case 4:
+      return term_derivatives<4, O>(r, j, q, s, w, gq, G);
+    default:
+      return term_derivatives<6, O>(r, j, q, s, w, gq, G);
   }
-  return mu * T * L;
+}
+
+double HorizonProblem::term(const Row* r, int j, const double* q, double w, double* gq,
+                            double* G) const {
+  // Without a Hessian to fill, first-order numbers (the same value and gradient, bit for bit).
+  return G ? term_of_order<2>(r, j, q, w, gq, G) : term_of_order<1>(r, j, q, w, gq, nullptr);
+}
+
+double HorizonProblem::row_value(const Row& r, const double* q) const {
+  const Slots s = row_slots(r);
+  double v[6];
+  for (int i = 0; i < s.n; ++i) v[i] = q[s.idx[i]];
+  return row_phi(r, v, false);
+}
+
+double HorizonProblem::node_cost(int j, const double* q) const {
+  const double v[4] = {q[0], q[1], q[2], q[12]};
+  return cost_phi(j, v);
 }
 
 void HorizonProblem::chain_gradient(int j, const double* q, const double* gq, double* gy) const {
@@ -513,7 +508,7 @@ bool HorizonProblem::eval_f(const double* x, double* f) const {
   double q[kQ], sum = 0.0;
   for (int j = 0; j < n_all_; ++j) {
     node_quantities(x, j, q);
-    sum += node_cost(j, q, nullptr, nullptr);
+    sum += node_cost(j, q);
   }
   *f = sum;
   return std::isfinite(sum);
@@ -530,7 +525,8 @@ bool HorizonProblem::eval_grad_f(const double* x, double* grad) const {
   const int k = k_;
   for (int j = 0; j < n_all_; ++j) {
     node_quantities(x, j, q);
-    node_cost(j, q, gq, nullptr);
+    std::fill(gq, gq + kQ, 0.0);
+    term(nullptr, j, q, 1.0, gq, nullptr);
     chain_gradient(j, q, gq, gy);
     for (int d = 0; d < 3; ++d) {
       for (int i = 0; i < k; ++i) grad[d * p_ + first_[j] + i] += gy[d * k + i];
@@ -544,11 +540,11 @@ bool HorizonProblem::eval_grad_f(const double* x, double* grad) const {
 }
 
 bool HorizonProblem::eval_g(const double* x, double* g) const {
-  double q[kQ], gq[kQ];
+  double q[kQ];
   for (int j = 0; j < n_all_; ++j) {
     node_quantities(x, j, q);
     for (int r : node_rows_[j]) {
-      g[r] = row_value(row_data_[r], q, gq);
+      g[r] = row_value(row_data_[r], q);
       if (!std::isfinite(g[r])) return false;
     }
   }
@@ -561,7 +557,8 @@ bool HorizonProblem::eval_jac_g(const double* x, double* values) const {
     node_quantities(x, j, q);
     for (int r : node_rows_[j]) {
       const Row& row = row_data_[r];
-      row_value(row, q, gq);
+      std::fill(gq, gq + kQ, 0.0);
+      term(&row, j, q, 1.0, gq, nullptr);
       chain_gradient(j, q, gq, gy);
       for (int e = row.jac_begin; e < row.jac_end; ++e) {
         values[e] = gy[jac_local_[e]];
@@ -577,24 +574,17 @@ bool HorizonProblem::eval_h(const double* x, double obj_factor, const double* la
   const int nnz = hessian_nnz();
   std::fill(values, values + nnz, 0.0);
   const int k = k_, L = 3 * k + 1;
-  double q[kQ], gq[kQ], gacc[kQ], G[kQ * kQ], Hphi[kQ * kQ], tmp[kQ * kQ];
+  double q[kQ], gacc[kQ], G[kQ * kQ], Hphi[kQ * kQ], tmp[kQ * kQ];
   for (int j = 0; j < n_all_; ++j) {
     node_quantities(x, j, q);
     std::fill(G, G + kQ * kQ, 0.0);
     std::fill(gacc, gacc + kQ, 0.0);
     // Weighted q-space gradient and Hessian of the cost and the rows at this node.
-    if (params_.cost == CostKind::kTracking && obj_factor != 0.0) {
-      double Gc[kQ * kQ] = {};
-      node_cost(j, q, gq, Gc);
-      for (int a = 0; a < kQ; ++a) gacc[a] += obj_factor * gq[a];
-      for (int a = 0; a < kQ * kQ; ++a) G[a] += obj_factor * Gc[a];
-    }
+    if (params_.cost == CostKind::kTracking && obj_factor != 0.0)
+      term(nullptr, j, q, obj_factor, gacc, G);
     for (int r : node_rows_[j]) {
-      const Row& row = row_data_[r];
       if (lambda[r] == 0.0) continue;
-      row_value(row, q, gq);
-      for (int a = 0; a < kQ; ++a) gacc[a] += lambda[r] * gq[a];
-      add_row_hessian(row, q, lambda[r], G);
+      term(&row_data_[r], j, q, lambda[r], gacc, G);
     }
     // Chain to phi = (D_{r,d}, T): q_{r,d} = D_{r,d} T^-r, so dq/dphi is diagonal (sd_a = T^-r)
     // plus a t_f column (ct_a = -r q_a / T): Hphi = J^T G J + sum_a g_a d2q_a/dphi2, O(13^2).

@@ -20,8 +20,11 @@
 // waypoint (input terminal_rest): also u = v = 0, y = y_f and a = 0, i.e. rest at the goal. These
 // rest rows are always in the problem (fixed sparsity) and free unless terminal_rest is set.
 //
-// Derivatives are analytic; the height map's second derivatives (for the exact Hessian) are
-// central differences of its analytic gradient with step `height_hessian_step`.
+// Derivatives: each row and the cost term of a node are written once as functions of the few node
+// quantities they read (guidance/intoptoa/hyperdual.h); their exact gradients and Hessians in
+// those quantities are chained to the coefficients and t_f. The height surface enters by its
+// value, analytic gradient and curvature; the map gives no second derivatives, so the curvature
+// is central differences of its gradient with step `height_hessian_step`.
 #pragma once
 
 #include <Eigen/Core>
@@ -183,12 +186,30 @@ class HorizonProblem final : public SparseNlp {
     double q[kQ];
   };
   void node_quantities(const double* x, int j, double* q) const;
-  /// Value and q-gradient of one row.
-  double row_value(const Row& r, const double* q, double* gq) const;
-  /// Adds weight * q-Hessian of a row into Gqq (13 x 13, row-major).
-  void add_row_hessian(const Row& r, const double* q, double weight, double* Gqq) const;
-  /// Cost contribution of node j: value, q-gradient, q-Hessian (if non-null).
-  double node_cost(int j, const double* q, double* gq, double* Gqq) const;
+  /// The node quantities (indices into q) a row or the cost reads, at most 6.
+  struct Slots {
+    int n;
+    int idx[6];
+  };
+  static Slots row_slots(const Row& r);
+  /// A row's value as a function of its slots v (double or hyper-dual); `curvature`: the
+  /// height surface's second derivatives are needed (for the Hessian).
+  template <class S>
+  S row_phi(const Row& r, const S* v, bool curvature) const;
+  /// Node j's cost term as a function of v = (x, y, z, T).
+  template <class S>
+  S cost_phi(int j, const S* v) const;
+  /// A row (r) or node j's cost term (r null) on hyper-dual numbers: returns its value, adds w
+  /// times its q-gradient to gq and, if G is not null, w times its q-Hessian to G (13 x 13,
+  /// row-major).
+  double term(const Row* r, int j, const double* q, double w, double* gq, double* G) const;
+  template <int O>
+  double term_of_order(const Row* r, int j, const double* q, double w, double* gq, double* G) const;
+  template <int N, int O>
+  double term_derivatives(const Row* r, int j, const double* q, const Slots& s, double w,
+                          double* gq, double* G) const;
+  double row_value(const Row& r, const double* q) const;
+  double node_cost(int j, const double* q) const;
   /// Chains a q-gradient to the node's local variables: out[d * k + i] and out[3k] (T).
   void chain_gradient(int j, const double* q, const double* gq, double* gy) const;
   void height_guidance(double x_G, double y_G, double* h, double* gx, double* gy,

@@ -5,8 +5,8 @@
 # study scenario (scripts/studies.sh runs them all).
 ofn_library(chapter3
             SOURCES ocp.cpp spline1d.cpp time_optimal.cpp reference.cpp terrain.cpp
-            HEADERS ocp.h spline1d.h reference.h terrain.h hyperdual.h studies.h
-            DEPS ofn::core ofn::bspline ofn::intoptoa_ipopt nlohmann_json::nlohmann_json)
+            HEADERS ocp.h spline1d.h reference.h terrain.h studies.h
+            DEPS ofn::core ofn::nlp ofn::bspline ofn::intoptoa_ipopt nlohmann_json::nlohmann_json)
 ofn_library(studies SOURCES runner.cpp HEADERS runner.h DEPS ofn::chapter3)
 add_executable(ofnstudies ofnstudies_main.cpp)
 target_link_libraries(ofnstudies PRIVATE ofn::studies)

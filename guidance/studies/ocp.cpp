@@ -11,6 +11,8 @@ MultiPhaseOcp::MultiPhaseOcp(std::vector<PhaseSpec> phases) {
   if (phases.empty()) throw std::invalid_argument("MultiPhaseOcp: no phase");
   for (const PhaseSpec& s : phases) {
     if (s.spline.order < 5) throw std::invalid_argument("MultiPhaseOcp: spline order < 5");
+    // The derivative scratch of a node is sized for 3 k + 1 <= 37 local variables.
+    if (s.spline.order > 12) throw std::invalid_argument("MultiPhaseOcp: spline order > 12");
     if (s.nodes < 2) throw std::invalid_argument("MultiPhaseOcp: fewer than 2 nodes");
     Phase ph{s, intoptoa::BSpline(s.spline), 0, 0, 0, 0, {}, {}};
     ph.p = ph.basis.num_coefficients();
@@ -458,15 +460,17 @@ bool MultiPhaseOcp::eval_h(const double* x, double obj_factor, const double* lam
   const int nh = hessian_nnz();
   for (int i = 0; i < nh; ++i) values[i] = 0.0;
   Q q;
-  double gz[3 * 12 + 1];
-  std::vector<double> hz(static_cast<std::size_t>(37) * 37);
+  // Local sizes are at most 3 k + 1 = 37 (k <= 12): the scratch is on the stack, no allocation.
+  constexpr int kMaxL = 3 * 12 + 1;
+  double gz[kMaxL];
+  double hz[kMaxL * kMaxL];
   auto node_term = [&](const Row& r, double w) {
     if (w == 0.0) return;
     seeded(x, r.phase, r.node, q);
     const Hq v = r.f(q);
     const int L = local_size(r.phase);
-    std::fill(hz.begin(), hz.end(), 0.0);
-    local_derivatives(x, r.phase, r.node, v, gz, hz.data());
+    std::fill(hz, hz + L * L, 0.0);
+    local_derivatives(x, r.phase, r.node, v, gz, hz);
     for (int a = 0; a < L; ++a) {
       for (int b = 0; b <= a; ++b) {
         values[r.hess[a * (a + 1) / 2 + b]] += w * hz[a * L + b];
@@ -481,9 +485,9 @@ bool MultiPhaseOcp::eval_h(const double* x, double obj_factor, const double* lam
       continue;
     }
     const int La = local_size(r.phase), Lb = local_size(r.phase_b);
-    link_derivatives(x, r.phase, r.node, r.qi, gz, hz.data());
+    link_derivatives(x, r.phase, r.node, r.qi, gz, hz);
     for (int l = 0; l < La; ++l) values[r.hess[l]] += lambda[i] * hz[l];
-    link_derivatives(x, r.phase_b, r.node_b, r.qi, gz, hz.data());
+    link_derivatives(x, r.phase_b, r.node_b, r.qi, gz, hz);
     for (int l = 0; l < Lb; ++l) values[r.hess[La + l]] -= lambda[i] * hz[l];
   }
   for (int i = 0; i < nh; ++i) {

@@ -15,11 +15,12 @@
 #include <vector>
 
 #include "guidance/intoptoa/bspline.h"
+#include "guidance/intoptoa/hyperdual.h"
 #include "guidance/intoptoa/nlp.h"
-#include "guidance/studies/hyperdual.h"
 
 namespace ofn::studies {
 
+using intoptoa::HD;
 constexpr int kQ = 13;
 using Hq = HD<kQ>;
 using Q = std::array<Hq, kQ>;
@@ -37,7 +38,7 @@ struct PhaseSpec {
 
 class MultiPhaseOcp : public intoptoa::SparseNlp {
  public:
-  /// Throws std::invalid_argument for a spline of order < 5 or fewer than 2 nodes.
+  /// Throws std::invalid_argument for a spline of order < 5 or > 12, or fewer than 2 nodes.
   explicit MultiPhaseOcp(std::vector<PhaseSpec> phases);
 
   int num_phases() const { return static_cast<int>(phases_.size()); }

@@ -11,6 +11,7 @@
 #include "guidance/baseline/baseline_solver.h"
 #include "scenes/scene.h"
 #include "scenes/scene_world.h"
+#include "tests/nlp_check.h"
 
 namespace ofn::baseline {
 namespace {
@@ -92,58 +93,13 @@ TEST(BaselineProblem, JacobianAndHessianMatchFiniteDifferences) {
   std::vector<double> x =
       guess_variables(prob, {{0, 0, 10}, {40, 10, 30}, {60, 20, 28}, {100, 0, 10}});
   for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.3 * std::sin(1.7 * i);  // generic point
-  const int n = prob.num_variables(), m = prob.num_constraints();
-  std::vector<int> jr(prob.jacobian_nnz()), jc(prob.jacobian_nnz());
-  prob.jacobian_structure(jr.data(), jc.data());
-  std::vector<double> jv(prob.jacobian_nnz());
-  ASSERT_TRUE(prob.eval_jac_g(x.data(), jv.data()));
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n);
-  for (int k = 0; k < prob.jacobian_nnz(); ++k) J(jr[k], jc[k]) += jv[k];
-  std::vector<double> gp(m), gm(m);
-  const double h = 1e-6;
-  for (int v = 0; v < n; ++v) {
-    std::vector<double> xp = x, xm = x;
-    xp[v] += h;
-    xm[v] -= h;
-    ASSERT_TRUE(prob.eval_g(xp.data(), gp.data()));
-    ASSERT_TRUE(prob.eval_g(xm.data(), gm.data()));
-    for (int r = 0; r < m; ++r) {
-      const double fd = (gp[r] - gm[r]) / (2 * h);
-      ASSERT_NEAR(J(r, v), fd, 1e-5 * (1.0 + std::abs(fd))) << "row " << r << " var " << v;
-    }
-  }
-  // Hessian of the Lagrangian against differences of J^T lambda.
+  const int m = prob.num_constraints();
   std::vector<double> lambda(m);
   for (int r = 0; r < m; ++r) lambda[r] = 0.5 + 0.25 * std::cos(0.9 * r);
-  std::vector<int> hr(prob.hessian_nnz()), hc(prob.hessian_nnz());
-  prob.hessian_structure(hr.data(), hc.data());
-  std::vector<double> hv(prob.hessian_nnz());
-  ASSERT_TRUE(prob.eval_h(x.data(), 1.0, lambda.data(), hv.data()));
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
-  for (int k = 0; k < prob.hessian_nnz(); ++k) {
-    ASSERT_GE(hr[k], hc[k]);
-    H(hr[k], hc[k]) += hv[k];
-    if (hr[k] != hc[k]) H(hc[k], hr[k]) += hv[k];
-  }
-  const Eigen::Map<const Eigen::VectorXd> lam(lambda.data(), m);
-  const auto grad_lag = [&](const std::vector<double>& xx) {
-    std::vector<double> v(prob.jacobian_nnz());
-    EXPECT_TRUE(prob.eval_jac_g(xx.data(), v.data()));
-    Eigen::MatrixXd Jx = Eigen::MatrixXd::Zero(m, n);
-    for (int k = 0; k < prob.jacobian_nnz(); ++k) Jx(jr[k], jc[k]) += v[k];
-    return Eigen::VectorXd(Jx.transpose() * lam);
-  };
-  const double hh = 1e-5;
-  for (int v = 0; v < n; ++v) {
-    std::vector<double> xp = x, xm = x;
-    xp[v] += hh;
-    xm[v] -= hh;
-    const Eigen::VectorXd col = (grad_lag(xp) - grad_lag(xm)) / (2 * hh);
-    for (int u = 0; u < n; ++u)
-      ASSERT_NEAR(H(u, v), col[u], 2e-4 * (1.0 + std::abs(col[u]))) << u << "," << v;
-  }
-  // Cost gradient.
-  std::vector<double> gf(n);
+  // The one finite-difference harness (tests/nlp_check.h): the cost gradient, the Jacobian and
+  // the Hessian of the Lagrangian, now exact for the clearance rows too.
+  test::expect_nlp_derivatives(prob, x, lambda, 1.0, "baseline leg");
+  std::vector<double> gf(prob.num_variables());
   ASSERT_TRUE(prob.eval_grad_f(x.data(), gf.data()));
   EXPECT_EQ(gf[prob.t_index()], 1.0);
 }

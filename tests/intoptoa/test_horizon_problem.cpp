@@ -8,6 +8,7 @@
 #include "core/rng.h"
 #include "guidance/intoptoa/horizon_problem.h"
 #include "test_maps.h"
+#include "tests/nlp_check.h"
 
 namespace ofn::intoptoa {
 namespace {
@@ -41,29 +42,11 @@ std::vector<double> random_point(const HorizonProblem& prob, core::Rng& rng) {
   return x;
 }
 
-Eigen::MatrixXd dense_jacobian(const HorizonProblem& prob, const std::vector<double>& x) {
-  const int nnz = prob.jacobian_nnz();
-  std::vector<int> r(nnz), c(nnz);
-  std::vector<double> v(nnz);
-  prob.jacobian_structure(r.data(), c.data());
-  EXPECT_TRUE(prob.eval_jac_g(x.data(), v.data()));
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(prob.num_constraints(), prob.num_variables());
-  for (int e = 0; e < nnz; ++e) J(r[e], c[e]) += v[e];
-  return J;
-}
-
-Eigen::VectorXd lagrangian_gradient(const HorizonProblem& prob, const std::vector<double>& x,
-                                    double sigma, const Eigen::VectorXd& lambda) {
-  Eigen::VectorXd g(prob.num_variables());
-  EXPECT_TRUE(prob.eval_grad_f(x.data(), g.data()));
-  return sigma * g + dense_jacobian(prob, x).transpose() * lambda;
-}
-
 void check_derivatives(const HorizonParams& params, std::uint64_t seed) {
   core::Rng rng(seed, "test.horizon.derivatives");
   BumpMap map(25.0, 60.0, 5.0, 15.0, 20.0);
   HorizonProblem prob(params);
-  const int n = prob.num_variables(), m = prob.num_constraints();
+  const int m = prob.num_constraints();
   for (int trial = 0; trial < 4; ++trial) {
     HorizonInput in = random_input(rng, &map);
     // Put the bump under the path so the clearance rows have curvature.
@@ -71,83 +54,12 @@ void check_derivatives(const HorizonParams& params, std::uint64_t seed) {
     in.frame.heading = 0.0;
     prob.set_input(in);
     const std::vector<double> x = random_point(prob, rng);
-
-    // Gradient of the cost against central differences.
-    Eigen::VectorXd grad(n);
-    ASSERT_TRUE(prob.eval_grad_f(x.data(), grad.data()));
-    for (int i = 0; i < n; ++i) {
-      const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
-      std::vector<double> xp = x, xm = x;
-      xp[i] += h;
-      xm[i] -= h;
-      double fp, fm;
-      ASSERT_TRUE(prob.eval_f(xp.data(), &fp));
-      ASSERT_TRUE(prob.eval_f(xm.data(), &fm));
-      const double fd = (fp - fm) / (2 * h);
-      EXPECT_NEAR(grad[i], fd, 1e-6 * (1.0 + std::abs(fd))) << "grad " << i;
-    }
-
-    // Jacobian against central differences, and every non-zero inside the declared structure.
-    const Eigen::MatrixXd J = dense_jacobian(prob, x);
-    std::set<std::pair<int, int>> structure;
-    {
-      std::vector<int> r(prob.jacobian_nnz()), c(prob.jacobian_nnz());
-      prob.jacobian_structure(r.data(), c.data());
-      for (std::size_t e = 0; e < r.size(); ++e) structure.insert({r[e], c[e]});
-      EXPECT_EQ(structure.size(), r.size()) << "duplicate Jacobian entries";
-    }
-    for (int i = 0; i < n; ++i) {
-      const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
-      std::vector<double> xp = x, xm = x;
-      xp[i] += h;
-      xm[i] -= h;
-      Eigen::VectorXd gp(m), gm(m);
-      ASSERT_TRUE(prob.eval_g(xp.data(), gp.data()));
-      ASSERT_TRUE(prob.eval_g(xm.data(), gm.data()));
-      const Eigen::VectorXd fd = (gp - gm) / (2 * h);
-      for (int r = 0; r < m; ++r) {
-        EXPECT_NEAR(J(r, i), fd[r], 1e-5 * (1.0 + std::abs(fd[r]))) << "jac " << r << "," << i;
-        if (std::abs(fd[r]) > 1e-7) {
-          EXPECT_TRUE(structure.count({r, i})) << "non-zero outside structure " << r << "," << i;
-        }
-      }
-    }
-
-    // Hessian of the Lagrangian against central differences of its analytic gradient.
-    Eigen::VectorXd lambda(m);
+    std::vector<double> lambda(m);
     for (int r = 0; r < m; ++r) lambda[r] = rng.uniform(-2.0, 2.0);
     const double sigma = rng.uniform(0.5, 2.0);
-    const int hnz = prob.hessian_nnz();
-    std::vector<int> hr(hnz), hc(hnz);
-    std::vector<double> hv(hnz);
-    prob.hessian_structure(hr.data(), hc.data());
-    ASSERT_TRUE(prob.eval_h(x.data(), sigma, lambda.data(), hv.data()));
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
-    std::set<std::pair<int, int>> hstruct;
-    for (int e = 0; e < hnz; ++e) {
-      ASSERT_GE(hr[e], hc[e]) << "Hessian entries must be in the lower triangle";
-      H(hr[e], hc[e]) += hv[e];
-      hstruct.insert({hr[e], hc[e]});
-    }
-    EXPECT_EQ(hstruct.size(), static_cast<std::size_t>(hnz));
-    for (int i = 0; i < n; ++i) {
-      const double h = 1e-5 * std::max(1.0, std::abs(x[i]));
-      std::vector<double> xp = x, xm = x;
-      xp[i] += h;
-      xm[i] -= h;
-      const Eigen::VectorXd fd = (lagrangian_gradient(prob, xp, sigma, lambda) -
-                                  lagrangian_gradient(prob, xm, sigma, lambda)) /
-                                 (2 * h);
-      for (int r = i; r < n; ++r) {
-        // Tolerance: central-difference truncation plus the map's own second-difference
-        // approximation (relative (step / sigma_map)^2 ~ 1e-5).
-        EXPECT_NEAR(H(r, i), fd[r], 2e-4 * (1.0 + std::abs(fd[r]))) << "hess " << r << "," << i;
-        if (std::abs(fd[r]) > 1e-6) {
-          EXPECT_TRUE(hstruct.count({r, i}))
-              << "Hessian non-zero outside structure " << r << "," << i;
-        }
-      }
-    }
+    // Hessian tolerance: central-difference truncation plus the map's own second-difference
+    // curvature (relative (step / sigma_map)^2 ~ 1e-5), the harness's default.
+    test::expect_nlp_derivatives(prob, x, lambda, sigma, "trial " + std::to_string(trial));
   }
 }
 

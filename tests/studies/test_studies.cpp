@@ -13,6 +13,7 @@
 #include "guidance/studies/runner.h"
 #include "guidance/studies/studies.h"
 #include "guidance/studies/terrain.h"
+#include "tests/nlp_check.h"
 
 namespace ofn::studies {
 namespace {
@@ -86,74 +87,18 @@ struct Fixture {
   }
 };
 
-TEST(StudiesOcp, JacobianMatchesFiniteDifferences) {
+// Cost gradient, Jacobian and Hessian of the Lagrangian through the one finite-difference
+// harness (tests/nlp_check.h).
+TEST(StudiesOcp, DerivativesMatchFiniteDifferences) {
   Fixture f;
   const auto& ocp = f.ocp;
-  std::vector<double> x = f.point();
-  const int n = ocp.num_variables(), m = ocp.num_constraints(), nnz = ocp.jacobian_nnz();
-  std::vector<int> r(nnz), c(nnz);
-  ocp.jacobian_structure(r.data(), c.data());
-  std::vector<double> J(nnz), dense(static_cast<std::size_t>(m) * n, 0.0);
-  ASSERT_TRUE(ocp.eval_jac_g(x.data(), J.data()));
-  for (int e = 0; e < nnz; ++e) dense[static_cast<std::size_t>(r[e]) * n + c[e]] += J[e];
-  std::vector<double> gp(m), gm(m);
-  for (int i = 0; i < n; ++i) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
-    auto xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    ASSERT_TRUE(ocp.eval_g(xp.data(), gp.data()));
-    ASSERT_TRUE(ocp.eval_g(xm.data(), gm.data()));
-    for (int k = 0; k < m; ++k) {
-      const double fd = (gp[k] - gm[k]) / (2 * h);
-      EXPECT_NEAR(dense[static_cast<std::size_t>(k) * n + i], fd,
-                  1e-5 * std::max(1.0, std::abs(fd)))
-          << "row " << k << " var " << i;
-    }
-  }
-}
-
-TEST(StudiesOcp, HessianMatchesFiniteDifferencesOfTheLagrangianGradient) {
-  Fixture f;
-  const auto& ocp = f.ocp;
-  std::vector<double> x = f.point();
-  const int n = ocp.num_variables(), m = ocp.num_constraints();
+  const std::vector<double> x = f.point();
+  const int m = ocp.num_constraints();
   std::vector<double> lambda(m);
   for (int k = 0; k < m; ++k) lambda[k] = 0.1 + 0.01 * (k % 7);
-  const double sigma = 0.7;
-  const int nnz = ocp.jacobian_nnz();
-  std::vector<int> r(nnz), c(nnz);
-  ocp.jacobian_structure(r.data(), c.data());
-  auto lag_grad = [&](const std::vector<double>& xx) {
-    std::vector<double> g(n), J(nnz);
-    EXPECT_TRUE(ocp.eval_grad_f(xx.data(), g.data()));
-    EXPECT_TRUE(ocp.eval_jac_g(xx.data(), J.data()));
-    for (int i = 0; i < n; ++i) g[i] *= sigma;
-    for (int e = 0; e < nnz; ++e) g[c[e]] += lambda[r[e]] * J[e];
-    return g;
-  };
-  const int hn = ocp.hessian_nnz();
-  std::vector<int> hr(hn), hc(hn);
-  ocp.hessian_structure(hr.data(), hc.data());
-  std::vector<double> H(hn), dense(static_cast<std::size_t>(n) * n, 0.0);
-  ASSERT_TRUE(ocp.eval_h(x.data(), sigma, lambda.data(), H.data()));
-  for (int e = 0; e < hn; ++e) {
-    ASSERT_GE(hr[e], hc[e]);
-    dense[static_cast<std::size_t>(hr[e]) * n + hc[e]] += H[e];
-  }
-  for (int j = 0; j < n; ++j) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x[j]));
-    auto xp = x, xm = x;
-    xp[j] += h;
-    xm[j] -= h;
-    const auto gp = lag_grad(xp), gm = lag_grad(xm);
-    for (int i = j; i < n; ++i) {
-      const double fd = (gp[i] - gm[i]) / (2 * h);
-      EXPECT_NEAR(dense[static_cast<std::size_t>(i) * n + j], fd,
-                  2e-4 * std::max(1.0, std::abs(fd)))
-          << "(" << i << ", " << j << ")";
-    }
-  }
+  test::NlpCheckOptions o;
+  o.second_step = 1e-6;
+  test::expect_nlp_derivatives(ocp, x, lambda, 0.7, "multi-phase OCP", o);
 }
 
 // The hull nodes hold the control points of the derivatives: the curve's velocity,
