@@ -124,6 +124,14 @@ HD<N, O> operator-(double s, const HD<N, O>& a) {
   return s + (-1.0) * a;
 }
 template <int N, int O>
+HD<N, O> operator/(const HD<N, O>& a, double s) {
+  HD<N, O> r(a.v / s);
+  for (int i = 0; i < N; ++i) r.g[i] = a.g[i] / s;
+  if constexpr (O == 2)
+    for (int i = 0; i < N * N; ++i) r.h[i] = a.h[i] / s;
+  return r;
+}
+template <int N, int O>
 HD<N, O> operator/(const HD<N, O>& a, const HD<N, O>& b) {
   const double ib = 1.0 / b.v;
   return a * compose(b, ib, -ib * ib, 2.0 * ib * ib * ib);

@@ -1,13 +1,19 @@
 #include "guidance/studies/reference.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <memory>
 #include <vector>
 
+#include "guidance/intoptoa/hyperdual.h"
 #include "guidance/intoptoa/nlp.h"
 #include "guidance/studies/studies.h"
 
 namespace ofn::studies {
+
+using intoptoa::HD;
+
 namespace {
 
 // State (z, w, a) after s seconds at constant command c from (z0, w0, a0), Eq. 69-71 in 1-D.
@@ -165,58 +171,68 @@ class ClimbNlp final : public intoptoa::SparseNlp {
   }
   bool eval_g(const double* x, double* g) const override {
     for (int i = 0; i < N_; ++i) {
-      const double* p = x + nv_ * i;
-      const double* q = x + nv_ * (i + 1);
-      const double h = x[h_of(i)];
       double* r = g + (defects() + 1) * i;
-      r[0] = q[0] - p[0] - 0.5 * h * (p[1] + q[1]);
-      r[1] = q[1] - p[1] - 0.5 * h * (p[2] + q[2]);
-      if (lag_) r[2] = q[2] - p[2] - 0.5 * h / c_.tau * (p[3] + q[3] - p[2] - q[2]);
-      r[defects()] = x[h_of(i + 1)] - h;
+      for (int d = 0; d < defects(); ++d) {
+        const std::array<int, 5> c = defect_vars(i, d);
+        double v[5];
+        for (int k = 0; k < 5; ++k) v[k] = x[c[k]];
+        r[d] = defect(d, v);
+      }
+      r[defects()] = x[h_of(i + 1)] - x[h_of(i)];
     }
     return true;
   }
   bool eval_jac_g(const double* x, double* v) const override {
     int e = 0;
     for (int i = 0; i < N_; ++i) {
-      const double* p = x + nv_ * i;
-      const double* q = x + nv_ * (i + 1);
-      const double h = x[h_of(i)];
-      for (int d = 0; d < 2; ++d) {
-        v[e++] = 1.0;
-        v[e++] = -1.0;
-        v[e++] = -0.5 * h;
-        v[e++] = -0.5 * h;
-        v[e++] = -0.5 * (p[d + 1] + q[d + 1]);
-      }
-      if (lag_) {
-        const double k = 0.5 * h / c_.tau;
-        v[e++] = 1.0 + k;
-        v[e++] = -1.0 + k;
-        v[e++] = -k;
-        v[e++] = -k;
-        v[e++] = -0.5 / c_.tau * (p[3] + q[3] - p[2] - q[2]);
+      for (int d = 0; d < defects(); ++d) {
+        const HD<5, 1> r = defect_hd<1>(x, i, d);
+        for (int k = 0; k < 5; ++k) v[e++] = r.g[k];
       }
       v[e++] = 1.0;
       v[e++] = -1.0;
     }
     return true;
   }
-  bool eval_h(const double*, double, const double* lambda, double* v) const override {
-    int e = 0;
+  bool eval_h(const double* x, double, const double* lambda, double* v) const override {
+    std::fill(v, v + hessian_nnz(), 0.0);
     for (int i = 0; i < N_; ++i) {
       const double* l = lambda + (defects() + 1) * i;
-      // v = w: from the z defect; v = a: w defect, and a defect (+1/(2 tau)); v = c: a defect.
-      const double dw = -0.5 * l[0];
-      const double da = -0.5 * l[1] + (lag_ ? 0.5 / c_.tau * l[2] : 0.0);
-      const double dc = lag_ ? -0.5 / c_.tau * l[2] : 0.0;
-      const double per[3] = {dw, da, dc};
-      for (int k = 0; k < nv_ - 2; ++k) {
-        v[e++] = per[k];
-        v[e++] = per[k];
+      for (int d = 0; d < defects(); ++d) {
+        const HD<5> r = defect_hd<2>(x, i, d);
+        const std::array<int, 5> c = defect_vars(i, d);
+        // The only second derivatives are (h_i, node value): row 4 of the local Hessian.
+        for (int k = 0; k < 4; ++k) {
+          if (r.h[4 * 5 + k] == 0.0) continue;
+          const int side = c[k] / nv_ - i, var = c[k] % nv_;
+          v[i * 2 * (nv_ - 2) + (var - 1) * 2 + side] += l[d] * r.h[4 * 5 + k];
+        }
       }
     }
     return true;
+  }
+
+ private:
+  // The local variables of defect d of interval i (the Jacobian's column order): with
+  // a = node i, b = node i + 1: (z_b, z_a, w_a, w_b, h), (w_b, w_a, a_a, a_b, h) and
+  // (a_b, a_a, c_a, c_b, h).
+  std::array<int, 5> defect_vars(int i, int d) const {
+    const int a = nv_ * i, b = nv_ * (i + 1);
+    return {b + d, a + d, a + d + 1, b + d + 1, h_of(i)};
+  }
+  // Defect d as a function of its local variables (double or hyper-dual): trapezoidal
+  // x_b - x_a - h (x'_a + x'_b) / 2 with z' = w, w' = a and a' = (c - a) / tau.
+  template <class S>
+  S defect(int d, const S* v) const {
+    if (d < 2) return v[0] - v[1] - 0.5 * v[4] * (v[2] + v[3]);
+    return v[0] - v[1] - 0.5 * v[4] / c_.tau * (v[2] + v[3] - v[1] - v[0]);
+  }
+  template <int O>
+  HD<5, O> defect_hd(const double* x, int i, int d) const {
+    const std::array<int, 5> c = defect_vars(i, d);
+    std::array<HD<5, O>, 5> v;
+    for (int k = 0; k < 5; ++k) v[k] = HD<5, O>::variable(x[c[k]], k);
+    return defect(d, v.data());
   }
 
  private:
@@ -228,22 +244,18 @@ class ClimbNlp final : public intoptoa::SparseNlp {
 
 }  // namespace
 
-CollocationResult climb_collocation(const ClimbProblem& c, int intervals,
-                                    const intoptoa::SolverOptions& opt) {
-  CollocationResult out;
-  out.intervals = intervals;
-  if (intervals < 2 || !(c.dz > 0.0 && c.accel > 0.0 && c.w_max > 0.0 && c.tau >= 0.0)) {
-    out.status = "bad problem";
-    return out;
-  }
-  ClimbNlp nlp(c, intervals);
+std::unique_ptr<intoptoa::SparseNlp> climb_collocation_nlp(const ClimbProblem& c, int intervals) {
+  return std::make_unique<ClimbNlp>(c, intervals);
+}
+
+std::vector<double> climb_collocation_start(const ClimbProblem& c, int intervals) {
   // Start: the zero-lag bang-coast-bang profile, slowed by 10 % (the acceleration by 1.21).
   const double tc = 1.1 * bang_coast_bang_time(c.dz, c.accel, c.accel, c.w_max);
   const double A = c.accel / 1.21, wm = c.w_max / 1.1;
   const double ta = std::min(wm / A, 0.5 * tc);
   const double wp = A * ta;
-  std::vector<double> x0(nlp.num_variables(), 0.0);
   const int nv = c.tau > 0.0 ? 5 : 4;
+  std::vector<double> x0(static_cast<std::size_t>(nv) * (intervals + 1), 0.0);
   for (int i = 0; i <= intervals; ++i) {
     const double t = tc * i / intervals;
     double z, w, a;
@@ -268,6 +280,19 @@ CollocationResult climb_collocation(const ClimbProblem& c, int intervals,
     if (nv == 5) p[3] = p[2];
     p[nv - 1] = tc / intervals;
   }
+  return x0;
+}
+
+CollocationResult climb_collocation(const ClimbProblem& c, int intervals,
+                                    const intoptoa::SolverOptions& opt) {
+  CollocationResult out;
+  out.intervals = intervals;
+  if (intervals < 2 || !(c.dz > 0.0 && c.accel > 0.0 && c.w_max > 0.0 && c.tau >= 0.0)) {
+    out.status = "bad problem";
+    return out;
+  }
+  ClimbNlp nlp(c, intervals);
+  const std::vector<double> x0 = climb_collocation_start(c, intervals);
   intoptoa::IpoptSolver solver(opt);
   const intoptoa::SolveResult r = solver.solve(nlp, x0);
   out.ok = r.usable();

@@ -13,7 +13,9 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "guidance/intoptoa/ipopt/ipopt_solver.h"
 
@@ -55,5 +57,10 @@ struct CollocationResult {
 /// command a_c at the nodes (tau > 0), or z, w and the control a (tau = 0).
 CollocationResult climb_collocation(const ClimbProblem& c, int intervals,
                                     const intoptoa::SolverOptions& opt);
+
+/// The NLP climb_collocation solves (for the derivative checks of tests/nlp_check.h), and the
+/// start point it solves from.
+std::unique_ptr<intoptoa::SparseNlp> climb_collocation_nlp(const ClimbProblem& c, int intervals);
+std::vector<double> climb_collocation_start(const ClimbProblem& c, int intervals);
 
 }  // namespace ofn::studies

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "guidance/studies/reference.h"
 #include "guidance/studies/studies.h"
 #include "guidance/studies/terrain.h"
+#include "tests/nlp_check.h"
 
 namespace ofn::studies {
 namespace {
@@ -121,6 +125,28 @@ TEST(TerrainHorizon, FreeTerminalXSitsOnItsLowerBound) {
   // Clearance (Eq. 82) along the solution.
   for (int j = 0; j <= 50; ++j) {
     EXPECT_GE(fixed.at(fixed.t_f * j / 50)[kZ], p.clearance - 0.3);
+  }
+}
+
+}  // namespace
+}  // namespace ofn::studies
+
+namespace ofn::studies {
+namespace {
+
+// The collocation NLP's derivatives (hyper-dual defects) through the one finite-difference
+// harness, with and without the lag, at its start point moved off the profile.
+TEST(References, CollocationDerivativesMatchFiniteDifferences) {
+  for (const double tau : {0.0, 0.3}) {
+    const ClimbProblem c{30.0, 2.0, 3.0, tau};
+    const std::unique_ptr<intoptoa::SparseNlp> nlp = climb_collocation_nlp(c, 12);
+    std::vector<double> x = climb_collocation_start(c, 12);
+    ASSERT_EQ(static_cast<int>(x.size()), nlp->num_variables());
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.05 * std::sin(1.3 * i);
+    std::vector<double> lambda(nlp->num_constraints());
+    for (std::size_t j = 0; j < lambda.size(); ++j) lambda[j] = 0.4 + 0.3 * std::cos(0.7 * j);
+    test::expect_nlp_derivatives(*nlp, x, lambda, 0.8,
+                                 "climb collocation, tau " + std::to_string(tau));
   }
 }
 
