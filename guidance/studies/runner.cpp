@@ -188,6 +188,122 @@ FreeStart parse_start(Section& s) {
 }
 
 // ---- time_optimal (Eq. 68-76, Fig. 11, Fig. 12)
+// Fig. 11: the time-optimal avoidance over (vertical) or around (horizontal) the obstacle to the
+// safe waypoint of Eq. 74, each in both transcriptions; the faster feasible one is chosen.
+struct Directions {
+  json dirs;
+  double best = 1e300;
+  std::string chosen;
+};
+Directions solve_directions(const Common& c, const std::filesystem::path& out,
+                            const std::string& name, const FreeStart& start, const Limits& lim,
+                            const std::string& dir, double xs, double ys_side, double z_over) {
+  Directions r;
+  for (const std::string d : {"vertical", "horizontal"}) {
+    if (dir != "auto" && dir != d) continue;
+    Limits l2 = lim;
+    EndCondition e;
+    e.x = xs;
+    if (d == "vertical") {
+      l2.v_min = l2.v_max = 0.0;
+      e.y = start.y;
+      e.z = z_over;
+    } else {
+      l2.w_min = l2.w_max = 0.0;
+      l2.v_min = -std::abs(lim.v_max);
+      l2.v_max = std::abs(lim.v_max);
+      e.y = ys_side;
+      e.z = start.z;
+    }
+    const Solution s = solve_time_optimal(start, {e}, {}, l2, c.disc, c.opt);
+    write_csv(out / (name + "_" + d + ".csv"), s);
+    r.dirs[d] = solution_json(s);
+    r.dirs[d]["transcription"] = to_string(c.disc.transcription);
+    r.dirs[d]["safe_waypoint_m"] = {e.x, e.y, e.z};
+    // The other transcription, reported beside (the thesis basis or the phases).
+    Discretisation other = c.disc;
+    other.transcription = c.disc.transcription == Transcription::kPhases
+                              ? Transcription::kThesisBasis
+                              : Transcription::kPhases;
+    const Solution so = solve_time_optimal(start, {e}, {}, l2, other, c.opt);
+    r.dirs[d]["other"] = solution_json(so);
+    r.dirs[d]["other"]["transcription"] = to_string(other.transcription);
+    if (s.ok && s.t_f < r.best) {
+      r.best = s.t_f;
+      r.chosen = d;
+    }
+  }
+  return r;
+}
+
+// Vertical avoidance, checked against references built without B-splines: the zero-lag closed
+// form (bang-coast-bang) and, with the lagged command, the shooting reference cross-checked by
+// a fine trapezoidal collocation (guidance/studies/reference.h).
+void add_reference_checks(json& j, const Common& c, const std::filesystem::path& out,
+                          const std::string& name, const FreeStart& start, const Limits& lim,
+                          double xs, double z_over, const std::vector<double>& thesis_l,
+                          const std::vector<double>& phase_l, const std::vector<double>& ref_n) {
+  Limits l0 = lim;
+  l0.v_min = l0.v_max = 0.0;
+  l0.speed_max = 0.0;
+  const double dz = z_over - start.z;
+  EndCondition e{xs, start.y, z_over, nullptr, true};
+  auto rows_for = [&](const Limits& lm, double ref, const std::string& csv) {
+    json rows = json::array();
+    for (double li : thesis_l) {
+      Discretisation d2 = c.disc;
+      d2.transcription = Transcription::kThesisBasis;
+      d2.spline.intervals = static_cast<int>(li);
+      d2.nodes = std::max(c.disc.nodes, static_cast<int>(8 * li));
+      rows.push_back(check_row(solve_time_optimal(start, {e}, {}, lm, d2, c.opt), d2, lm, ref));
+    }
+    for (double li : phase_l) {
+      Discretisation d2 = c.disc;
+      d2.transcription = Transcription::kPhases;
+      d2.phase_spline.intervals = static_cast<int>(li);
+      const Solution s2 = solve_time_optimal(start, {e}, {}, lm, d2, c.opt);
+      rows.push_back(check_row(s2, d2, lm, ref));
+      if (li == phase_l.front()) write_csv(out / (name + csv), s2);
+    }
+    return rows;
+  };
+  l0.lag_tau = 0.0;
+  l0.limit_command_accel = false;
+  const double tc = bang_coast_bang_time(dz, lim.accel_max[2], lim.accel_max[2], lim.w_max);
+  j["closed_form"] = {{"dz_m", dz}, {"t_f_s", tc}, {"nlp", rows_for(l0, tc, "_zero_lag.csv")}};
+  if (lim.lag_tau > 0.0 && lim.limit_command_accel) {
+    const ClimbProblem cp{dz, lim.accel_max[2], lim.w_max, lim.lag_tau};
+    const ShootingResult sh = lag_climb_shooting(cp);
+    json lag = {{"dz_m", dz},
+                {"tau_s", lim.lag_tau},
+                {"shooting_ok", sh.ok},
+                {"shooting_detail", sh.detail},
+                {"t_f_s", sh.t_f},
+                {"arcs_s", sh.arcs},
+                {"end_residual", sh.end_residual}};
+    json cross = json::array();
+    intoptoa::SolverOptions fine = c.opt;
+    fine.tol = 1e-10;
+    fine.acceptable_tol = 1e-8;
+    fine.constr_viol_tol = 1e-9;
+    for (double n : ref_n) {
+      const CollocationResult cr = climb_collocation(cp, static_cast<int>(n), fine);
+      cross.push_back({{"intervals", cr.intervals},
+                       {"ok", cr.ok},
+                       {"status", cr.status},
+                       {"t_f_s", cr.t_f},
+                       {"difference", sh.ok ? cr.t_f / sh.t_f - 1.0 : 0.0},
+                       {"solve_ms", timing_ms(cr.cpu_s)}});
+    }
+    lag["collocation"] = cross;
+    Limits ll = lim;
+    ll.v_min = ll.v_max = 0.0;
+    ll.speed_max = 0.0;
+    if (sh.ok) lag["nlp"] = rows_for(ll, sh.t_f, "_lag_check.csv");
+    j["lag_reference"] = lag;
+  }
+}
+
 json run_time_optimal(Section& root, const Common& c, const std::filesystem::path& out) {
   json cases = json::array();
   for (Section& cs : root.sections("cases", "one obstacle each")) {
@@ -223,110 +339,12 @@ json run_time_optimal(Section& root, const Common& c, const std::filesystem::pat
     // Eq. 74
     const double ys_side =
         std::abs(y_lo - start.y) <= std::abs(y_hi - start.y) ? y_lo - clr : y_hi + clr;
-    json dirs;
-    double best = 1e300;
-    std::string chosen;
-    for (const std::string d : {"vertical", "horizontal"}) {
-      if (dir != "auto" && dir != d) continue;
-      Limits l2 = lim;
-      EndCondition e;
-      e.x = xs;
-      if (d == "vertical") {
-        l2.v_min = l2.v_max = 0.0;
-        e.y = start.y;
-        e.z = h + clr;
-      } else {
-        l2.w_min = l2.w_max = 0.0;
-        l2.v_min = -std::abs(lim.v_max);
-        l2.v_max = std::abs(lim.v_max);
-        e.y = ys_side;
-        e.z = start.z;
-      }
-      const Solution s = solve_time_optimal(start, {e}, {}, l2, c.disc, c.opt);
-      write_csv(out / (name + "_" + d + ".csv"), s);
-      dirs[d] = solution_json(s);
-      dirs[d]["transcription"] = to_string(c.disc.transcription);
-      dirs[d]["safe_waypoint_m"] = {e.x, e.y, e.z};
-      // The other transcription, reported beside (the thesis basis or the phases).
-      Discretisation other = c.disc;
-      other.transcription = c.disc.transcription == Transcription::kPhases
-                                ? Transcription::kThesisBasis
-                                : Transcription::kPhases;
-      const Solution so = solve_time_optimal(start, {e}, {}, l2, other, c.opt);
-      dirs[d]["other"] = solution_json(so);
-      dirs[d]["other"]["transcription"] = to_string(other.transcription);
-      if (s.ok && s.t_f < best) {
-        best = s.t_f;
-        chosen = d;
-      }
-    }
-    j["directions"] = dirs;
-    j["chosen"] = chosen;
-    j["t_f_s"] = best;
-    if (!thesis_l.empty() || !phase_l.empty()) {
-      // Vertical avoidance, checked against references built without B-splines: the zero-lag
-      // closed form (bang-coast-bang) and, with the lagged command, the shooting reference
-      // cross-checked by a fine trapezoidal collocation (guidance/studies/reference.h).
-      Limits l0 = lim;
-      l0.v_min = l0.v_max = 0.0;
-      l0.speed_max = 0.0;
-      const double dz = h + clr - start.z;
-      EndCondition e{xs, start.y, h + clr, nullptr, true};
-      auto rows_for = [&](const Limits& lm, double ref, const std::string& csv) {
-        json rows = json::array();
-        for (double li : thesis_l) {
-          Discretisation d2 = c.disc;
-          d2.transcription = Transcription::kThesisBasis;
-          d2.spline.intervals = static_cast<int>(li);
-          d2.nodes = std::max(c.disc.nodes, static_cast<int>(8 * li));
-          rows.push_back(check_row(solve_time_optimal(start, {e}, {}, lm, d2, c.opt), d2, lm, ref));
-        }
-        for (double li : phase_l) {
-          Discretisation d2 = c.disc;
-          d2.transcription = Transcription::kPhases;
-          d2.phase_spline.intervals = static_cast<int>(li);
-          const Solution s2 = solve_time_optimal(start, {e}, {}, lm, d2, c.opt);
-          rows.push_back(check_row(s2, d2, lm, ref));
-          if (li == phase_l.front()) write_csv(out / (name + csv), s2);
-        }
-        return rows;
-      };
-      l0.lag_tau = 0.0;
-      l0.limit_command_accel = false;
-      const double tc = bang_coast_bang_time(dz, lim.accel_max[2], lim.accel_max[2], lim.w_max);
-      j["closed_form"] = {{"dz_m", dz}, {"t_f_s", tc}, {"nlp", rows_for(l0, tc, "_zero_lag.csv")}};
-      if (lim.lag_tau > 0.0 && lim.limit_command_accel) {
-        const ClimbProblem cp{dz, lim.accel_max[2], lim.w_max, lim.lag_tau};
-        const ShootingResult sh = lag_climb_shooting(cp);
-        json lag = {{"dz_m", dz},
-                    {"tau_s", lim.lag_tau},
-                    {"shooting_ok", sh.ok},
-                    {"shooting_detail", sh.detail},
-                    {"t_f_s", sh.t_f},
-                    {"arcs_s", sh.arcs},
-                    {"end_residual", sh.end_residual}};
-        json cross = json::array();
-        intoptoa::SolverOptions fine = c.opt;
-        fine.tol = 1e-10;
-        fine.acceptable_tol = 1e-8;
-        fine.constr_viol_tol = 1e-9;
-        for (double n : ref_n) {
-          const CollocationResult cr = climb_collocation(cp, static_cast<int>(n), fine);
-          cross.push_back({{"intervals", cr.intervals},
-                           {"ok", cr.ok},
-                           {"status", cr.status},
-                           {"t_f_s", cr.t_f},
-                           {"difference", sh.ok ? cr.t_f / sh.t_f - 1.0 : 0.0},
-                           {"solve_ms", timing_ms(cr.cpu_s)}});
-        }
-        lag["collocation"] = cross;
-        Limits ll = lim;
-        ll.v_min = ll.v_max = 0.0;
-        ll.speed_max = 0.0;
-        if (sh.ok) lag["nlp"] = rows_for(ll, sh.t_f, "_lag_check.csv");
-        j["lag_reference"] = lag;
-      }
-    }
+    const Directions d = solve_directions(c, out, name, start, lim, dir, xs, ys_side, h + clr);
+    j["directions"] = d.dirs;
+    j["chosen"] = d.chosen;
+    j["t_f_s"] = d.best;
+    if (!thesis_l.empty() || !phase_l.empty())
+      add_reference_checks(j, c, out, name, start, lim, xs, h + clr, thesis_l, phase_l, ref_n);
     cases.push_back(j);
   }
   return {{"cases", cases}};

@@ -41,7 +41,12 @@ CLI::App* add_baseline_subcommand(CLI::App& app, BaselineOptions& opt) {
   return sub;
 }
 
-int run_baseline(const BaselineOptions& opt) {
+namespace {
+
+// The scene of a baseline run, with the `--set` overrides applied (`baseline.*` keys go to the
+// settings); throws core::ConfigError on a bad file or key.
+scenes::SceneDesc load_baseline_scene(const BaselineOptions& opt,
+                                      baseline::BaselineSettings& settings_out) {
   core::ConfigNode root = core::load_yaml_file(opt.scene);
   if (!root.is_map())
     throw core::ConfigError(core::SourceLoc{opt.scene, 0, 0}, "", "expected a scene file");
@@ -53,7 +58,7 @@ int run_baseline(const BaselineOptions& opt) {
       core::apply_override(root, s);
   }
   core::Section bs(settings_root.find("baseline"), "baseline");
-  const baseline::BaselineSettings settings = baseline::parse_baseline_settings(bs);
+  settings_out = baseline::parse_baseline_settings(bs);
   scenes::SceneDesc scene;
   if (root.find("scene")) {
     core::Section rs(&root, "");
@@ -70,12 +75,62 @@ int run_baseline(const BaselineOptions& opt) {
   if (!scene.benchmark)
     throw core::ConfigError(core::SourceLoc{opt.scene, 0, 0}, "benchmark",
                             "expected a benchmark section (start, goal) for the baseline");
+  return scene;
+}
 
-  const auto w0 = std::chrono::steady_clock::now();
-  const baseline::BaselineResult r = baseline::solve_baseline(scene, settings);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+// The kept legs, every attempt and the obstacles the solves saw.
+void add_solves_json(nlohmann::json& j, const baseline::BaselineResult& r) {
+  j["legs"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < r.trajectory.legs.size(); ++i)
+    j["legs"].push_back({{"time_s", r.trajectory.legs[i].duration},
+                         {"guess", i < r.leg_guess.size() ? r.leg_guess[i] : ""}});
+  j["attempts"] = nlohmann::json::array();
+  for (const auto& a : r.attempts)
+    j["attempts"].push_back({{"leg", a.leg},
+                             {"guess", a.guess},
+                             {"status", a.status},
+                             {"iterations", a.iterations},
+                             {"time_s", a.time_s},
+                             {"violation", a.violation},
+                             {"feasible", a.feasible},
+                             {"kept", a.kept},
+                             {"rounds", a.rounds},
+                             {"clearance_rows", a.clearance_rows},
+                             {"cpu_s", a.cpu_s}});
+  j["obstacles"] = nlohmann::json::array();
+  for (const auto& o : r.obstacles)
+    j["obstacles"].push_back(
+        {{"name", o.name},
+         {"footprint", o.footprint == baseline::Obstacle::Footprint::kDisc ? "disc" : "rectangle"},
+         {"center_m", {o.center_W.x(), o.center_W.y()}},
+         {"half_size_m", {o.half_size.x(), o.half_size.y()}},
+         {"yaw_rad", o.yaw},
+         {"radius_m", o.radius},
+         {"z_min_m", o.z_min},
+         {"z_max_m", o.z_max}});
+}
+
+void add_check_json(nlohmann::json& j, const baseline::BaselineSettings& settings,
+                    const baseline::CheckReport& c) {
+  j["check"] = {{"passed", c.passed},
+                {"step_s", settings.check.step},
+                {"clearance_tolerance_m", settings.check.clearance_tolerance},
+                {"limit_tolerance", settings.check.limit_tolerance},
+                {"samples", c.samples},
+                {"max_speed_horizontal_mps", c.max_speed_horizontal},
+                {"max_speed_vertical_mps", c.max_speed_vertical},
+                {"max_accel_mps2", c.max_accel},
+                {"time_in_box_s", c.time_in_box_s},
+                {"time_in_tolerance_box_s", c.time_in_tolerance_box_s},
+                {"min_distance_m", c.min_distance},
+                {"failures", c.failures}};
+}
+
+// baseline.json: the problem, the settings, the solves and the check.
+nlohmann::json baseline_json(const BaselineOptions& opt, const scenes::SceneDesc& scene,
+                             const baseline::BaselineSettings& settings,
+                             const baseline::BaselineResult& r, double wall) {
   const scenes::BenchmarkMission& m = *scene.benchmark;
-
   nlohmann::json j;
   j["version"] = core::kVersion;
   j["scene"] = scene.name;
@@ -110,60 +165,19 @@ int run_baseline(const BaselineOptions& opt) {
                    {"tol", settings.solver.tol},
                    {"max_iter", settings.solver.max_iter},
                    {"mu_strategy", settings.solver.mu_strategy}};
-  j["legs"] = nlohmann::json::array();
-  for (std::size_t i = 0; i < r.trajectory.legs.size(); ++i)
-    j["legs"].push_back({{"time_s", r.trajectory.legs[i].duration},
-                         {"guess", i < r.leg_guess.size() ? r.leg_guess[i] : ""}});
-  j["attempts"] = nlohmann::json::array();
-  for (const auto& a : r.attempts)
-    j["attempts"].push_back({{"leg", a.leg},
-                             {"guess", a.guess},
-                             {"status", a.status},
-                             {"iterations", a.iterations},
-                             {"time_s", a.time_s},
-                             {"violation", a.violation},
-                             {"feasible", a.feasible},
-                             {"kept", a.kept},
-                             {"rounds", a.rounds},
-                             {"clearance_rows", a.clearance_rows},
-                             {"cpu_s", a.cpu_s}});
-  j["obstacles"] = nlohmann::json::array();
-  for (const auto& o : r.obstacles)
-    j["obstacles"].push_back(
-        {{"name", o.name},
-         {"footprint", o.footprint == baseline::Obstacle::Footprint::kDisc ? "disc" : "rectangle"},
-         {"center_m", {o.center_W.x(), o.center_W.y()}},
-         {"half_size_m", {o.half_size.x(), o.half_size.y()}},
-         {"yaw_rad", o.yaw},
-         {"radius_m", o.radius},
-         {"z_min_m", o.z_min},
-         {"z_max_m", o.z_max}});
-  const auto& c = r.check;
-  j["check"] = {{"passed", c.passed},
-                {"step_s", settings.check.step},
-                {"clearance_tolerance_m", settings.check.clearance_tolerance},
-                {"limit_tolerance", settings.check.limit_tolerance},
-                {"samples", c.samples},
-                {"max_speed_horizontal_mps", c.max_speed_horizontal},
-                {"max_speed_vertical_mps", c.max_speed_vertical},
-                {"max_accel_mps2", c.max_accel},
-                {"time_in_box_s", c.time_in_box_s},
-                {"time_in_tolerance_box_s", c.time_in_tolerance_box_s},
-                {"min_distance_m", c.min_distance},
-                {"failures", c.failures}};
+  add_solves_json(j, r);
+  add_check_json(j, settings, r.check);
   j["solver_cpu_s"] = r.cpu_s;
   j["wall_time_s"] = wall;
+  return j;
+}
 
-  if (!opt.out_dir.empty()) {
-    // New, empty, or an earlier baseline's folder (whose files are replaced); never another's.
-    core::OutputDir dir =
-        core::OutputDir::open(opt.out_dir, "baseline", core::OutputDir::Foreign::kRefuse);
-    dir.remove_previous();
-    if (r.ok)
-      dir.write("trajectory.csv", baseline::trajectory_csv(r.trajectory, settings.output_step));
-    dir.write("baseline.json", j.dump(2) + "\n");
-  }
-
+// The attempts (unless quiet), the result and the check on the console; the exit status.
+int print_baseline(const BaselineOptions& opt, const scenes::SceneDesc& scene,
+                   const baseline::BaselineSettings& settings, const baseline::BaselineResult& r,
+                   double wall) {
+  const scenes::BenchmarkMission& m = *scene.benchmark;
+  const auto& c = r.check;
   if (!opt.quiet) {
     for (const auto& a : r.attempts)
       std::printf("  leg %d  %-16s %-15s %4d it %2d rd %6d rows  T = %8.3f s  viol %.1e%s\n", a.leg,
@@ -190,6 +204,27 @@ int run_baseline(const BaselineOptions& opt) {
       settings.check.clearance_tolerance);
   for (const auto& f : c.failures) std::fprintf(stderr, "ofnsim: baseline check: %s\n", f.c_str());
   return c.passed ? kExitOk : kExitInternal;
+}
+
+}  // namespace
+
+int run_baseline(const BaselineOptions& opt) {
+  baseline::BaselineSettings settings;
+  const scenes::SceneDesc scene = load_baseline_scene(opt, settings);
+  const auto w0 = std::chrono::steady_clock::now();
+  const baseline::BaselineResult r = baseline::solve_baseline(scene, settings);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  const nlohmann::json j = baseline_json(opt, scene, settings, r, wall);
+  if (!opt.out_dir.empty()) {
+    // New, empty, or an earlier baseline's folder (whose files are replaced); never another's.
+    core::OutputDir dir =
+        core::OutputDir::open(opt.out_dir, "baseline", core::OutputDir::Foreign::kRefuse);
+    dir.remove_previous();
+    if (r.ok)
+      dir.write("trajectory.csv", baseline::trajectory_csv(r.trajectory, settings.output_step));
+    dir.write("baseline.json", j.dump(2) + "\n");
+  }
+  return print_baseline(opt, scene, settings, r, wall);
 }
 
 }  // namespace ofn::app
