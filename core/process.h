@@ -1,6 +1,6 @@
 // Child processes, started from an argument vector (never through a shell, so no text a user
 // gave is ever parsed as a command). The one way ofnsim starts programs: the sweep's runs, the
-// figures script, ffmpeg, Slurm's sbatch.
+// figures script, ffmpeg, Slurm's sbatch, the mesh importer (ofnsim-mesh-import).
 #pragma once
 
 #include <signal.h>

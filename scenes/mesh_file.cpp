@@ -1,31 +1,26 @@
 // Mesh files (load_mesh_file): checks before the import (regular file, size, declared element
-// counts), the assimp import, and its isolation in a child process with resource limits.
-#include "scenes/scene.h"
+// counts), and the assimp import in the helper program ofnsim-mesh-import with resource limits
+// (the import itself and the helper's reply: mesh_import.cpp, mesh_import.h).
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
-#include <assimp/DefaultIOSystem.h>
 #include <algorithm>
-#include <assimp/Importer.hpp>
 #include <cerrno>
 #include <chrono>
-#include <cmath>
-#include <csignal>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "core/interrupt.h"
+#include "core/process.h"
 #include "core/read_file.h"
-
-#include <fcntl.h>
-#include <poll.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include "scenes/mesh_import.h"
+#include "scenes/scene.h"
 
 namespace ofn::scenes {
 
@@ -105,204 +100,203 @@ std::string check_declared_counts(const std::filesystem::path& path, std::uintma
 
 namespace {
 
-struct MeshReadError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-// assimp's file access, limited to regular files: a material library (OBJ `mtllib`) or an
-// external buffer naming a FIFO or a device would block the import, or never end. assimp then
-// treats the file as missing (an OBJ's materials are optional).
-class RegularFilesOnly : public Assimp::DefaultIOSystem {
- public:
-  // DefaultIOSystem::Exists fopen()s the file, which blocks on a FIFO as well.
-  bool Exists(const char* file) const override {
-    return file && core::is_readable_regular_file(file, nullptr);
-  }
-  Assimp::IOStream* Open(const char* file, const char* mode = "rb") override {
-    if (!file || !core::is_readable_regular_file(file, nullptr)) return nullptr;
-    return Assimp::DefaultIOSystem::Open(file, mode);
-  }
-};
-
-// The assimp part of load_mesh_file; throws MeshReadError with the reason.
-MeshData import_with_assimp(const std::filesystem::path& path) {
-  Assimp::Importer imp;
-  imp.SetIOHandler(new RegularFilesOnly);  // the importer owns and deletes it
-  imp.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  // Read, check the faces, then post-process: assimp 5.2's post-processing asserts (aborts) on
-  // faces an importer left malformed (found by fuzz_mesh: an OFF file with a bad index).
-  const aiScene* sc = imp.ReadFile(path.string(), 0);
-  if (!sc)
-    throw MeshReadError(std::string("cannot read mesh file ") + path.string() + ": " +
-                        imp.GetErrorString());
-  for (unsigned mi = 0; mi < sc->mNumMeshes; ++mi) {
-    const aiMesh* mesh = sc->mMeshes[mi];
-    if (!mesh) continue;
-    for (unsigned fi = 0; fi < mesh->mNumFaces; ++fi) {
-      const aiFace& f = mesh->mFaces[fi];
-      bool ok = f.mNumIndices > 0 && f.mIndices != nullptr;
-      for (unsigned k = 0; ok && k < f.mNumIndices; ++k) ok = f.mIndices[k] < mesh->mNumVertices;
-      if (!ok)
-        throw MeshReadError("cannot read mesh file " + path.string() + ": face " +
-                            std::to_string(fi) + " has no or out-of-range vertex indices");
-    }
-  }
-  sc = imp.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                               aiProcess_PreTransformVertices | aiProcess_SortByPType);
-  if (!sc)
-    throw MeshReadError(std::string("cannot read mesh file ") + path.string() + ": " +
-                        imp.GetErrorString());
-  MeshData m;
-  std::size_t dropped = 0;
-  for (unsigned mi = 0; mi < sc->mNumMeshes; ++mi) {
-    const aiMesh* mesh = sc->mMeshes[mi];
-    const auto base = static_cast<std::uint32_t>(m.vertices.size());
-    for (unsigned vi = 0; vi < mesh->mNumVertices; ++vi) {
-      const aiVector3D& v = mesh->mVertices[vi];
-      const Eigen::Vector3d p(v.x, v.y, v.z);
-      if (!p.allFinite())
-        throw MeshReadError("mesh file " + path.string() + " has a non-finite vertex");
-      m.vertices.push_back(p);
-    }
-    for (unsigned fi = 0; fi < mesh->mNumFaces; ++fi) {
-      const aiFace& f = mesh->mFaces[fi];
-      if (f.mNumIndices != 3) continue;
-      const std::array<std::uint32_t, 3> t{base + f.mIndices[0], base + f.mIndices[1],
-                                           base + f.mIndices[2]};
-      const Eigen::Vector3d& a = m.vertices[t[0]];
-      const Eigen::Vector3d n = (m.vertices[t[1]] - a).cross(m.vertices[t[2]] - a);
-      if (!(n.norm() > 1e-18)) {  // zero-area triangle
-        ++dropped;
-        continue;
-      }
-      m.triangles.push_back(t);
-      if (m.triangles.size() > kMaxSceneTriangles)
-        throw MeshReadError("mesh file " + path.string() + " has more than " +
-                            std::to_string(kMaxSceneTriangles) + " triangles");
-    }
-  }
-  if (m.triangles.empty())
-    throw MeshReadError("mesh file " + path.string() + " has no triangles" +
-                        (dropped ? " (only zero-area ones)" : ""));
-  return m;
-}
-
 MeshImportLimits g_limits;
 
-// ---- child-process isolation ------------------------------------------------------------
-// assimp 5.2 (Debian 12) crashes (SEGV), aborts, loops or exhausts memory on some malformed
-// files that pass every header check above (fuzz_mesh keeps finding new ones inside its
-// importers). The import therefore runs in a forked child with a CPU-time and an address-space
-// limit; the child sends the triangles back through a pipe. A crash, a hang or an allocation
-// failure in assimp becomes a clear error naming the file instead of taking the whole run down.
+// ---- the import in a helper process ------------------------------------------------------
+// assimp runs in the helper program ofnsim-mesh-import (scenes/mesh_import/main.cpp), started
+// by core::start_process (exec right after fork) under the MeshImportLimits; its reply comes
+// back through a pipe (scenes/mesh_import.h). A crash, a hang or an allocation failure in
+// assimp becomes a clear error naming the file instead of taking the whole run down.
 
-bool write_all(int fd, const void* data, std::size_t n) {
-  const char* p = static_cast<const char*>(data);
+bool is_executable_file(const std::filesystem::path& p) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+}
+
+// The helper: $OFN_MESH_IMPORTER if set (nothing else is tried then), else next to this
+// executable (the ofnsim program, built or installed), else the build tree's (test, fuzz and
+// benchmark programs and the Python module of the build tree). Throws MeshReadError (`what`
+// prefixed) if there is none.
+std::string mesh_importer_program(const std::string& what) {
+  if (const char* env = std::getenv(kMeshImporterEnv); env && *env) {
+    if (!is_executable_file(env))
+      throw MeshReadError(what + "the mesh importer " + kMeshImporterEnv + "=" + env +
+                          " is not an executable file");
+    return env;
+  }
+  std::string looked;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  std::vector<std::filesystem::path> candidates;
+  if (!ec) candidates.push_back(exe.parent_path() / kMeshImporterName);
+#ifdef OFN_MESH_IMPORTER_BUILD_PATH
+  candidates.emplace_back(OFN_MESH_IMPORTER_BUILD_PATH);
+#endif
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (is_executable_file(candidates[i])) return candidates[i].string();
+    if (i == 0 || candidates[i] != candidates[0])
+      looked += (looked.empty() ? "" : ", ") + candidates[i].string();
+  }
+  throw MeshReadError(what + "the mesh importer program " + kMeshImporterName +
+                      " was not found (looked for " + looked + "; set " + kMeshImporterEnv +
+                      " to its path)");
+}
+
+// How a read of the helper's reply ended.
+enum class ReadEnd { kDone, kEof, kTimeout, kInterrupted };
+
+// Reads exactly n bytes into dst, waking at least every 0.2 s to honour an interrupt.
+ReadEnd read_exact(int fd, char* dst, std::size_t n,
+                   std::chrono::steady_clock::time_point deadline) {
   while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) return false;
-    p += w;
-    n -= static_cast<std::size_t>(w);
-  }
-  return true;
-}
-
-// The child: import, then send 'O' + counts + data, or 'E' + message. Never returns.
-[[noreturn]] void import_child(const std::filesystem::path& path, int fd) {
-  for (int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) std::signal(sig, SIG_DFL);
-  rlimit cpu{};
-  cpu.rlim_cur = cpu.rlim_max = static_cast<rlim_t>(g_limits.cpu_seconds);
-  ::setrlimit(RLIMIT_CPU, &cpu);
-  // Address space: what the process has mapped now (huge under AddressSanitizer) plus the
-  // budget, so the limit means "this much more".
-  {
-    std::ifstream statm("/proc/self/statm");
-    unsigned long long pages = 0;
-    if (statm >> pages) {
-      const auto page = static_cast<unsigned long long>(::sysconf(_SC_PAGESIZE));
-      rlimit as{};
-      as.rlim_cur = as.rlim_max = static_cast<rlim_t>(pages * page + g_limits.memory_bytes);
-      ::setrlimit(RLIMIT_AS, &as);
-    }
-  }
-  int rc = 0;
-  try {
-    const MeshData m = import_with_assimp(path);
-    const std::uint64_t nv = m.vertices.size(), nt = m.triangles.size();
-    const char tag = 'O';
-    bool ok =
-        write_all(fd, &tag, 1) && write_all(fd, &nv, sizeof nv) && write_all(fd, &nt, sizeof nt);
-    for (const Eigen::Vector3d& v : m.vertices)
-      ok = ok && write_all(fd, v.data(), 3 * sizeof(double));
-    ok = ok && write_all(fd, m.triangles.data(), m.triangles.size() * sizeof(m.triangles[0]));
-    rc = ok ? 0 : 3;
-  } catch (const MeshReadError& e) {
-    const std::string msg = std::string("E") + e.what();
-    rc = write_all(fd, msg.data(), msg.size()) ? 0 : 3;
-  } catch (const std::bad_alloc&) {
-    const std::string msg = "Ecannot read mesh file " + path.string() +
-                            ": the mesh reader ran out of memory (limit " +
-                            std::to_string(g_limits.memory_bytes >> 20) + " MiB)";
-    rc = write_all(fd, msg.data(), msg.size()) ? 0 : 3;
-  } catch (...) {
-    rc = 4;
-  }
-  ::close(fd);
-  ::_exit(rc);  // no atexit handlers, no flushing of the parent's buffers
-}
-
-// Reads the child's whole output; false on a wall-clock timeout.
-bool read_all(int fd, std::string& out, double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  char buf[1 << 16];
-  for (;;) {
+    if (core::interrupt_flag().load() != 0) return ReadEnd::kInterrupted;
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
                           deadline - std::chrono::steady_clock::now())
                           .count();
-    if (left <= 0) return false;
-    // Wake at least every 0.2 s to honour an interrupt (the caller kills the child).
-    if (core::interrupt_flag().load() != 0) return false;
+    if (left <= 0) return ReadEnd::kTimeout;
     pollfd p{fd, POLLIN, 0};
     const int r = ::poll(&p, 1, static_cast<int>(std::min<long long>(left, 200)));
     if (r == 0 || (r < 0 && errno == EINTR)) continue;  // the deadline is checked above
-    if (r < 0) return true;                             // error: treat like EOF (the status tells)
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return true;
-    out.append(buf, static_cast<std::size_t>(n));
+    if (r < 0) return ReadEnd::kEof;                    // error: like EOF (the status tells)
+    const ssize_t got = ::read(fd, dst, n);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return ReadEnd::kEof;
+    dst += got;
+    n -= static_cast<std::size_t>(got);
   }
+  return ReadEnd::kDone;
 }
 
-// Runs import_with_assimp in a child; the result, or MeshReadError. If the child cannot be
-// created (fork fails), imports in this process.
+// The helper's reply, read and checked. `garbled` is set (and the rest unset) when the reply is
+// not one: the reason, for the message.
+struct Reply {
+  ReadEnd end = ReadEnd::kDone;
+  std::string garbled;
+  bool is_error = false;
+  std::string message;
+  MeshData mesh;
+};
+
+Reply read_reply(int fd, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(timeout_s));
+  Reply r;
+  MeshReplyHeader h{};
+  if ((r.end = read_exact(fd, reinterpret_cast<char*>(&h), sizeof h, deadline)) != ReadEnd::kDone) {
+    r.garbled = "no complete reply header";
+    return r;
+  }
+  if (std::memcmp(h.magic, kMeshReplyMagic, sizeof h.magic) != 0 || h.reserved != 0) {
+    r.garbled = "not a reply header";
+    return r;
+  }
+  // The payload's size, bounded before anything is allocated: no more triangles than a scene
+  // may hold, indices that fit in 32 bits, and no more bytes than the importer's memory budget
+  // (it had to hold them).
+  std::uint64_t payload = 0;
+  if (h.kind == kMeshReplyMesh) {
+    const std::uint64_t nv = h.count_a, nt = h.count_b;
+    if (nt == 0 || nt > kMaxSceneTriangles || nv == 0 || nv > 0xffffffffULL ||
+        nv * 3 * sizeof(double) + nt * 3 * sizeof(std::uint32_t) > g_limits.memory_bytes) {
+      r.garbled = "a header declaring " + std::to_string(nv) + " vertices and " +
+                  std::to_string(nt) + " triangles";
+      return r;
+    }
+    payload = nv * 3 * sizeof(double) + nt * 3 * sizeof(std::uint32_t);
+  } else if (h.kind == kMeshReplyError) {
+    if (h.count_a == 0 || h.count_a > kMaxMeshReplyMessageBytes || h.count_b != 0) {
+      r.garbled = "an error of " + std::to_string(h.count_a) + " bytes";
+      return r;
+    }
+    payload = h.count_a;
+  } else {
+    r.garbled = "a reply of unknown kind " + std::to_string(h.kind);
+    return r;
+  }
+  std::string bytes(static_cast<std::size_t>(payload), '\0');
+  if ((r.end = read_exact(fd, bytes.data(), bytes.size(), deadline)) != ReadEnd::kDone) {
+    r.garbled = "a reply shorter than its header declares";
+    return r;
+  }
+  char extra = 0;
+  if ((r.end = read_exact(fd, &extra, 1, deadline)) != ReadEnd::kEof) {
+    if (r.end == ReadEnd::kDone) r.garbled = "more bytes than its header declares";
+    return r;
+  }
+  r.end = ReadEnd::kDone;
+  if (h.kind == kMeshReplyError) {
+    r.is_error = true;
+    r.message = std::move(bytes);
+    return r;
+  }
+  MeshData& m = r.mesh;
+  m.vertices.resize(h.count_a);
+  m.triangles.resize(h.count_b);
+  const char* p = bytes.data();
+  for (auto& v : m.vertices) {
+    std::memcpy(v.data(), p, 3 * sizeof(double));
+    p += 3 * sizeof(double);
+    if (!v.allFinite()) {
+      r.garbled = "a non-finite vertex";
+      return r;
+    }
+  }
+  std::memcpy(m.triangles.data(), p, m.triangles.size() * sizeof(m.triangles[0]));
+  for (const auto& t : m.triangles)
+    for (std::uint32_t i : t)
+      if (i >= m.vertices.size()) {
+        r.garbled = "a vertex index out of range";
+        return r;
+      }
+  return r;
+}
+
+// Runs the import in the helper program; the result, or MeshReadError. If the pipe for its
+// reply cannot be created, imports in this process (the fuzz target fuzz_mesh_inproc relies on
+// this: "if the child cannot be created, imports in this process").
 MeshData import_isolated(const std::filesystem::path& path) {
   int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) return import_with_assimp(path);
-  std::fflush(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) {
+  if (::pipe2(fds, O_CLOEXEC) != 0) return import_mesh_in_process(path);
+  const std::string what = "cannot read mesh file " + path.string() + ": ";
+  pid_t pid = -1;
+  try {
+    core::ProcessOptions po;
+    po.stdout_fd = fds[1];
+    sigset_t none;
+    sigemptyset(&none);
+    po.signal_mask = &none;  // SIGXCPU and the crash signals act even if this thread blocks them
+    po.die_with_parent = true;
+    pid = core::start_process(
+        {mesh_importer_program(what), "--cpu-seconds", std::to_string(g_limits.cpu_seconds),
+         "--memory-bytes", std::to_string(g_limits.memory_bytes), "--", path.string()},
+        po);
+  } catch (const core::SpawnError& e) {
     ::close(fds[0]);
     ::close(fds[1]);
-    return import_with_assimp(path);
-  }
-  if (pid == 0) {
+    throw MeshReadError(what + "the mesh reader could not be started (" + e.what() + ")");
+  } catch (...) {
     ::close(fds[0]);
-    import_child(path, fds[1]);
+    ::close(fds[1]);
+    throw;
   }
   ::close(fds[1]);
-  std::string out;
-  const bool finished = read_all(fds[0], out, 2.0 * g_limits.cpu_seconds + 30.0);
+  const double timeout_s = 2.0 * g_limits.cpu_seconds + 30.0;
+  Reply r = read_reply(fds[0], timeout_s);
   ::close(fds[0]);
-  if (!finished) ::kill(pid, SIGKILL);
+  // Not at the end of a well-formed reply: the helper may still run (a loop, a flood of bytes).
+  const bool killed = r.end != ReadEnd::kDone && r.end != ReadEnd::kEof;
+  const bool killed_garbled = r.end == ReadEnd::kDone && !r.garbled.empty();
+  if (killed || killed_garbled) ::kill(pid, SIGKILL);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   core::throw_if_interrupted("reading a mesh file");
-  const std::string what = "cannot read mesh file " + path.string() + ": ";
-  if (!finished)
+  if (r.end == ReadEnd::kTimeout)
     throw MeshReadError(what + "the mesh reader (assimp) did not finish in " +
-                        std::to_string(static_cast<int>(2.0 * g_limits.cpu_seconds + 30.0)) + " s");
+                        std::to_string(static_cast<int>(timeout_s)) + " s");
+  if (killed_garbled)
+    throw MeshReadError(what + "garbled reply from the mesh reader (" + r.garbled + ")");
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
     if (sig == SIGXCPU)
@@ -312,32 +306,13 @@ MeshData import_isolated(const std::filesystem::path& path) {
                         std::to_string(sig) + ", " + ::strsignal(sig) +
                         "); the file is malformed or uses a feature assimp cannot read");
   }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || out.empty())
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw MeshReadError(what + "the mesh reader (assimp) failed (exit status " +
                         std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
-  if (out[0] == 'E') throw MeshReadError(out.substr(1));
-  std::uint64_t nv = 0, nt = 0;
-  if (out[0] != 'O' || out.size() < 1 + 2 * sizeof(std::uint64_t))
-    throw MeshReadError(what + "garbled reply from the mesh reader");
-  std::memcpy(&nv, out.data() + 1, sizeof nv);
-  std::memcpy(&nt, out.data() + 1 + sizeof nv, sizeof nt);
-  const std::size_t head = 1 + 2 * sizeof(std::uint64_t);
-  if (nv > out.size() || nt > out.size() ||
-      out.size() != head + nv * 3 * sizeof(double) + nt * 3 * sizeof(std::uint32_t))
-    throw MeshReadError(what + "garbled reply from the mesh reader");
-  MeshData m;
-  m.vertices.resize(nv);
-  m.triangles.resize(nt);
-  const char* p = out.data() + head;
-  for (auto& v : m.vertices) {
-    std::memcpy(v.data(), p, 3 * sizeof(double));
-    p += 3 * sizeof(double);
-  }
-  std::memcpy(m.triangles.data(), p, nt * 3 * sizeof(std::uint32_t));
-  for (const auto& t : m.triangles)
-    for (std::uint32_t i : t)
-      if (i >= nv) throw MeshReadError(what + "garbled reply from the mesh reader");
-  return m;
+  if (!r.garbled.empty())
+    throw MeshReadError(what + "garbled reply from the mesh reader (" + r.garbled + ")");
+  if (r.is_error) throw MeshReadError(r.message);
+  return std::move(r.mesh);
 }
 
 }  // namespace

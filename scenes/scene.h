@@ -133,7 +133,7 @@ SceneDesc load_scene_file(const std::filesystem::path& path);
 /// core::ConfigError. In schema mode documents the inline form.
 SceneDesc read_scene(core::Section& parent, std::string_view key);
 
-/// Limits of the child process that runs assimp for load_mesh_file.
+/// Limits of the helper process (ofnsim-mesh-import) that runs assimp for load_mesh_file.
 struct MeshImportLimits {
   int cpu_seconds = 120;                         ///< CPU time of one import
   unsigned long long memory_bytes = 8ULL << 30;  ///< address space beyond the current
@@ -146,8 +146,11 @@ MeshImportLimits mesh_import_limits();
 /// Loads the triangles of a mesh file with assimp (OBJ, STL, PLY, glTF/GLB, ...), all meshes of
 /// the file with their node transforms applied, no axis conversion. Throws core::ConfigError
 /// (located at `where`, key `key`) if the file is missing, unreadable, or has no triangles.
-/// assimp runs in a forked child process under the MeshImportLimits, so a crash, a hang or a
-/// memory blow-up inside assimp on a malformed file is reported as such an error too.
+/// assimp runs in the helper program ofnsim-mesh-import (scenes/mesh_import.h; found through
+/// $OFN_MESH_IMPORTER, else next to this executable, else in the build tree), started by exec
+/// under the MeshImportLimits, so a crash, a hang or a memory blow-up inside assimp on a
+/// malformed file, a missing helper or a garbled reply is reported as such an error too.
+/// Throws core::Interrupted if the interrupt flag is set while it waits.
 MeshData load_mesh_file(const std::filesystem::path& path, const core::SourceLoc& where,
                         const std::string& key);
 

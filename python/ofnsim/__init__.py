@@ -19,6 +19,12 @@ import numpy as np
 
 from . import _ofnsim, _paths
 
+# The mesh importer the kernel starts for mesh files (ofnsim-mesh-import) is installed next to
+# the ofnsim program; in this process the executable is Python's, so say where it is (a value
+# the user set is kept).
+os.environ.setdefault("OFN_MESH_IMPORTER",
+                      os.path.join(os.path.dirname(_paths.OFNSIM), "ofnsim-mesh-import"))
+
 __all__ = ["ConfigError", "OutputError", "Run", "Simulation", "load", "run", "sweep", "units_of"]
 
 #: Bad input (scenario, scene, override, plug-in configuration); a ValueError. Its message is the

@@ -7,4 +7,6 @@ target_link_libraries(ofnsim PRIVATE ofn::app)
 ofn_warnings(ofnsim)
 set_target_properties(ofnsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS ofnsim)
+# The mesh importer it starts (scenes/CMakeLists.txt) is built with it.
+add_dependencies(ofnsim ofnsim-mesh-import)
 target_compile_definitions(ofn_app PRIVATE OFN_DATA_DIR="${PROJECT_SOURCE_DIR}")
