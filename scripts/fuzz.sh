@@ -53,6 +53,9 @@ if [[ ! -f "$build/build.ninja" ]]; then
 fi
 exes=()
 for t in "${targets[@]}"; do exes+=("$(exe_of "$t")"); done
+# fuzz_mesh imports through the helper program (scenes/mesh_import/main.cpp), found in the
+# build folder.
+[[ " ${targets[*]} " == *" mesh "* ]] && exes+=(ofnsim-mesh-import)
 cmake --build "$build" --target "${exes[@]}" -j "$jobs"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
