@@ -19,6 +19,8 @@
 #include <thread>
 #include <vector>
 
+#include "core/process.h"
+
 namespace ofn::reltest {
 
 namespace fs = std::filesystem;
@@ -54,19 +56,21 @@ class Child {
  public:
   Child(const std::vector<std::string>& args, const fs::path& log_dir)
       : out_(log_dir / "stdout.txt"), err_(log_dir / "stderr.txt") {
-    std::vector<char*> argv;
-    std::vector<std::string> a = args;
-    for (auto& s : a) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      const int o = ::open(out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int e = ::open(err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (o >= 0) ::dup2(o, 1);
-      if (e >= 0) ::dup2(e, 2);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
+    // Started as ofnsim starts programs (core::start_process); one that cannot be started
+    // counts as having exited with 127, as a shell reports it.
+    const int o = ::open(out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    const int e = ::open(err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    ofn::core::ProcessOptions po;
+    po.stdout_fd = o;
+    po.stderr_fd = e;
+    try {
+      pid_ = ofn::core::start_process(args, po);
+    } catch (const ofn::core::SpawnError&) {
+      status_ = W_EXITCODE(127, 0);
+      done_ = true;
     }
+    if (o >= 0) ::close(o);
+    if (e >= 0) ::close(e);
   }
   ~Child() {
     if (pid_ > 0 && !done_) {
@@ -79,7 +83,9 @@ class Child {
   Child& operator=(const Child&) = delete;
 
   pid_t pid() const { return pid_; }
-  void signal(int sig) const { ::kill(pid_, sig); }
+  void signal(int sig) const {
+    if (pid_ > 0) ::kill(pid_, sig);
+  }
   /// True while the child has not exited (reaps it when it has).
   bool running() {
     if (done_) return false;

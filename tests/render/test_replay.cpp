@@ -11,7 +11,10 @@
 #include "tests/render/render_test_util.h"
 #include "tests/render/synthetic_run.h"
 
-#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include "core/process.h"
 
 namespace fs = std::filesystem;
 
@@ -424,25 +427,36 @@ namespace {
 // scripts/plot_run.py on a synthetic run: three PNGs, and exit code 2 naming a missing column.
 // Skipped where Debian's python3-matplotlib is not installed.
 TEST(PlotRun, WritesFiguresAndNamesMissingColumns) {
-  if (std::system("/usr/bin/python3 -c 'import matplotlib, numpy' >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "no /usr/bin/python3 with matplotlib and numpy (python3-matplotlib)";
   const fs::path d = temp_dir("plot_run");
+  // Runs /usr/bin/python3 with `args` (core::run_process, as the bench starts the script),
+  // stdout and stderr into `log`; its exit code, or -1 if it could not be started.
+  auto python = [](std::vector<std::string> args, const fs::path& log) {
+    args.insert(args.begin(), "/usr/bin/python3");
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    core::ProcessOptions po;
+    po.stdout_fd = fd;
+    po.stderr_fd = fd;
+    int rc = -1;
+    try {
+      rc = core::run_process(args, po);
+    } catch (const core::SpawnError&) {
+    }
+    if (fd >= 0) ::close(fd);
+    return rc;
+  };
+  if (python({"-c", "import matplotlib, numpy"}, d / "probe.txt") != 0)
+    GTEST_SKIP() << "no /usr/bin/python3 with matplotlib and numpy (python3-matplotlib)";
   testing::write_synthetic_run(d, false);
   const std::string script = std::string(OFN_SOURCE_DIR) + "/scripts/plot_run.py";
-  const std::string cmd = "/usr/bin/python3 " + script + " " + d.string() + " --out " +
-                          (d / "plots").string() + " >/dev/null 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  ASSERT_EQ(python({script, d.string(), "--out", (d / "plots").string()}, d / "log.txt"), 0)
+      << "see " << (d / "log.txt");
   for (const char* f : {"top.png", "side.png", "history.png"}) {
     std::string err;
     const Image img = read_png(d / "plots" / f, &err);
     EXPECT_GT(img.width, 500) << f << ": " << err;
   }
   write(d / "timeseries.csv", "t_s,x_m,y_m\n0,0,0\n");
-  const std::string bad =
-      "/usr/bin/python3 " + script + " " + d.string() + " > " + (d / "err.txt").string() + " 2>&1";
-  const int rc = std::system(bad.c_str());
-  ASSERT_TRUE(WIFEXITED(rc));
-  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  EXPECT_EQ(python({script, d.string()}, d / "err.txt"), 2);
   std::ifstream in(d / "err.txt");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("missing column 'z_m'"), std::string::npos) << text;

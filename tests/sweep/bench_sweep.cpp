@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "core/process.h"
 #include "sim/app/sweep.h"
 
 namespace fs = std::filesystem;
@@ -62,7 +63,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The sweep's runs without the sweep: fork/exec/wait, `width` at a time.
+// The sweep's runs without the sweep: core::start_process (fork/exec) and wait, `width` at a
+// time.
 double plain_loop(const ofn::app::SweepPlan& plan, int width = 1) {
   const auto t0 = std::chrono::steady_clock::now();
   int in_flight = 0;
@@ -76,14 +78,7 @@ double plain_loop(const ofn::app::SweepPlan& plan, int width = 1) {
     std::vector<std::string> args = {exe(), "run", plan.base.string()};
     for (const auto& s : r.sets) args.insert(args.end(), {"--set", s});
     args.insert(args.end(), {"--out", out, "--quiet"});
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
+    ofn::core::start_process(args);
     ++in_flight;
   }
   for (; in_flight > 0; --in_flight) {

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <thread>
 
+#include "core/process.h"
 #include "sim/app/app.h"
 #include "sim/app/sweep.h"
 #include "sweep_test_support.h"
@@ -182,15 +183,8 @@ TEST(SweepLocal, KillNineMidwayLosesNoFinishedRunAndResumeCompletesTheRest) {
   const fs::path spec = write_spec(d, "parameters:\n  - {key: run.seed, range: {start: 1, stop: " +
                                           std::to_string(n_runs) + ", step: 1}}\n");
   const fs::path out = d / "out";
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const std::string exe = ofn::test::ofnsim_exe();
-    const std::string s = spec.string(), o = out.string();
-    ::execl(exe.c_str(), exe.c_str(), "sweep", s.c_str(), "--out", o.c_str(), "--jobs", "2",
-            "--quiet", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid = ofn::core::start_process({ofn::test::ofnsim_exe(), "sweep", spec.string(),
+                                              "--out", out.string(), "--jobs", "2", "--quiet"});
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t done = 0;
   while ((done = count_done(out)) < 4 &&
