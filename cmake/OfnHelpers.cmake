@@ -117,6 +117,8 @@ function(ofn_test name)
     set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${OFN_TEST_UNITY_BATCH})
   endif()
   target_link_libraries(${name} PRIVATE ${A_LIBS} GTest::gtest_main GTest::gmock)
+  # A mesh load starts the helper program (scenes/CMakeLists.txt): built with every test.
+  add_dependencies(${name} ofnsim-mesh-import)
   target_compile_definitions(${name} PRIVATE OFN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              OFN_BINARY_DIR="${PROJECT_BINARY_DIR}")
   ofn_warnings(${name})
@@ -150,6 +152,7 @@ function(ofn_bench name)
   endif()
   add_executable(${name} ${A_SOURCES})
   target_link_libraries(${name} PRIVATE ${A_LIBS} ofn::testsupport benchmark::benchmark)
+  add_dependencies(${name} ofnsim-mesh-import)  # as ofn_test
   target_compile_definitions(${name} PRIVATE OFN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   ofn_warnings(${name})
 endfunction()
