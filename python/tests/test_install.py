@@ -1,5 +1,6 @@
-"""`cmake --install` into a scratch prefix: the installed package imports and runs, and the
-installed program finds its Python plug-in library (PREFIX/lib/ofnsim)."""
+"""`cmake --install` into a scratch prefix: the installed package imports and runs, the
+installed program finds its Python plug-in library (PREFIX/lib/ofnsim), and both import mesh
+files through the installed helper (PREFIX/bin/ofnsim-mesh-import)."""
 
 import os
 import subprocess
@@ -27,3 +28,16 @@ def test_the_installed_package_and_program_fly_a_python_plugin(tmp_path):
                         str(tmp_path / "run"), "-q"], capture_output=True, text=True, env=env)
     assert p.returncode == 0, p.stderr
     assert '"status": "timeout"' in (tmp_path / "run" / "summary.json").read_text()
+    # Mesh files: the installed program and the installed package import them through the
+    # installed helper (bin/ofnsim-mesh-import); the package names it in OFN_MESH_IMPORTER.
+    helper = prefix / "bin" / "ofnsim-mesh-import"
+    assert helper.is_file()
+    env.pop("OFN_MESH_IMPORTER", None)
+    p = subprocess.run([str(prefix / "bin/ofnsim"), "validate", "scenes/village_course.yaml"],
+                       capture_output=True, text=True, env=env)
+    assert p.returncode == 0, p.stderr
+    code = ("import os, ofnsim; ofnsim.Simulation('scenes/village_course.yaml', "
+            "['run.duration=1 s']); print(os.environ['OFN_MESH_IMPORTER'])")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip() == str(helper)
