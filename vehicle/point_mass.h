@@ -39,7 +39,7 @@ class PointMassVehicle final : public Vehicle {
   core::StepStatus control(double t_s, const core::CommandSample& cmd,
                            const core::NavState& nav) override;
   core::StepStatus integrate(double h_s) override;
-  const core::VehicleState& state() const override { return state_; }
+  core::VehicleState state() const override { return state_; }
   double collision_radius() const override { return params_.radius; }
   std::vector<std::string> runtime_keys() const override;
   std::string check_runtime(const std::string& key, double value) const override;

@@ -462,7 +462,7 @@ void RmaxModel::reset_on_ground(const Eigen::Vector2d& p_xy_W, double yaw, doubl
   outputs_valid_ = false;
 }
 
-const core::VehicleState& RmaxModel::state() const {
+core::VehicleState RmaxModel::state() const {
   if (!outputs_valid_) update_outputs();
   return vstate_;
 }

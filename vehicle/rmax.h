@@ -145,9 +145,11 @@ class RmaxModel {
   /// message naming the quantity) on a non-finite state or an ARKODE error.
   core::StepStatus integrate(double h);
 
-  /// Truth state after the last integrate() or reset. The acceleration, power and contact
-  /// fields need one right-hand-side evaluation, done on the first read after a step.
-  const core::VehicleState& state() const;
+  /// Truth state after the last integrate() or reset, by value (the acceleration, power and
+  /// contact fields come from a cache that the next input or step invalidates, so no reference
+  /// into it is handed out). They need one right-hand-side evaluation, done on the first read
+  /// after a step.
+  core::VehicleState state() const;
   /// Copies the truth state into `s`.
   void fill_state(core::VehicleState& s) const { s = state(); }
   /// Full model state.

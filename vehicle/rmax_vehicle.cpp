@@ -45,7 +45,7 @@ RmaxVehicle::RmaxVehicle(const RmaxVehicleConfig& cfg, std::uint64_t seed)
 }
 
 core::NavState RmaxVehicle::truth_nav() const {
-  const core::VehicleState& x = model_.state();
+  const core::VehicleState x = model_.state();
   core::NavState n;
   n.t_s = t_;
   n.p_W = x.p_W;

@@ -47,7 +47,7 @@ class RmaxVehicle final : public Vehicle {
   core::StepStatus control(double t_s, const core::CommandSample& cmd,
                            const core::NavState& nav) override;
   core::StepStatus integrate(double h_s) override;
-  const core::VehicleState& state() const override { return model_.state(); }
+  core::VehicleState state() const override { return model_.state(); }
   double collision_radius() const override { return cfg_.flown.collision_radius; }
   std::vector<std::string> runtime_keys() const override;
   std::string check_runtime(const std::string& key, double value) const override;

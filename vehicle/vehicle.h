@@ -37,8 +37,10 @@ class Vehicle {
                                    const core::NavState& nav) = 0;
   /// Advances the dynamics by one base step h [s]; the controls stay as last set.
   virtual core::StepStatus integrate(double h_s) = 0;
-  /// Truth state after the last integrate().
-  virtual const core::VehicleState& state() const = 0;
+  /// Truth state after the last integrate(), by value: a model may compute parts of it from a
+  /// cache that control() or a run-time key invalidates, so no reference into it outlives the
+  /// call.
+  virtual core::VehicleState state() const = 0;
   /// Collision size: radius of the sphere that contains the vehicle [m].
   virtual double collision_radius() const = 0;
   /// Keys that timed events may change (e.g. "available_power_fraction").

@@ -308,7 +308,7 @@ TEST(RmaxModel, BareRigidBodyConservesEnergyAndAngularMomentum) {
   Eigen::Matrix3d I;
   I << p.inertia_diag.x(), 0, -p.ixz, 0, p.inertia_diag.y(), 0, -p.ixz, 0, p.inertia_diag.z();
   auto invariants = [&](const RmaxModel& m) {
-    const auto& s = m.state();
+    const auto s = m.state();
     const double e = 0.5 * p.mass * s.v_W.squaredNorm() + 0.5 * s.w_B.dot(I * s.w_B) +
                      p.mass * p.gravity * s.p_W.z();
     const Vector3d L = s.q_WB.normalized() * (I * s.w_B);
