@@ -161,8 +161,21 @@ LidarParams parse_lidar(core::Section& s, const LidarMount& mount) {
   return p;
 }
 
+namespace {
+LidarParams with_unit_mount(LidarParams p) {
+  p.q_BS.normalize();
+  return p;
+}
+}  // namespace
+
 Lidar::Lidar(const LidarParams& params, const std::vector<std::string>& classes, std::uint64_t seed)
-    : p_(params),
+    : p_(with_unit_mount(params)),
+      rt_{params.latency,
+          params.max_range,
+          params.faults.range_noise_sigma,
+          params.faults.dropout_probability,
+          params.faults.pollen_probability,
+          params.faults.pollen_max_range},
       steps_(params.steps()),
       class_flags_(classes.size()),
       rng_noise_(seed, "lidar.range_noise"),
@@ -186,7 +199,6 @@ Lidar::Lidar(const LidarParams& params, const std::vector<std::string>& classes,
   sparse_on_ = !p_.faults.sparse_classes.empty() && p_.faults.sparse_top_depth > 0.0 &&
                p_.faults.sparse_miss_probability > 0.0;
   glossy_on_ = !p_.faults.glossy_classes.empty() && p_.faults.glossy_miss_probability > 0.0;
-  p_.q_BS.normalize();
   dirs_S_.resize(static_cast<std::size_t>(steps_) * static_cast<std::size_t>(p_.layers));
   for (int j = 0; j < steps_; ++j)
     for (int l = 0; l < p_.layers; ++l)
@@ -224,16 +236,16 @@ void Lidar::cast_beam(double t, const Pose& pose, int step, const scenes::SceneW
     r.angle = beam_angle(step);
     r.layer = l;
     r.origin_W = o;
-    r.range = p_.max_range;
-    const scenes::RayHit h = world.ray_cast(o, o + p_.max_range * d);
+    r.range = rt_.max_range;
+    const scenes::RayHit h = world.ray_cast(o, o + rt_.max_range * d);
     // Each enabled fault draws the same count of numbers from its own stream on every beam,
     // whatever the scene or the other faults do; a disabled fault draws nothing.
-    const double u_drop = f.dropout_probability > 0.0 ? rng_dropout_.uniform() : 1.0;
+    const double u_drop = rt_.dropout_probability > 0.0 ? rng_dropout_.uniform() : 1.0;
     const double u_sparse = sparse_on_ ? rng_sparse_.uniform() : 1.0;
     const double u_glossy = glossy_on_ ? rng_glossy_.uniform() : 1.0;
-    const double n_noise = f.range_noise_sigma > 0.0 ? rng_noise_.normal() : 0.0;
+    const double n_noise = rt_.range_noise_sigma > 0.0 ? rng_noise_.normal() : 0.0;
     double u_pollen = 1.0, u_pollen_r = 0.0, u_sun = 1.0, u_sun_r = 0.0;
-    if (f.pollen_probability > 0.0) {
+    if (rt_.pollen_probability > 0.0) {
       u_pollen = rng_pollen_.uniform();
       u_pollen_r = rng_pollen_.uniform();
     }
@@ -255,14 +267,14 @@ void Lidar::cast_beam(double t, const Pose& pose, int step, const scenes::SceneW
         if (std::acos(cos_inc) > f.glossy_max_incidence) hit = false;
       }
     }
-    if (hit && u_drop < f.dropout_probability) hit = false;
+    if (hit && u_drop < rt_.dropout_probability) hit = false;
     int cls = hit ? h.object_class : -1;
-    if (hit && f.range_noise_sigma > 0.0)
-      range = std::clamp(range + f.range_noise_sigma * n_noise, p_.min_range, p_.max_range);
+    if (hit && rt_.range_noise_sigma > 0.0)
+      range = std::clamp(range + rt_.range_noise_sigma * n_noise, p_.min_range, rt_.max_range);
     // False returns: pollen near the sensor, the sun along its line of sight.
-    const double reach = hit ? range : p_.max_range;
-    if (u_pollen < f.pollen_probability) {
-      const double rp = p_.min_range + u_pollen_r * (f.pollen_max_range - p_.min_range);
+    const double reach = hit ? range : rt_.max_range;
+    if (u_pollen < rt_.pollen_probability) {
+      const double rp = p_.min_range + u_pollen_r * (rt_.pollen_max_range - p_.min_range);
       if (rp < reach) {
         hit = true;
         range = rp;
@@ -271,7 +283,7 @@ void Lidar::cast_beam(double t, const Pose& pose, int step, const scenes::SceneW
     }
     if (f.sun_enabled && d.dot(f.sun_direction_W) >= std::cos(f.sun_cone_half_angle) &&
         u_sun < f.sun_probability) {
-      const double rs = p_.min_range + u_sun_r * ((hit ? range : p_.max_range) - p_.min_range);
+      const double rs = p_.min_range + u_sun_r * ((hit ? range : rt_.max_range) - p_.min_range);
       hit = true;
       range = rs;
       cls = -1;
@@ -282,7 +294,7 @@ void Lidar::cast_beam(double t, const Pose& pose, int step, const scenes::SceneW
       r.range = range;
       r.point_W = o + range * d;
     } else {
-      r.point_W = o + p_.max_range * d;  // beam end, so consumers know the direction
+      r.point_W = o + rt_.max_range * d;  // beam end, so consumers know the direction
     }
     current_.returns.push_back(r);
   }
@@ -291,7 +303,7 @@ void Lidar::cast_beam(double t, const Pose& pose, int step, const scenes::SceneW
 void Lidar::finish_scan() {
   current_.sequence = sequence_++;
   current_.t_end_s = beam_time(scan_, steps_ - 1);
-  const double deliver = std::max(current_.t_end_s + p_.latency, last_deliver_);
+  const double deliver = std::max(current_.t_end_s + rt_.latency, last_deliver_);
   last_deliver_ = deliver;
   Pending pend;
   pend.deliver_t = deliver;
@@ -377,17 +389,17 @@ core::StepStatus Lidar::set_runtime(std::string_view key, double value) {
                                   ": expected a range above min_range (" +
                                   std::to_string(p_.min_range) + " m)");
   if (key == "latency_s") {
-    p_.latency = value;
+    rt_.latency = value;
   } else if (key == "range_noise_sigma_m") {
-    p_.faults.range_noise_sigma = value;
+    rt_.range_noise_sigma = value;
   } else if (key == "dropout_probability") {
-    p_.faults.dropout_probability = value;
+    rt_.dropout_probability = value;
   } else if (key == "max_range_m") {
-    p_.max_range = value;
+    rt_.max_range = value;
   } else if (key == "pollen_probability") {
-    p_.faults.pollen_probability = value;  // a burst of false returns near the sensor
+    rt_.pollen_probability = value;  // a burst of false returns near the sensor
   } else if (key == "pollen_max_range_m") {
-    p_.faults.pollen_max_range = value;
+    rt_.pollen_max_range = value;
   }
   return core::StepStatus::good();
 }

@@ -142,7 +142,18 @@ class Lidar {
   /// the file keys); fails, changing nothing, on an unknown key or a value out of range.
   core::StepStatus set_runtime(std::string_view key, double value);
 
+  /// The parameters as loaded (constant: run-time keys change runtime(), not these).
   const LidarParams& params() const { return p_; }
+  /// What timed events change (lidar_runtime_keys()), initialised from the parameters.
+  struct Runtime {
+    double latency = 0.0;              ///< [s]
+    double max_range = 0.0;            ///< [m]
+    double range_noise_sigma = 0.0;    ///< [m]
+    double dropout_probability = 0.0;  ///< [-]
+    double pollen_probability = 0.0;   ///< [-]
+    double pollen_max_range = 0.0;     ///< [m]
+  };
+  const Runtime& runtime() const { return rt_; }
   /// Beam direction in the sensor frame for step j and layer l, and the scan angle of step j.
   Eigen::Vector3d beam_direction_S(int step, int layer) const;
   double beam_angle(int step) const;
@@ -163,7 +174,8 @@ class Lidar {
   void cast_beam(double t, const Pose& pose, int step, const scenes::SceneWorld& world);
   void finish_scan();
 
-  LidarParams p_;
+  const LidarParams p_;
+  Runtime rt_;
   int steps_ = 0;
   std::vector<ClassFlags> class_flags_;
   std::vector<Eigen::Vector3d> dirs_S_;  // [step * layers + layer]

@@ -57,15 +57,24 @@ NavParams parse_nav(core::Section& s) {
 
 NavSensor::NavSensor(const NavParams& params, std::uint64_t seed)
     : p_(params),
+      rt_{params.latency, params.position_noise_sigma, params.velocity_noise_sigma},
       rng_p_(seed, "nav.position"),
       rng_v_(seed, "nav.velocity"),
       rng_a_(seed, "nav.acceleration"),
       rng_q_(seed, "nav.attitude"),
       rng_w_(seed, "nav.rate") {}
 
+bool NavSensor::perfect_now() const {
+  NavParams now = p_;
+  now.latency = rt_.latency;
+  now.position_noise_sigma = rt_.position_noise_sigma;
+  now.velocity_noise_sigma = rt_.velocity_noise_sigma;
+  return now.perfect();
+}
+
 core::NavState NavSensor::measure(double t, const core::VehicleState& truth) {
   core::NavState out;
-  if (p_.perfect()) {
+  if (perfect_now()) {
     history_.clear();
     out.t_s = t;
     out.p_W = truth.p_W;
@@ -77,7 +86,7 @@ core::NavState NavSensor::measure(double t, const core::VehicleState& truth) {
   }
   history_.push_back({t, truth});
   // Drop samples older than the newest one at or before t - latency.
-  const double t_valid = t - p_.latency + 1e-12;
+  const double t_valid = t - rt_.latency + 1e-12;
   while (history_.size() >= 2 && history_[1].t <= t_valid) history_.pop_front();
   const Sample& s = history_.front();
   out.t_s = s.t;
@@ -86,8 +95,8 @@ core::NavState NavSensor::measure(double t, const core::VehicleState& truth) {
   out.a_W = s.x.a_W;
   out.q_WB = s.x.q_WB;
   out.w_B = s.x.w_B;
-  if (p_.position_noise_sigma > 0.0) out.p_W += p_.position_noise_sigma * normal3(rng_p_);
-  if (p_.velocity_noise_sigma > 0.0) out.v_W += p_.velocity_noise_sigma * normal3(rng_v_);
+  if (rt_.position_noise_sigma > 0.0) out.p_W += rt_.position_noise_sigma * normal3(rng_p_);
+  if (rt_.velocity_noise_sigma > 0.0) out.v_W += rt_.velocity_noise_sigma * normal3(rng_v_);
   if (p_.acceleration_noise_sigma > 0.0) out.a_W += p_.acceleration_noise_sigma * normal3(rng_a_);
   if (p_.rate_noise_sigma > 0.0) out.w_B += p_.rate_noise_sigma * normal3(rng_w_);
   if (p_.heading_bias != 0.0)
@@ -116,11 +125,11 @@ core::StepStatus NavSensor::set_runtime(std::string_view key, double value) {
       !want.empty())
     return core::StepStatus::fail("nav: run-time key " + std::string(key) + ": expected " + want);
   if (key == "latency_s") {
-    p_.latency = value;
+    rt_.latency = value;
   } else if (key == "position_noise_sigma_m") {
-    p_.position_noise_sigma = value;
+    rt_.position_noise_sigma = value;
   } else if (key == "velocity_noise_sigma_mps") {
-    p_.velocity_noise_sigma = value;
+    rt_.velocity_noise_sigma = value;
   }
   return core::StepStatus::good();
 }

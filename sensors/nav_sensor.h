@@ -50,14 +50,25 @@ class NavSensor {
   /// Runtime change: "latency_s", "position_noise_sigma_m", "velocity_noise_sigma_mps".
   core::StepStatus set_runtime(std::string_view key, double value);
 
+  /// The parameters as loaded (constant: run-time keys change runtime(), not these).
   const NavParams& params() const { return p_; }
+  /// What timed events change, initialised from the parameters.
+  struct Runtime {
+    double latency = 0.0;               ///< [s]
+    double position_noise_sigma = 0.0;  ///< [m]
+    double velocity_noise_sigma = 0.0;  ///< [m/s]
+  };
+  const Runtime& runtime() const { return rt_; }
 
  private:
   struct Sample {
     double t;
     core::VehicleState x;
   };
-  NavParams p_;
+  // True if the output is the truth with the parameters and the run-time values in force.
+  bool perfect_now() const;
+  const NavParams p_;
+  Runtime rt_;
   std::deque<Sample> history_;
   core::Rng rng_p_, rng_v_, rng_a_, rng_q_, rng_w_;
 };
