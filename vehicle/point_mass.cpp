@@ -76,19 +76,17 @@ core::StepStatus PointMassVehicle::control(double, const core::CommandSample& cm
     const Eigen::Vector2d u = vh / sh;
     const double tau_h = 0.5 * (tau.x() + tau.y());
     const double s_pred = sh + tau_h * u.dot(nav.a_W.head<2>());
-    const double cap =
-        std::max((params_.max_speed_horizontal - s_pred) / tau_h, -params_.max_accel);
+    const double cap = std::max((rt_.max_speed_horizontal - s_pred) / tau_h, -rt_.max_accel);
     const double along = u.dot(a_cmd_.head<2>());
     if (along > cap) a_cmd_.head<2>() += (cap - along) * u;
   }
   const double vz_pred = nav.v_W.z() + tau.z() * nav.a_W.z();
-  const double up_cap = std::max((params_.max_climb_rate - vz_pred) / tau.z(), -params_.max_accel);
-  const double down_cap =
-      std::min((-params_.max_descent_rate - vz_pred) / tau.z(), params_.max_accel);
+  const double up_cap = std::max((rt_.max_climb_rate - vz_pred) / tau.z(), -rt_.max_accel);
+  const double down_cap = std::min((-rt_.max_descent_rate - vz_pred) / tau.z(), rt_.max_accel);
   a_cmd_.z() = std::clamp(a_cmd_.z(), std::min(down_cap, up_cap), up_cap);
   // Acceleration limit on the norm.
   const double n = a_cmd_.norm();
-  if (n > params_.max_accel) a_cmd_ *= params_.max_accel / n;
+  if (n > rt_.max_accel) a_cmd_ *= rt_.max_accel / n;
   if (debug_nan_controller_) a_cmd_.x() = std::nan("");  // injected fault
   if (!a_cmd_.allFinite()) return core::StepStatus::fail("non-finite acceleration command");
   return core::StepStatus::good();
@@ -127,13 +125,13 @@ std::string PointMassVehicle::check_runtime(const std::string& key, double value
 bool PointMassVehicle::set_runtime(const std::string& key, double value) {
   if (!check_runtime(key, value).empty()) return false;
   if (key == "max_speed_horizontal") {
-    params_.max_speed_horizontal = value;
+    rt_.max_speed_horizontal = value;
   } else if (key == "max_climb_rate") {
-    params_.max_climb_rate = value;
+    rt_.max_climb_rate = value;
   } else if (key == "max_descent_rate") {
-    params_.max_descent_rate = value;
+    rt_.max_descent_rate = value;
   } else if (key == "max_accel") {
-    params_.max_accel = value;
+    rt_.max_accel = value;
   } else if (key == "debug_nan_dynamics") {
     debug_nan_dynamics_ = value != 0.0;
   } else if (key == "debug_nan_controller") {

@@ -33,7 +33,9 @@ void point_mass_propagate(const Eigen::Vector3d& tau, const Eigen::Vector3d& a_c
 /// The point-mass vehicle (model "point_mass").
 class PointMassVehicle final : public Vehicle {
  public:
-  explicit PointMassVehicle(const PointMassParams& p) : params_(p) {}
+  explicit PointMassVehicle(const PointMassParams& p)
+      : params_(p),
+        rt_{p.max_speed_horizontal, p.max_climb_rate, p.max_descent_rate, p.max_accel} {}
   std::string model() const override { return "point_mass"; }
   core::StepStatus reset(const InitialCondition& ic) override;
   core::StepStatus control(double t_s, const core::CommandSample& cmd,
@@ -47,11 +49,21 @@ class PointMassVehicle final : public Vehicle {
   std::vector<std::string> log_columns() const override;
   void log_values(std::vector<double>& out) const override;
 
+  /// The parameters as loaded (constant: run-time keys change runtime(), not these).
   const PointMassParams& params() const { return params_; }
+  /// The limits timed events change (runtime_keys()), initialised from the parameters.
+  struct Runtime {
+    double max_speed_horizontal = 0.0;  ///< [m/s]
+    double max_climb_rate = 0.0;        ///< [m/s]
+    double max_descent_rate = 0.0;      ///< [m/s]
+    double max_accel = 0.0;             ///< [m/s^2]
+  };
+  const Runtime& runtime() const { return rt_; }
   const Eigen::Vector3d& accel_command() const { return a_cmd_; }
 
  private:
-  PointMassParams params_;
+  const PointMassParams params_;
+  Runtime rt_;
   core::VehicleState state_;
   Eigen::Vector3d a_cmd_ = Eigen::Vector3d::Zero();
   double yaw_ = 0.0;
