@@ -292,6 +292,7 @@ double max_thrust_for_power(const InversionModel& m, double power_W, double v_cl
 
 AdaptiveController::AdaptiveController(const ControllerParams& p, const InversionModel& m)
     : p_(p),
+      nn_on_(p.nn_enabled),
       m_(m),
       nn_(kNnInputs, kNnOutputs, p.nn),
       pe_(m.design, m.hover_power_W, p.power_estimate) {
@@ -507,7 +508,7 @@ AdaptiveController::Tracking AdaptiveController::tracking_and_network(const core
   x_nn_.segment<3>(15) = al_des_prev_ / 20.0;
   k.a_ad = Vector3d::Zero();
   k.al_ad = Vector3d::Zero();
-  if (p_.nn_enabled) {
+  if (nn_on_) {
     const Eigen::VectorXd& y = nn_.evaluate(x_nn_);
     nn_.robust_term(r_nn_, rob_);
     k.a_ad = R_H * (y.head<3>() + rob_.head<3>());
@@ -711,7 +712,7 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
   }
 
   // ---- Network adaptation (frozen with weight on the skids).
-  if (p_.nn_enabled && !grounded) nn_.adapt(r_nn_, k.e_norm, dt);
+  if (nn_on_ && !grounded) nn_.adapt(r_nn_, k.e_norm, dt);
 
   // ---- Reference-model propagation with the hedge.
   v_rm_ += (o.a_rm - o.a_h) * dt;

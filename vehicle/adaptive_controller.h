@@ -191,7 +191,8 @@ class AdaptiveController {
   /// Leaves a requested hover hold and follows the command again.
   void request_track() { hold_requested_ = false; }
   void set_ground_height(double z) { ground_height_ = z; }
-  void set_nn_enabled(bool on) { p_.nn_enabled = on; }
+  /// Run-time key nn_enabled: the parameters stay as loaded, the switch is run-time state.
+  void set_nn_enabled(bool on) { nn_on_ = on; }
 
   FlightMode mode() const { return sig_.mode; }
   const ControllerSignals& signals() const { return sig_; }
@@ -244,6 +245,7 @@ class AdaptiveController {
   void propagate_actuators(const std::array<double, 4>& cmd, double dt);
 
   ControllerParams p_;
+  bool nn_on_ = true;  // network adaptation on (run-time key nn_enabled; starts as p_.nn_enabled)
   InversionModel m_;
   AdaptiveNetwork nn_;
   AvailablePowerEstimator pe_;
