@@ -236,9 +236,9 @@ Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>
                             ev.key + "'; run-time keys: " + keys);
     }
     if (ev.module == "vehicle")
-      if (const std::string want = impl_->vehicle->check_runtime(ev.key, ev.value); !want.empty())
+      if (const core::StepStatus st = impl_->vehicle->check_runtime(ev.key, ev.value); !st.ok)
         throw ConfigError(ev.loc, "events.set." + ev.target,
-                          "value " + num(ev.value) + " refused; expected " + want);
+                          "value " + num(ev.value) + " refused; " + st.what);
     if (ev.module == "guidance") {
       // Try the key on a scratch instance of the plug-in with the same parameters (the plug-in
       // ABI has no separate check), so the flown instance is untouched.
@@ -423,7 +423,7 @@ bool RunLoop::apply_events(core::Tick k) {
   while (next_event_ < sc_.events.size() && sc_.events[next_event_].tick == k) {
     const TimedEvent& ev = sc_.events[next_event_++];
     bool ok = false;
-    if (ev.module == "vehicle") ok = m_.vehicle->set_runtime(ev.key, ev.value);
+    if (ev.module == "vehicle") ok = m_.vehicle->set_runtime(ev.key, ev.value).ok;
     if (ev.module == "guidance") ok = m_.guidance->set_runtime(ev.key, ev.value);
     if (ev.module == "sensors.lidar" && m_.lidar) ok = m_.lidar->set_runtime(ev.key, ev.value).ok;
     if (ev.module == "sensors.nav") ok = m_.nav->set_runtime(ev.key, ev.value).ok;

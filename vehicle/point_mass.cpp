@@ -113,17 +113,20 @@ std::vector<std::string> PointMassVehicle::runtime_keys() const {
           "debug_nan_dynamics",   "debug_nan_controller"};
 }
 
-std::string PointMassVehicle::check_runtime(const std::string& key, double value) const {
+core::StepStatus PointMassVehicle::check_runtime(const std::string& key, double value) const {
+  using core::StepStatus;
   const auto keys = runtime_keys();
-  if (std::find(keys.begin(), keys.end(), key) == keys.end()) return "a run-time key";
-  if (!std::isfinite(value)) return "a finite number";
+  if (std::find(keys.begin(), keys.end(), key) == keys.end())
+    return StepStatus::fail("expected a run-time key");
+  if (!std::isfinite(value)) return StepStatus::fail("expected a finite number");
   // The limits have the same range as in the scenario's vehicle section: positive.
-  if (key.rfind("max_", 0) == 0 && !(value > 0.0)) return "a limit > 0 (SI: m/s or m/s^2)";
-  return "";
+  if (key.rfind("max_", 0) == 0 && !(value > 0.0))
+    return StepStatus::fail("expected a limit > 0 (SI: m/s or m/s^2)");
+  return StepStatus::good();
 }
 
-bool PointMassVehicle::set_runtime(const std::string& key, double value) {
-  if (!check_runtime(key, value).empty()) return false;
+core::StepStatus PointMassVehicle::set_runtime(const std::string& key, double value) {
+  if (core::StepStatus st = check_runtime(key, value); !st.ok) return st;
   if (key == "max_speed_horizontal") {
     rt_.max_speed_horizontal = value;
   } else if (key == "max_climb_rate") {
@@ -136,10 +139,8 @@ bool PointMassVehicle::set_runtime(const std::string& key, double value) {
     debug_nan_dynamics_ = value != 0.0;
   } else if (key == "debug_nan_controller") {
     debug_nan_controller_ = value != 0.0;
-  } else {
-    return false;
   }
-  return true;
+  return core::StepStatus::good();
 }
 
 std::vector<std::string> PointMassVehicle::log_columns() const {

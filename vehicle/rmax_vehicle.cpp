@@ -142,19 +142,22 @@ std::vector<std::string> RmaxVehicle::runtime_keys() const {
           "debug_nan_controller"};
 }
 
-std::string RmaxVehicle::check_runtime(const std::string& key, double value) const {
+core::StepStatus RmaxVehicle::check_runtime(const std::string& key, double value) const {
+  using core::StepStatus;
   const auto keys = runtime_keys();
-  if (std::find(keys.begin(), keys.end(), key) == keys.end()) return "a run-time key";
-  if (!std::isfinite(value)) return "a finite number";
+  if (std::find(keys.begin(), keys.end(), key) == keys.end())
+    return StepStatus::fail("expected a run-time key");
+  if (!std::isfinite(value)) return StepStatus::fail("expected a finite number");
   // The same range as the scenario's engine.available_power_fraction.
   if (key == "available_power_fraction" && !(value >= 0.0 && value <= 2.0))
-    return "a fraction of rated power in [0, 2]";
-  if (key == "available_power" && !(value >= 0.0)) return "a power >= 0 W";
-  return "";
+    return StepStatus::fail("expected a fraction of rated power in [0, 2]");
+  if (key == "available_power" && !(value >= 0.0))
+    return StepStatus::fail("expected a power >= 0 W");
+  return StepStatus::good();
 }
 
-bool RmaxVehicle::set_runtime(const std::string& key, double value) {
-  if (!check_runtime(key, value).empty()) return false;
+core::StepStatus RmaxVehicle::set_runtime(const std::string& key, double value) {
+  if (core::StepStatus st = check_runtime(key, value); !st.ok) return st;
   if (key == "available_power_fraction") {
     model_.set_available_power_fraction(value);
   } else if (key == "available_power") {
@@ -177,10 +180,8 @@ bool RmaxVehicle::set_runtime(const std::string& key, double value) {
     if (value != 0.0) model_.set_steady_wind({std::nan(""), 0.0, 0.0});
   } else if (key == "debug_nan_controller") {
     debug_nan_controller_ = value != 0.0;
-  } else {
-    return false;
   }
-  return true;
+  return core::StepStatus::good();
 }
 
 std::vector<std::string> RmaxVehicle::log_columns() const {

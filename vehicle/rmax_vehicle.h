@@ -50,8 +50,8 @@ class RmaxVehicle final : public Vehicle {
   core::VehicleState state() const override { return model_.state(); }
   double collision_radius() const override { return cfg_.flown.collision_radius; }
   std::vector<std::string> runtime_keys() const override;
-  std::string check_runtime(const std::string& key, double value) const override;
-  bool set_runtime(const std::string& key, double value) override;
+  core::StepStatus check_runtime(const std::string& key, double value) const override;
+  core::StepStatus set_runtime(const std::string& key, double value) override;
   std::vector<std::string> log_columns() const override;
   void log_values(std::vector<double>& out) const override;
 

@@ -45,11 +45,13 @@ class Vehicle {
   virtual double collision_radius() const = 0;
   /// Keys that timed events may change (e.g. "available_power_fraction").
   virtual std::vector<std::string> runtime_keys() const = 0;
-  /// Checks a timed event's value without applying it: "" if `key` is a runtime key and `value`
-  /// is acceptable, else what is expected (the kernel checks every event this way at load).
-  virtual std::string check_runtime(const std::string& key, double value) const = 0;
-  /// Applies a timed event's value; returns false if check_runtime() refuses it.
-  virtual bool set_runtime(const std::string& key, double value) = 0;
+  /// Checks a timed event's value without applying it: good if `key` is a runtime key and
+  /// `value` is acceptable, else a failure whose text says what is expected ("expected ...";
+  /// the kernel checks every event this way at load). The same status type as the sensors'
+  /// set_runtime and every step.
+  virtual core::StepStatus check_runtime(const std::string& key, double value) const = 0;
+  /// Applies a timed event's value; fails, changing nothing, where check_runtime() refuses it.
+  virtual core::StepStatus set_runtime(const std::string& key, double value) = 0;
   /// Names (with units, e.g. "rotor_speed_rad_s") and current values of extra log columns.
   virtual std::vector<std::string> log_columns() const = 0;
   virtual void log_values(std::vector<double>& out) const = 0;

@@ -295,7 +295,7 @@ TEST(ControllerModes, TakesOffFromTheGroundHoversAndLands) {
               (v.state().p_W.head<2>() - ic.p_W.head<2>()).norm());
   EXPECT_NEAR(h_skid, 3.0, 0.3);
   EXPECT_LT((v.state().p_W.head<2>() - ic.p_W.head<2>()).norm(), 0.5);
-  ASSERT_TRUE(v.set_runtime("land", 1.0));
+  ASSERT_TRUE(v.set_runtime("land", 1.0).ok);
   f = fly(v, 15.0, [&](double) { return none; });
   ASSERT_TRUE(f.ok) << f.what;
   EXPECT_EQ(v.controller().mode(), FlightMode::kGround);
@@ -710,8 +710,8 @@ TEST(ControllerConfig, FactoryBuildsRmaxWithUnitsAndRejectsUnknownKeys) {
   EXPECT_NEAR(r->config().controller.yaw_sweep, 40 * M_PI / 180, 1e-12);
   EXPECT_FALSE(r->config().controller.nn_enabled);
   for (const char* k : {"available_power_fraction", "available_power", "land", "takeoff"})
-    EXPECT_TRUE(v->set_runtime(k, 0.9)) << k;
-  EXPECT_FALSE(v->set_runtime("no_such_key", 1.0));
+    EXPECT_TRUE(v->set_runtime(k, 0.9).ok) << k;
+  EXPECT_FALSE(v->set_runtime("no_such_key", 1.0).ok);
   EXPECT_NEAR(r->rmax().available_power_W(), 0.9, 1e-12);  // the last one set was in W
 
   const core::ConfigNode bad =
