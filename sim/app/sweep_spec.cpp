@@ -446,6 +446,12 @@ SweepPlan expand_sweep_spec(const ConfigNode& root, const std::filesystem::path&
 
   // Fixed overrides, checked by applying them to an empty tree.
   std::vector<std::string> fixed;
+  struct FixedKey {
+    std::string key;
+    core::SourceLoc loc;
+    std::size_t index;
+  };
+  std::vector<FixedKey> fixed_keys;  // for the overlap check against the parameters below
   if (const ConfigNode* set = s.raw("set", "overrides applied to every run: [KEY=VALUE, ...]")) {
     if (!set->is_sequence())
       throw ConfigError(set->loc(), "set", "expected a list of KEY=VALUE strings");
@@ -459,6 +465,8 @@ SweepPlan expand_sweep_spec(const ConfigNode& root, const std::filesystem::path&
         throw ConfigError(item.loc(), "set", e.detail() + " in '" + item.text() + "'");
       }
       fixed.push_back(item.text());
+      fixed_keys.push_back(
+          {item.text().substr(0, item.text().find('=')), item.loc(), fixed_keys.size()});
     }
   }
   const std::string combine =
@@ -495,6 +503,18 @@ SweepPlan expand_sweep_spec(const ConfigNode& root, const std::filesystem::path&
     sm.finish();
   }
   s.finish();
+  // A fixed override and a parameter on the same key, or one inside the other ('a' and 'a.c'):
+  // the runs' overrides then either silently drop the fixed value or fail in every run
+  // (setting 'a.c' inside a scalar 'a'), so it is an error here, at the `set` entry.
+  for (const FixedKey& f : fixed_keys)
+    for (const std::string& p : seen)
+      if (p == f.key || p.rfind(f.key + ".", 0) == 0 || f.key.rfind(p + ".", 0) == 0)
+        throw ConfigError(
+            f.loc, "set." + std::to_string(f.index),
+            "the fixed override of '" + f.key + "' and parameter '" + p +
+                (p == f.key ? "' set the same key" : "' overlap (one lies inside the other)") +
+                ": expected each key either fixed in `set` or varied as a "
+                "parameter, not both");
 
   // Combinations of the grid (or zip) parameters.
   std::vector<std::vector<std::size_t>> combos;

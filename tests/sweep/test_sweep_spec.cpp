@@ -274,6 +274,52 @@ TEST(SweepSpec, EachClassOfBadSpecNamesFileLineAndKey) {
   }
 }
 
+// A fixed `set` key and a parameter key that are the same, or one inside the other: either the
+// fixed value is silently replaced in every run, or every run fails ('a.c' set inside a scalar
+// 'a'). An error at the `set` entry's line, naming both keys.
+TEST(SweepSpec, FixedOverrideOverlappingAParameterIsAnError) {
+  struct Bad {
+    const char* name;
+    const char* body;      // after the `base:` line (line 1)
+    const char* expected;  // fragments, separated by '|'
+  };
+  const Bad cases[] = {
+      {"same_key", "set: [run.seed=3]\nparameters:\n  - {key: run.seed, values: [1, 2]}\n",
+       "spec.yaml:2|set.0|'run.seed' and parameter 'run.seed' set the same key|either fixed"},
+      {"fixed_inside_param",
+       "set:\n  - run.record_wall_time=false\n  - wind.speed=3\nparameters:\n"
+       "  - {key: wind, values: [{speed: 1}]}\n",
+       "spec.yaml:4|set.1|'wind.speed' and parameter 'wind' overlap|either fixed"},
+      {"param_inside_fixed",
+       "set: ['vehicle={model: rmax}']\nparameters:\n  - {key: vehicle.model, values: [rmax]}\n",
+       "spec.yaml:2|set.0|'vehicle' and parameter 'vehicle.model' overlap"},
+      {"sampled_param",
+       "set: [run.seed=3]\nsamples: {count: 2, parameters: [{key: run.seed, "
+       "integer: [1, 9]}]}\n",
+       "spec.yaml:2|set.0|'run.seed' and parameter 'run.seed' set the same key"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    try {
+      plan_of(std::string("overlap_") + c.name, c.body);
+      ADD_FAILURE() << "accepted: " << c.body;
+    } catch (const ofn::core::ConfigError& e) {
+      const std::string m = e.what();
+      std::stringstream frags(c.expected);
+      for (std::string f; std::getline(frags, f, '|');)
+        EXPECT_NE(m.find(f), std::string::npos) << "missing '" << f << "' in: " << m;
+    }
+  }
+  // Siblings and a key that only starts with the other's text do not overlap.
+  const SweepPlan p = plan_of("overlap_none", R"(set: [wind.speed=3, run.seed=1]
+parameters:
+  - {key: wind.direction, values: [0 deg]}
+  - {key: run.seeds, values: [2]}
+)");
+  ASSERT_EQ(p.runs.size(), 1u);
+  EXPECT_EQ(p.runs[0].sets.size(), 4u);
+}
+
 TEST(SweepSamples, SameSeedGivesTheSameSamplesAndAnotherSeedOthers) {
   const std::string body = R"(samples:
   count: 50
