@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <set>
 #include <string_view>
+#include <tuple>
 
 #include "core/rng.h"
 #include "sim/app/sweep.h"
@@ -280,6 +281,13 @@ void read_values(Section& p, ParamReader& r) {
     range.fail(step ? "count" : "step", "expected exactly one of `step` or `count`");
   const double a = r.number(*start, "range.start");
   const double b = r.number(*stop, "range.stop");
+  // A NaN or infinite end made the count of values NaN, and its conversion to an integer
+  // undefined behaviour (found by fuzz_sweep_spec under UBSan: `stop: nan m`).
+  for (const auto& [end, v, what] :
+       {std::tuple{start, a, "range.start"}, std::tuple{stop, b, "range.stop"}})
+    if (!std::isfinite(v))
+      r.fail(end->loc(), std::string(what) + " " + core::quote_value(end->text()) +
+                             " is not a finite number; expected a finite number");
   if (has_count) {
     if (count == 1 && a != b)
       range.fail("count", "count 1 needs start == stop; expected a count of at least 2");

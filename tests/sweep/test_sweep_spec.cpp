@@ -224,6 +224,12 @@ TEST(SweepSpec, EachClassOfBadSpecNamesFileLineAndKey) {
       // NaN is written as null in plan.json: a resumed sweep read another plan (fuzz_sweep_spec).
       {"nan_value", "parameters:\n  - {key: a.b, values: [1 m, nan m]}\n",
        "spec.yaml:3|parameters.0|'nan m' is not a finite number"},
+      // A NaN end made the count of range values NaN and its conversion to an integer undefined
+      // (found by fuzz_sweep_spec under UBSan).
+      {"nan_range_stop", "parameters:\n  - {key: a.b, range: {start: 0, stop: nan m, step: 1}}\n",
+       "spec.yaml:3|parameters.0|range.stop 'nan m' is not a finite number"},
+      {"nan_range_start", "parameters:\n  - {key: a.b, range: {start: nan, stop: 1, count: 3}}\n",
+       "spec.yaml:3|parameters.0|range.start 'nan' is not a finite number"},
       // A key --set rejects would fail every run (found by fuzz_sweep_spec).
       {"key_not_a_set_key", "parameters:\n  - {key: 2 m, values: [1]}\n",
        "spec.yaml:3|parameters.0.key|dotted|may only hold letters"},

@@ -1,0 +1,1 @@
+{base: base.yaml, parameters: [{key: a, range: {start: 0, stop: nan m, step: 1}}]}
