@@ -105,10 +105,22 @@ struct BroadAabb : btBroadphaseAabbCallback {
   }
 };
 
+// Bullet's default pools hold 4096 contact manifolds and 4096 collision algorithms (about 4 MB,
+// threaded into free lists when the world is made: 1.2 ms per SceneWorld, 27 ms under ASan,
+// where it was 44 % of a fuzz_plugin_json input). The world is only queried (ray casts, AABB
+// tests, one contactTest of the vehicle's box at a time), which holds a few of each at once;
+// past the pool Bullet allocates on the heap, so the results are the same.
+btDefaultCollisionConstructionInfo small_pools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 64;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 64;
+  return info;
+}
+
 }  // namespace
 
 struct SceneWorld::Impl {
-  btDefaultCollisionConfiguration config;
+  btDefaultCollisionConfiguration config{small_pools()};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btCollisionWorld world{&dispatcher, &broadphase, &config};
