@@ -11,7 +11,8 @@
 # fuzz_<target> are built as well, for scripts/fuzz.sh; the libraries must then be built with
 # -fsanitize=fuzzer-no-link (coverage), which scripts/fuzz.sh configures. The YAML targets'
 # libFuzzer executables get the structure-aware mutator (yaml_mutator.cpp); fuzz_mesh_inproc
-# is fuzz_mesh importing in-process (mesh_in_process.cpp), for the long campaign.
+# is fuzz_mesh importing in-process (mesh_in_process.cpp), for the long campaign; the libFuzzer
+# executable of plugin_json links no_fsync.cpp (fsync returns at once; the replay keeps it).
 set(ofn_fuzz_targets scenario scene override mesh sweep_spec plugin_json)
 set(ofn_fuzz_libs_scenario ofn::sim)
 set(ofn_fuzz_libs_scene ofn::scenes)
@@ -45,6 +46,8 @@ if(OFN_FUZZ)
     message(FATAL_ERROR "OFN_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
   endif()
   set(ofn_fuzz_srcs_mesh_inproc ${CMAKE_CURRENT_SOURCE_DIR}/mesh_in_process.cpp)
+  # The libFuzzer executable of plugin_json skips fsync (no_fsync.cpp; its replay does not).
+  list(APPEND ofn_fuzz_srcs_plugin_json ${CMAKE_CURRENT_SOURCE_DIR}/no_fsync.cpp)
   set(ofn_fuzz_libs_mesh_inproc ${ofn_fuzz_libs_mesh})
   foreach(t ${ofn_fuzz_yaml_targets})
     set(ofn_fuzz_srcs_${t} ${ofn_fuzz_srcs_${t}} ${CMAKE_CURRENT_SOURCE_DIR}/yaml_mutator.cpp)
