@@ -1,8 +1,9 @@
 // Fuzz target: a sweep spec through core::parse_yaml and app::expand_sweep_spec (grid, zip and
 // seeded samples, units, ranges, fixed `set` overrides), then the contracts of an accepted spec:
 // its plan is written as DIR/plan.json and read back by a resumed sweep (plan_to_json, dump,
-// parse, plan_from_json give the same runs), and every run's `--set KEY=VALUE` is accepted by
-// core::apply_override (else every run of the sweep would fail after the spec was accepted).
+// parse, plan_from_json give the same runs; for a plan of more than 4096 runs, its first and
+// last 2048), and the first 64 runs' `--set KEY=VALUE` are accepted by core::apply_override
+// (else every run of the sweep would fail after the spec was accepted).
 //
 // Input: the spec file's text, parsed as scratch/sweep.yaml next to base.yaml (a small valid
 // scenario, for `base: base.yaml`) and the links scenes/ and vehicle/ into the repository.
@@ -25,6 +26,25 @@ constexpr const char* kBase =
 
 // Runs whose overrides are checked (a spec may expand to 100000 runs).
 constexpr std::size_t kCheckedRuns = 64;
+// Runs of the plan.json round trip: a larger plan is checked on its first and last
+// kRoundTripRuns / 2 runs (the last holds each range's and sample's far end). A grid of 91,091
+// runs took 9 to 16 s under ASan for the whole round trip, near libFuzzer's -timeout=10 (a
+// timeout stops a campaign); each run's entry is written and read on its own, so the runs in
+// between repeat what the checked ones show.
+constexpr std::size_t kRoundTripRuns = 4096;
+
+// The plan whose plan.json is checked: `plan` itself, or a copy with its first and last runs.
+const ofn::app::SweepPlan& round_trip_subset(const ofn::app::SweepPlan& plan,
+                                             ofn::app::SweepPlan& storage) {
+  if (plan.runs.size() <= kRoundTripRuns) return plan;
+  storage.spec_file = plan.spec_file;
+  storage.base = plan.base;
+  storage.name = plan.name;
+  storage.params = plan.params;
+  storage.runs.assign(plan.runs.begin(), plan.runs.begin() + kRoundTripRuns / 2);
+  storage.runs.insert(storage.runs.end(), plan.runs.end() - kRoundTripRuns / 2, plan.runs.end());
+  return storage;
+}
 
 [[noreturn]] void contract_failed(const std::string& what) {
   std::fprintf(stderr, "ofn fuzz: %s\n", what.c_str());
@@ -43,7 +63,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   ofn::fuzz::expect_load_or_config_error([&] {
     const ofn::core::ConfigNode root = ofn::core::parse_yaml(text, spec.string());
-    const ofn::app::SweepPlan plan = ofn::app::expand_sweep_spec(root, spec);
+    const ofn::app::SweepPlan full = ofn::app::expand_sweep_spec(root, spec);
+    ofn::app::SweepPlan storage;
+    const ofn::app::SweepPlan& plan = round_trip_subset(full, storage);
     // plan.json, as written and as read back by `ofnsim sweep` resuming in the folder.
     std::string written;
     try {
