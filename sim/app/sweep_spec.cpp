@@ -98,9 +98,13 @@ std::string double_quoted(const std::string& text) {
 
 // Whether a plain scalar of the spec stays the same plain scalar inside a flow collection: in a
 // block a plain scalar may hold ',', brackets or braces, which end it in a flow collection
-// (found by fuzz_sweep_spec: "illegal flow end" in every run's override).
+// (found by fuzz_sweep_spec: "illegal flow end" in every run's override). A control character
+// (possible in a quoted key, which reaches here without its quotes) needs a double-quoted
+// escape: raw, a NUL in a map key made every run's override unreadable (fuzz_sweep_spec).
 bool plain_in_flow(const std::string& t) {
   if (t.empty() || t.front() == ' ' || t.back() == ' ' || t.back() == ':') return false;
+  for (const char c : t)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return false;
   if (std::string_view("?:,[]{}#&*!|>'\"%@`").find(t.front()) != std::string_view::npos &&
       !(t.size() > 1 && (t.front() == '?' || t.front() == ':') && t[1] != ' '))
     return false;

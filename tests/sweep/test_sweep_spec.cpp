@@ -156,6 +156,24 @@ TEST(SweepSpec, ControlCharactersInAQuotedValueAreEscapedInTheOverride) {
   }
 }
 
+// A quoted map key inside a collection value reaches the override without its quotes: its
+// control characters are escaped there too (found by fuzz_sweep_spec: a NUL in such a key made
+// every run's override unreadable).
+TEST(SweepSpec, ControlCharactersInAQuotedKeyOfACollectionAreEscapedInTheOverride) {
+  const SweepPlan p = plan_of("control_key", R"(parameters:
+  - {key: guidance.note, values: [{"k\x00y": 1, "t\x1bz": [2]}]}
+)");
+  ASSERT_EQ(p.runs.size(), 1u);
+  EXPECT_EQ(p.runs[0].sets[0], "guidance.note={\"k\\x00y\": 1, \"t\\x1bz\": [2]}");
+  ofn::core::ConfigNode tree = ofn::core::ConfigNode::map({});
+  ASSERT_NO_THROW(ofn::core::apply_override(tree, p.runs[0].sets[0])) << p.runs[0].sets[0];
+  const ofn::core::ConfigNode* note = tree.find("guidance")->find("note");
+  ASSERT_NE(note, nullptr);
+  ASSERT_NE(note->find(std::string("k\0y", 3)), nullptr);
+  EXPECT_EQ(note->find(std::string("k\0y", 3))->text(), "1");
+  ASSERT_NE(note->find("t\x1bz"), nullptr);
+}
+
 // A plain scalar or key of a block collection may hold ',', brackets or braces, which end it in
 // the flow text of the override: those are quoted there (found by fuzz_sweep_spec).
 TEST(SweepSpec, PlainTextWithFlowIndicatorsInACollectionIsQuotedInTheOverride) {
