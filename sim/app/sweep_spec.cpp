@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <set>
 #include <string_view>
+#include <tuple>
 
 #include "core/rng.h"
 #include "sim/app/sweep.h"
@@ -97,9 +98,13 @@ std::string double_quoted(const std::string& text) {
 
 // Whether a plain scalar of the spec stays the same plain scalar inside a flow collection: in a
 // block a plain scalar may hold ',', brackets or braces, which end it in a flow collection
-// (found by fuzz_sweep_spec: "illegal flow end" in every run's override).
+// (found by fuzz_sweep_spec: "illegal flow end" in every run's override). A control character
+// (possible in a quoted key, which reaches here without its quotes) needs a double-quoted
+// escape: raw, a NUL in a map key made every run's override unreadable (fuzz_sweep_spec).
 bool plain_in_flow(const std::string& t) {
   if (t.empty() || t.front() == ' ' || t.back() == ' ' || t.back() == ':') return false;
+  for (const char c : t)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return false;
   if (std::string_view("?:,[]{}#&*!|>'\"%@`").find(t.front()) != std::string_view::npos &&
       !(t.size() > 1 && (t.front() == '?' || t.front() == ':') && t[1] != ' '))
     return false;
@@ -280,6 +285,13 @@ void read_values(Section& p, ParamReader& r) {
     range.fail(step ? "count" : "step", "expected exactly one of `step` or `count`");
   const double a = r.number(*start, "range.start");
   const double b = r.number(*stop, "range.stop");
+  // A NaN or infinite end made the count of values NaN, and its conversion to an integer
+  // undefined behaviour (found by fuzz_sweep_spec under UBSan: `stop: nan m`).
+  for (const auto& [end, v, what] :
+       {std::tuple{start, a, "range.start"}, std::tuple{stop, b, "range.stop"}})
+    if (!std::isfinite(v))
+      r.fail(end->loc(), std::string(what) + " " + core::quote_value(end->text()) +
+                             " is not a finite number; expected a finite number");
   if (has_count) {
     if (count == 1 && a != b)
       range.fail("count", "count 1 needs start == stop; expected a count of at least 2");
@@ -446,6 +458,12 @@ SweepPlan expand_sweep_spec(const ConfigNode& root, const std::filesystem::path&
 
   // Fixed overrides, checked by applying them to an empty tree.
   std::vector<std::string> fixed;
+  struct FixedKey {
+    std::string key;
+    core::SourceLoc loc;
+    std::size_t index;
+  };
+  std::vector<FixedKey> fixed_keys;  // for the overlap check against the parameters below
   if (const ConfigNode* set = s.raw("set", "overrides applied to every run: [KEY=VALUE, ...]")) {
     if (!set->is_sequence())
       throw ConfigError(set->loc(), "set", "expected a list of KEY=VALUE strings");
@@ -459,6 +477,8 @@ SweepPlan expand_sweep_spec(const ConfigNode& root, const std::filesystem::path&
         throw ConfigError(item.loc(), "set", e.detail() + " in '" + item.text() + "'");
       }
       fixed.push_back(item.text());
+      fixed_keys.push_back(
+          {item.text().substr(0, item.text().find('=')), item.loc(), fixed_keys.size()});
     }
   }
   const std::string combine =
@@ -495,6 +515,18 @@ SweepPlan expand_sweep_spec(const ConfigNode& root, const std::filesystem::path&
     sm.finish();
   }
   s.finish();
+  // A fixed override and a parameter on the same key, or one inside the other ('a' and 'a.c'):
+  // the runs' overrides then either silently drop the fixed value or fail in every run
+  // (setting 'a.c' inside a scalar 'a'), so it is an error here, at the `set` entry.
+  for (const FixedKey& f : fixed_keys)
+    for (const std::string& p : seen)
+      if (p == f.key || p.rfind(f.key + ".", 0) == 0 || f.key.rfind(p + ".", 0) == 0)
+        throw ConfigError(
+            f.loc, "set." + std::to_string(f.index),
+            "the fixed override of '" + f.key + "' and parameter '" + p +
+                (p == f.key ? "' set the same key" : "' overlap (one lies inside the other)") +
+                ": expected each key either fixed in `set` or varied as a "
+                "parameter, not both");
 
   // Combinations of the grid (or zip) parameters.
   std::vector<std::vector<std::size_t>> combos;

@@ -156,6 +156,24 @@ TEST(SweepSpec, ControlCharactersInAQuotedValueAreEscapedInTheOverride) {
   }
 }
 
+// A quoted map key inside a collection value reaches the override without its quotes: its
+// control characters are escaped there too (found by fuzz_sweep_spec: a NUL in such a key made
+// every run's override unreadable).
+TEST(SweepSpec, ControlCharactersInAQuotedKeyOfACollectionAreEscapedInTheOverride) {
+  const SweepPlan p = plan_of("control_key", R"(parameters:
+  - {key: guidance.note, values: [{"k\x00y": 1, "t\x1bz": [2]}]}
+)");
+  ASSERT_EQ(p.runs.size(), 1u);
+  EXPECT_EQ(p.runs[0].sets[0], "guidance.note={\"k\\x00y\": 1, \"t\\x1bz\": [2]}");
+  ofn::core::ConfigNode tree = ofn::core::ConfigNode::map({});
+  ASSERT_NO_THROW(ofn::core::apply_override(tree, p.runs[0].sets[0])) << p.runs[0].sets[0];
+  const ofn::core::ConfigNode* note = tree.find("guidance")->find("note");
+  ASSERT_NE(note, nullptr);
+  ASSERT_NE(note->find(std::string("k\0y", 3)), nullptr);
+  EXPECT_EQ(note->find(std::string("k\0y", 3))->text(), "1");
+  ASSERT_NE(note->find("t\x1bz"), nullptr);
+}
+
 // A plain scalar or key of a block collection may hold ',', brackets or braces, which end it in
 // the flow text of the override: those are quoted there (found by fuzz_sweep_spec).
 TEST(SweepSpec, PlainTextWithFlowIndicatorsInACollectionIsQuotedInTheOverride) {
@@ -224,6 +242,12 @@ TEST(SweepSpec, EachClassOfBadSpecNamesFileLineAndKey) {
       // NaN is written as null in plan.json: a resumed sweep read another plan (fuzz_sweep_spec).
       {"nan_value", "parameters:\n  - {key: a.b, values: [1 m, nan m]}\n",
        "spec.yaml:3|parameters.0|'nan m' is not a finite number"},
+      // A NaN end made the count of range values NaN and its conversion to an integer undefined
+      // (found by fuzz_sweep_spec under UBSan).
+      {"nan_range_stop", "parameters:\n  - {key: a.b, range: {start: 0, stop: nan m, step: 1}}\n",
+       "spec.yaml:3|parameters.0|range.stop 'nan m' is not a finite number"},
+      {"nan_range_start", "parameters:\n  - {key: a.b, range: {start: nan, stop: 1, count: 3}}\n",
+       "spec.yaml:3|parameters.0|range.start 'nan' is not a finite number"},
       // A key --set rejects would fail every run (found by fuzz_sweep_spec).
       {"key_not_a_set_key", "parameters:\n  - {key: 2 m, values: [1]}\n",
        "spec.yaml:3|parameters.0.key|dotted|may only hold letters"},
@@ -272,6 +296,52 @@ TEST(SweepSpec, EachClassOfBadSpecNamesFileLineAndKey) {
     EXPECT_NE(std::string(e.what()).find("spec.yaml:1"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("file not found"), std::string::npos) << e.what();
   }
+}
+
+// A fixed `set` key and a parameter key that are the same, or one inside the other: either the
+// fixed value is silently replaced in every run, or every run fails ('a.c' set inside a scalar
+// 'a'). An error at the `set` entry's line, naming both keys.
+TEST(SweepSpec, FixedOverrideOverlappingAParameterIsAnError) {
+  struct Bad {
+    const char* name;
+    const char* body;      // after the `base:` line (line 1)
+    const char* expected;  // fragments, separated by '|'
+  };
+  const Bad cases[] = {
+      {"same_key", "set: [run.seed=3]\nparameters:\n  - {key: run.seed, values: [1, 2]}\n",
+       "spec.yaml:2|set.0|'run.seed' and parameter 'run.seed' set the same key|either fixed"},
+      {"fixed_inside_param",
+       "set:\n  - run.record_wall_time=false\n  - wind.speed=3\nparameters:\n"
+       "  - {key: wind, values: [{speed: 1}]}\n",
+       "spec.yaml:4|set.1|'wind.speed' and parameter 'wind' overlap|either fixed"},
+      {"param_inside_fixed",
+       "set: ['vehicle={model: rmax}']\nparameters:\n  - {key: vehicle.model, values: [rmax]}\n",
+       "spec.yaml:2|set.0|'vehicle' and parameter 'vehicle.model' overlap"},
+      {"sampled_param",
+       "set: [run.seed=3]\nsamples: {count: 2, parameters: [{key: run.seed, "
+       "integer: [1, 9]}]}\n",
+       "spec.yaml:2|set.0|'run.seed' and parameter 'run.seed' set the same key"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    try {
+      plan_of(std::string("overlap_") + c.name, c.body);
+      ADD_FAILURE() << "accepted: " << c.body;
+    } catch (const ofn::core::ConfigError& e) {
+      const std::string m = e.what();
+      std::stringstream frags(c.expected);
+      for (std::string f; std::getline(frags, f, '|');)
+        EXPECT_NE(m.find(f), std::string::npos) << "missing '" << f << "' in: " << m;
+    }
+  }
+  // Siblings and a key that only starts with the other's text do not overlap.
+  const SweepPlan p = plan_of("overlap_none", R"(set: [wind.speed=3, run.seed=1]
+parameters:
+  - {key: wind.direction, values: [0 deg]}
+  - {key: run.seeds, values: [2]}
+)");
+  ASSERT_EQ(p.runs.size(), 1u);
+  EXPECT_EQ(p.runs[0].sets.size(), 4u);
 }
 
 TEST(SweepSamples, SameSeedGivesTheSameSamplesAndAnotherSeedOthers) {
