@@ -443,27 +443,16 @@ void add_run(SweepPlan& plan, const std::vector<std::string>& fixed,
   plan.runs.push_back(std::move(run));
 }
 
-}  // namespace
+// A fixed override's key (for the overlap check against the parameters).
+struct FixedKey {
+  std::string key;
+  core::SourceLoc loc;
+  std::size_t index;
+};
 
-SweepPlan expand_sweep_spec(const ConfigNode& root, const std::filesystem::path& spec_file) {
-  SweepPlan plan;
-  std::error_code ec;
-  plan.spec_file = std::filesystem::absolute(spec_file, ec).lexically_normal();
-  const core::SourceLoc file_loc{spec_file.string(), 0, 0};
-  if (!root.is_map()) throw ConfigError(file_loc, "", "expected a sweep spec (a map of keys)");
-  Section s(&root, "", file_loc);
-  plan.name = s.string("name", spec_file.stem().string(), "name of the sweep");
-  s.string("description", "", "free text");
-  plan.base = s.file_path("base", true, "base scenario (path relative to this spec)");
-
-  // Fixed overrides, checked by applying them to an empty tree.
-  std::vector<std::string> fixed;
-  struct FixedKey {
-    std::string key;
-    core::SourceLoc loc;
-    std::size_t index;
-  };
-  std::vector<FixedKey> fixed_keys;  // for the overlap check against the parameters below
+// `set`: the fixed overrides, each checked by applying it to an empty tree.
+std::vector<FixedKey> read_fixed_overrides(Section& s, std::vector<std::string>& fixed) {
+  std::vector<FixedKey> fixed_keys;
   if (const ConfigNode* set = s.raw("set", "overrides applied to every run: [KEY=VALUE, ...]")) {
     if (!set->is_sequence())
       throw ConfigError(set->loc(), "set", "expected a list of KEY=VALUE strings");
@@ -481,22 +470,14 @@ SweepPlan expand_sweep_spec(const ConfigNode& root, const std::filesystem::path&
           {item.text().substr(0, item.text().find('=')), item.loc(), fixed_keys.size()});
     }
   }
-  const std::string combine =
-      s.choice("combine", "grid", {"grid", "zip"},
-               "grid: every combination (first parameter varies slowest); zip: i-th values "
-               "together");
+  return fixed_keys;
+}
 
-  std::set<std::string> seen;
-  std::vector<ParamReader> grid;
-  for (Section& p : s.sections("parameters", "parameters to vary (grid or zip)")) {
-    ParamReader r = begin_param(p, combine, seen);
-    read_values(p, r);
-    p.finish();
-    grid.push_back(std::move(r));
-  }
-
+// `samples`: the seeded random parameters and their count (0 without the section).
+std::vector<ParamReader> read_samples(Section& s, std::set<std::string>& seen,
+                                      std::size_t& n_samples) {
   std::vector<ParamReader> sampled;
-  std::size_t n_samples = 0;
+  n_samples = 0;
   if (s.has("samples")) {
     Section sm = s.section("samples", "seeded random samples (Monte Carlo)");
     n_samples = static_cast<std::size_t>(
@@ -514,7 +495,11 @@ SweepPlan expand_sweep_spec(const ConfigNode& root, const std::filesystem::path&
     if (sampled.empty()) sm.fail("parameters", "expected at least one sampled parameter");
     sm.finish();
   }
-  s.finish();
+  return sampled;
+}
+
+void check_fixed_overlap(const std::vector<FixedKey>& fixed_keys,
+                         const std::set<std::string>& seen) {
   // A fixed override and a parameter on the same key, or one inside the other ('a' and 'a.c'):
   // the runs' overrides then either silently drop the fixed value or fail in every run
   // (setting 'a.c' inside a scalar 'a'), so it is an error here, at the `set` entry.
@@ -527,8 +512,11 @@ SweepPlan expand_sweep_spec(const ConfigNode& root, const std::filesystem::path&
                 (p == f.key ? "' set the same key" : "' overlap (one lies inside the other)") +
                 ": expected each key either fixed in `set` or varied as a "
                 "parameter, not both");
+}
 
-  // Combinations of the grid (or zip) parameters.
+// The combinations of the grid (or zip) parameters: one index per parameter each.
+std::vector<std::vector<std::size_t>> combinations(const std::vector<ParamReader>& grid,
+                                                   const std::string& combine) {
   std::vector<std::vector<std::size_t>> combos;
   if (grid.empty()) {
     combos.emplace_back();
@@ -562,6 +550,45 @@ SweepPlan expand_sweep_spec(const ConfigNode& root, const std::filesystem::path&
       }
     }
   }
+  return combos;
+}
+
+}  // namespace
+
+SweepPlan expand_sweep_spec(const ConfigNode& root, const std::filesystem::path& spec_file) {
+  SweepPlan plan;
+  std::error_code ec;
+  plan.spec_file = std::filesystem::absolute(spec_file, ec).lexically_normal();
+  const core::SourceLoc file_loc{spec_file.string(), 0, 0};
+  if (!root.is_map()) throw ConfigError(file_loc, "", "expected a sweep spec (a map of keys)");
+  Section s(&root, "", file_loc);
+  plan.name = s.string("name", spec_file.stem().string(), "name of the sweep");
+  s.string("description", "", "free text");
+  plan.base = s.file_path("base", true, "base scenario (path relative to this spec)");
+
+  // Fixed overrides, checked by applying them to an empty tree.
+  std::vector<std::string> fixed;
+  const std::vector<FixedKey> fixed_keys = read_fixed_overrides(s, fixed);
+  const std::string combine =
+      s.choice("combine", "grid", {"grid", "zip"},
+               "grid: every combination (first parameter varies slowest); zip: i-th values "
+               "together");
+
+  std::set<std::string> seen;
+  std::vector<ParamReader> grid;
+  for (Section& p : s.sections("parameters", "parameters to vary (grid or zip)")) {
+    ParamReader r = begin_param(p, combine, seen);
+    read_values(p, r);
+    p.finish();
+    grid.push_back(std::move(r));
+  }
+
+  std::size_t n_samples = 0;
+  std::vector<ParamReader> sampled = read_samples(s, seen, n_samples);
+  s.finish();
+  check_fixed_overlap(fixed_keys, seen);
+
+  const std::vector<std::vector<std::size_t>> combos = combinations(grid, combine);
   const std::size_t per_combo = sampled.empty() ? 1 : n_samples;
   if (static_cast<double>(combos.size()) * static_cast<double>(per_combo) >
       static_cast<double>(kMaxSweepRuns))
