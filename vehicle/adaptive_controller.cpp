@@ -72,8 +72,10 @@ const char* flight_mode_name(FlightMode m) {
   return "?";
 }
 
-ControllerParams parse_controller_params(core::Section& s) {
-  ControllerParams c;
+namespace {
+
+// The outer loop: reference model, PD error dynamics and the limits of the commanded motion.
+void read_outer_loop(core::Section& s, ControllerParams& c) {
   c.rm_wn_outer = wn_vec(s, "rm_wn_outer", c.rm_wn_outer,
                          "outer reference-model natural frequency per world axis x, y, z");
   c.rm_zeta_outer = s.number("rm_zeta_outer", c.rm_zeta_outer, Dim::kNone, Range::positive(),
@@ -95,6 +97,10 @@ ControllerParams parse_controller_params(core::Section& s) {
                                 Range::positive(), "reference-model descent-rate limit (positive)");
   c.max_tilt = s.number("max_tilt", c.max_tilt, Dim::kAngle, Range::closed(0.05, 1.2),
                         "limit on the tilt of the commanded thrust axis");
+}
+
+// The inner (attitude) loop and the Lyapunov weights of the adaptation law.
+void read_inner_loop(core::Section& s, ControllerParams& c) {
   c.rm_wn_inner = wn_vec(s, "rm_wn_inner", c.rm_wn_inner,
                          "inner reference-model natural frequency roll, pitch, yaw");
   c.rm_zeta_inner = s.number("rm_zeta_inner", c.rm_zeta_inner, Dim::kNone, Range::positive(),
@@ -109,26 +115,64 @@ ControllerParams parse_controller_params(core::Section& s) {
                         "Lyapunov weight on the error (Q = diag(q_e, q_edot))");
   c.lyap_q_edot = s.number("lyap_q_edot", c.lyap_q_edot, Dim::kNone, Range::positive(),
                            "Lyapunov weight on the error rate");
-  {
-    auto n = s.section("nn", "adaptive neural network");
-    c.nn_enabled = n.boolean("enabled", c.nn_enabled, "network on (off: PD + inversion + hedge)");
-    c.nn.hidden = static_cast<int>(n.integer("hidden", c.nn.hidden, 1, 64, "hidden neurons"));
-    c.nn.activation_gain = n.number("activation_gain", c.nn.activation_gain, Dim::kNone,
-                                    Range::positive(), "sigmoid gain a");
-    c.nn.gamma_w = n.number("gamma_w", c.nn.gamma_w, Dim::kNone, Range::non_negative(),
-                            "output-layer learning rate");
-    c.nn.gamma_v = n.number("gamma_v", c.nn.gamma_v, Dim::kNone, Range::non_negative(),
-                            "input-layer learning rate");
-    c.nn.e_mod = n.number("e_mod", c.nn.e_mod, Dim::kNone, Range::non_negative(),
-                          "e-modification gain kappa");
-    c.nn.robust_gain = n.number("robust_gain", c.nn.robust_gain, Dim::kNone, Range::non_negative(),
-                                "robustifying-term gain K_r");
-    c.nn.z_bar = n.number("z_bar", c.nn.z_bar, Dim::kNone, Range::non_negative(),
-                          "ideal-weight bound in the robustifying term");
-    c.nn.weight_limit = n.number("weight_limit", c.nn.weight_limit, Dim::kNone, Range::positive(),
-                                 "weight norm treated as divergence");
-    n.finish();
-  }
+}
+
+void read_network(core::Section& s, ControllerParams& c) {
+  auto n = s.section("nn", "adaptive neural network");
+  c.nn_enabled = n.boolean("enabled", c.nn_enabled, "network on (off: PD + inversion + hedge)");
+  c.nn.hidden = static_cast<int>(n.integer("hidden", c.nn.hidden, 1, 64, "hidden neurons"));
+  c.nn.activation_gain = n.number("activation_gain", c.nn.activation_gain, Dim::kNone,
+                                  Range::positive(), "sigmoid gain a");
+  c.nn.gamma_w = n.number("gamma_w", c.nn.gamma_w, Dim::kNone, Range::non_negative(),
+                          "output-layer learning rate");
+  c.nn.gamma_v = n.number("gamma_v", c.nn.gamma_v, Dim::kNone, Range::non_negative(),
+                          "input-layer learning rate");
+  c.nn.e_mod =
+      n.number("e_mod", c.nn.e_mod, Dim::kNone, Range::non_negative(), "e-modification gain kappa");
+  c.nn.robust_gain = n.number("robust_gain", c.nn.robust_gain, Dim::kNone, Range::non_negative(),
+                              "robustifying-term gain K_r");
+  c.nn.z_bar = n.number("z_bar", c.nn.z_bar, Dim::kNone, Range::non_negative(),
+                        "ideal-weight bound in the robustifying term");
+  c.nn.weight_limit = n.number("weight_limit", c.nn.weight_limit, Dim::kNone, Range::positive(),
+                               "weight norm treated as divergence");
+  n.finish();
+}
+
+void read_power_estimate(core::Section& s, ControllerParams& c) {
+  auto e = s.section("power_estimate", "available-power estimator (power_source estimated)");
+  PowerEstimatorParams& q = c.power_estimate;
+  q.droop_threshold =
+      e.number("droop_threshold", q.droop_threshold, Dim::kNone, Range::closed(0.0, 0.5),
+               "relative rotor-speed droop read as power saturation");
+  q.filter_tau = e.number("filter_tau", q.filter_tau, Dim::kTime, Range::non_negative(),
+                          "time constant of the estimate while saturated");
+  q.recover_rate = e.number("recover_rate", q.recover_rate, Dim::kFrequency, Range::non_negative(),
+                            "rise of the estimate while not saturated, share of the nominal "
+                            "power per second");
+  q.margin = e.number("margin", q.margin, Dim::kNone, Range::closed(0.0, 0.5),
+                      "the thrust bound uses (1 - margin) of the estimated power");
+  q.rotor_accel_tau = e.number("rotor_accel_tau", q.rotor_accel_tau, Dim::kTime,
+                               Range::non_negative(), "filter of the rotor-speed derivative");
+  e.finish();
+}
+
+void read_yaw_oscillation(core::Section& s, ControllerParams& c) {
+  auto y = s.section("yaw_oscillation", "oscillatory heading for the LIDAR sweep");
+  c.yaw_osc_enabled = y.boolean("enabled", c.yaw_osc_enabled, "oscillation on while tracking");
+  c.yaw_sweep = y.number("sweep", c.yaw_sweep, Dim::kAngle, Range::closed(0.0, 3.0),
+                         "peak-to-peak sweep angle");
+  c.yaw_frequency = y.number("frequency", c.yaw_frequency, Dim::kFrequency, Range::non_negative(),
+                             "oscillation frequency");
+  y.finish();
+}
+
+}  // namespace
+
+ControllerParams parse_controller_params(core::Section& s) {
+  ControllerParams c;
+  read_outer_loop(s, c);
+  read_inner_loop(s, c);
+  read_network(s, c);
   c.power_hedge = s.boolean("power_hedge", c.power_hedge,
                             "bound the effective collective by the available power in the hedge");
   c.power_source =
@@ -145,33 +189,8 @@ ControllerParams parse_controller_params(core::Section& s) {
       s.number("rotor_speed_hedge_deadband", c.rotor_speed_hedge_deadband, Dim::kNone,
                Range::closed(0.0, 0.5),
                "relative rotor-speed droop the rotor-speed hedge ignores (governor transients)");
-  {
-    auto e = s.section("power_estimate", "available-power estimator (power_source estimated)");
-    PowerEstimatorParams& q = c.power_estimate;
-    q.droop_threshold =
-        e.number("droop_threshold", q.droop_threshold, Dim::kNone, Range::closed(0.0, 0.5),
-                 "relative rotor-speed droop read as power saturation");
-    q.filter_tau = e.number("filter_tau", q.filter_tau, Dim::kTime, Range::non_negative(),
-                            "time constant of the estimate while saturated");
-    q.recover_rate =
-        e.number("recover_rate", q.recover_rate, Dim::kFrequency, Range::non_negative(),
-                 "rise of the estimate while not saturated, share of the nominal "
-                 "power per second");
-    q.margin = e.number("margin", q.margin, Dim::kNone, Range::closed(0.0, 0.5),
-                        "the thrust bound uses (1 - margin) of the estimated power");
-    q.rotor_accel_tau = e.number("rotor_accel_tau", q.rotor_accel_tau, Dim::kTime,
-                                 Range::non_negative(), "filter of the rotor-speed derivative");
-    e.finish();
-  }
-  {
-    auto y = s.section("yaw_oscillation", "oscillatory heading for the LIDAR sweep");
-    c.yaw_osc_enabled = y.boolean("enabled", c.yaw_osc_enabled, "oscillation on while tracking");
-    c.yaw_sweep = y.number("sweep", c.yaw_sweep, Dim::kAngle, Range::closed(0.0, 3.0),
-                           "peak-to-peak sweep angle");
-    c.yaw_frequency = y.number("frequency", c.yaw_frequency, Dim::kFrequency, Range::non_negative(),
-                               "oscillation frequency");
-    y.finish();
-  }
+  read_power_estimate(s, c);
+  read_yaw_oscillation(s, c);
   c.auto_takeoff =
       s.boolean("auto_takeoff", c.auto_takeoff, "a start on the ground begins with a take-off");
   c.takeoff_height = s.number("takeoff_height", c.takeoff_height, Dim::kLength, Range::positive(),
