@@ -101,6 +101,7 @@ std::string check_declared_counts(const std::filesystem::path& path, std::uintma
 namespace {
 
 MeshImportLimits g_limits;
+bool g_in_process = false;  // set_mesh_import_in_process (the fuzz campaign only)
 
 // ---- the import in a helper process ------------------------------------------------------
 // assimp runs in the helper program ofnsim-mesh-import (scenes/mesh_import/main.cpp), started
@@ -252,13 +253,16 @@ Reply read_reply(int fd, double timeout_s) {
   return r;
 }
 
-// Runs the import in the helper program; the result, or MeshReadError. If the pipe for its
-// reply cannot be created, imports in this process (the fuzz target fuzz_mesh_inproc relies on
-// this: "if the child cannot be created, imports in this process").
+// Runs the import in the helper program; the result, or MeshReadError. In-process only when a
+// test asked for it (set_mesh_import_in_process); a pipe that cannot be made is an error, never
+// a silent import without the helper's isolation and limits.
 MeshData import_isolated(const std::filesystem::path& path) {
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) return import_mesh_in_process(path);
+  if (g_in_process) return import_mesh_in_process(path);
   const std::string what = "cannot read mesh file " + path.string() + ": ";
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    throw MeshReadError(what + "no pipe for the mesh reader's reply (" + std::strerror(errno) +
+                        ")");
   pid_t pid = -1;
   try {
     core::ProcessOptions po;
@@ -323,6 +327,10 @@ void set_mesh_import_limits(const MeshImportLimits& limits) {
 
 MeshImportLimits mesh_import_limits() {
   return g_limits;
+}
+
+void set_mesh_import_in_process(bool on) {
+  g_in_process = on;
 }
 
 MeshData load_mesh_file(const std::filesystem::path& path, const core::SourceLoc& where,

@@ -142,6 +142,9 @@ struct MeshImportLimits {
 /// concurrent loads). The fuzz target lowers them.
 void set_mesh_import_limits(const MeshImportLimits& limits);
 MeshImportLimits mesh_import_limits();
+/// Test only (the fuzz campaign's fuzz_mesh_inproc): later load_mesh_file calls run assimp in
+/// this process, without the helper's isolation, limits or timeout. Off by default.
+void set_mesh_import_in_process(bool on);
 
 /// Loads the triangles of a mesh file with assimp (OBJ, STL, PLY, glTF/GLB, ...), all meshes of
 /// the file with their node transforms applied, no axis conversion. Throws core::ConfigError
