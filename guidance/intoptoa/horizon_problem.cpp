@@ -435,11 +435,7 @@ double HorizonProblem::term_derivatives(const Row* r, int j, const double* q, co
   std::array<HD<N, O>, 6> v{};
   for (int i = 0; i < N; ++i) v[i] = HD<N, O>::variable(q[s.idx[i]], i);
   const HD<N, O> f = r ? row_phi(*r, v.data(), O == 2) : cost_phi(j, v.data());
-  for (int a = 0; a < N; ++a) gq[s.idx[a]] += w * f.g[a];
-  if constexpr (O == 2) {
-    for (int a = 0; a < N; ++a)
-      for (int b = 0; b < N; ++b) G[s.idx[a] * kQ + s.idx[b]] += w * f.h[a * N + b];
-  }
+  scatter(f, s.idx, w, gq, G, kQ);
   return f.v;
 }
 

@@ -12,7 +12,8 @@
 // its value and gradient are those of HD<N> bit for bit. A function of one variable enters
 // through compose() (value and first two derivatives), a function of two, such as a height
 // surface given by its value, gradient and curvature, through compose2(). Constants mix with
-// variables through the overloads with a double.
+// variables through the overloads with a double; scatter() adds a term's weighted derivatives
+// into a larger gradient and Hessian.
 #pragma once
 
 #include <array>
@@ -182,19 +183,10 @@ HD<N, O> compose2(const HD<N, O>& x, const HD<N, O>& y, double f, double fx, dou
   return r;
 }
 
-/// N variables seeded at values v[idx[i]] (variable i is slot idx[i] of a larger vector).
-template <int N, int O = 2>
-std::array<HD<N, O>, N> seed(const double* v, const std::array<int, N>& idx) {
-  std::array<HD<N, O>, N> s;
-  for (int i = 0; i < N; ++i) s[i] = HD<N, O>::variable(v[idx[i]], i);
-  return s;
-}
-
 /// Adds w times the gradient of f to g and, if H is not null (and O = 2), w times its Hessian to
-/// the row-major ld x ld matrix H, at the slots idx of the seeding.
+/// the row-major ld x ld matrix H, at the slots idx[0..N) of the seeding.
 template <int N, int O>
-void scatter(const HD<N, O>& f, const std::array<int, N>& idx, double w, double* g, double* H,
-             int ld) {
+void scatter(const HD<N, O>& f, const int* idx, double w, double* g, double* H, int ld) {
   for (int i = 0; i < N; ++i) g[idx[i]] += w * f.g[i];
   if constexpr (O == 2) {
     if (H == nullptr) return;

@@ -1,6 +1,7 @@
 // The hyper-dual numbers against derivatives worked out by hand.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "guidance/intoptoa/hyperdual.h"
@@ -56,12 +57,14 @@ TEST(Hyperdual, Compose2IsTheChainRuleOfATwoVariableFunction) {
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(g.h[i], ref.h[i], 1e-13) << i;
 }
 
-TEST(Hyperdual, SeedAndScatterPlaceDerivativesAtTheirSlots) {
+TEST(Hyperdual, ScatterPlacesDerivativesAtTheirSlots) {
   const double q[5] = {0.0, 2.0, 0.0, 3.0, 0.0};
-  const auto v = seed<2>(q, {3, 1});  // variable 0 is slot 3, variable 1 slot 1
+  // Variable 0 is slot 3, variable 1 slot 1.
+  const std::array<HD<2>, 2> v = {HD<2>::variable(q[3], 0), HD<2>::variable(q[1], 1)};
   const HD<2> f = v[0] * v[0] * v[1];
   double g[5] = {}, H[25] = {};
-  scatter(f, {3, 1}, 2.0, g, H, 5);
+  const int idx[2] = {3, 1};
+  scatter(f, idx, 2.0, g, H, 5);
   EXPECT_EQ(g[3], 2.0 * 2 * 3.0 * 2.0);  // 2 d/dq3 (q3^2 q1)
   EXPECT_EQ(g[1], 2.0 * 9.0);
   EXPECT_EQ(H[3 * 5 + 3], 2.0 * 2 * 2.0);
