@@ -256,9 +256,9 @@ namespace {
 
 std::string read_file_text(const std::filesystem::path& path, const SourceLoc& from,
                            const std::string& key) {
-  std::string why;
-  auto text = read_regular_file(path, kMaxConfigFileBytes, &why);
+  Result<std::string> text = read_regular_file(path, kMaxConfigFileBytes);
   if (!text) {
+    std::string why = text.error();
     if (why == "not found") throw ConfigError(from, key, "file not found: " + path.string());
     if (why.rfind("larger", 0) == 0) why = "file " + why;
     throw ConfigError(from, key, why + ": " + path.string());

@@ -6,15 +6,9 @@
 #include <cmath>
 #include <string>
 
-namespace ofn::core {
+#include "core/error.h"
 
-/// Result of a module update on the hot path (no exceptions there).
-struct StepStatus {
-  bool ok = true;
-  std::string what;  ///< e.g. "non-finite rotor thrust"; empty when ok
-  static StepStatus good() { return {}; }
-  static StepStatus fail(std::string w) { return {false, std::move(w)}; }
-};
+namespace ofn::core {
 
 inline bool all_finite(double x) {
   return std::isfinite(x);

@@ -35,15 +35,12 @@ std::string libpng_message(const png_image& image) {
 
 }  // namespace
 
-bool read_png_file(const std::filesystem::path& path, int max_side, const PngChooser& choose,
-                   PngPixels* out, std::string* error) {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
+Result<PngPixels> read_png_file(const std::filesystem::path& path, int max_side,
+                                const PngChooser& choose) {
+  auto fail = [](std::string m) { return failure(std::move(m)); };
   // A FIFO or a device would block or never end: only a readable regular file is opened.
-  if (std::string why; !is_readable_regular_file(path, &why))
-    return fail("cannot open file: " + why);
+  if (const Status st = is_readable_regular_file(path); !st)
+    return fail("cannot open file: " + st.what);
   std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
   if (!f) return fail("cannot open file");
   // The signature is checked here so that any other file is named as such, not by libpng's
@@ -72,9 +69,9 @@ bool read_png_file(const std::filesystem::path& path, int max_side, const PngCho
   info.alpha = (image.format & PNG_FORMAT_FLAG_ALPHA) != 0;
   info.colormap = (image.format & PNG_FORMAT_FLAG_COLORMAP) != 0;
   info.sixteen_bit = (image.format & PNG_FORMAT_FLAG_LINEAR) != 0;
-  std::string refused;
-  const PngFormat want = choose(info, refused);
-  if (!refused.empty()) return fail(refused);
+  const Result<PngFormat> chosen = choose(info);
+  if (!chosen) return fail(chosen.error());
+  const PngFormat want = *chosen;
   image.format = format_code(want);
   PngPixels px;
   px.width = info.width;
@@ -91,16 +88,12 @@ bool read_png_file(const std::filesystem::path& path, int max_side, const PngCho
   }
   if (png_image_finish_read(&image, nullptr, buffer, 0, nullptr) == 0)
     return fail(libpng_message(image));
-  *out = std::move(px);
-  return true;
+  return px;
 }
 
-bool write_png_stream(std::FILE* f, int width, int height, PngFormat format, const void* pixels,
-                      bool fast, std::string* error) {
-  if (width <= 0 || height <= 0 || pixels == nullptr) {
-    if (error) *error = "empty image";
-    return false;
-  }
+Status write_png_stream(std::FILE* f, int width, int height, PngFormat format, const void* pixels,
+                        bool fast) {
+  if (width <= 0 || height <= 0 || pixels == nullptr) return failure("empty image");
   png_image image;
   std::memset(&image, 0, sizeof image);
   image.version = PNG_IMAGE_VERSION;
@@ -110,15 +103,12 @@ bool write_png_stream(std::FILE* f, int width, int height, PngFormat format, con
   image.flags = fast ? PNG_IMAGE_FLAG_FAST : 0;
   // convert_to_8_bit 0: 16-bit samples are written as 16-bit.
   if (png_image_write_to_stdio(&image, f, 0, pixels, 0, nullptr) == 0) {
-    if (error) *error = libpng_message(image);
+    std::string why = libpng_message(image);
     png_image_free(&image);
-    return false;
+    return failure(std::move(why));
   }
-  if (std::ferror(f) != 0) {
-    if (error) *error = "I/O error writing the image";
-    return false;
-  }
-  return true;
+  if (std::ferror(f) != 0) return failure("I/O error writing the image");
+  return {};
 }
 
 }  // namespace ofn::core

@@ -21,18 +21,16 @@ std::string kind_of(mode_t m) {
   return "not a regular file";
 }
 
-// Opens `path` read-only without blocking and checks that it is a regular file; -1 on failure.
-int open_regular(const std::filesystem::path& path, struct stat* st, std::string* error) {
+// Opens `path` read-only without blocking and checks that it is a regular file.
+Result<int> open_regular(const std::filesystem::path& path, struct stat* st) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
   if (fd < 0) {
     const int e = errno;
-    if (error) *error = e == ENOENT ? "not found" : std::string("cannot open: ") + std::strerror(e);
-    return -1;
+    return failure(e == ENOENT ? "not found" : std::string("cannot open: ") + std::strerror(e));
   }
   if (::fstat(fd, st) != 0 || !S_ISREG(st->st_mode)) {
-    if (error) *error = "expected a regular file, got " + kind_of(st->st_mode);
     ::close(fd);
-    return -1;
+    return failure("expected a regular file, got " + kind_of(st->st_mode));
   }
   return fd;
 }
@@ -45,23 +43,22 @@ std::string file_kind(const std::filesystem::path& path) {
   return kind_of(st.st_mode);
 }
 
-bool is_readable_regular_file(const std::filesystem::path& path, std::string* error) {
+Status is_readable_regular_file(const std::filesystem::path& path) {
   struct stat st {};
-  const int fd = open_regular(path, &st, error);
-  if (fd < 0) return false;
-  ::close(fd);
-  return true;
+  const Result<int> fd = open_regular(path, &st);
+  if (!fd) return fd.status();
+  ::close(*fd);
+  return {};
 }
 
-std::optional<std::string> read_regular_file(const std::filesystem::path& path,
-                                             std::size_t max_bytes, std::string* error) {
+Result<std::string> read_regular_file(const std::filesystem::path& path, std::size_t max_bytes) {
   struct stat st {};
-  const int fd = open_regular(path, &st, error);
-  if (fd < 0) return std::nullopt;
+  const Result<int> opened = open_regular(path, &st);
+  if (!opened) return failure(opened.error());
+  const int fd = *opened;
   auto too_large = [&] {
-    if (error) *error = "larger than " + std::to_string(max_bytes) + " bytes";
     ::close(fd);
-    return std::nullopt;
+    return failure("larger than " + std::to_string(max_bytes) + " bytes");
   };
   if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) return too_large();
   std::string text;
@@ -71,9 +68,9 @@ std::optional<std::string> read_regular_file(const std::filesystem::path& path,
     const ssize_t n = ::read(fd, buf, sizeof buf);
     if (n < 0) {
       if (errno == EINTR) continue;
-      if (error) *error = std::string("cannot read: ") + std::strerror(errno);
+      const int e = errno;
       ::close(fd);
-      return std::nullopt;
+      return failure(std::string("cannot read: ") + std::strerror(e));
     }
     if (n == 0) break;
     text.append(buf, static_cast<std::size_t>(n));

@@ -4,8 +4,9 @@
 
 #include <cstddef>
 #include <filesystem>
-#include <optional>
 #include <string>
+
+#include "core/error.h"
 
 namespace ofn::core {
 
@@ -13,14 +14,13 @@ namespace ofn::core {
 /// pipe)", "a character device", "a block device", "a socket", "missing", ...
 std::string file_kind(const std::filesystem::path& path);
 
-/// Reads the whole of `path` if it is a regular file of at most `max_bytes`. On failure returns
-/// nullopt and sets `error` to the reason ("not found", "expected a regular file, got a FIFO
-/// (named pipe)", "larger than N bytes", ...), without the path. Never blocks on a FIFO.
-std::optional<std::string> read_regular_file(const std::filesystem::path& path,
-                                             std::size_t max_bytes, std::string* error);
+/// Reads the whole of `path` if it is a regular file of at most `max_bytes`. A failure names the
+/// reason ("not found", "expected a regular file, got a FIFO (named pipe)", "larger than N
+/// bytes", ...), without the path. Never blocks on a FIFO.
+Result<std::string> read_regular_file(const std::filesystem::path& path, std::size_t max_bytes);
 
 /// Whether `path` can be opened as a regular file without blocking (checked on the opened file,
-/// so a FIFO is never waited on). Sets `error` as read_regular_file does.
-bool is_readable_regular_file(const std::filesystem::path& path, std::string* error);
+/// so a FIFO is never waited on); fails as read_regular_file does.
+Status is_readable_regular_file(const std::filesystem::path& path);
 
 }  // namespace ofn::core

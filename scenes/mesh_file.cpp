@@ -336,10 +336,11 @@ void set_mesh_import_in_process(bool on) {
 MeshData load_mesh_file(const std::filesystem::path& path, const core::SourceLoc& where,
                         const std::string& key) {
   std::error_code ec;
-  if (std::string why; !core::is_readable_regular_file(path, &why))
+  if (const core::Status st = core::is_readable_regular_file(path); !st)
     throw core::ConfigError(
         where, key,
-        (why == "not found" ? "mesh file not found" : "mesh file: " + why) + ": " + path.string());
+        (st.what == "not found" ? "mesh file not found" : "mesh file: " + st.what) + ": " +
+            path.string());
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec || size > kMaxMeshFileBytes)
     throw core::ConfigError(where, key,

@@ -26,10 +26,10 @@ class RegularFilesOnly : public Assimp::DefaultIOSystem {
  public:
   // DefaultIOSystem::Exists fopen()s the file, which blocks on a FIFO as well.
   bool Exists(const char* file) const override {
-    return file && core::is_readable_regular_file(file, nullptr);
+    return file && core::is_readable_regular_file(file).ok;
   }
   Assimp::IOStream* Open(const char* file, const char* mode = "rb") override {
-    if (!file || !core::is_readable_regular_file(file, nullptr)) return nullptr;
+    if (!file || !core::is_readable_regular_file(file).ok) return nullptr;
     return Assimp::DefaultIOSystem::Open(file, mode);
   }
 };

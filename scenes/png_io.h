@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
+
 namespace ofn::scenes {
 
 /// A grayscale image: width x height samples, row-major with row 0 the image's TOP row (as in the
@@ -19,13 +21,13 @@ struct GrayImage {
 
 /// Reads an 8- or 16-bit grayscale PNG (1, 2, 4-bit gray are expanded to 8) through core/png.h:
 /// samples as stored, unless the file carries colour-space chunks (gAMA, sRGB, iCCP), which
-/// libpng applies (8-bit values as sRGB, 16-bit as linear). Returns false and sets `error` for a
-/// missing file, a file that is not a PNG, or a colour image.
-bool read_png_gray(const std::filesystem::path& path, GrayImage& out, std::string& error);
+/// libpng applies (8-bit values as sRGB, 16-bit as linear). Fails, naming the file, for a missing
+/// file, a file that is not a PNG, or a colour image.
+core::Result<GrayImage> read_png_gray(const std::filesystem::path& path);
 
 /// Writes a 16-bit grayscale PNG (core/png.h), atomically and never over an existing file;
-/// `samples` is row-major, row 0 on top. Returns false on error.
-bool write_png_gray16(const std::filesystem::path& path, int width, int height,
-                      const std::vector<std::uint16_t>& samples, std::string& error);
+/// `samples` is row-major, row 0 on top.
+core::Status write_png_gray16(const std::filesystem::path& path, int width, int height,
+                              const std::vector<std::uint16_t>& samples);
 
 }  // namespace ofn::scenes

@@ -283,9 +283,9 @@ void parse_terrain(core::Section& t, SceneDesc& d) {
                            "nx * ny heights, row by row from y0 [m]");
   } else {
     if (!samples.empty()) t.fail("samples", "not used with 'png' (the image size is the grid)");
-    GrayImage img;
-    std::string err;
-    if (!read_png_gray(png, img, err)) t.fail("png", err);
+    core::Result<GrayImage> read = read_png_gray(png);
+    if (!read) t.fail("png", read.error());
+    const GrayImage img = std::move(*read);
     if (img.width < 2 || img.height < 2 || img.width > kMaxHeightFieldSide ||
         img.height > kMaxHeightFieldSide ||
         static_cast<std::size_t>(img.width) * img.height > kMaxHeightFieldSamples)

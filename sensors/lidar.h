@@ -128,8 +128,8 @@ class Lidar {
   /// Casts every beam whose time lies in [t0, t1) (and any earlier beam not yet cast) from the
   /// pose interpolated between pose0 at t0 and pose1 at t1. Completed scans enter the latency
   /// queue. Fails (without casting) on non-finite poses or t1 < t0.
-  core::StepStatus advance(double t0, const Pose& pose0, double t1, const Pose& pose1,
-                           const scenes::SceneWorld& world);
+  core::Status advance(double t0, const Pose& pose0, double t1, const Pose& pose1,
+                       const scenes::SceneWorld& world);
 
   /// Returns true and moves the oldest delivered scan into `out` if its delivery time is <= t.
   /// Scans are delivered in order; call repeatedly to drain.
@@ -140,7 +140,7 @@ class Lidar {
   /// "pollen_probability", "pollen_max_range_m".
   /// Applies a timed event's value to a run-time key (lidar_runtime_keys(): the same ranges as
   /// the file keys); fails, changing nothing, on an unknown key or a value out of range.
-  core::StepStatus set_runtime(std::string_view key, double value);
+  core::Status set_runtime(std::string_view key, double value);
 
   /// The parameters as loaded (constant: run-time keys change runtime(), not these).
   const LidarParams& params() const { return p_; }

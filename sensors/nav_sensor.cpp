@@ -120,10 +120,10 @@ const std::vector<core::RuntimeKey>& nav_runtime_keys() {
   return k;
 }
 
-core::StepStatus NavSensor::set_runtime(std::string_view key, double value) {
+core::Status NavSensor::set_runtime(std::string_view key, double value) {
   if (const std::string want = core::check_runtime_value(nav_runtime_keys(), key, value);
       !want.empty())
-    return core::StepStatus::fail("nav: run-time key " + std::string(key) + ": expected " + want);
+    return core::Status::fail("nav: run-time key " + std::string(key) + ": expected " + want);
   if (key == "latency_s") {
     rt_.latency = value;
   } else if (key == "position_noise_sigma_m") {
@@ -131,7 +131,7 @@ core::StepStatus NavSensor::set_runtime(std::string_view key, double value) {
   } else if (key == "velocity_noise_sigma_mps") {
     rt_.velocity_noise_sigma = value;
   }
-  return core::StepStatus::good();
+  return core::Status::good();
 }
 
 }  // namespace ofn::sensors

@@ -48,7 +48,7 @@ class NavSensor {
   core::NavState measure(double t, const core::VehicleState& truth);
 
   /// Runtime change: "latency_s", "position_noise_sigma_m", "velocity_noise_sigma_mps".
-  core::StepStatus set_runtime(std::string_view key, double value);
+  core::Status set_runtime(std::string_view key, double value);
 
   /// The parameters as loaded (constant: run-time keys change runtime(), not these).
   const NavParams& params() const { return p_; }

@@ -236,7 +236,7 @@ Simulation::Simulation(Scenario sc, const std::vector<guidance::BuiltinGuidance>
                             ev.key + "'; run-time keys: " + keys);
     }
     if (ev.module == "vehicle")
-      if (const core::StepStatus st = impl_->vehicle->check_runtime(ev.key, ev.value); !st.ok)
+      if (const core::Status st = impl_->vehicle->check_runtime(ev.key, ev.value); !st.ok)
         throw ConfigError(ev.loc, "events.set." + ev.target,
                           "value " + num(ev.value) + " refused; " + st.what);
     if (ev.module == "guidance") {

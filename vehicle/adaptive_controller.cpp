@@ -573,12 +573,11 @@ double AdaptiveController::power_bounded_collective(double collective, const Vec
 }
 
 // ---- The numerical guard: the first non-finite quantity of the update, named.
-core::StepStatus AdaptiveController::check_finite(double t, const core::NavState& nav,
-                                                  const Outputs& o,
-                                                  const std::array<double, 4>& c) const {
+core::Status AdaptiveController::check_finite(double t, const core::NavState& nav, const Outputs& o,
+                                              const std::array<double, 4>& c) const {
   auto bad = [&](const char* what) {
-    return core::StepStatus::fail(std::string("controller: non-finite ") + what +
-                                  " at t=" + std::to_string(t));
+    return core::Status::fail(std::string("controller: non-finite ") + what +
+                              " at t=" + std::to_string(t));
   };
   if (!nav.p_W.allFinite() || !nav.v_W.allFinite() || !nav.w_B.allFinite() ||
       !nav.q_WB.coeffs().allFinite())
@@ -594,9 +593,9 @@ core::StepStatus AdaptiveController::check_finite(double t, const core::NavState
   for (double x : c)
     if (!std::isfinite(x)) return bad("actuator command");
   if (std::sqrt(sig_.w_norm * sig_.w_norm + sig_.v_norm * sig_.v_norm) > p_.nn.weight_limit)
-    return core::StepStatus::fail("controller: network weight norm above weight_limit at t=" +
-                                  std::to_string(t));
-  return core::StepStatus::good();
+    return core::Status::fail("controller: network weight norm above weight_limit at t=" +
+                              std::to_string(t));
+  return core::Status::good();
 }
 
 void AdaptiveController::publish_signals(const Outputs& o, const Quaterniond& q_des,
@@ -625,10 +624,10 @@ void AdaptiveController::publish_signals(const Outputs& o, const Quaterniond& q_
   sig_.e_inner = e_i_norm;
 }
 
-core::StepStatus AdaptiveController::update(double t, const core::CommandSample& cmd_in,
-                                            const core::NavState& nav, bool weight_on_skids,
-                                            const PowerSensing& sensed,
-                                            double oracle_available_power_W, RmaxControls& out) {
+core::Status AdaptiveController::update(double t, const core::CommandSample& cmd_in,
+                                        const core::NavState& nav, bool weight_on_skids,
+                                        const PowerSensing& sensed, double oracle_available_power_W,
+                                        RmaxControls& out) {
   double dt = started_ ? t - t_last_ : p_.nominal_dt;
   if (!(dt > 0.0)) dt = p_.nominal_dt;
   started_ = true;
@@ -650,7 +649,7 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
   EffectiveCommand cmd = effective_command(t, dt, cmd_in, p, q, weight_on_skids);
   if (sig_.mode == FlightMode::kGround) {
     rest_on_ground(dt, nav, q, out);
-    return core::StepStatus::good();
+    return core::Status::good();
   }
   const bool grounded = weight_on_skids;  // take-off roll / touch-down: horizontal hold only
   if (grounded) {

@@ -180,9 +180,9 @@ class AdaptiveController {
   /// `sensed` (rotor speed, throttle saturation) feeds the power estimator and the rotor-speed
   /// hedge. `oracle_available_power_W` (the model's true available power) is read only with
   /// power_source oracle; no other path reads it. Writes the actuator commands.
-  core::StepStatus update(double t_s, const core::CommandSample& cmd, const core::NavState& nav,
-                          bool weight_on_skids, const PowerSensing& sensed,
-                          double oracle_available_power_W, RmaxControls& out);
+  core::Status update(double t_s, const core::CommandSample& cmd, const core::NavState& nav,
+                      bool weight_on_skids, const PowerSensing& sensed,
+                      double oracle_available_power_W, RmaxControls& out);
 
   /// Mode requests (from timed events): take-off (on the ground), land, hold the hover here.
   void request_takeoff() { req_takeoff_ = true; }
@@ -240,8 +240,8 @@ class AdaptiveController {
   void publish_signals(const Outputs& o, const Eigen::Quaterniond& q_des,
                        const std::array<double, 4>& c, double e_o_norm, double e_i_norm);
   /// The first non-finite quantity of the update, named; or a weight norm over its limit.
-  core::StepStatus check_finite(double t, const core::NavState& nav, const Outputs& o,
-                                const std::array<double, 4>& c) const;
+  core::Status check_finite(double t, const core::NavState& nav, const Outputs& o,
+                            const std::array<double, 4>& c) const;
   void propagate_actuators(const std::array<double, 4>& cmd, double dt);
 
   ControllerParams p_;

@@ -47,7 +47,7 @@ void point_mass_propagate(const Eigen::Vector3d& tau, const Eigen::Vector3d& a_c
   }
 }
 
-core::StepStatus PointMassVehicle::reset(const InitialCondition& ic) {
+core::Status PointMassVehicle::reset(const InitialCondition& ic) {
   state_ = core::VehicleState{};
   state_.p_W = ic.p_W;
   state_.v_W = ic.v_W;
@@ -55,11 +55,11 @@ core::StepStatus PointMassVehicle::reset(const InitialCondition& ic) {
   yaw_ = yaw_cmd_ = ic.yaw;
   state_.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()));
   a_cmd_.setZero();
-  return core::StepStatus::good();
+  return core::Status::good();
 }
 
-core::StepStatus PointMassVehicle::control(double, const core::CommandSample& cmd,
-                                           const core::NavState& nav) {
+core::Status PointMassVehicle::control(double, const core::CommandSample& cmd,
+                                       const core::NavState& nav) {
   if (!cmd.valid) {
     // No command yet: hold position.
     a_cmd_ = -params_.kd * nav.v_W;
@@ -88,11 +88,11 @@ core::StepStatus PointMassVehicle::control(double, const core::CommandSample& cm
   const double n = a_cmd_.norm();
   if (n > rt_.max_accel) a_cmd_ *= rt_.max_accel / n;
   if (debug_nan_controller_) a_cmd_.x() = std::nan("");  // injected fault
-  if (!a_cmd_.allFinite()) return core::StepStatus::fail("non-finite acceleration command");
-  return core::StepStatus::good();
+  if (!a_cmd_.allFinite()) return core::Status::fail("non-finite acceleration command");
+  return core::Status::good();
 }
 
-core::StepStatus PointMassVehicle::integrate(double h) {
+core::Status PointMassVehicle::integrate(double h) {
   point_mass_propagate(params_.tau, a_cmd_, h, state_.p_W, state_.v_W, state_.a_W);
   if (debug_nan_dynamics_) state_.a_W.x() = std::nan("");  // injected fault
 
@@ -104,8 +104,8 @@ core::StepStatus PointMassVehicle::integrate(double h) {
   state_.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()));
   state_.w_B = Eigen::Vector3d(0.0, 0.0, dyaw / h);
   if (!state_.p_W.allFinite() || !state_.v_W.allFinite() || !state_.a_W.allFinite())
-    return core::StepStatus::fail("non-finite point-mass state");
-  return core::StepStatus::good();
+    return core::Status::fail("non-finite point-mass state");
+  return core::Status::good();
 }
 
 std::vector<std::string> PointMassVehicle::runtime_keys() const {
@@ -113,20 +113,20 @@ std::vector<std::string> PointMassVehicle::runtime_keys() const {
           "debug_nan_dynamics",   "debug_nan_controller"};
 }
 
-core::StepStatus PointMassVehicle::check_runtime(const std::string& key, double value) const {
-  using core::StepStatus;
+core::Status PointMassVehicle::check_runtime(const std::string& key, double value) const {
+  using core::Status;
   const auto keys = runtime_keys();
   if (std::find(keys.begin(), keys.end(), key) == keys.end())
-    return StepStatus::fail("expected a run-time key");
-  if (!std::isfinite(value)) return StepStatus::fail("expected a finite number");
+    return Status::fail("expected a run-time key");
+  if (!std::isfinite(value)) return Status::fail("expected a finite number");
   // The limits have the same range as in the scenario's vehicle section: positive.
   if (key.rfind("max_", 0) == 0 && !(value > 0.0))
-    return StepStatus::fail("expected a limit > 0 (SI: m/s or m/s^2)");
-  return StepStatus::good();
+    return Status::fail("expected a limit > 0 (SI: m/s or m/s^2)");
+  return Status::good();
 }
 
-core::StepStatus PointMassVehicle::set_runtime(const std::string& key, double value) {
-  if (core::StepStatus st = check_runtime(key, value); !st.ok) return st;
+core::Status PointMassVehicle::set_runtime(const std::string& key, double value) {
+  if (core::Status st = check_runtime(key, value); !st.ok) return st;
   if (key == "max_speed_horizontal") {
     rt_.max_speed_horizontal = value;
   } else if (key == "max_climb_rate") {
@@ -140,7 +140,7 @@ core::StepStatus PointMassVehicle::set_runtime(const std::string& key, double va
   } else if (key == "debug_nan_controller") {
     debug_nan_controller_ = value != 0.0;
   }
-  return core::StepStatus::good();
+  return core::Status::good();
 }
 
 std::vector<std::string> PointMassVehicle::log_columns() const {

@@ -37,15 +37,15 @@ class PointMassVehicle final : public Vehicle {
       : params_(p),
         rt_{p.max_speed_horizontal, p.max_climb_rate, p.max_descent_rate, p.max_accel} {}
   std::string model() const override { return "point_mass"; }
-  core::StepStatus reset(const InitialCondition& ic) override;
-  core::StepStatus control(double t_s, const core::CommandSample& cmd,
-                           const core::NavState& nav) override;
-  core::StepStatus integrate(double h_s) override;
+  core::Status reset(const InitialCondition& ic) override;
+  core::Status control(double t_s, const core::CommandSample& cmd,
+                       const core::NavState& nav) override;
+  core::Status integrate(double h_s) override;
   core::VehicleState state() const override { return state_; }
   double collision_radius() const override { return params_.radius; }
   std::vector<std::string> runtime_keys() const override;
-  core::StepStatus check_runtime(const std::string& key, double value) const override;
-  core::StepStatus set_runtime(const std::string& key, double value) override;
+  core::Status check_runtime(const std::string& key, double value) const override;
+  core::Status set_runtime(const std::string& key, double value) override;
   std::vector<std::string> log_columns() const override;
   void log_values(std::vector<double>& out) const override;
 

@@ -413,7 +413,7 @@ RmaxModel::RmaxModel(const RmaxParams& params, std::uint64_t seed) : params_(par
   void* mem = ERKStepCreate(&RmaxModelAccess::rhs, 0.0, y, ctx);
   mem_ = mem;
   ERKStepSetUserData(mem, this);
-  ERKStepSetErrFile(mem, nullptr);  // failures are reported through StepStatus
+  ERKStepSetErrFile(mem, nullptr);  // failures are reported through Status
   // Classical 4th-order Runge-Kutta (no embedding: fixed step only).
   sunrealtype c[4] = {0.0, 0.5, 0.5, 1.0};
   sunrealtype A[16] = {0.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0,
@@ -489,8 +489,8 @@ void RmaxModel::update_outputs() const {
   vstate_.on_ground = out_.contacts > 0;
 }
 
-core::StepStatus RmaxModel::integrate(double h) {
-  if (!(h > 0.0) || !std::isfinite(h)) return core::StepStatus::fail("rmax: step must be > 0");
+core::Status RmaxModel::integrate(double h) {
+  if (!(h > 0.0) || !std::isfinite(h)) return core::Status::fail("rmax: step must be > 0");
   if (params_.turbulence.enabled) {
     turbulence_.step(h);
     inputs_.wind_W = steady_wind_W_ + turbulence_.velocity_W();
@@ -509,9 +509,9 @@ core::StepStatus RmaxModel::integrate(double h) {
   sunrealtype tret = 0.0;
   const int flag = ERKStepEvolve(mem_, h, y, &tret, ARK_ONE_STEP);
   if (flag < 0) {
-    return core::StepStatus::fail(std::string("rmax: non-finite ") +
-                                  (failure_ ? failure_ : "state (ARKODE error)") +
-                                  " at t=" + std::to_string(t_));
+    return core::Status::fail(std::string("rmax: non-finite ") +
+                              (failure_ ? failure_ : "state (ARKODE error)") +
+                              " at t=" + std::to_string(t_));
   }
   // Blocks of the new state, checked before it is accepted.
   static constexpr struct {
@@ -528,8 +528,8 @@ core::StepStatus RmaxModel::integrate(double h) {
   for (const auto& b : kBlocks) {
     for (int i = 0; i < b.count; ++i) {
       if (!std::isfinite(yd[b.first + i]))
-        return core::StepStatus::fail(std::string("rmax: non-finite ") + b.name +
-                                      " at t=" + std::to_string(t_));
+        return core::Status::fail(std::string("rmax: non-finite ") + b.name +
+                                  " at t=" + std::to_string(t_));
     }
   }
   std::copy(yd, yd + st::kN, x_.data());
@@ -537,7 +537,7 @@ core::StepStatus RmaxModel::integrate(double h) {
   x_.segment<4>(st::kQ) /= qn;
   t_ += h;
   outputs_valid_ = false;
-  return core::StepStatus::good();
+  return core::Status::good();
 }
 
 std::vector<std::string> rmax_log_columns() {

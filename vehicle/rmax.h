@@ -143,7 +143,7 @@ class RmaxModel {
 
   /// Advances the dynamics by h [s] with one fixed RK4 step. Fails (state unchanged in time,
   /// message naming the quantity) on a non-finite state or an ARKODE error.
-  core::StepStatus integrate(double h);
+  core::Status integrate(double h);
 
   /// Truth state after the last integrate() or reset, by value (the acceleration, power and
   /// contact fields come from a cache that the next input or step invalidates, so no reference

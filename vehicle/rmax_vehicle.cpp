@@ -56,7 +56,7 @@ core::NavState RmaxVehicle::truth_nav() const {
   return n;
 }
 
-core::StepStatus RmaxVehicle::reset(const InitialCondition& ic) {
+core::Status RmaxVehicle::reset(const InitialCondition& ic) {
   const InversionModel& m = ctrl_.model();
   const double power = model_.available_power_W();
   if (ic.on_ground) {
@@ -65,8 +65,7 @@ core::StepStatus RmaxVehicle::reset(const InitialCondition& ic) {
     model_.reset_on_ground(ic.p_W.head<2>(), ic.yaw, ic.p_W.z(), c);
   } else {
     const TrimResult t = trim_rmax(cfg_.flown, TrimRequest{});
-    if (!t.converged)
-      return core::StepStatus::fail("rmax: the flown vehicle does not trim in hover");
+    if (!t.converged) return core::Status::fail("rmax: the flown vehicle does not trim in hover");
     RmaxStateVector x = place_trim(t, ic.p_W, ic.yaw);
     x.segment<3>(rmax_state::kV) = ic.v_W;
     model_.set_state_vector(x);
@@ -78,13 +77,12 @@ core::StepStatus RmaxVehicle::reset(const InitialCondition& ic) {
   applied_ = model_.controls();
   const core::NavState nav = truth_nav();
   ctrl_.reset(nav, model_.actuator_positions(), ic.on_ground, ic.on_ground ? ic.p_W.z() : -1e9);
-  if (!model_.state().p_W.allFinite())
-    return core::StepStatus::fail("rmax: non-finite reset state");
-  return core::StepStatus::good();
+  if (!model_.state().p_W.allFinite()) return core::Status::fail("rmax: non-finite reset state");
+  return core::Status::good();
 }
 
-core::StepStatus RmaxVehicle::control(double t_s, const core::CommandSample& cmd,
-                                      const core::NavState& nav) {
+core::Status RmaxVehicle::control(double t_s, const core::CommandSample& cmd,
+                                  const core::NavState& nav) {
   const bool wow = model_.outputs().contacts > 0;
   RmaxControls c;
   core::NavState nav_in = nav;
@@ -99,20 +97,20 @@ core::StepStatus RmaxVehicle::control(double t_s, const core::CommandSample& cmd
       model_.outputs().governor_saturated && model_.outputs().power_command_W > 0.0;
   const bool oracle = cfg_.controller.power_source == ControllerParams::PowerSource::kOracle;
   const double oracle_power = oracle ? model_.available_power_W() : std::nan("");
-  core::StepStatus st = ctrl_.update(t_s, cmd, nav_in, wow, sensed, oracle_power, c);
+  core::Status st = ctrl_.update(t_s, cmd, nav_in, wow, sensed, oracle_power, c);
   if (!st.ok) return st;
   if (cfg_.actuator_delay <= 0.0) {
     applied_ = c;
     model_.set_controls(c);
   } else {
-    if (count_ == delay_.size()) return core::StepStatus::fail("rmax: actuator delay line full");
+    if (count_ == delay_.size()) return core::Status::fail("rmax: actuator delay line full");
     delay_[(head_ + count_) % delay_.size()] = {t_s, c};
     ++count_;
   }
-  return core::StepStatus::good();
+  return core::Status::good();
 }
 
-core::StepStatus RmaxVehicle::integrate(double h) {
+core::Status RmaxVehicle::integrate(double h) {
   if (cfg_.actuator_delay > 0.0) {
     // Apply the newest command issued at least `actuator_delay` ago.
     bool changed = false;
@@ -124,7 +122,7 @@ core::StepStatus RmaxVehicle::integrate(double h) {
     }
     if (changed) model_.set_controls(applied_);
   }
-  core::StepStatus st = model_.integrate(h);
+  core::Status st = model_.integrate(h);
   if (st.ok) t_ += h;
   return st;
 }
@@ -142,22 +140,21 @@ std::vector<std::string> RmaxVehicle::runtime_keys() const {
           "debug_nan_controller"};
 }
 
-core::StepStatus RmaxVehicle::check_runtime(const std::string& key, double value) const {
-  using core::StepStatus;
+core::Status RmaxVehicle::check_runtime(const std::string& key, double value) const {
+  using core::Status;
   const auto keys = runtime_keys();
   if (std::find(keys.begin(), keys.end(), key) == keys.end())
-    return StepStatus::fail("expected a run-time key");
-  if (!std::isfinite(value)) return StepStatus::fail("expected a finite number");
+    return Status::fail("expected a run-time key");
+  if (!std::isfinite(value)) return Status::fail("expected a finite number");
   // The same range as the scenario's engine.available_power_fraction.
   if (key == "available_power_fraction" && !(value >= 0.0 && value <= 2.0))
-    return StepStatus::fail("expected a fraction of rated power in [0, 2]");
-  if (key == "available_power" && !(value >= 0.0))
-    return StepStatus::fail("expected a power >= 0 W");
-  return StepStatus::good();
+    return Status::fail("expected a fraction of rated power in [0, 2]");
+  if (key == "available_power" && !(value >= 0.0)) return Status::fail("expected a power >= 0 W");
+  return Status::good();
 }
 
-core::StepStatus RmaxVehicle::set_runtime(const std::string& key, double value) {
-  if (core::StepStatus st = check_runtime(key, value); !st.ok) return st;
+core::Status RmaxVehicle::set_runtime(const std::string& key, double value) {
+  if (core::Status st = check_runtime(key, value); !st.ok) return st;
   if (key == "available_power_fraction") {
     model_.set_available_power_fraction(value);
   } else if (key == "available_power") {
@@ -181,7 +178,7 @@ core::StepStatus RmaxVehicle::set_runtime(const std::string& key, double value) 
   } else if (key == "debug_nan_controller") {
     debug_nan_controller_ = value != 0.0;
   }
-  return core::StepStatus::good();
+  return core::Status::good();
 }
 
 std::vector<std::string> RmaxVehicle::log_columns() const {

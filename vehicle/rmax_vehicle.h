@@ -43,15 +43,15 @@ class RmaxVehicle final : public Vehicle {
  public:
   RmaxVehicle(const RmaxVehicleConfig& cfg, std::uint64_t seed);
   std::string model() const override { return "rmax"; }
-  core::StepStatus reset(const InitialCondition& ic) override;
-  core::StepStatus control(double t_s, const core::CommandSample& cmd,
-                           const core::NavState& nav) override;
-  core::StepStatus integrate(double h_s) override;
+  core::Status reset(const InitialCondition& ic) override;
+  core::Status control(double t_s, const core::CommandSample& cmd,
+                       const core::NavState& nav) override;
+  core::Status integrate(double h_s) override;
   core::VehicleState state() const override { return model_.state(); }
   double collision_radius() const override { return cfg_.flown.collision_radius; }
   std::vector<std::string> runtime_keys() const override;
-  core::StepStatus check_runtime(const std::string& key, double value) const override;
-  core::StepStatus set_runtime(const std::string& key, double value) override;
+  core::Status check_runtime(const std::string& key, double value) const override;
+  core::Status set_runtime(const std::string& key, double value) override;
   std::vector<std::string> log_columns() const override;
   void log_values(std::vector<double>& out) const override;
 

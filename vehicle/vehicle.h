@@ -31,12 +31,12 @@ class Vehicle {
   /// Model name as in the scenario ("point_mass", "rmax").
   virtual std::string model() const = 0;
   /// Puts the vehicle at the initial condition (trimmed if airborne).
-  virtual core::StepStatus reset(const InitialCondition& ic) = 0;
+  virtual core::Status reset(const InitialCondition& ic) = 0;
   /// Controller update at time t with the latest command and navigation solution.
-  virtual core::StepStatus control(double t_s, const core::CommandSample& cmd,
-                                   const core::NavState& nav) = 0;
+  virtual core::Status control(double t_s, const core::CommandSample& cmd,
+                               const core::NavState& nav) = 0;
   /// Advances the dynamics by one base step h [s]; the controls stay as last set.
-  virtual core::StepStatus integrate(double h_s) = 0;
+  virtual core::Status integrate(double h_s) = 0;
   /// Truth state after the last integrate(), by value: a model may compute parts of it from a
   /// cache that control() or a run-time key invalidates, so no reference into it outlives the
   /// call.
@@ -49,9 +49,9 @@ class Vehicle {
   /// `value` is acceptable, else a failure whose text says what is expected ("expected ...";
   /// the kernel checks every event this way at load). The same status type as the sensors'
   /// set_runtime and every step.
-  virtual core::StepStatus check_runtime(const std::string& key, double value) const = 0;
+  virtual core::Status check_runtime(const std::string& key, double value) const = 0;
   /// Applies a timed event's value; fails, changing nothing, where check_runtime() refuses it.
-  virtual core::StepStatus set_runtime(const std::string& key, double value) = 0;
+  virtual core::Status set_runtime(const std::string& key, double value) = 0;
   /// Names (with units, e.g. "rotor_speed_rad_s") and current values of extra log columns.
   virtual std::vector<std::string> log_columns() const = 0;
   virtual void log_values(std::vector<double>& out) const = 0;

@@ -293,7 +293,7 @@ bool perceive(Instance* I, const ofn_guidance_inputs* in, const core::NavState& 
     goal = I->mission_wps[k];
   }
   perception::PerceptionStepInfo info;
-  const core::StepStatus st = I->perception.step(in->t_s, nav.p_W, heading, goal, &info);
+  const core::Status st = I->perception.step(in->t_s, nav.p_W, heading, goal, &info);
   if (!st.ok) {
     I->error = "perception: " + st.what;
     return false;

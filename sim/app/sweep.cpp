@@ -38,7 +38,8 @@ const char* to_string(SweepRunState s) {
 namespace sweep_detail {
 
 std::string read_file(const fs::path& p, std::size_t max_bytes) {
-  return core::read_regular_file(p, max_bytes, nullptr).value_or(std::string());
+  core::Result<std::string> text = core::read_regular_file(p, max_bytes);
+  return text ? std::move(*text) : std::string();
 }
 
 void write_owned(const fs::path& dir, const std::string& rel, std::string_view data) {

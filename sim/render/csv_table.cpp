@@ -47,8 +47,8 @@ bool CsvTable::load(const std::filesystem::path& path, std::string* error) {
     if (error) *error = path.string() + ": larger than the CSV limit of 2 GiB";
     return false;
   }
-  if (std::string why; !core::is_readable_regular_file(path, &why)) {
-    if (error) *error = path.string() + ": " + why;
+  if (const core::Status st = core::is_readable_regular_file(path); !st) {
+    if (error) *error = path.string() + ": " + st.what;
     return false;
   }
   std::ifstream in(path, std::ios::binary);

@@ -38,10 +38,11 @@ bool write_png(const std::filesystem::path& path, const Image& img, std::string*
     return fail("image is empty or its buffer does not match its size");
   try {
     core::AtomicFile out(path, replace);
-    std::string err;
-    if (!core::write_png_stream(out.stream(), img.width, img.height, core::PngFormat::kRgb8,
-                                img.rgb.data(), speed == PngSpeed::kFast, &err))
-      return fail(err);
+    if (const core::Status st =
+            core::write_png_stream(out.stream(), img.width, img.height, core::PngFormat::kRgb8,
+                                   img.rgb.data(), speed == PngSpeed::kFast);
+        !st)
+      return fail(st.what);
     out.commit();
   } catch (const core::OutputError& e) {
     return fail(e.what());
@@ -50,17 +51,16 @@ bool write_png(const std::filesystem::path& path, const Image& img, std::string*
 }
 
 Image read_png(const std::filesystem::path& path, std::string* error) {
-  core::PngPixels px;
-  std::string err;
   // Every PNG flavour (grey, palette, 16-bit, alpha) is decoded to 8-bit RGB.
-  if (!core::read_png_file(
-          path, 16384, [](const core::PngInfo&, std::string&) { return core::PngFormat::kRgb8; },
-          &px, &err)) {
-    if (error) *error = "read_png " + path.string() + ": " + err;
+  core::Result<core::PngPixels> px = core::read_png_file(
+      path, 16384,
+      [](const core::PngInfo&) -> core::Result<core::PngFormat> { return core::PngFormat::kRgb8; });
+  if (!px) {
+    if (error) *error = "read_png " + path.string() + ": " + px.error();
     return Image{};
   }
-  Image img(px.width, px.height);
-  img.rgb = std::move(px.bytes);
+  Image img(px->width, px->height);
+  img.rgb = std::move(px->bytes);
   return img;
 }
 

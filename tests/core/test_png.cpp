@@ -19,6 +19,8 @@ namespace fs = std::filesystem;
 using ofn::core::PngFormat;
 using ofn::core::PngInfo;
 using ofn::core::PngPixels;
+using ofn::core::Result;
+using ofn::core::Status;
 
 std::string file_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -75,31 +77,28 @@ fs::path hand_png(const std::string& name, int w, int h, int depth, int color_ty
   return p;
 }
 
-PngFormat as_stored(const PngInfo& info, std::string&) {
+Result<PngFormat> as_stored(const PngInfo& info) {
   return info.sixteen_bit ? PngFormat::kGray16 : PngFormat::kGray8;
 }
 
-bool write_file(const fs::path& p, int w, int h, PngFormat f, const void* px, bool fast,
-                std::string* err) {
+Status write_file(const fs::path& p, int w, int h, PngFormat f, const void* px, bool fast) {
   std::FILE* file = std::fopen(p.c_str(), "wb");
-  if (!file) return false;
-  const bool ok = ofn::core::write_png_stream(file, w, h, f, px, fast, err);
+  if (!file) return ofn::core::failure("cannot open " + p.string());
+  const Status st = ofn::core::write_png_stream(file, w, h, f, px, fast);
   std::fclose(file);
-  return ok;
+  return st;
 }
 
 TEST(Png, HandMadeGreyFilesDecodeToTheirStoredSamples) {
   // 8-bit grey, 3 x 2.
   const std::vector<std::uint8_t> g8 = {0, 7, 255, 128, 1, 254};
-  PngPixels px;
-  std::string err;
-  ASSERT_TRUE(
-      ofn::core::read_png_file(hand_png("g8.png", 3, 2, 8, 0, g8), 64, as_stored, &px, &err))
-      << err;
-  EXPECT_EQ(px.format, PngFormat::kGray8);
-  EXPECT_EQ(px.width, 3);
-  EXPECT_EQ(px.height, 2);
-  EXPECT_EQ(px.bytes, g8);
+  Result<PngPixels> px =
+      ofn::core::read_png_file(hand_png("g8.png", 3, 2, 8, 0, g8), 64, as_stored);
+  ASSERT_TRUE(px.ok()) << px.error();
+  EXPECT_EQ(px->format, PngFormat::kGray8);
+  EXPECT_EQ(px->width, 3);
+  EXPECT_EQ(px->height, 2);
+  EXPECT_EQ(px->bytes, g8);
   // 16-bit grey (big-endian in the file), 2 x 2: native samples as stored.
   const std::vector<std::uint16_t> want = {0, 1, 65535, 40000};
   std::vector<std::uint8_t> be;
@@ -107,89 +106,76 @@ TEST(Png, HandMadeGreyFilesDecodeToTheirStoredSamples) {
     be.push_back(static_cast<std::uint8_t>(v >> 8));
     be.push_back(static_cast<std::uint8_t>(v & 0xff));
   }
-  ASSERT_TRUE(
-      ofn::core::read_png_file(hand_png("g16.png", 2, 2, 16, 0, be), 64, as_stored, &px, &err))
-      << err;
-  EXPECT_EQ(px.format, PngFormat::kGray16);
-  EXPECT_EQ(px.samples, want);
+  px = ofn::core::read_png_file(hand_png("g16.png", 2, 2, 16, 0, be), 64, as_stored);
+  ASSERT_TRUE(px.ok()) << px.error();
+  EXPECT_EQ(px->format, PngFormat::kGray16);
+  EXPECT_EQ(px->samples, want);
   // 1-bit grey is widened to 8 bits: 0 -> 0, 1 -> 255.
-  ASSERT_TRUE(
-      ofn::core::read_png_file(hand_png("g1.png", 8, 1, 1, 0, {0xA5}), 64, as_stored, &px, &err))
-      << err;
-  EXPECT_EQ(px.bytes, (std::vector<std::uint8_t>{255, 0, 255, 0, 0, 255, 0, 255}));
+  px = ofn::core::read_png_file(hand_png("g1.png", 8, 1, 1, 0, {0xA5}), 64, as_stored);
+  ASSERT_TRUE(px.ok()) << px.error();
+  EXPECT_EQ(px->bytes, (std::vector<std::uint8_t>{255, 0, 255, 0, 0, 255, 0, 255}));
 }
 
 TEST(Png, TheFileLayoutIsReportedAndARefusalIsTheError) {
   // 8-bit RGB, 2 x 1.
   const fs::path rgb = hand_png("rgb.png", 2, 1, 8, 2, {10, 20, 30, 40, 50, 60});
   PngInfo seen;
-  PngPixels px;
-  std::string err;
-  EXPECT_FALSE(ofn::core::read_png_file(
-      rgb, 64,
-      [&](const PngInfo& info, std::string& refused) {
+  Result<PngPixels> px =
+      ofn::core::read_png_file(rgb, 64, [&](const PngInfo& info) -> Result<PngFormat> {
         seen = info;
-        refused = "expected grey";
-        return PngFormat::kGray8;
-      },
-      &px, &err));
-  EXPECT_EQ(err, "expected grey");
+        return ofn::core::failure("expected grey");
+      });
+  EXPECT_FALSE(px.ok());
+  EXPECT_EQ(px.error(), "expected grey");
   EXPECT_TRUE(seen.color);
   EXPECT_FALSE(seen.alpha);
   EXPECT_FALSE(seen.sixteen_bit);
   EXPECT_EQ(seen.width, 2);
   // Decoded to RGB as it is.
-  ASSERT_TRUE(ofn::core::read_png_file(
-      rgb, 64, [](const PngInfo&, std::string&) { return PngFormat::kRgb8; }, &px, &err))
-      << err;
-  EXPECT_EQ(px.bytes, (std::vector<std::uint8_t>{10, 20, 30, 40, 50, 60}));
+  px = ofn::core::read_png_file(
+      rgb, 64, [](const PngInfo&) -> Result<PngFormat> { return PngFormat::kRgb8; });
+  ASSERT_TRUE(px.ok()) << px.error();
+  EXPECT_EQ(px->bytes, (std::vector<std::uint8_t>{10, 20, 30, 40, 50, 60}));
   // Grey + alpha (colour type 4) is reported as alpha.
-  EXPECT_FALSE(ofn::core::read_png_file(
-      hand_png("ga.png", 1, 1, 8, 4, {100, 255}), 64,
-      [&](const PngInfo& info, std::string& refused) {
-        if (info.alpha) refused = "alpha";
-        return PngFormat::kGray8;
-      },
-      &px, &err));
-  EXPECT_EQ(err, "alpha");
+  px = ofn::core::read_png_file(hand_png("ga.png", 1, 1, 8, 4, {100, 255}), 64,
+                                [&](const PngInfo& info) -> Result<PngFormat> {
+                                  if (info.alpha) return ofn::core::failure("alpha");
+                                  return PngFormat::kGray8;
+                                });
+  EXPECT_FALSE(px.ok());
+  EXPECT_EQ(px.error(), "alpha");
 }
 
 TEST(Png, BadFilesAreErrorsNotCrashes) {
-  PngPixels px;
-  std::string err;
   const fs::path dir = ofn::test::fresh_tmp_dir("png_bad");
-  EXPECT_FALSE(ofn::core::read_png_file(dir / "missing.png", 64, as_stored, &px, &err));
-  EXPECT_EQ(err, "cannot open file: not found");
+  auto error_of = [](const fs::path& p, int max_side = 64) {
+    const Result<PngPixels> px = ofn::core::read_png_file(p, max_side, as_stored);
+    EXPECT_FALSE(px.ok()) << p;
+    return px.error();
+  };
+  EXPECT_EQ(error_of(dir / "missing.png"), "cannot open file: not found");
   // A FIFO is refused, not opened (opening it would block).
   ASSERT_EQ(::mkfifo((dir / "fifo.png").c_str(), 0600), 0);
-  EXPECT_FALSE(ofn::core::read_png_file(dir / "fifo.png", 64, as_stored, &px, &err));
-  EXPECT_EQ(err.rfind("cannot open file: ", 0), 0u) << err;
+  const std::string fifo = error_of(dir / "fifo.png");
+  EXPECT_EQ(fifo.rfind("cannot open file: ", 0), 0u) << fifo;
   std::ofstream(dir / "text.png") << "not an image at all";
-  EXPECT_FALSE(ofn::core::read_png_file(dir / "text.png", 64, as_stored, &px, &err));
-  EXPECT_EQ(err, "not a PNG file");
+  EXPECT_EQ(error_of(dir / "text.png"), "not a PNG file");
   // A valid file cut short inside its IDAT: libpng's message, no pixels.
   const std::string whole =
       file_bytes(hand_png("whole.png", 16, 16, 8, 0, std::vector<std::uint8_t>(256, 3)));
   std::ofstream(dir / "cut.png", std::ios::binary) << whole.substr(0, whole.size() - 20);
-  px = PngPixels{};
-  EXPECT_FALSE(ofn::core::read_png_file(dir / "cut.png", 64, as_stored, &px, &err));
-  EXPECT_FALSE(err.empty());
-  EXPECT_TRUE(px.bytes.empty());
+  EXPECT_FALSE(error_of(dir / "cut.png").empty());
   // Larger than the caller's limit.
-  EXPECT_FALSE(
-      ofn::core::read_png_file(hand_png("big.png", 65, 1, 8, 0, std::vector<std::uint8_t>(65, 0)),
-                               64, as_stored, &px, &err));
-  EXPECT_EQ(err, "image size out of range (1..64 pixels a side)");
+  EXPECT_EQ(error_of(hand_png("big.png", 65, 1, 8, 0, std::vector<std::uint8_t>(65, 0))),
+            "image size out of range (1..64 pixels a side)");
 }
 
 TEST(Png, WrittenFilesHoldTheLayoutAndPixelsTheyWereGiven) {
   const fs::path dir = ofn::test::fresh_tmp_dir("png_write");
-  std::string err;
-  PngPixels px;
   // 16-bit grey: IHDR says 16-bit grey (colour type 0); samples come back unchanged.
   const std::vector<std::uint16_t> g16 = {0, 1, 2, 65535, 32768, 12345};
-  ASSERT_TRUE(write_file(dir / "g16.png", 3, 2, PngFormat::kGray16, g16.data(), false, &err))
-      << err;
+  const Status w16 = write_file(dir / "g16.png", 3, 2, PngFormat::kGray16, g16.data(), false);
+  ASSERT_TRUE(w16.ok) << w16.what;
   const std::string b = file_bytes(dir / "g16.png");
   ASSERT_GT(b.size(), 33u);
   EXPECT_EQ(b.substr(12, 4), "IHDR");
@@ -197,26 +183,29 @@ TEST(Png, WrittenFilesHoldTheLayoutAndPixelsTheyWereGiven) {
   EXPECT_EQ(get_u32(b, 20), 2u);
   EXPECT_EQ(static_cast<int>(b[24]), 16);
   EXPECT_EQ(static_cast<int>(b[25]), 0);
-  ASSERT_TRUE(ofn::core::read_png_file(dir / "g16.png", 64, as_stored, &px, &err)) << err;
-  EXPECT_EQ(px.samples, g16);
+  Result<PngPixels> px = ofn::core::read_png_file(dir / "g16.png", 64, as_stored);
+  ASSERT_TRUE(px.ok()) << px.error();
+  EXPECT_EQ(px->samples, g16);
   // 8-bit RGB, in fast mode and not: colour type 2, the same pixels either way.
   std::vector<std::uint8_t> rgb(4 * 3 * 3);
   for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = static_cast<std::uint8_t>(i * 37);
   for (bool fast : {true, false}) {
     SCOPED_TRACE(fast);
     const fs::path p = dir / (fast ? "fast.png" : "default.png");
-    ASSERT_TRUE(write_file(p, 4, 3, PngFormat::kRgb8, rgb.data(), fast, &err)) << err;
+    const Status w = write_file(p, 4, 3, PngFormat::kRgb8, rgb.data(), fast);
+    ASSERT_TRUE(w.ok) << w.what;
     const std::string f = file_bytes(p);
     EXPECT_EQ(static_cast<int>(f[24]), 8);
     EXPECT_EQ(static_cast<int>(f[25]), 2);
-    ASSERT_TRUE(ofn::core::read_png_file(
-        p, 64, [](const PngInfo&, std::string&) { return PngFormat::kRgb8; }, &px, &err))
-        << err;
-    EXPECT_EQ(px.bytes, rgb);
+    px = ofn::core::read_png_file(
+        p, 64, [](const PngInfo&) -> Result<PngFormat> { return PngFormat::kRgb8; });
+    ASSERT_TRUE(px.ok()) << px.error();
+    EXPECT_EQ(px->bytes, rgb);
   }
-  EXPECT_FALSE(
-      ofn::core::write_png_stream(nullptr, 0, 3, PngFormat::kRgb8, rgb.data(), false, &err));
-  EXPECT_EQ(err, "empty image");
+  const Status empty =
+      ofn::core::write_png_stream(nullptr, 0, 3, PngFormat::kRgb8, rgb.data(), false);
+  EXPECT_FALSE(empty.ok);
+  EXPECT_EQ(empty.what, "empty image");
 }
 
 }  // namespace

@@ -122,7 +122,10 @@ void BM_CuboidExtraction(benchmark::State& st) {
         g.map_point({c.x(), c.y(), z});
       }
   }
-  g.filter();
+  if (const ofn::core::Status f = g.filter(); !f.ok) {
+    st.SkipWithError(f.what.c_str());
+    return;
+  }
   std::size_t n = 0;
   for (auto _ : st) {
     CuboidDatabase db;
@@ -159,7 +162,10 @@ void BM_CuboidsPlusGlobalPath50(benchmark::State& st) {
   g.map_points(scan(0.0, 0.0));
   g.map_points(scan(0.0, 0.2));
   g.map_points(scan(0.0, -0.2));
-  g.filter();
+  if (const ofn::core::Status f = g.filter(); !f.ok) {
+    st.SkipWithError(f.what.c_str());
+    return;
+  }
   const auto cs = field(50, 11);
   GlobalPathParams p;
   GlobalPath path;

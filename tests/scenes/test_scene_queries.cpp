@@ -1,7 +1,7 @@
 // Scene queries against analytic answers: ray casts (box, sphere, cylinder, plane, mesh,
 // terrain), clearance, the clearance box, sphere collision and ground height.
-#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
+#include "tests/test_tmp.h"
 
 #include <cmath>
 #include <numbers>
@@ -210,8 +210,8 @@ TEST(SceneTerrain, HeightFieldFromPng16) {
   const std::vector<std::uint16_t> px{1000, 2000, 3000,  // top row: y = y0 + size_y
                                       0,    500,  65535};
   const std::filesystem::path png = ofn::test::process_tmp() / "hf16.png";
-  std::string err;
-  ASSERT_TRUE(write_png_gray16(png, 3, 2, px, err)) << err;
+  const ofn::core::Status st = write_png_gray16(png, 3, 2, px);
+  ASSERT_TRUE(st.ok) << st.what;
   const SceneDesc d =
       scene_from_yaml("terrain: {origin: [0, 0], size: [2, 1], png: " + png.string() +
                       ", height_scale: 65.535, height_offset: -1}\n");

@@ -1,5 +1,8 @@
 // Benchmarks of the adaptive controller: one update, and 60 s of closed-loop flight (RMAX model
 // + controller, no sensors, h = 0.01 s, controller every step).
+#include <cstdio>
+#include <cstdlib>
+
 #include <benchmark/benchmark.h>
 
 #include "vehicle/rmax_vehicle.h"
@@ -17,16 +20,24 @@ core::CommandSample cmd_at(double t) {
   return c;
 }
 
+// A failed step ends the benchmark: its timings would be of a broken flight.
+void must(const core::Status& s) {
+  if (!s.ok) {
+    std::fprintf(stderr, "bench_controller: %s\n", s.what.c_str());
+    std::abort();
+  }
+}
+
 void BM_ControllerUpdate(benchmark::State& st) {
   RmaxVehicleConfig cfg;
   RmaxVehicle v(cfg, 1);
   InitialCondition ic;
   ic.p_W = Eigen::Vector3d(0, 0, 30);
-  v.reset(ic);
+  must(v.reset(ic));
   // Fly 2 s so the network is away from zero, then time updates on a fixed navigation state.
   for (int k = 0; k < 200; ++k) {
-    v.control(k * 0.01, cmd_at(k * 0.01), v.truth_nav());
-    v.integrate(0.01);
+    must(v.control(k * 0.01, cmd_at(k * 0.01), v.truth_nav()));
+    must(v.integrate(0.01));
   }
   const core::NavState nav = v.truth_nav();
   AdaptiveController& c = v.controller();
@@ -49,11 +60,11 @@ void BM_ClosedLoop60s(benchmark::State& st) {
   InitialCondition ic;
   ic.p_W = Eigen::Vector3d(0, 0, 30);
   for (auto _ : st) {
-    v.reset(ic);
+    must(v.reset(ic));
     for (int k = 0; k < 6000; ++k) {
       const double t = k * 0.01;
-      v.control(t, cmd_at(t), v.truth_nav());
-      v.integrate(0.01);
+      must(v.control(t, cmd_at(t), v.truth_nav()));
+      must(v.integrate(0.01));
     }
     benchmark::DoNotOptimize(v.state().p_W);
   }

@@ -43,7 +43,7 @@ TEST(PointMass, SpeedAndAccelerationLimitsHold) {
   prm.max_climb_rate = 1.524;
   prm.max_accel = 0.5;
   ofn::vehicle::PointMassVehicle veh(prm);
-  veh.reset({});
+  ASSERT_TRUE(veh.reset({}).ok);
   ofn::core::CommandSample cmd;
   cmd.valid = true;
   cmd.p_W = Eigen::Vector3d(1000, 0, 500);  // far away: saturates everything
@@ -68,7 +68,7 @@ TEST(PointMass, SpeedAndAccelerationLimitsHold) {
 
 TEST(PointMass, NonFiniteCommandIsReported) {
   ofn::vehicle::PointMassVehicle veh({});
-  veh.reset({});
+  ASSERT_TRUE(veh.reset({}).ok);
   ofn::core::CommandSample cmd;
   cmd.valid = true;
   cmd.p_W.x() = std::nan("");

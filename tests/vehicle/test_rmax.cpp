@@ -387,7 +387,7 @@ TEST(RmaxModel, NonFiniteStateIsReportedByName) {
   RmaxStateVector x = tr.state;
   x[st::kV + 2] = std::nan("");
   m.set_state_vector(x);
-  const core::StepStatus s = m.integrate(0.01);
+  const core::Status s = m.integrate(0.01);
   EXPECT_FALSE(s.ok);
   EXPECT_NE(s.what.find("non-finite"), std::string::npos) << s.what;
   RmaxModel m2(p);

@@ -179,9 +179,8 @@ std::vector<Cuboid> load_cuboids_file(const std::filesystem::path& path) {
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) fail(path.string(), "", "expected a readable cuboid file: " + ec.message());
   if (size > kMaxCuboidFileBytes) fail(path.string(), "", "expected a file of at most 64 MiB");
-  std::string why;
-  const auto text = core::read_regular_file(path, kMaxCuboidFileBytes, &why);
-  if (!text) fail(path.string(), "", "expected a readable cuboid file: " + why);
+  const core::Result<std::string> text = core::read_regular_file(path, kMaxCuboidFileBytes);
+  if (!text) fail(path.string(), "", "expected a readable cuboid file: " + text.error());
   return cuboids_from_json(*text, path.string(), "file");
 }
 

@@ -248,7 +248,7 @@ void ObstacleGrid::restore_filtered(double leg_angle, int origin_i, int origin_j
   std::fill(flags_.begin(), flags_.end(), 0);
 }
 
-core::StepStatus ObstacleGrid::filter() {
+core::Status ObstacleGrid::filter() {
   switch (params_.filter) {
     case GridFilter::kNone:
       for (int i = 0; i < n_; ++i)
@@ -262,9 +262,9 @@ core::StepStatus ObstacleGrid::filter() {
       break;
   }
   for (double v : filtered_) {
-    if (!std::isfinite(v)) return core::StepStatus::fail("non-finite obstacle grid height");
+    if (!std::isfinite(v)) return core::Status::fail("non-finite obstacle grid height");
   }
-  return core::StepStatus::good();
+  return core::Status::good();
 }
 
 double ObstacleGrid::node(int i, int j) const {

@@ -98,7 +98,7 @@ class ObstacleGrid final : public intoptoa::HeightMap {
                         const std::vector<double>& filtered);
 
   /// Recomputes the filtered grid from the raw grid. Fails if a value is not finite.
-  core::StepStatus filter();
+  core::Status filter();
 
   /// Height and world gradient of the filtered surface at (x_W, y_W): bicubic Catmull-Rom over
   /// cell centres (C1 everywhere); outside the grid the edge values continue with zero normal

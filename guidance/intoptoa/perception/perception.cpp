@@ -60,13 +60,13 @@ bool Perception::due(double t, double& next, double period) {
   return true;
 }
 
-core::StepStatus Perception::step(double t_s, const Eigen::Vector3d& p_W, double leg_angle,
-                                  const Eigen::Vector3d& goal_W, PerceptionStepInfo* info) {
+core::Status Perception::step(double t_s, const Eigen::Vector3d& p_W, double leg_angle,
+                              const Eigen::Vector3d& goal_W, PerceptionStepInfo* info) {
   PerceptionStepInfo local;
   PerceptionStepInfo& out = info ? *info : local;
   out = {};
   if (!std::isfinite(t_s) || !p_W.allFinite() || !std::isfinite(leg_angle) || !goal_W.allFinite()) {
-    return core::StepStatus::fail("non-finite perception input");
+    return core::Status::fail("non-finite perception input");
   }
   if (due(t_s, next_grid_, params_.grid.update_period)) {
     // Beam azimuths are kept relative to the leg: a new leg starts a new saturation window.
@@ -104,7 +104,7 @@ core::StepStatus Perception::step(double t_s, const Eigen::Vector3d& p_W, double
       out.points_mapped += grid_.map_point(b.end_W, flags);
     }
     pending_.clear();
-    const core::StepStatus st = grid_.filter();
+    const core::Status st = grid_.filter();
     if (!st.ok) return st;
     out.grid_updated = true;
   }
@@ -117,7 +117,7 @@ core::StepStatus Perception::step(double t_s, const Eigen::Vector3d& p_W, double
     path_ = plan_global_path(p_W, goal_W, leg_angle, db_.cuboids(), params_.global_path, t_s);
     out.path_updated = true;
   }
-  return core::StepStatus::good();
+  return core::Status::good();
 }
 
 const std::vector<std::string>& perception_log_columns() {

@@ -59,8 +59,8 @@ class Perception {
   /// One guidance tick at t_s [s] with the vehicle position p_W, the leg direction leg_angle
   /// [rad, from world x] and the goal of the leg goal_W. Runs the updates that are due. Fails
   /// (and changes nothing further) on non-finite input or grid values.
-  core::StepStatus step(double t_s, const Eigen::Vector3d& p_W, double leg_angle,
-                        const Eigen::Vector3d& goal_W, PerceptionStepInfo* info = nullptr);
+  core::Status step(double t_s, const Eigen::Vector3d& p_W, double leg_angle,
+                    const Eigen::Vector3d& goal_W, PerceptionStepInfo* info = nullptr);
 
   const ObstacleGrid& grid() const { return grid_; }
   /// The height surface for the optimiser (the filtered grid).
