@@ -31,6 +31,13 @@ struct SourceLoc {
   std::string str() const;  ///< "file:line:column" or "file".
 };
 
+/// The origin of parameters given in code rather than read from a file (a library's XxxParams,
+/// checked when the library is constructed): in_code("HorizonParams") makes the ConfigError read
+/// "HorizonParams: key 'spline.order': expected ...".
+inline SourceLoc in_code(std::string params) {
+  return SourceLoc{std::move(params), 0, 0};
+}
+
 /// A value quoted for a message: 'text', at most `max_bytes` of it (cut on a UTF-8 boundary, then
 /// "... (N bytes)"), with control characters escaped (\n, \t, \xNN).
 std::string quote_value(std::string_view text, std::size_t max_bytes = 80);

@@ -1,10 +1,18 @@
-// The one error type of every module: `Status` (ok, or what failed) and `Result<T>` (a value, or
-// what failed) for a call that reports its failure to its caller; `ConfigError` (core/config.h)
-// for bad input at load time, thrown and reported to the user with its file, line and key.
+// How every module reports a failure.
 //
-// A failure's text names what failed and why, e.g. "cannot open file: not found" or "non-finite
-// rotor thrust"; the caller adds the file or module it called for. Hot paths (the kernel step)
-// return Status and never throw.
+// - A call that reports its failure to its caller returns `Status` (ok, or what failed) or
+//   `Result<T>` (a value, or what failed). Hot paths (the kernel step) use these and never
+//   throw. The text names what failed and why ("cannot open file: not found", "non-finite rotor
+//   thrust"); the caller adds the file or module it called for.
+// - Bad input throws `ConfigError` (core/config.h): the file, line and column, the key and what
+//   was expected. Parameters given in code are checked the same way, with `in_code("XxxParams")`
+//   as the origin.
+// - The environment's failures throw their own kinds, each naming the file or program:
+//   `OutputError` (core/atomic_file.h: an output that cannot be written), `SpawnError`
+//   (core/process.h: a program that cannot be started), `Interrupted` (core/interrupt.h: a
+//   signal), and scenes' `MeshReadError` (a mesh the importer could not read). All derive from
+//   std::runtime_error, so a top level catches them as one.
+// - A broken precondition of the code itself (a bug, not an input) is std::logic_error.
 #pragma once
 
 #include <optional>

@@ -1,4 +1,5 @@
 #include "guidance/waypoint_follower.h"
+#include "core/config.h"
 
 #include <algorithm>
 #include <cmath>
@@ -194,7 +195,8 @@ void* wp_create(const char* config_json, const ofn_guidance_host* host, char* er
     std::vector<Eigen::Vector3d> wps;
     for (const auto& w : m.at("waypoints"))
       wps.emplace_back(w.at(0).get<double>(), w.at(1).get<double>(), w.at(2).get<double>());
-    if (wps.empty()) throw std::runtime_error("mission has no waypoints");
+    if (wps.empty())
+      throw core::ConfigError({}, "mission.waypoints", "expected at least one waypoint");
     return new Instance{WaypointFollower(p, std::move(wps), m.at("arrival_tolerance").get<double>(),
                                          m.at("arrival_speed").get<double>(), host),
                         {},

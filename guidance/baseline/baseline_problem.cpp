@@ -1,6 +1,7 @@
 // The baseline's rest-to-rest leg problem (see baseline_problem.h).
 #include "guidance/baseline/baseline_problem.h"
 
+#include "core/config.h"
 #include "guidance/intoptoa/hyperdual.h"
 
 #include <algorithm>
@@ -8,7 +9,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <stdexcept>
 #include <utility>
 
 namespace ofn::baseline {
@@ -93,15 +93,19 @@ BaselineProblem::BaselineProblem(const Eigen::Vector3d& start_W, const Eigen::Ve
   p_ = basis_.num_coefficients();
   const int k = basis_.order();
   if (k < 3 || p_ < 5)
-    throw std::invalid_argument("baseline: spline order >= 3 and >= 5 coefficients needed");
+    throw core::ConfigError(core::in_code("baseline"), "spline",
+                            "expected an order >= 3 and >= 5 coefficients");
   if (settings_.limit_subdivisions < 1 || settings_.clearance_points < 1)
-    throw std::invalid_argument("baseline: limit_subdivisions and clearance_points must be >= 1");
+    throw core::ConfigError(core::in_code("baseline"), "limit_subdivisions, clearance_points",
+                            "expected counts >= 1");
   if (!(settings_.sharpness > 0.0) || !(settings_.t_min > 0.0) ||
       !(settings_.t_max > settings_.t_min))
-    throw std::invalid_argument("baseline: sharpness > 0 and 0 < t_min < t_max needed");
+    throw core::ConfigError(core::in_code("baseline"), "sharpness, t_min, t_max",
+                            "expected sharpness > 0 and 0 < t_min < t_max");
   if (!(limits_.speed_horizontal > 0.0 && limits_.speed_vertical > 0.0 && limits_.accel > 0.0 &&
         limits_.clearance_horizontal > 0.0 && limits_.clearance_vertical > 0.0))
-    throw std::invalid_argument("baseline: limits and clearances must be positive");
+    throw core::ConfigError(core::in_code("baseline"), "limits",
+                            "expected positive limits and clearances");
   R_ = limits_.clearance_horizontal + settings_.clearance_margin;
   V_ = limits_.clearance_vertical + settings_.clearance_margin;
 
@@ -135,7 +139,8 @@ BaselineProblem::BaselineProblem(const Eigen::Vector3d& start_W, const Eigen::Ve
   const int npts = l * nc - 1;
   if (clearance_active &&
       clearance_active->size() != obstacles_.size() * static_cast<std::size_t>(npts))
-    throw std::invalid_argument("baseline: clearance_active has the wrong size");
+    throw core::ConfigError(core::in_code("baseline"), "clearance_active",
+                            "expected one flag per obstacle and clearance point");
   for (int o = 0; o < static_cast<int>(obstacles_.size()); ++o)
     for (int i = 1; i < l * nc; ++i) {
       if (clearance_active && !(*clearance_active)[o * npts + (i - 1)]) continue;

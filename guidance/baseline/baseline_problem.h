@@ -90,7 +90,7 @@ double footprint_distance(const Obstacle& o, const Eigen::Vector2d& p, Eigen::Ve
 /// One rest-to-rest leg of the baseline as a SparseNlp.
 class BaselineProblem : public intoptoa::SparseNlp {
  public:
-  /// Throws std::invalid_argument on an invalid spline spec or settings. `clearance_active`
+  /// Throws core::ConfigError on an invalid spline spec or settings. `clearance_active`
   /// (optional, size obstacles x num_clearance_points(), obstacle-major) selects the clearance
   /// rows that are built; null: all of them.
   BaselineProblem(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W,

@@ -1,8 +1,8 @@
 #include "guidance/intoptoa/bspline.h"
+#include "core/config.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <stdexcept>
 #include <string>
 
 namespace ofn::intoptoa {
@@ -13,14 +13,17 @@ constexpr int kMaxOrder = 12;  // bounds the stack arrays of eval_basis
 BSpline::BSpline(const BSplineSpec& spec) : spec_(spec) {
   const int k = spec.order, s = spec.smoothness, l = spec.intervals;
   if (k < 1 || k > kMaxOrder) {
-    throw std::invalid_argument("B-spline order must be in [1, " + std::to_string(kMaxOrder) +
-                                "], got " + std::to_string(k));
+    throw core::ConfigError(
+        core::in_code("BSplineSpec"), "order",
+        "expected an order in [1, " + std::to_string(kMaxOrder) + "], got " + std::to_string(k));
   }
   if (s < 0 || s >= k) {
-    throw std::invalid_argument("B-spline smoothness must be in [0, order - 1], got " +
-                                std::to_string(s));
+    throw core::ConfigError(core::in_code("BSplineSpec"), "smoothness",
+                            "expected a smoothness in [0, order - 1], got " + std::to_string(s));
   }
-  if (l < 1) throw std::invalid_argument("B-spline intervals must be >= 1");
+  if (l < 1)
+    throw core::ConfigError(core::in_code("BSplineSpec"), "intervals",
+                            "expected at least 1 interval, got " + std::to_string(l));
   n_coeff_ = l * (k - s) + s;
   // Clamped ends (multiplicity k), interior breakpoints with multiplicity k - s.
   knots_.assign(k, 0.0);

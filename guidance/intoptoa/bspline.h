@@ -19,7 +19,7 @@ struct BSplineSpec {
 /// An immutable B-spline basis over [0, 1]. Evaluation does not allocate.
 class BSpline {
  public:
-  /// Throws std::invalid_argument if `spec` is not valid (load-time only).
+  /// Throws core::ConfigError if `spec` is not valid (load-time only).
   explicit BSpline(const BSplineSpec& spec = {});
 
   const BSplineSpec& spec() const { return spec_; }

@@ -4,10 +4,10 @@
 #include <array>
 #include <cmath>
 #include <map>
-#include <stdexcept>
 #include <type_traits>
 #include <utility>
 
+#include "core/config.h"
 #include "guidance/intoptoa/hyperdual.h"
 
 namespace ofn::intoptoa {
@@ -65,24 +65,32 @@ HorizonProblem::HorizonProblem(const HorizonParams& params)
     : params_(params), spline_(params.spline) {
   const HorizonParams& P = params_;
   if (P.spline.order < 4 || P.spline.order > kMaxK) {
-    throw std::invalid_argument("horizon spline order must be in [4, 12]");
+    throw core::ConfigError(core::in_code("HorizonParams"), "spline.order",
+                            "expected an order in [4, 12]");
   }
-  if (P.collocation_points < 3) throw std::invalid_argument("collocation_points must be >= 3");
+  if (P.collocation_points < 3)
+    throw core::ConfigError(core::in_code("HorizonParams"), "collocation_points",
+                            "expected at least 3 points");
   if (!(P.u_min <= P.u_max && P.v_min <= P.v_max && P.w_min <= P.w_max && 0.0 <= P.speed_min &&
         P.speed_min <= P.speed_max)) {
-    throw std::invalid_argument("horizon speed bounds must satisfy lower <= upper");
+    throw core::ConfigError(core::in_code("HorizonParams"), "u_min..speed_max",
+                            "expected speed bounds with lower <= upper and 0 <= speed_min");
   }
   if (!(P.accel_max.minCoeff() > 0.0 && P.cost_scale.minCoeff() > 0.0 &&
         P.lag_tau.minCoeff() >= 0.0)) {
-    throw std::invalid_argument("accel_max and cost_scale must be > 0, lag_tau >= 0");
+    throw core::ConfigError(core::in_code("HorizonParams"), "accel_max, cost_scale, lag_tau",
+                            "expected accel_max and cost_scale > 0, lag_tau >= 0");
   }
   if (!(P.t_f_min > 0.0 && P.t_f_min < P.t_f_max && P.height_hessian_step > 0.0)) {
-    throw std::invalid_argument("need 0 < t_f_min < t_f_max and height_hessian_step > 0");
+    throw core::ConfigError(core::in_code("HorizonParams"), "t_f_min, t_f_max, height_hessian_step",
+                            "expected 0 < t_f_min < t_f_max and height_hessian_step > 0");
   }
   p_ = spline_.num_coefficients();
   k_ = spline_.order();
   n_nodes_ = P.collocation_points;
-  if (P.clearance_subdivisions < 0) throw std::invalid_argument("clearance_subdivisions < 0");
+  if (P.clearance_subdivisions < 0)
+    throw core::ConfigError(core::in_code("HorizonParams"), "clearance_subdivisions",
+                            "expected a count >= 0");
   const int N = n_nodes_, k = k_, L = 3 * k + 1, m = P.clearance_subdivisions;
   // Clearance points between the nodes: m per node interval, indices N.. (cost weight 0).
   n_all_ = N + (N - 1) * m;

@@ -127,7 +127,7 @@ struct RowInfo {
 /// `set_input` changes the per-solve data without allocating. Evaluations do not allocate.
 class HorizonProblem final : public SparseNlp {
  public:
-  /// Throws std::invalid_argument if the params are inconsistent (load time).
+  /// Throws core::ConfigError if the params are inconsistent (load time).
   explicit HorizonProblem(const HorizonParams& params);
 
   void set_input(const HorizonInput& in);

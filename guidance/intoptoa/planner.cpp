@@ -2,12 +2,12 @@
 
 #include <chrono>
 
+#include "core/config.h"
 #include "guidance/intoptoa/problem_record.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <stdexcept>
 
 namespace ofn::intoptoa {
 namespace {
@@ -81,7 +81,9 @@ Planner::Planner(const PlannerParams& params, std::vector<Eigen::Vector3d> waypo
       problem_(params.horizon),
       waypoints_(std::move(waypoints_W), params.waypoints),
       climb_(params.climb) {
-  if (params.latency_steps < 0) throw std::invalid_argument("latency_steps must be >= 0");
+  if (params.latency_steps < 0)
+    throw core::ConfigError(core::in_code("PlannerParams"), "latency_steps",
+                            "expected a count >= 0");
   if (params.backend == SolverBackend::kSqp) {
     sqp_ = std::make_unique<sqp::SqpSolver>(params.sqp);
   } else {

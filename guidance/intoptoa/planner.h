@@ -167,7 +167,7 @@ struct FallbackPlan {
 /// The planner's mutable state. Not thread-safe.
 class Planner {
  public:
-  /// Throws std::invalid_argument on inconsistent params or waypoints.
+  /// Throws core::ConfigError on inconsistent params or waypoints.
   Planner(const PlannerParams& params, std::vector<Eigen::Vector3d> waypoints_W);
   /// Waits for a solve still running in its thread (threaded mode).
   ~Planner();

@@ -209,7 +209,8 @@ void* create(const char* config_json, const ofn_guidance_host* host, char* err, 
       inst->mission_wps.emplace_back(w.at(0).get<double>(), w.at(1).get<double>(),
                                      w.at(2).get<double>());
     if (c.perception_only) {
-      if (inst->mission_wps.empty()) throw std::runtime_error("mission has no waypoints");
+      if (inst->mission_wps.empty())
+        throw core::ConfigError({}, "mission.waypoints", "expected at least one waypoint");
       inst->follow_heading = m.value("start_yaw", 0.0);
       inst->follower.emplace(c.follower, inst->mission_wps, m.value("arrival_tolerance", 3.0),
                              m.value("arrival_speed", 1.0), host);
@@ -217,7 +218,8 @@ void* create(const char* config_json, const ofn_guidance_host* host, char* err, 
     for (const auto& n : perception::perception_log_columns()) inst->columns.push_back(n);
     if (c.mode.kind != modes::ModeKind::kRecedingHorizon) {
       if (c.perception_only)
-        throw std::runtime_error("mode and perception_only exclude each other");
+        throw core::ConfigError({}, "perception_only",
+                                "expected false with a flight mode (they exclude each other)");
       modes::Mission mm{inst->mission_start, inst->mission_wps, inst->arrival_tolerance,
                         inst->arrival_speed, inst->record_timing};
       if (cfg.contains("run") && cfg.at("run").contains("control_period_s"))

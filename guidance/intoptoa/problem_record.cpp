@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/atomic_file.h"
+#include "core/config.h"
 #include "guidance/intoptoa/perception/obstacle_grid.h"
 
 namespace ofn::intoptoa {
@@ -128,7 +129,9 @@ HorizonInput input_from(const json& j) {
 json map_json(const HeightMap* map) {
   if (map == nullptr) return nullptr;
   const auto* grid = dynamic_cast<const perception::ObstacleGrid*>(map);
-  if (grid == nullptr) throw std::invalid_argument("only the obstacle grid can be recorded");
+  if (grid == nullptr)
+    throw core::ConfigError(core::in_code("recorded problem"), "map",
+                            "expected the obstacle grid (only it can be recorded)");
   const double ground = grid->params().ground_height;
   json heights = json::array();
   const std::vector<double>& f = grid->filtered_data();
@@ -147,7 +150,8 @@ json map_json(const HeightMap* map) {
 
 std::shared_ptr<const HeightMap> map_from(const json& j) {
   if (j.is_null()) return nullptr;
-  if (j.at("type").get<std::string>() != "grid") throw std::runtime_error("unknown map type");
+  if (j.at("type").get<std::string>() != "grid")
+    throw core::ConfigError({}, "map.type", "expected \"grid\" (the only recorded map)");
   perception::GridParams gp;
   gp.cells = j.at("cells").get<int>();
   gp.cell_size = j.at("cell_size").get<double>();
@@ -156,7 +160,8 @@ std::shared_ptr<const HeightMap> map_from(const json& j) {
   std::vector<double> f(static_cast<std::size_t>(gp.cells) * gp.cells, gp.ground_height);
   for (const json& e : j.at("heights")) {
     const std::size_t k = e.at(0).get<std::size_t>();
-    if (k >= f.size()) throw std::runtime_error("grid cell index out of range");
+    if (k >= f.size())
+      throw core::ConfigError({}, "map.heights", "expected cell indices below cells^2");
     f[k] = e.at(1).get<double>();
   }
   grid->restore_filtered(j.at("leg_angle").get<double>(), j.at("origin_i").get<int>(),
@@ -193,13 +198,13 @@ std::string problem_to_json(const std::string& name, const std::string& guess,
 
 RecordedProblem load_problem(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw std::runtime_error("cannot read " + file.string());
+  if (!in) throw core::ConfigError(core::SourceLoc{file.string()}, "", "cannot read the file");
   std::stringstream ss;
   ss << in.rdbuf();
   try {
     const json j = json::parse(ss.str());
     if (j.at("format").get<std::string>() != kFormat || j.at("version").get<int>() != kVersion) {
-      throw std::runtime_error("not an ofnsim horizon problem (version 1)");
+      throw core::ConfigError({}, "format", "expected an ofnsim horizon problem (version 1)");
     }
     RecordedProblem p;
     p.name = file.stem().string();
@@ -217,8 +222,10 @@ RecordedProblem load_problem(const std::filesystem::path& file) {
       }
     }
     return p;
+  } catch (const core::ConfigError& e) {
+    throw core::ConfigError(core::SourceLoc{file.string()}, e.key(), e.detail());
   } catch (const std::exception& e) {
-    throw std::runtime_error(file.string() + ": " + e.what());
+    throw core::ConfigError(core::SourceLoc{file.string()}, "", e.what());
   }
 }
 

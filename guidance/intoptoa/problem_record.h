@@ -39,7 +39,7 @@ struct RecordedProblem {
 /// True if `map` can be recorded (null or the obstacle grid).
 bool recordable_map(const HeightMap* map);
 
-/// The JSON text of a problem. Throws std::invalid_argument if the map cannot be recorded.
+/// The JSON text of a problem. Throws core::ConfigError if the map cannot be recorded.
 std::string problem_to_json(const std::string& name, const std::string& guess,
                             const HorizonParams& params, const HorizonInput& input,
                             const std::vector<double>& x0, const sqp::SqpWarmStart* warm);

@@ -1,19 +1,23 @@
 #include "guidance/intoptoa/waypoints.h"
+#include "core/config.h"
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 namespace ofn::intoptoa {
 
 WaypointManager::WaypointManager(std::vector<Eigen::Vector3d> waypoints_W,
                                  const WaypointParams& params)
     : wp_(std::move(waypoints_W)), params_(params) {
-  if (wp_.size() < 2) throw std::invalid_argument("waypoint manager needs at least 2 waypoints");
+  if (wp_.size() < 2)
+    throw core::ConfigError(core::in_code("WaypointManager"), "waypoints",
+                            "expected at least 2 waypoints");
   for (std::size_t i = 0; i + 1 < wp_.size(); ++i) {
     if ((wp_[i + 1] - wp_[i]).head<2>().norm() < 1e-6) {
-      throw std::invalid_argument("waypoints " + std::to_string(i) + " and " +
-                                  std::to_string(i + 1) + " have no horizontal separation");
+      throw core::ConfigError(core::in_code("WaypointManager"), "waypoints",
+                              "expected a horizontal separation between waypoints " +
+                                  std::to_string(i) + " and " + std::to_string(i + 1) +
+                                  ", got none");
     }
   }
   set_leg(0);

@@ -39,7 +39,7 @@ WaypointParams parse_waypoint_params(core::Section& s);
 /// Mutable leg state over a fixed list of world-frame waypoints.
 class WaypointManager {
  public:
-  /// Throws std::invalid_argument with fewer than 2 waypoints or a leg without horizontal length.
+  /// Throws core::ConfigError with fewer than 2 waypoints or a leg without horizontal length.
   WaypointManager(std::vector<Eigen::Vector3d> waypoints_W, const WaypointParams& params = {});
 
   /// Advances the leg for the current position [m, world] and velocity [m/s, world]; returns

@@ -1,4 +1,5 @@
 #include "guidance/studies/ocp.h"
+#include "core/config.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -8,12 +9,16 @@
 namespace ofn::studies {
 
 MultiPhaseOcp::MultiPhaseOcp(std::vector<PhaseSpec> phases) {
-  if (phases.empty()) throw std::invalid_argument("MultiPhaseOcp: no phase");
+  if (phases.empty())
+    throw core::ConfigError(core::in_code("MultiPhaseOcp"), "phases",
+                            "expected at least one phase");
   for (const PhaseSpec& s : phases) {
-    if (s.spline.order < 5) throw std::invalid_argument("MultiPhaseOcp: spline order < 5");
     // The derivative scratch of a node is sized for 3 k + 1 <= 37 local variables.
-    if (s.spline.order > 12) throw std::invalid_argument("MultiPhaseOcp: spline order > 12");
-    if (s.nodes < 2) throw std::invalid_argument("MultiPhaseOcp: fewer than 2 nodes");
+    if (s.spline.order < 5 || s.spline.order > 12)
+      throw core::ConfigError(core::in_code("MultiPhaseOcp"), "spline.order",
+                              "expected an order in [5, 12]");
+    if (s.nodes < 2)
+      throw core::ConfigError(core::in_code("MultiPhaseOcp"), "nodes", "expected at least 2 nodes");
     Phase ph{s, intoptoa::BSpline(s.spline), 0, 0, 0, 0, {}, {}};
     ph.p = ph.basis.num_coefficients();
     ph.offset = n_var_;
@@ -120,14 +125,17 @@ void MultiPhaseOcp::append_command_nodes(Phase& ph) {
 int MultiPhaseOcp::add_command_hull_rows(int phase, const RowFn& f, double lo, double hi) {
   const Phase& ph = phases_[phase];
   if (ph.cmd_points == 0) {
-    throw std::invalid_argument("MultiPhaseOcp: command hull rows need spline smoothness >= 3");
+    throw core::ConfigError(core::in_code("MultiPhaseOcp"), "spline.smoothness",
+                            "expected smoothness >= 3 for command hull rows");
   }
   for (int i = 0; i < ph.cmd_points; ++i) add_row(phase, ph.cmd_first + i, f, lo, hi);
   return ph.cmd_points;
 }
 
 int MultiPhaseOcp::add_hull_rows(int phase, const RowFn& f, double lo, double hi, int deriv) {
-  if (deriv < 1 || deriv > 3) throw std::invalid_argument("MultiPhaseOcp: hull derivative 1..3");
+  if (deriv < 1 || deriv > 3)
+    throw core::ConfigError(core::in_code("MultiPhaseOcp"), "deriv",
+                            "expected a hull derivative in 1..3");
   const int n = hull_points(phase, deriv);
   for (int i = 0; i < n; ++i) add_row(phase, num_nodes(phase) + i, f, lo, hi);
   return n;
@@ -182,8 +190,12 @@ void MultiPhaseOcp::add_path_rows(int phase, const RowFn& f, double lo, double h
 int MultiPhaseOcp::add_link(int phase_a, int node_a, int phase_b, int node_b, int i) {
   if (node_a < 0) node_a = num_nodes(phase_a) - 1;
   if (node_b < 0) node_b = num_nodes(phase_b) - 1;
-  if (phase_a == phase_b) throw std::invalid_argument("MultiPhaseOcp: link within one phase");
-  if (i < 0 || i > 8) throw std::invalid_argument("MultiPhaseOcp: link index not kinematic");
+  if (phase_a == phase_b)
+    throw core::ConfigError(core::in_code("MultiPhaseOcp"), "phase_b",
+                            "expected a link between two phases");
+  if (i < 0 || i > 8)
+    throw core::ConfigError(core::in_code("MultiPhaseOcp"), "i",
+                            "expected a kinematic index in 0..8");
   Row r;
   r.kind = 1;
   r.phase = phase_a;

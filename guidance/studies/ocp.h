@@ -38,7 +38,7 @@ struct PhaseSpec {
 
 class MultiPhaseOcp : public intoptoa::SparseNlp {
  public:
-  /// Throws std::invalid_argument for a spline of order < 5 or > 12, or fewer than 2 nodes.
+  /// Throws core::ConfigError for a spline of order < 5 or > 12, or fewer than 2 nodes.
   explicit MultiPhaseOcp(std::vector<PhaseSpec> phases);
 
   int num_phases() const { return static_cast<int>(phases_.size()); }
@@ -65,7 +65,7 @@ class MultiPhaseOcp : public intoptoa::SparseNlp {
   /// and third derivatives expressed in one common basis (order k - 2, smoothness s - 3), so
   /// (q[kAx + d] + tau q[kJx + d]) is control point i of a_c in that basis, for every tau. A row
   /// convex in a_c then holds along the whole curve. Needs smoothness >= 3 (a continuous jerk);
-  /// throws std::invalid_argument otherwise. Returns the number of rows added.
+  /// throws core::ConfigError otherwise. Returns the number of rows added.
   int add_command_hull_rows(int phase, const RowFn& f, double lo, double hi);
   /// Number of control points of a + tau da/dt of a phase (0 if smoothness < 3).
   int command_points(int phase) const { return phases_[phase].cmd_points; }

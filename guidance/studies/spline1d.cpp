@@ -1,17 +1,20 @@
 #include "guidance/studies/spline1d.h"
+#include "core/config.h"
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 namespace ofn::studies {
 namespace {
 void check(const std::vector<double>& x, const std::vector<double>& y) {
   if (x.size() != y.size() || x.size() < 2) {
-    throw std::invalid_argument("interpolant: need >= 2 samples of equal count");
+    throw core::ConfigError(core::in_code("interpolant"), "x, y",
+                            "expected >= 2 samples of equal count");
   }
   for (std::size_t i = 1; i < x.size(); ++i) {
-    if (!(x[i] > x[i - 1])) throw std::invalid_argument("interpolant: x not strictly increasing");
+    if (!(x[i] > x[i - 1]))
+      throw core::ConfigError(core::in_code("interpolant"), "x",
+                              "expected strictly increasing samples");
   }
 }
 std::size_t segment(const std::vector<double>& x, double t) {

@@ -17,7 +17,7 @@ struct Eval1d {
 class CubicSpline {
  public:
   CubicSpline() = default;
-  /// Throws std::invalid_argument if x is not strictly increasing or sizes differ / n < 2.
+  /// Throws core::ConfigError if x is not strictly increasing or sizes differ / n < 2.
   CubicSpline(std::vector<double> x, std::vector<double> y);
   Eval1d operator()(double t) const;
   bool empty() const { return x_.empty(); }

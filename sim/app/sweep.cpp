@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "core/output_dir.h"
+#include "core/process.h"
 #include "core/read_file.h"
 #include "core/text.h"
 #include "sim/app/app.h"
@@ -54,7 +55,7 @@ std::string self_exe(const SweepOptions& opt) {
   if (!opt.exe.empty()) return fs::absolute(opt.exe).string();
   std::error_code ec;
   const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("cannot find this executable (/proc/self/exe): " + ec.message());
+  if (ec) throw core::SpawnError("cannot find this executable (/proc/self/exe): " + ec.message());
   return p.string();
 }
 

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/atomic_file.h"
 #include "core/output_dir.h"
 #include "core/process.h"
 #include "core/text.h"
@@ -37,7 +38,7 @@ template <typename Tick>
 int run_program(const std::vector<std::string>& args, std::string* out_text, Tick tick) {
   char tmpl[] = "/tmp/ofnsim_sweep_outXXXXXX";
   const int fd = ::mkstemp(tmpl);
-  if (fd < 0) throw std::runtime_error("cannot create a temporary file");
+  if (fd < 0) throw core::OutputError("cannot create a temporary file");
   ::unlink(tmpl);
   core::ProcessOptions po;
   po.stdout_fd = fd;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/config.h"
 #include "core/rng.h"
 #include "guidance/intoptoa/bspline.h"
 
@@ -21,9 +22,9 @@ TEST(BSpline, ThesisParametersGiveFourteenCoefficients) {
 }
 
 TEST(BSpline, RejectsInvalidSpec) {
-  EXPECT_THROW(BSpline({0, 0, 5}), std::invalid_argument);
-  EXPECT_THROW(BSpline({6, 6, 5}), std::invalid_argument);
-  EXPECT_THROW(BSpline({6, 4, 0}), std::invalid_argument);
+  EXPECT_THROW(BSpline({0, 0, 5}), ofn::core::ConfigError);
+  EXPECT_THROW(BSpline({6, 6, 5}), ofn::core::ConfigError);
+  EXPECT_THROW(BSpline({6, 4, 0}), ofn::core::ConfigError);
 }
 
 TEST(BSpline, PartitionOfUnityAndNonNegative) {

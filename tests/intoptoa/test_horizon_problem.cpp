@@ -5,6 +5,7 @@
 #include <set>
 #include <vector>
 
+#include "core/config.h"
 #include "core/rng.h"
 #include "guidance/intoptoa/horizon_problem.h"
 #include "test_maps.h"
@@ -159,10 +160,10 @@ TEST(HorizonProblem, RejectsInconsistentParams) {
   HorizonParams p;
   p.u_min = 5.0;
   p.u_max = 1.0;
-  EXPECT_THROW(HorizonProblem{p}, std::invalid_argument);
+  EXPECT_THROW(HorizonProblem{p}, ofn::core::ConfigError);
   p = HorizonParams{};
   p.collocation_points = 2;
-  EXPECT_THROW(HorizonProblem{p}, std::invalid_argument);
+  EXPECT_THROW(HorizonProblem{p}, ofn::core::ConfigError);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/config.h"
 #include "guidance/intoptoa/horizon_problem.h"
 #include "guidance/intoptoa/ipopt/ipopt_solver.h"
 #include "guidance/intoptoa/planner.h"
@@ -233,7 +234,7 @@ namespace {
 TEST(HorizonSolveIpopt, RejectsUnknownExtraIpoptOption) {
   SolverOptions o;
   o.extra = {{"no_such_option", "1"}};
-  EXPECT_THROW(IpoptSolver{o}, std::invalid_argument);
+  EXPECT_THROW(IpoptSolver{o}, ofn::core::ConfigError);
   o.extra = {{"mu_linear_decrease_factor", "0.1"}, {"mu_oracle", "loqo"}, {"max_soc", "2"}};
   EXPECT_NO_THROW(IpoptSolver{o});
 }

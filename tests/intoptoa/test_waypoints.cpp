@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/config.h"
 #include "guidance/intoptoa/waypoints.h"
 
 namespace ofn::intoptoa {
@@ -96,8 +97,8 @@ TEST(Waypoints, MovingTargetReplacesWaypoint) {
 }
 
 TEST(Waypoints, RejectsDegenerateLists) {
-  EXPECT_THROW(WaypointManager({{0, 0, 0}}), std::invalid_argument);
-  EXPECT_THROW(WaypointManager({{0, 0, 0}, {0, 0, 50}}), std::invalid_argument);
+  EXPECT_THROW(WaypointManager({{0, 0, 0}}), ofn::core::ConfigError);
+  EXPECT_THROW(WaypointManager({{0, 0, 0}, {0, 0, 50}}), ofn::core::ConfigError);
 }
 
 }  // namespace

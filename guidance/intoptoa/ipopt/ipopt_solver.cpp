@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <stdexcept>
 
 #include "IpIpoptApplication.hpp"
 
 #include <mutex>
 #include "IpTNLP.hpp"
+#include "core/config.h"
 
 namespace ofn::intoptoa {
 namespace {
@@ -202,9 +202,9 @@ IpoptSolver::IpoptSolver(const SolverOptions& o) : options_(o), impl_(std::make_
   // Skip reading ./ipopt.opt so a stray file cannot change results.
   const Ipopt::ApplicationReturnStatus st = impl_->app->Initialize("");
   if (!ok || st != Ipopt::Solve_Succeeded) {
-    throw std::invalid_argument(
-        "Ipopt rejected the solver options (check mu_strategy, "
-        "mumps_pivot_order, tolerances)");
+    throw core::ConfigError(core::in_code("SolverOptions"), "ipopt",
+                            "expected options Ipopt accepts (it rejected them: check mu_strategy, "
+                            "mumps_pivot_order, tolerances)");
   }
 }
 

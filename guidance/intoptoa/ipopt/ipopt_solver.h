@@ -71,7 +71,7 @@ struct SolveResult {
 /// A reusable Ipopt instance with fixed options. Not thread-safe: one solve at a time per object.
 class IpoptSolver {
  public:
-  /// Throws std::invalid_argument if Ipopt rejects the options (load time).
+  /// Throws core::ConfigError if Ipopt rejects the options (load time).
   explicit IpoptSolver(const SolverOptions& options = {});
   ~IpoptSolver();
   IpoptSolver(const IpoptSolver&) = delete;

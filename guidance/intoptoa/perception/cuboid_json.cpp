@@ -69,8 +69,8 @@ std::string cuboids_to_json(const std::vector<Cuboid>& cuboids) {
     const Cuboid& c = cuboids[k];
     if (!c.center_W.allFinite() || !c.half_size.allFinite() || !std::isfinite(c.yaw) ||
         !std::isfinite(c.z_min) || !std::isfinite(c.z_max))
-      throw std::runtime_error("cuboid " + std::to_string(k) +
-                               " has a non-finite centre, size, yaw or height; not written");
+      throw core::OutputError("cuboid " + std::to_string(k) +
+                              " has a non-finite centre, size, yaw or height; not written");
     nlohmann::ordered_json o = nlohmann::ordered_json::object();
     if (c.id >= 0) o["id"] = c.id;  // ids < 0: not from a database
     o["center_m"] = {c.center_W.x(), c.center_W.y()};

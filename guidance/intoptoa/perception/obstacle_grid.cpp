@@ -1,14 +1,13 @@
 // Obstacle grid: mapping, shifting, filtering and C1 interpolation (thesis §5.4.1).
 #include "guidance/intoptoa/perception/obstacle_grid.h"
 
-#include <stdexcept>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ostream>
 
+#include "core/config.h"
 #include "ofnsim/guidance_plugin.h"
 
 namespace ofn::perception {
@@ -232,10 +231,13 @@ void ObstacleGrid::filter_first_order() {
 void ObstacleGrid::restore_filtered(double leg_angle, int origin_i, int origin_j,
                                     const std::vector<double>& filtered) {
   if (filtered.size() != filtered_.size()) {
-    throw std::invalid_argument("restore_filtered: need cells^2 heights");
+    throw core::ConfigError(core::in_code("restore_filtered"), "filtered",
+                            "expected cells^2 heights");
   }
   for (double v : filtered) {
-    if (!std::isfinite(v)) throw std::invalid_argument("restore_filtered: non-finite height");
+    if (!std::isfinite(v))
+      throw core::ConfigError(core::in_code("restore_filtered"), "filtered",
+                              "expected finite heights");
   }
   leg_angle_ = leg_angle;
   c_ = std::cos(leg_angle);

@@ -92,7 +92,7 @@ class ObstacleGrid final : public intoptoa::HeightMap {
 
   /// Restores a recorded surface (recorded horizon problems, guidance/intoptoa/problem_record.h):
   /// the placement (leg angle [rad], integer cell origin) and the N*N filtered heights [m]
-  /// (row-major i * N + j); raw heights become ground and flags 0. Throws std::invalid_argument
+  /// (row-major i * N + j); raw heights become ground and flags 0. Throws core::ConfigError
   /// if `filtered` does not hold N*N finite values.
   void restore_filtered(double leg_angle, int origin_i, int origin_j,
                         const std::vector<double>& filtered);
