@@ -81,6 +81,124 @@ const char* view_name(View v) {
   return "?";
 }
 
+namespace {
+
+// Perspective from the south-west, 30 deg above the horizon. The distance is the smallest at
+// which all 8 corners of the bounds lie within 92 % of the image (bisection on the distance; the
+// corner projections shrink monotonically as the camera backs off), then the target is shifted
+// so that the corners' projection is centred.
+Camera iso_camera(const Bounds& b, const Eigen::Vector3d& c, double radius, double aspect) {
+  Camera cam;
+  const double el = 30.0 * std::numbers::pi / 180.0;
+  const Eigen::Vector3d dir(-std::cos(el) * std::sqrt(0.5), -std::cos(el) * std::sqrt(0.5),
+                            std::sin(el));
+  cam.fov_y_deg = 40.0;
+  cam.target = c;
+  // The largest NDC coordinate of the corners seen from `dist` (and their box's centre).
+  auto extent_at = [&](double dist, Eigen::Vector2d* mid) {
+    Camera k = cam;
+    k.eye = k.target + dir * dist;
+    k.near_m = 1e-3;
+    k.far_m = dist + 4.0 * radius;
+    const Eigen::Matrix4d m = k.projection(aspect) * k.view();
+    Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector4d p((i & 1) ? b.hi.x() : b.lo.x(), (i & 2) ? b.hi.y() : b.lo.y(),
+                              (i & 4) ? b.hi.z() : b.lo.z(), 1.0);
+      const Eigen::Vector4d q = m * p;
+      if (q.w() <= 1e-9) return 1e300;
+      const Eigen::Vector2d ndc = q.head<2>() / q.w();
+      lo = lo.cwiseMin(ndc);
+      hi = hi.cwiseMax(ndc);
+    }
+    if (mid) *mid = 0.5 * (lo + hi);
+    return std::max({-lo.x(), hi.x(), -lo.y(), hi.y()});
+  };
+  // Alternate: bisect the distance for the current target, then centre the projected box by
+  // moving the target in the camera plane by its NDC offset.
+  double dist = 0.0;
+  for (int round = 0; round < 4; ++round) {
+    double near_d = 1e-3 * radius, far_d = 20.0 * radius;
+    for (int it = 0; it < 50; ++it) {
+      const double mid = 0.5 * (near_d + far_d);
+      (extent_at(mid, nullptr) > 0.92 ? near_d : far_d) = mid;
+    }
+    dist = far_d;
+    Eigen::Vector2d off;
+    extent_at(dist, &off);
+    Camera k = cam;
+    k.eye = k.target + dir * dist;
+    const Eigen::Matrix4d v = k.view();
+    const Eigen::Vector3d right = v.block<1, 3>(0, 0).transpose();
+    const Eigen::Vector3d upv = v.block<1, 3>(1, 0).transpose();
+    const double half_h = std::tan(0.5 * cam.fov_y_deg * std::numbers::pi / 180.0) * dist;
+    cam.target += right * off.x() * half_h * aspect + upv * off.y() * half_h;
+  }
+  for (int it = 0; it < 40 && extent_at(dist, nullptr) > 0.92; ++it) dist *= 1.02;
+  cam.eye = cam.target + dir * dist;
+  cam.near_m = std::max(0.1, 0.05 * dist);
+  cam.far_m = dist + 4.0 * radius;
+  return cam;
+}
+
+// Orthographic from above (north up) or from the south (z up), the bounds filling 1/1.08 of the
+// image's tighter side.
+Camera top_camera(const Bounds& b, const Eigen::Vector3d& c, const Eigen::Vector3d& size,
+                  double aspect) {
+  Camera cam;
+  cam.orthographic = true;
+  cam.target = c;
+  cam.eye = Eigen::Vector3d(c.x(), c.y(), b.hi.z() + size.z() + 10.0);
+  cam.up = Eigen::Vector3d::UnitY();
+  cam.ortho_half_height = 0.54 * std::max(size.y(), size.x() / aspect);
+  cam.near_m = 1.0;
+  cam.far_m = (cam.eye.z() - b.lo.z()) + 10.0;
+  return cam;
+}
+
+Camera side_camera(const Bounds& b, const Eigen::Vector3d& c, const Eigen::Vector3d& size,
+                   double aspect) {
+  Camera cam;
+  cam.orthographic = true;
+  cam.target = c;
+  cam.eye = Eigen::Vector3d(c.x(), b.lo.y() - size.y() - 10.0, c.z());
+  cam.up = Eigen::Vector3d::UnitZ();
+  cam.ortho_half_height = 0.54 * std::max(size.z(), size.x() / aspect);
+  cam.near_m = 1.0;
+  cam.far_m = (b.hi.y() - cam.eye.y()) + 10.0;
+  return cam;
+}
+
+// Behind and above the vehicle, looking along its horizontal velocity (its nose when slow).
+Camera chase_camera(const VehicleView& vehicle, const Eigen::Vector3d& c, double radius) {
+  Camera cam;
+  Eigen::Vector3d fwd(vehicle.v_W.x(), vehicle.v_W.y(), 0.0);
+  if (fwd.norm() < 0.5) fwd = vehicle.q_WB * Eigen::Vector3d::UnitX();
+  fwd.z() = 0.0;
+  if (fwd.norm() < 1e-6) fwd = Eigen::Vector3d::UnitX();
+  fwd.normalize();
+  cam.fov_y_deg = 55.0;
+  cam.eye = vehicle.p_W - 22.0 * fwd + Eigen::Vector3d(0.0, 0.0, 7.0);
+  cam.target = vehicle.p_W + 15.0 * fwd;
+  cam.near_m = 0.5;
+  cam.far_m = std::max(500.0, (cam.eye - c).norm() + 2.0 * radius);
+  return cam;
+}
+
+// From the south-west and above at a fixed distance, looking at the vehicle.
+Camera follow_camera(const VehicleView& vehicle, const Eigen::Vector3d& c, double radius) {
+  Camera cam;
+  const Eigen::Vector3d dir = Eigen::Vector3d(-1.0, -1.0, 0.9).normalized();
+  cam.fov_y_deg = 45.0;
+  cam.eye = vehicle.p_W + 35.0 * dir;
+  cam.target = vehicle.p_W;
+  cam.near_m = 0.5;
+  cam.far_m = std::max(500.0, (cam.eye - c).norm() + 2.0 * radius);
+  return cam;
+}
+
+}  // namespace
+
 Camera fit_camera(View view, const Bounds& bounds_in, double aspect, const VehicleView& vehicle) {
   Bounds b = bounds_in;
   if (!b.valid()) {
@@ -91,107 +209,19 @@ Camera fit_camera(View view, const Bounds& bounds_in, double aspect, const Vehic
   const Eigen::Vector3d size = b.size().cwiseMax(Eigen::Vector3d::Constant(1.0));
   const double radius = 0.5 * size.norm();
   aspect = std::max(aspect, 1e-3);
-  Camera cam;
   switch (view) {
-    case View::kIso: {
-      // Perspective from the south-west, 30 deg above the horizon. The distance is the
-      // smallest at which all 8 corners of the bounds lie within 92 % of the image (bisection
-      // on the distance; the corner projections shrink monotonically as the camera backs off),
-      // then the target is shifted so that the corners' projection is centred.
-      const double el = 30.0 * std::numbers::pi / 180.0;
-      const Eigen::Vector3d dir(-std::cos(el) * std::sqrt(0.5), -std::cos(el) * std::sqrt(0.5),
-                                std::sin(el));
-      cam.fov_y_deg = 40.0;
-      cam.target = c;
-      auto extent_at = [&](double dist, Eigen::Vector2d* mid) {
-        Camera k = cam;
-        k.eye = k.target + dir * dist;
-        k.near_m = 1e-3;
-        k.far_m = dist + 4.0 * radius;
-        const Eigen::Matrix4d m = k.projection(aspect) * k.view();
-        Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
-        for (int i = 0; i < 8; ++i) {
-          const Eigen::Vector4d p((i & 1) ? b.hi.x() : b.lo.x(), (i & 2) ? b.hi.y() : b.lo.y(),
-                                  (i & 4) ? b.hi.z() : b.lo.z(), 1.0);
-          const Eigen::Vector4d q = m * p;
-          if (q.w() <= 1e-9) return 1e300;
-          const Eigen::Vector2d ndc = q.head<2>() / q.w();
-          lo = lo.cwiseMin(ndc);
-          hi = hi.cwiseMax(ndc);
-        }
-        if (mid) *mid = 0.5 * (lo + hi);
-        return std::max({-lo.x(), hi.x(), -lo.y(), hi.y()});
-      };
-      // Alternate: bisect the distance for the current target, then centre the projected box
-      // by moving the target in the camera plane by its NDC offset.
-      double dist = 0.0;
-      for (int round = 0; round < 4; ++round) {
-        double near_d = 1e-3 * radius, far_d = 20.0 * radius;
-        for (int it = 0; it < 50; ++it) {
-          const double mid = 0.5 * (near_d + far_d);
-          (extent_at(mid, nullptr) > 0.92 ? near_d : far_d) = mid;
-        }
-        dist = far_d;
-        Eigen::Vector2d off;
-        extent_at(dist, &off);
-        Camera k = cam;
-        k.eye = k.target + dir * dist;
-        const Eigen::Matrix4d v = k.view();
-        const Eigen::Vector3d right = v.block<1, 3>(0, 0).transpose();
-        const Eigen::Vector3d upv = v.block<1, 3>(1, 0).transpose();
-        const double half_h = std::tan(0.5 * cam.fov_y_deg * std::numbers::pi / 180.0) * dist;
-        cam.target += right * off.x() * half_h * aspect + upv * off.y() * half_h;
-      }
-      for (int it = 0; it < 40 && extent_at(dist, nullptr) > 0.92; ++it) dist *= 1.02;
-      cam.eye = cam.target + dir * dist;
-      cam.near_m = std::max(0.1, 0.05 * dist);
-      cam.far_m = dist + 4.0 * radius;
-      break;
-    }
-    case View::kTop: {
-      cam.orthographic = true;
-      cam.target = c;
-      cam.eye = Eigen::Vector3d(c.x(), c.y(), b.hi.z() + size.z() + 10.0);
-      cam.up = Eigen::Vector3d::UnitY();
-      cam.ortho_half_height = 0.54 * std::max(size.y(), size.x() / aspect);
-      cam.near_m = 1.0;
-      cam.far_m = (cam.eye.z() - b.lo.z()) + 10.0;
-      break;
-    }
-    case View::kSide: {
-      cam.orthographic = true;
-      cam.target = c;
-      cam.eye = Eigen::Vector3d(c.x(), b.lo.y() - size.y() - 10.0, c.z());
-      cam.up = Eigen::Vector3d::UnitZ();
-      cam.ortho_half_height = 0.54 * std::max(size.z(), size.x() / aspect);
-      cam.near_m = 1.0;
-      cam.far_m = (b.hi.y() - cam.eye.y()) + 10.0;
-      break;
-    }
-    case View::kChase: {
-      Eigen::Vector3d fwd(vehicle.v_W.x(), vehicle.v_W.y(), 0.0);
-      if (fwd.norm() < 0.5) fwd = vehicle.q_WB * Eigen::Vector3d::UnitX();
-      fwd.z() = 0.0;
-      if (fwd.norm() < 1e-6) fwd = Eigen::Vector3d::UnitX();
-      fwd.normalize();
-      cam.fov_y_deg = 55.0;
-      cam.eye = vehicle.p_W - 22.0 * fwd + Eigen::Vector3d(0.0, 0.0, 7.0);
-      cam.target = vehicle.p_W + 15.0 * fwd;
-      cam.near_m = 0.5;
-      cam.far_m = std::max(500.0, (cam.eye - c).norm() + 2.0 * radius);
-      break;
-    }
-    case View::kFollow: {
-      const Eigen::Vector3d dir = Eigen::Vector3d(-1.0, -1.0, 0.9).normalized();
-      cam.fov_y_deg = 45.0;
-      cam.eye = vehicle.p_W + 35.0 * dir;
-      cam.target = vehicle.p_W;
-      cam.near_m = 0.5;
-      cam.far_m = std::max(500.0, (cam.eye - c).norm() + 2.0 * radius);
-      break;
-    }
+    case View::kIso:
+      return iso_camera(b, c, radius, aspect);
+    case View::kTop:
+      return top_camera(b, c, size, aspect);
+    case View::kSide:
+      return side_camera(b, c, size, aspect);
+    case View::kChase:
+      return chase_camera(vehicle, c, radius);
+    case View::kFollow:
+      return follow_camera(vehicle, c, radius);
   }
-  return cam;
+  return Camera{};
 }
 
 }  // namespace ofn::render
