@@ -117,6 +117,68 @@ btDefaultCollisionConstructionInfo small_pools() {
   return info;
 }
 
+// The geometry of each kind of body, on a Body whose name, class, centre and rotation are set:
+// the exact shape, its world bounds (lo, hi) and Bullet's shape (meshes: Impl::build_mesh).
+void shape_box(Body& b, const Eigen::Vector3d& half_extents) {
+  b.kind = BodyKind::kBox;
+  b.h = half_extents;
+  const Eigen::Vector3d ext = b.R.cwiseAbs() * b.h;
+  b.lo = b.c - ext;
+  b.hi = b.c + ext;
+  b.shape = std::make_unique<btBoxShape>(bt(b.h));
+}
+
+void shape_sphere(Body& b, double radius) {
+  b.kind = BodyKind::kSphere;
+  b.r = radius;
+  b.R.setIdentity();
+  b.lo = b.c - Eigen::Vector3d::Constant(b.r);
+  b.hi = b.c + Eigen::Vector3d::Constant(b.r);
+  b.shape = std::make_unique<btSphereShape>(static_cast<btScalar>(b.r));
+}
+
+void shape_cylinder(Body& b, double radius, double half_height) {
+  b.kind = BodyKind::kCylinder;
+  b.r = radius;
+  b.hh = half_height;
+  const Eigen::Vector3d axis = b.R.col(2);
+  b.vertical_axis = std::abs(axis.z()) > 1.0 - 1e-12;
+  // Exact bounds of a cylinder: hh |a_i| + r sqrt(1 - a_i^2) per axis.
+  Eigen::Vector3d ext;
+  for (int k = 0; k < 3; ++k)
+    ext[k] = b.hh * std::abs(axis[k]) + b.r * std::sqrt(std::max(0.0, 1.0 - axis[k] * axis[k]));
+  b.lo = b.c - ext;
+  b.hi = b.c + ext;
+  b.shape = std::make_unique<btCylinderShapeZ>(btVector3(
+      static_cast<btScalar>(b.r), static_cast<btScalar>(b.r), static_cast<btScalar>(b.hh)));
+}
+
+// The object's mesh in the world frame (vertices posed by c, R).
+void mesh_in_world(Body& b, const MeshData& m) {
+  b.kind = BodyKind::kMesh;
+  b.v.reserve(m.vertices.size());
+  for (const auto& v : m.vertices) b.v.push_back(b.c + b.R * v);
+  b.tri = m.triangles;
+}
+
+// The height field as a mesh: a vertex per sample (row-major, x fastest), two triangles per cell.
+void mesh_of_height_field(Body& b, const HeightField& hf) {
+  b.kind = BodyKind::kMesh;
+  const double dx = hf.size.x() / (hf.nx - 1), dy = hf.size.y() / (hf.ny - 1);
+  for (int iy = 0; iy < hf.ny; ++iy)
+    for (int ix = 0; ix < hf.nx; ++ix)
+      b.v.emplace_back(hf.origin.x() + ix * dx, hf.origin.y() + iy * dy,
+                       hf.heights[static_cast<std::size_t>(iy) * hf.nx + ix]);
+  for (int iy = 0; iy + 1 < hf.ny; ++iy)
+    for (int ix = 0; ix + 1 < hf.nx; ++ix) {
+      const auto v00 = static_cast<std::uint32_t>(iy * hf.nx + ix);
+      const std::uint32_t v10 = v00 + 1, v01 = v00 + static_cast<std::uint32_t>(hf.nx),
+                          v11 = v01 + 1;
+      b.tri.push_back({v00, v10, v11});
+      b.tri.push_back({v00, v11, v01});
+    }
+}
+
 }  // namespace
 
 struct SceneWorld::Impl {
@@ -134,6 +196,67 @@ struct SceneWorld::Impl {
   ~Impl() {
     for (auto& b : bodies)
       if (b->obj) world.removeCollisionObject(b->obj.get());
+  }
+
+  // ---- Construction, in the constructor's order.
+  void set_classes(const std::vector<std::string>& names, const std::vector<bool>& ground) {
+    classes = names;
+    ground_class = ground;
+    ground_class.resize(classes.size(), false);
+  }
+
+  bool is_ground(int cls) const {
+    return cls >= 0 && static_cast<std::size_t>(cls) < ground_class.size() &&
+           ground_class[static_cast<std::size_t>(cls)];
+  }
+
+  // A body with a name and a class (its ground flag from the class table), nothing else set.
+  std::unique_ptr<Body> named_body(const std::string& name, int cls) const {
+    auto b = std::make_unique<Body>();
+    b->name = name;
+    b->cls = cls;
+    b->ground = is_ground(cls);
+    return b;
+  }
+
+  std::unique_ptr<Body> object_body(const SceneObject& o) {
+    auto b = named_body(o.name, o.class_index);
+    b->c = o.p_W;
+    b->R = o.q_W.normalized().toRotationMatrix();
+    switch (o.shape) {
+      case ShapeKind::kBox:
+        shape_box(*b, o.half_extents);
+        break;
+      case ShapeKind::kSphere:
+        shape_sphere(*b, o.radius);
+        break;
+      case ShapeKind::kCylinder:
+        shape_cylinder(*b, o.radius, o.half_height);
+        break;
+      case ShapeKind::kMesh:
+        mesh_in_world(*b, o.mesh);
+        build_mesh(*b);
+        break;
+    }
+    return b;
+  }
+
+  std::unique_ptr<Body> terrain_body(const HeightField& hf) {
+    auto b = named_body("terrain", hf.class_index);
+    mesh_of_height_field(*b, hf);
+    build_mesh(*b);
+    return b;
+  }
+
+  // The infinite plane: the last body, outside Bullet's index.
+  void add_ground_plane(const GroundPlane& g) {
+    auto b = named_body("ground_plane", g.class_index);
+    b->kind = BodyKind::kPlane;
+    b->plane_z = g.height;
+    b->lo = Eigen::Vector3d(-kInf, -kInf, -kInf);
+    b->hi = Eigen::Vector3d(kInf, kInf, b->plane_z);
+    plane_body = static_cast<int>(bodies.size());
+    bodies.push_back(std::move(b));
   }
 
   void add_to_broadphase(Body& b, int index) {
@@ -300,104 +423,17 @@ struct SceneWorld::Impl {
 
 SceneWorld::SceneWorld(const SceneDesc& desc) : impl_(std::make_unique<Impl>()) {
   Impl& w = *impl_;
-  w.classes = desc.classes;
-  w.ground_class = desc.ground_class;
-  w.ground_class.resize(w.classes.size(), false);
-  const auto is_ground = [&](int cls) {
-    return cls >= 0 && static_cast<std::size_t>(cls) < w.ground_class.size() &&
-           w.ground_class[static_cast<std::size_t>(cls)];
-  };
-  for (const SceneObject& o : desc.objects) {
-    auto b = std::make_unique<Body>();
-    b->name = o.name;
-    b->cls = o.class_index;
-    b->ground = is_ground(o.class_index);
-    b->c = o.p_W;
-    b->R = o.q_W.normalized().toRotationMatrix();
-    switch (o.shape) {
-      case ShapeKind::kBox: {
-        b->kind = BodyKind::kBox;
-        b->h = o.half_extents;
-        const Eigen::Vector3d ext = b->R.cwiseAbs() * b->h;
-        b->lo = b->c - ext;
-        b->hi = b->c + ext;
-        b->shape = std::make_unique<btBoxShape>(bt(b->h));
-        break;
-      }
-      case ShapeKind::kSphere:
-        b->kind = BodyKind::kSphere;
-        b->r = o.radius;
-        b->R.setIdentity();
-        b->lo = b->c - Eigen::Vector3d::Constant(b->r);
-        b->hi = b->c + Eigen::Vector3d::Constant(b->r);
-        b->shape = std::make_unique<btSphereShape>(static_cast<btScalar>(b->r));
-        break;
-      case ShapeKind::kCylinder: {
-        b->kind = BodyKind::kCylinder;
-        b->r = o.radius;
-        b->hh = o.half_height;
-        const Eigen::Vector3d axis = b->R.col(2);
-        b->vertical_axis = std::abs(axis.z()) > 1.0 - 1e-12;
-        // Exact bounds of a cylinder: hh |a_i| + r sqrt(1 - a_i^2) per axis.
-        Eigen::Vector3d ext;
-        for (int k = 0; k < 3; ++k)
-          ext[k] =
-              b->hh * std::abs(axis[k]) + b->r * std::sqrt(std::max(0.0, 1.0 - axis[k] * axis[k]));
-        b->lo = b->c - ext;
-        b->hi = b->c + ext;
-        b->shape = std::make_unique<btCylinderShapeZ>(btVector3(static_cast<btScalar>(b->r),
-                                                                static_cast<btScalar>(b->r),
-                                                                static_cast<btScalar>(b->hh)));
-        break;
-      }
-      case ShapeKind::kMesh:
-        b->kind = BodyKind::kMesh;
-        b->v.reserve(o.mesh.vertices.size());
-        for (const auto& v : o.mesh.vertices) b->v.push_back(b->c + b->R * v);
-        b->tri = o.mesh.triangles;
-        w.build_mesh(*b);
-        break;
-    }
-    w.bodies.push_back(std::move(b));
-  }
+  w.set_classes(desc.classes, desc.ground_class);
+  // Body indices: the objects in their order, the terrain, then the ground plane.
+  for (const SceneObject& o : desc.objects) w.bodies.push_back(w.object_body(o));
   if (desc.terrain) {
-    const HeightField& hf = *desc.terrain;
-    auto b = std::make_unique<Body>();
-    b->kind = BodyKind::kMesh;
-    b->name = "terrain";
-    b->cls = hf.class_index;
-    b->ground = is_ground(hf.class_index);
-    const double dx = hf.size.x() / (hf.nx - 1), dy = hf.size.y() / (hf.ny - 1);
-    for (int iy = 0; iy < hf.ny; ++iy)
-      for (int ix = 0; ix < hf.nx; ++ix)
-        b->v.emplace_back(hf.origin.x() + ix * dx, hf.origin.y() + iy * dy,
-                          hf.heights[static_cast<std::size_t>(iy) * hf.nx + ix]);
-    for (int iy = 0; iy + 1 < hf.ny; ++iy)
-      for (int ix = 0; ix + 1 < hf.nx; ++ix) {
-        const auto v00 = static_cast<std::uint32_t>(iy * hf.nx + ix);
-        const std::uint32_t v10 = v00 + 1, v01 = v00 + static_cast<std::uint32_t>(hf.nx),
-                            v11 = v01 + 1;
-        b->tri.push_back({v00, v10, v11});
-        b->tri.push_back({v00, v11, v01});
-      }
-    w.build_mesh(*b);
-    w.terrain = hf;
-    w.bodies.push_back(std::move(b));
+    w.bodies.push_back(w.terrain_body(*desc.terrain));
+    w.terrain = *desc.terrain;
   }
+  // Bullet indexes every body so far; the plane, added last, is tested exactly (ray_plane).
   for (std::size_t i = 0; i < w.bodies.size(); ++i)
     w.add_to_broadphase(*w.bodies[i], static_cast<int>(i));
-  if (desc.ground) {
-    auto b = std::make_unique<Body>();
-    b->kind = BodyKind::kPlane;
-    b->name = "ground_plane";
-    b->cls = desc.ground->class_index;
-    b->ground = is_ground(b->cls);
-    b->plane_z = desc.ground->height;
-    b->lo = Eigen::Vector3d(-kInf, -kInf, -kInf);
-    b->hi = Eigen::Vector3d(kInf, kInf, b->plane_z);
-    w.plane_body = static_cast<int>(w.bodies.size());
-    w.bodies.push_back(std::move(b));
-  }
+  if (desc.ground) w.add_ground_plane(*desc.ground);
 }
 
 SceneWorld::~SceneWorld() = default;
