@@ -384,8 +384,8 @@ struct RmaxModelAccess {
   static int rhs(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user) {
     auto* m = static_cast<RmaxModel*>(user);
     const char* what = nullptr;
-    if (!rmax_derivatives(m->params_, m->inputs_, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot),
-                          nullptr, &what)) {
+    if (!rmax_derivatives(m->params_, m->held_inputs(), N_VGetArrayPointer(y),
+                          N_VGetArrayPointer(ydot), nullptr, &what)) {
       m->failure_ = what;
       return -1;
     }
@@ -394,9 +394,9 @@ struct RmaxModelAccess {
 };
 
 RmaxModel::RmaxModel(const RmaxParams& params, std::uint64_t seed) : params_(params) {
-  inputs_.available_power_W = params_.initial_available_power();
-  steady_wind_W_ = params_.wind_W;
-  inputs_.wind_W = steady_wind_W_;
+  rt_.available_power_W = params_.initial_available_power();
+  rt_.steady_wind_W = params_.wind_W;
+  wind_W_ = rt_.steady_wind_W;
   if (params_.turbulence.enabled) {
     turbulence_ = DrydenTurbulence(
         dryden_low_altitude(params_.turbulence.altitude, params_.turbulence.wind_speed_20ft),
@@ -447,12 +447,12 @@ void RmaxModel::set_state_vector(const RmaxStateVector& x) {
 
 void RmaxModel::reset_on_ground(const Eigen::Vector2d& p_xy_W, double yaw, double ground_height,
                                 const RmaxControls& c) {
-  inputs_.ground_height = ground_height;
+  rt_.ground_height = ground_height;
   double lowest = 0.0;
   for (const auto& rc : params_.skid_points_B) lowest = std::min(lowest, rc.z());
   const double deflection = params_.mass * params_.gravity / (4.0 * params_.ground_stiffness);
   const Vector3d p(p_xy_W.x(), p_xy_W.y(), ground_height - lowest - deflection);
-  inputs_.cmd = c;
+  cmd_ = c;
   x_ = make_rmax_state(p, Vector3d::Zero(), rmax_attitude(0.0, 0.0, yaw), Vector3d::Zero(), c,
                        params_.rotor_speed, 0.0);
   t_ = 0.0;
@@ -475,7 +475,7 @@ const RmaxOutputs& RmaxModel::outputs() const {
 void RmaxModel::update_outputs() const {
   RmaxStateVector xd;
   output_failure_ = nullptr;
-  if (!rmax_derivatives(params_, inputs_, x_.data(), xd.data(), &out_, &output_failure_)) {
+  if (!rmax_derivatives(params_, held_inputs(), x_.data(), xd.data(), &out_, &output_failure_)) {
     out_.a_W.setConstant(std::nan(""));
   }
   outputs_valid_ = true;
@@ -493,9 +493,9 @@ core::StepStatus RmaxModel::integrate(double h) {
   if (!(h > 0.0) || !std::isfinite(h)) return core::StepStatus::fail("rmax: step must be > 0");
   if (params_.turbulence.enabled) {
     turbulence_.step(h);
-    inputs_.wind_W = steady_wind_W_ + turbulence_.velocity_W();
+    wind_W_ = rt_.steady_wind_W + turbulence_.velocity_W();
   } else {
-    inputs_.wind_W = steady_wind_W_;
+    wind_W_ = rt_.steady_wind_W;
   }
   N_Vector y = static_cast<N_Vector>(y_);
   double* yd = N_VGetArrayPointer(y);

@@ -117,7 +117,8 @@ double governor_state_for_power(const RmaxParams& p, double power_W);
 ///
 /// Use from a controller (one base step, in this order): `set_controls(c)` (held until changed),
 /// `integrate(h)`, then read `state()`, `actuator_positions()`, `outputs()`. Timed events call
-/// `set_available_power_W()` / `set_available_power_fraction()`.
+/// `set_available_power_W()` / `set_available_power_fraction()`, `set_ground_height()` and
+/// `set_steady_wind()`; these change runtime(), never params().
 class RmaxModel {
  public:
   /// `seed` seeds the turbulence (stream "vehicle.turbulence"). The initial state is at the
@@ -128,15 +129,23 @@ class RmaxModel {
   RmaxModel(const RmaxModel&) = delete;
   RmaxModel& operator=(const RmaxModel&) = delete;
 
+  /// The parameters as loaded (constant: run-time changes go to runtime(), not these).
   const RmaxParams& params() const { return params_; }
+  /// What timed events and resets change, initialised from the parameters.
+  struct Runtime {
+    double available_power_W = 0.0;  ///< engine power available [W]
+    double ground_height = -1e9;     ///< flat ground under the skids [m] (none: very low)
+    Eigen::Vector3d steady_wind_W = Eigen::Vector3d::Zero();  ///< steady wind [m/s], world
+  };
+  const Runtime& runtime() const { return rt_; }
 
   /// Sets the actuator commands (physical, rad); held until the next call.
   void set_controls(const RmaxControls& c) {
-    inputs_.cmd = c;
+    cmd_ = c;
     outputs_valid_ = false;
   }
   /// Last commanded controls (before the actuator limits).
-  const RmaxControls& controls() const { return inputs_.cmd; }
+  const RmaxControls& controls() const { return cmd_; }
   /// Actual actuator positions after position limits, rate limits and servo lag (for pseudo-
   /// control hedging).
   RmaxControls actuator_positions() const;
@@ -168,35 +177,40 @@ class RmaxModel {
 
   /// Available engine power [W] (run-time parameter).
   void set_available_power_W(double w) {
-    inputs_.available_power_W = w;
+    rt_.available_power_W = w;
     outputs_valid_ = false;
   }
   /// Available power as a fraction of `rated_power_W`.
   void set_available_power_fraction(double f) { set_available_power_W(f * params_.rated_power_W); }
-  double available_power_W() const { return inputs_.available_power_W; }
+  double available_power_W() const { return rt_.available_power_W; }
   /// Main rotor speed [rad/s].
   double rotor_speed() const { return x_[rmax_state::kOmega]; }
   /// Height of the flat ground under the vehicle [m] (no ground: a large negative number).
   void set_ground_height(double z) {
-    inputs_.ground_height = z;
+    rt_.ground_height = z;
     outputs_valid_ = false;
   }
   /// Steady wind [m/s] (world frame); turbulence, if enabled, is added on top.
   void set_steady_wind(const Eigen::Vector3d& w) {
-    steady_wind_W_ = w;
-    if (!params_.turbulence.enabled) inputs_.wind_W = w;
+    rt_.steady_wind_W = w;
+    if (!params_.turbulence.enabled) wind_W_ = w;
     outputs_valid_ = false;
   }
   /// Current air velocity at the vehicle (steady + turbulence) [m/s].
-  const Eigen::Vector3d& wind_W() const { return inputs_.wind_W; }
+  const Eigen::Vector3d& wind_W() const { return wind_W_; }
 
  private:
   friend struct RmaxModelAccess;
   void update_outputs() const;
+  /// The inputs rmax_derivatives sees: the held commands and air velocity, and runtime().
+  RmaxInputs held_inputs() const {
+    return {cmd_, wind_W_, rt_.available_power_W, rt_.ground_height};
+  }
 
-  RmaxParams params_;
-  RmaxInputs inputs_{};
-  Eigen::Vector3d steady_wind_W_ = Eigen::Vector3d::Zero();
+  const RmaxParams params_;
+  Runtime rt_;
+  RmaxControls cmd_{};                                ///< held actuator commands
+  Eigen::Vector3d wind_W_ = Eigen::Vector3d::Zero();  ///< steady + turbulence, this step
   DrydenTurbulence turbulence_{};
   RmaxStateVector x_ = RmaxStateVector::Zero();
   mutable RmaxOutputs out_{};
