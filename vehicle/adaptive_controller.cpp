@@ -311,10 +311,10 @@ double max_thrust_for_power(const InversionModel& m, double power_W, double v_cl
 
 AdaptiveController::AdaptiveController(const ControllerParams& p, const InversionModel& m)
     : p_(p),
-      nn_on_(p.nn_enabled),
       m_(m),
       nn_(kNnInputs, kNnOutputs, p.nn),
       pe_(m.design, m.hover_power_W, p.power_estimate) {
+  rt_.nn_enabled = p_.nn_enabled;
   auto gains = [](const Vector3d& wn, double zeta, Vector3d& kp, Vector3d& kd) {
     kp = wn.cwiseProduct(wn);
     kd = 2.0 * zeta * wn;
@@ -351,11 +351,11 @@ void AdaptiveController::reset(const core::NavState& nav, const RmaxControls& de
   delta_hat_ = delta.as_array();
   hold_p_ = nav.p_W;
   hold_yaw_ = core::yaw_of(nav.q_WB);
-  ground_height_ = ground_height;
+  rt_.ground_height = ground_height;
   started_ = false;
   t_ground_contact_ = -1.0;
-  req_takeoff_ = req_land_ = req_hover_ = false;
-  hold_requested_ = false;
+  rt_.takeoff_requested = rt_.landing_requested = rt_.hover_requested = false;
+  rt_.hold_requested = false;
   a_des_prev_.setZero();
   al_des_prev_.setZero();
   sig_ = ControllerSignals{};
@@ -381,24 +381,24 @@ AdaptiveController::EffectiveCommand AdaptiveController::effective_command(
     double t, double dt, const core::CommandSample& cmd_in, const Vector3d& p, const Quaterniond& q,
     bool weight_on_skids) {
   FlightMode mode = sig_.mode;
-  if (req_land_ && mode != FlightMode::kGround) {
+  if (rt_.landing_requested && mode != FlightMode::kGround) {
     mode = FlightMode::kLanding;
     hold_p_ = p;
   }
-  if (req_takeoff_ && mode == FlightMode::kGround) {
+  if (rt_.takeoff_requested && mode == FlightMode::kGround) {
     mode = FlightMode::kTakeoff;
-    hold_requested_ = false;
+    rt_.hold_requested = false;
     hold_p_ = p;
   }
-  if (req_hover_ && (mode == FlightMode::kTrack || mode == FlightMode::kLanding)) {
+  if (rt_.hover_requested && (mode == FlightMode::kTrack || mode == FlightMode::kLanding)) {
     mode = FlightMode::kHover;
-    hold_requested_ = true;
+    rt_.hold_requested = true;
     hold_p_ = p;
     hold_yaw_ = core::yaw_of(q);
   }
-  req_land_ = req_takeoff_ = req_hover_ = false;
+  rt_.landing_requested = rt_.takeoff_requested = rt_.hover_requested = false;
   if (mode == FlightMode::kTrack && !cmd_in.valid) mode = FlightMode::kHover;
-  if (mode == FlightMode::kHover && cmd_in.valid && !hold_requested_) {
+  if (mode == FlightMode::kHover && cmd_in.valid && !rt_.hold_requested) {
     mode = FlightMode::kTrack;
     t_track_ = t;
   }
@@ -407,7 +407,7 @@ AdaptiveController::EffectiveCommand AdaptiveController::effective_command(
     case FlightMode::kGround:
       break;
     case FlightMode::kTakeoff: {
-      const double z_top = ground_height_ + p_.takeoff_height + m_.skid_depth;
+      const double z_top = rt_.ground_height + p_.takeoff_height + m_.skid_depth;
       hold_p_.z() = std::min(hold_p_.z() + p_.takeoff_speed * dt, z_top);
       c.p = hold_p_;
       c.v.z() = hold_p_.z() < z_top ? p_.takeoff_speed : 0.0;
@@ -527,7 +527,7 @@ AdaptiveController::Tracking AdaptiveController::tracking_and_network(const core
   x_nn_.segment<3>(15) = al_des_prev_ / 20.0;
   k.a_ad = Vector3d::Zero();
   k.al_ad = Vector3d::Zero();
-  if (nn_on_) {
+  if (rt_.nn_enabled) {
     const Eigen::VectorXd& y = nn_.evaluate(x_nn_);
     nn_.robust_term(r_nn_, rob_);
     k.a_ad = R_H * (y.head<3>() + rob_.head<3>());
@@ -731,7 +731,7 @@ core::StepStatus AdaptiveController::update(double t, const core::CommandSample&
   }
 
   // ---- Network adaptation (frozen with weight on the skids).
-  if (nn_on_ && !grounded) nn_.adapt(r_nn_, k.e_norm, dt);
+  if (rt_.nn_enabled && !grounded) nn_.adapt(r_nn_, k.e_norm, dt);
 
   // ---- Reference-model propagation with the hedge.
   v_rm_ += (o.a_rm - o.a_h) * dt;

@@ -185,18 +185,30 @@ class AdaptiveController {
                           double oracle_available_power_W, RmaxControls& out);
 
   /// Mode requests (from timed events): take-off (on the ground), land, hold the hover here.
-  void request_takeoff() { req_takeoff_ = true; }
-  void request_landing() { req_land_ = true; }
-  void request_hover() { req_hover_ = true; }
+  void request_takeoff() { rt_.takeoff_requested = true; }
+  void request_landing() { rt_.landing_requested = true; }
+  void request_hover() { rt_.hover_requested = true; }
   /// Leaves a requested hover hold and follows the command again.
-  void request_track() { hold_requested_ = false; }
-  void set_ground_height(double z) { ground_height_ = z; }
+  void request_track() { rt_.hold_requested = false; }
+  void set_ground_height(double z) { rt_.ground_height = z; }
   /// Run-time key nn_enabled: the parameters stay as loaded, the switch is run-time state.
-  void set_nn_enabled(bool on) { nn_on_ = on; }
+  void set_nn_enabled(bool on) { rt_.nn_enabled = on; }
 
   FlightMode mode() const { return sig_.mode; }
   const ControllerSignals& signals() const { return sig_; }
+  /// The parameters as loaded (constant: run-time keys change runtime(), not these).
   const ControllerParams& params() const { return p_; }
+  /// What timed events change (the rmax vehicle's keys nn_enabled, ground_height, takeoff,
+  /// land, hover, track) and reset() sets, initialised from the parameters.
+  struct Runtime {
+    bool nn_enabled = true;       ///< network adaptation on (starts as params().nn_enabled)
+    double ground_height = -1e9;  ///< ground under the vehicle [m]
+    /// Pending mode requests, taken (and cleared) by the next update.
+    bool takeoff_requested = false, landing_requested = false, hover_requested = false;
+    /// A hover hold is in force: the command is ignored until take-off or track.
+    bool hold_requested = false;
+  };
+  const Runtime& runtime() const { return rt_; }
   const InversionModel& model() const { return m_; }
   const AdaptiveNetwork& network() const { return nn_; }
   const AvailablePowerEstimator& power_estimator() const { return pe_; }
@@ -244,9 +256,9 @@ class AdaptiveController {
                                 const std::array<double, 4>& c) const;
   void propagate_actuators(const std::array<double, 4>& cmd, double dt);
 
-  ControllerParams p_;
-  bool nn_on_ = true;  // network adaptation on (run-time key nn_enabled; starts as p_.nn_enabled)
-  InversionModel m_;
+  const ControllerParams p_;
+  Runtime rt_;
+  const InversionModel m_;
   AdaptiveNetwork nn_;
   AvailablePowerEstimator pe_;
   // Gains.
@@ -260,13 +272,10 @@ class AdaptiveController {
   std::array<double, 4> delta_hat_{};
   Eigen::Vector3d hold_p_;
   double hold_yaw_ = 0.0;
-  double ground_height_ = -1e9;
   double t_last_ = 0.0;
   bool started_ = false;
   double t_track_ = 0.0;  ///< start of tracking (phase of the yaw oscillation)
   double t_ground_contact_ = -1.0;
-  bool req_takeoff_ = false, req_land_ = false, req_hover_ = false;
-  bool hold_requested_ = false;  ///< hover hold requested: ignore the command until take-off/track
   Eigen::Vector3d a_des_prev_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d al_des_prev_ = Eigen::Vector3d::Zero();
   Eigen::VectorXd x_nn_, r_nn_, rob_;

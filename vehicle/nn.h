@@ -60,9 +60,9 @@ class AdaptiveNetwork {
   const NnParams& params() const { return p_; }
 
  private:
-  int n_in_;
-  int n_out_;
-  NnParams p_;
+  const int n_in_;
+  const int n_out_;
+  const NnParams p_;
   Eigen::MatrixXd V_;   ///< (inputs+1) x hidden
   Eigen::MatrixXd W_;   ///< (hidden+1) x outputs
   Eigen::VectorXd xb_;  ///< [1; x]

@@ -52,15 +52,25 @@ AppendixAPower appendix_a_power(const RmaxParams& p, double speed, double climb,
 
 namespace ofn::vehicle {
 
+namespace {
+
+// The factor that makes the Appendix A estimate equal the trimmed hover power (1 without one).
+double hover_calibration(const RmaxParams& design, double hover_power_W) {
+  const double a_hover = appendix_a_power(design, 0.0, 0.0, design.mass).total;
+  return (hover_power_W > 0.0 && a_hover > 0.0) ? hover_power_W / a_hover : 1.0;
+}
+
+}  // namespace
+
 AvailablePowerEstimator::AvailablePowerEstimator(const RmaxParams& design, double hover_power_W,
                                                  const PowerEstimatorParams& p)
-    : design_(design), p_(p) {
-  mass_ = design.mass;
-  omega_ref_ = design.rotor_speed;
-  inertia_ = design.rotor_inertia;
-  nominal_ = design.initial_available_power();
-  const double a_hover = appendix_a_power(design, 0.0, 0.0, design.mass).total;
-  calib_ = (hover_power_W > 0.0 && a_hover > 0.0) ? hover_power_W / a_hover : 1.0;
+    : design_(design),
+      p_(p),
+      calib_(hover_calibration(design, hover_power_W)),
+      nominal_(design.initial_available_power()),
+      omega_ref_(design.rotor_speed),
+      inertia_(design.rotor_inertia),
+      mass_(design.mass) {
   reset();
 }
 

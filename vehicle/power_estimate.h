@@ -84,9 +84,11 @@ class AvailablePowerEstimator {
   const PowerEstimatorParams& params() const { return p_; }
 
  private:
-  RmaxParams design_{};
-  PowerEstimatorParams p_{};
-  double calib_ = 1.0, nominal_ = 0.0, omega_ref_ = 1.0, inertia_ = 0.0, mass_ = 1.0;
+  // Constant after construction: the parameters and what is derived from them.
+  const RmaxParams design_{};
+  const PowerEstimatorParams p_{};
+  const double calib_ = 1.0, nominal_ = 0.0, omega_ref_ = 1.0, inertia_ = 0.0, mass_ = 1.0;
+  // State.
   double estimate_ = 0.0, required_ = 0.0, ratio_ = 1.0;
   double omega_prev_ = -1.0, omega_dot_ = 0.0;
   bool saturated_ = false;

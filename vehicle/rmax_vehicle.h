@@ -64,7 +64,7 @@ class RmaxVehicle final : public Vehicle {
   core::NavState truth_nav() const;
 
  private:
-  RmaxVehicleConfig cfg_;
+  const RmaxVehicleConfig cfg_;
   RmaxModel model_;
   AdaptiveController ctrl_;
   // Delay line of (time, command), fixed capacity.
