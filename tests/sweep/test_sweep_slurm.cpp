@@ -4,7 +4,7 @@
 // daemons cannot start here (not installed, not root, ...), the test says why and is skipped.
 #include <gtest/gtest.h>
 
-#include <grp.h>
+#include <fcntl.h>
 #include <netinet/in.h>
 #include <pwd.h>
 #include <signal.h>
@@ -15,8 +15,10 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <string_view>
 #include <thread>
 
+#include "core/process.h"
 #include "sim/app/app.h"
 #include "sim/app/sweep.h"
 #include "sweep_test_support.h"
@@ -47,39 +49,50 @@ int free_port() {
   return port;
 }
 
-// Runs a command line through /bin/sh and returns its output (stdout and stderr).
-std::string shell(const std::string& cmd, int* rc = nullptr) {
+// True if `name` is an executable file in a folder of PATH (what `command -v` finds).
+bool on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::string_view rest = path ? path : "";
+  while (true) {
+    const std::size_t colon = rest.find(':');
+    const std::string dir(rest.substr(0, colon));
+    if (::access(((dir.empty() ? std::string(".") : dir) + "/" + name).c_str(), X_OK) == 0)
+      return true;
+    if (colon == std::string_view::npos) return false;
+    rest.remove_prefix(colon + 1);
+  }
+}
+
+// Runs `argv` (looked up on PATH) and returns its output (stdout and stderr), or why it could
+// not start.
+std::string output_of(const std::vector<std::string>& argv) {
+  ofn::core::ProcessOptions po;
+  po.search_path = true;
   std::string out;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
-  const int st = ::pclose(p);
-  if (rc) *rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  try {
+    ofn::core::run_process_capture(argv, out, po);
+  } catch (const ofn::core::SpawnError& e) {
+    return e.what();
+  }
   return out;
 }
 
-// Starts `argv` with stdout/stderr in `log`, optionally as user `as_user`; returns its pid.
-pid_t start_daemon(std::vector<std::string> argv, const fs::path& log, const passwd* as_user) {
-  std::vector<char*> a;
-  for (auto& s : argv) a.push_back(s.data());
-  a.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    FILE* f = std::fopen(log.c_str(), "w");
-    if (f) {
-      ::dup2(fileno(f), 1);
-      ::dup2(fileno(f), 2);
-    }
-    ::setsid();
-    if (as_user) {
-      if (::setgroups(0, nullptr) != 0 || ::setgid(as_user->pw_gid) != 0 ||
-          ::setuid(as_user->pw_uid) != 0)
-        ::_exit(126);
-    }
-    ::execv(a[0], a.data());
-    ::_exit(127);
+// Starts `argv` in a session of its own with stdout/stderr in `log`, optionally as user
+// `as_user`; returns its pid, or -1 and sets `why` if it could not start.
+pid_t start_daemon(const std::vector<std::string>& argv, const fs::path& log, const passwd* as_user,
+                   std::string& why) {
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  ofn::core::ProcessOptions po;
+  po.stdout_fd = po.stderr_fd = fd;
+  po.new_session = true;
+  if (as_user) po.run_as = ofn::core::ProcessIdentity{as_user->pw_uid, as_user->pw_gid};
+  pid_t pid = -1;
+  try {
+    pid = ofn::core::start_process(argv, po);
+  } catch (const ofn::core::SpawnError& e) {
+    why = e.what();
   }
+  if (fd >= 0) ::close(fd);
   return pid;
 }
 
@@ -109,7 +122,7 @@ class TestCluster {
       if (::access(b, X_OK) != 0)
         return std::string(b) +
                " is not installed (apt-get install -y --no-install-recommends slurm-wlm munge)";
-    if (shell("command -v sbatch").empty()) return "sbatch is not on PATH";
+    if (!on_path("sbatch")) return "sbatch is not on PATH";
     if (::geteuid() != 0) return "slurmd needs root to start jobs, and this test is not root";
     const passwd* munge = ::getpwnam("munge");
     if (!munge) return "there is no munge user (the munge package makes it)";
@@ -122,11 +135,13 @@ class TestCluster {
     if (::chown(md.c_str(), munge->pw_uid, munge->pw_gid) != 0) return "cannot chown munge folder";
     ::chmod(md.c_str(), 0755);  // munged needs its socket folder executable by all
     socket_ = md / "munge.socket";
+    std::string why;
     munged_ = start_daemon({"/usr/sbin/munged", "-F", "--socket=" + socket_.string(),
                             "--pid-file=" + (md / "munged.pid").string(),
                             "--seed-file=" + (md / "munged.seed").string(),
                             "--log-file=" + (md / "munged.log").string()},
-                           dir_ / "munged.out", munge);
+                           dir_ / "munged.out", munge, why);
+    if (munged_ < 0) return "munged did not start: " + why;
     if (!wait_for([&] { return fs::exists(socket_); }, 10))
       return "munged did not start: " + tail_of(dir_ / "munged.out");
 
@@ -159,13 +174,15 @@ class TestCluster {
                           h + " Default=YES MaxTime=INFINITE State=UP\n");
     ::setenv("SLURM_CONF", conf_.c_str(), 1);
     ctld_ = start_daemon({"/usr/sbin/slurmctld", "-D", "-f", conf_.string()}, dir_ / "ctld.out",
-                         nullptr);
+                         nullptr, why);
+    if (ctld_ < 0) return "slurmctld did not start: " + why;
     slurmd_ = start_daemon({"/usr/sbin/slurmd", "-D", "-f", conf_.string()}, dir_ / "slurmd.out",
-                           nullptr);
+                           nullptr, why);
+    if (slurmd_ < 0) return "slurmd did not start: " + why;
     std::string state;
     if (!wait_for(
             [&] {
-              state = shell("sinfo -h -o %T");
+              state = output_of({"sinfo", "-h", "-o", "%T"});
               return state.find("idle") != std::string::npos;
             },
             30))

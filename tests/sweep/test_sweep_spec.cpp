@@ -1,14 +1,15 @@
 // Sweep specs: grid and zip expansion, ranges with units, seeded samples, and every class of
-// spec error (file, line, key, what was expected). No processes are started here.
+// spec error (file, line, key, what was expected). One process is started here: the sbatch
+// script, by /bin/sh through core::run_process, to show that hostile names stay text.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
 
+#include "core/process.h"
 #include "sim/app/sweep.h"
 #include "sweep_test_support.h"
 
@@ -484,8 +485,12 @@ TEST(SweepSlurmScript, NoValueFromTheUserIsScriptText) {
     }
   }
   ofn::test::write_text(d / "job.sh", script);
-  const std::string cmd = "cd '" + d.string() + "' && SLURM_ARRAY_TASK_ID=3 /bin/sh job.sh";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);  // the test's own fixed command, not user text
+  // Run as Slurm runs it: by the shell, in the job's folder (where an injected `touch PWNED`
+  // would land), with the task id in the environment.
+  ofn::core::ProcessOptions po;
+  po.working_dir = d.string();
+  po.environment = {"SLURM_ARRAY_TASK_ID=3"};
+  ASSERT_EQ(ofn::core::run_process({"/bin/sh", "job.sh"}, po), 0);
   EXPECT_FALSE(fs::exists(d / "PWNED"));
   std::ifstream in(args_file);
   std::vector<std::string> argv;
