@@ -266,8 +266,36 @@ std::string read_file_text(const std::filesystem::path& path, const SourceLoc& f
   return std::move(*text);
 }
 
+std::size_t count_nodes(const ConfigNode& n) {
+  std::size_t c = 1;
+  for (const auto& item : n.items()) c += count_nodes(item);
+  for (const auto& [k, v] : n.entries()) c += count_nodes(v);
+  return c;
+}
+
+// Composes a file with its `extends`/`include` files. A file included many times (an alias of a
+// map that includes it, a list of objects that each include one) is read and parsed once; the
+// composed tree is bounded as one document is (kMaxNodes), so a short file that includes a
+// large one through many aliases is refused instead of growing without bound.
 struct Composer {
   std::vector<std::filesystem::path> stack;
+  std::map<std::pair<std::filesystem::path, std::string>, ConfigNode> parsed;
+  std::size_t nodes = 0;
+
+  const ConfigNode& parse_once(const std::filesystem::path& canon, const std::string& name,
+                               const SourceLoc& from, const std::string& key) {
+    auto it = parsed.find({canon, name});
+    if (it == parsed.end())
+      it =
+          parsed.emplace(std::pair{canon, name}, parse_yaml(read_file_text(canon, from, key), name))
+              .first;
+    nodes += count_nodes(it->second);
+    if (nodes > kMaxNodes)
+      throw ConfigError(from, key,
+                        "composition too large: more than " + std::to_string(kMaxNodes) +
+                            " nodes once its extends/include files are expanded");
+    return it->second;
+  }
 
   ConfigNode load(const std::filesystem::path& path, const SourceLoc& from,
                   const std::string& key) {
@@ -285,8 +313,7 @@ struct Composer {
     if (static_cast<int>(stack.size()) >= kMaxIncludeDepth)
       throw ConfigError(from, key,
                         "includes nested deeper than " + std::to_string(kMaxIncludeDepth));
-    const std::string text = read_file_text(canon, from, key);
-    ConfigNode root = parse_yaml(text, path.string());
+    ConfigNode root = parse_once(canon, path.string(), from, key);
     stack.push_back(canon);
     resolve(root, canon.parent_path(), path.string());
     stack.pop_back();

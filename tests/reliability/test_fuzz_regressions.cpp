@@ -124,4 +124,36 @@ TEST(FuzzRegressions, OverrideKeyThatIsNotAnIdentifierIsRejected) {
   EXPECT_EQ(ofn::core::parse_yaml(once, "resolved.yaml").to_yaml(), once);
 }
 
+TEST(FuzzRegressions, AFileIncludedThroughManyAliasesIsBoundedAsOneDocument) {
+  // Was (corpus/scenario/regress_alias_include_fanout.yaml, a fuzz_scenario timeout): a 1.3 kB
+  // scenario whose nested aliases each held `extends: scenes/village.yaml` read and parsed the
+  // village file once per copy, 4.7 s for one load. A file is now parsed once per composition,
+  // and the composed tree is bounded like one document: 2,000,000 nodes.
+  const fs::path dir = fresh_dir("fuzz_regress_fanout");
+  std::string big = "values: [";
+  for (int i = 0; i < 100000; ++i) big += (i ? ",1" : "1");
+  big += "]\n";
+  write_text(dir / "big.yaml", big);  // about 100,000 nodes
+  std::string top = "a: &x {extends: big.yaml}\n";
+  for (int i = 0; i < 30; ++i) top += "b" + std::to_string(i) + ": *x\n";  // 31 copies
+  write_text(dir / "top.yaml", top);
+  try {
+    ofn::core::load_yaml_file(dir / "top.yaml");
+    ADD_FAILURE() << "a composition of 3.1 million nodes was accepted";
+  } catch (const ofn::core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("composition too large: more than 2000000 nodes"),
+              std::string::npos)
+        << e.what();
+    EXPECT_EQ(e.key(), "extends");
+  }
+  // Ten copies (about 1 million nodes) compose, each a whole copy of the included file.
+  top = "a: &x {extends: big.yaml}\n";
+  for (int i = 0; i < 9; ++i) top += "b" + std::to_string(i) + ": *x\n";
+  write_text(dir / "ten.yaml", top);
+  const ofn::core::ConfigNode root = ofn::core::load_yaml_file(dir / "ten.yaml");
+  ASSERT_NE(root.find("b8"), nullptr);
+  ASSERT_NE(root.find("b8")->find("values"), nullptr);
+  EXPECT_EQ(root.find("b8")->find("values")->items().size(), 100000u);
+}
+
 }  // namespace
