@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/atomic_file.h"
+#include "core/error.h"
 #include "core/interrupt.h"
 #include "core/version.h"
 #include "guidance/intoptoa/plugin.h"
@@ -377,13 +378,13 @@ struct RenderCmd {
 
   int exec() const {
     const render::RenderOptions ro = options();
-    std::string err;
-    render::RenderSummary sum;
-    const int rc = render::render_run(ro, &err, &sum);
-    if (rc != 0) {
-      std::fprintf(stderr, "ofnsim: error: %s\n", err.c_str());
-      return rc == 2 ? kExitBadInput : kExitInternal;
+    render::RenderFailure failure = render::RenderFailure::kFailed;
+    const core::Result<render::RenderSummary> rendered = render::render_run(ro, &failure);
+    if (!rendered) {
+      std::fprintf(stderr, "ofnsim: error: %s\n", rendered.error().c_str());
+      return failure == render::RenderFailure::kBadInput ? kExitBadInput : kExitInternal;
     }
+    const render::RenderSummary& sum = *rendered;
     // A few names: all of a still's, the first and last of frames.
     const bool many = sum.images.size() > 3;
     for (const auto& img :

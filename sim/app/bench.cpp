@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/atomic_file.h"
+#include "core/error.h"
 #include "core/output_dir.h"
 #include "core/process.h"
 #include "core/version.h"
@@ -81,10 +82,9 @@ struct LimitStats {
 LimitStats limit_stats(const std::string& csv_path) {
   LimitStats L;
   render::CsvTable csv;
-  std::string err;
-  if (!csv.load(csv_path, &err)) return L;
-  const auto t = csv.numbers("t_s", &err), hs = csv.numbers("hspeed_mps", &err),
-             vz = csv.numbers("vz_mps", &err), a = csv.numbers("accel_mps2", &err);
+  if (!csv.load(csv_path)) return L;
+  const auto t = csv.numbers("t_s"), hs = csv.numbers("hspeed_mps"), vz = csv.numbers("vz_mps"),
+             a = csv.numbers("accel_mps2");
   if (!t || !hs || !vz || !a) return L;
   for (std::size_t i = 0; i < t->size(); ++i) {
     const double dt = i == 0 ? 0.0 : (*t)[i] - (*t)[i - 1];
@@ -235,13 +235,12 @@ int run_bench(const BenchOptions& opt, const std::vector<guidance::BuiltinGuidan
       const std::filesystem::path dir = out / ("case" + std::to_string(r.number));
       render::RenderOptions ro;
       ro.run_dir = dir;
-      std::string err;
       std::string links;
-      if (render::render_run(ro, &err) == 0)
+      if (const core::Result<render::RenderSummary> rendered = render::render_run(ro); rendered)
         links += "![case " + std::to_string(r.number) + "](case" + std::to_string(r.number) +
                  "/render/still_iso.png)";
       else
-        links += "(no still: " + err + ")";
+        links += "(no still: " + rendered.error() + ")";
       if (plot_figures(dir)) {
         for (const char* f : {"top", "side", "history"})
           links +=

@@ -36,32 +36,22 @@ bool to_double(const std::string& s, double* v) {
 
 }  // namespace
 
-bool CsvTable::load(const std::filesystem::path& path, std::string* error) {
+core::Status CsvTable::load(const std::filesystem::path& path) {
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
-  if (ec) {
-    if (error) *error = path.string() + ": cannot read (" + ec.message() + ")";
-    return false;
-  }
-  if (size > kMaxCsvBytes) {
-    if (error) *error = path.string() + ": larger than the CSV limit of 2 GiB";
-    return false;
-  }
-  if (const core::Status st = core::is_readable_regular_file(path); !st) {
-    if (error) *error = path.string() + ": " + st.what;
-    return false;
-  }
+  if (ec) return core::failure(path.string() + ": cannot read (" + ec.message() + ")");
+  if (size > kMaxCsvBytes)
+    return core::failure(path.string() + ": larger than the CSV limit of 2 GiB");
+  if (const core::Status st = core::is_readable_regular_file(path); !st)
+    return core::failure(path.string() + ": " + st.what);
   std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    if (error) *error = path.string() + ": cannot open";
-    return false;
-  }
+  if (!in) return core::failure(path.string() + ": cannot open");
   std::string text(size, '\0');
   in.read(text.data(), static_cast<std::streamsize>(size));
-  return parse(text, path.string(), error);
+  return parse(text, path.string());
 }
 
-bool CsvTable::parse(std::string_view text, const std::string& origin, std::string* error) {
+core::Status CsvTable::parse(std::string_view text, const std::string& origin) {
   origin_ = origin;
   names_.clear();
   cells_.clear();
@@ -81,20 +71,15 @@ bool CsvTable::parse(std::string_view text, const std::string& origin, std::stri
       names_ = fields;
       continue;
     }
-    if (fields.size() != names_.size()) {
-      if (error)
-        *error = origin + ":" + std::to_string(line_no) + ": " + std::to_string(fields.size()) +
-                 " fields, the header has " + std::to_string(names_.size());
-      return false;
-    }
+    if (fields.size() != names_.size())
+      return core::failure(origin + ":" + std::to_string(line_no) + ": " +
+                           std::to_string(fields.size()) + " fields, the header has " +
+                           std::to_string(names_.size()));
     for (auto& f : fields) cells_.push_back(std::move(f));
     ++rows_;
   }
-  if (names_.empty()) {
-    if (error) *error = origin + ": no header row";
-    return false;
-  }
-  return true;
+  if (names_.empty()) return core::failure(origin + ": no header row");
+  return {};
 }
 
 int CsvTable::index_of(std::string_view name) const {
@@ -103,30 +88,23 @@ int CsvTable::index_of(std::string_view name) const {
   return -1;
 }
 
-std::optional<std::vector<double>> CsvTable::numbers(std::string_view name,
-                                                     std::string* error) const {
-  bool bad = false;
-  auto v = numbers_opt(name, error, &bad);
-  if (!v && !bad && error) *error = origin_ + ": missing column '" + std::string(name) + "'";
-  return v;
+core::Result<std::vector<double>> CsvTable::numbers(std::string_view name) const {
+  core::Result<std::optional<std::vector<double>>> v = numbers_opt(name);
+  if (!v) return core::failure(v.error());
+  if (!*v) return core::failure(origin_ + ": missing column '" + std::string(name) + "'");
+  return std::move(**v);
 }
 
-std::optional<std::vector<double>> CsvTable::numbers_opt(std::string_view name, std::string* error,
-                                                         bool* bad) const {
-  *bad = false;
+core::Result<std::optional<std::vector<double>>> CsvTable::numbers_opt(
+    std::string_view name) const {
   const int c = index_of(name);
-  if (c < 0) return std::nullopt;
+  if (c < 0) return std::optional<std::vector<double>>();
   std::vector<double> out(rows_);
-  for (std::size_t r = 0; r < rows_; ++r) {
-    if (!to_double(cell(r, c), &out[r])) {
-      *bad = true;
-      if (error)
-        *error = origin_ + ": row " + std::to_string(r + 1) + " column " + std::string(name) +
-                 ": '" + cell(r, c) + "' is not a finite number";
-      return std::nullopt;
-    }
-  }
-  return out;
+  for (std::size_t r = 0; r < rows_; ++r)
+    if (!to_double(cell(r, c), &out[r]))
+      return core::failure(origin_ + ": row " + std::to_string(r + 1) + " column " +
+                           std::string(name) + ": '" + cell(r, c) + "' is not a finite number");
+  return std::optional<std::vector<double>>(std::move(out));
 }
 
 std::optional<std::vector<std::string>> CsvTable::strings(std::string_view name) const {

@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/error.h"
+
 namespace ofn::render {
 
 /// Largest CSV file read [bytes].
@@ -18,11 +20,11 @@ inline constexpr std::size_t kMaxCsvBytes = std::size_t{2} << 30;
 
 class CsvTable {
  public:
-  /// Reads `path`. Returns false and sets `error` ("FILE:LINE: ...") if the file cannot be read,
-  /// has no header, or a row has a different number of fields than the header.
-  bool load(const std::filesystem::path& path, std::string* error);
+  /// Reads `path`. Fails ("FILE:LINE: ...") if the file cannot be read, has no header, or a row
+  /// has a different number of fields than the header.
+  core::Status load(const std::filesystem::path& path);
   /// Parses CSV text; `origin` names it in messages.
-  bool parse(std::string_view text, const std::string& origin, std::string* error);
+  core::Status parse(std::string_view text, const std::string& origin);
 
   const std::vector<std::string>& columns() const { return names_; }
   std::size_t rows() const { return rows_; }
@@ -33,12 +35,12 @@ class CsvTable {
   const std::string& cell(std::size_t row, int col) const {
     return cells_[row * names_.size() + col];
   }
-  /// A numeric column; nullopt and `error` set if absent or a value is not a finite number
-  /// ("FILE: row R column NAME: 'abc' is not a number").
-  std::optional<std::vector<double>> numbers(std::string_view name, std::string* error) const;
-  /// A numeric column, or nullopt (no error) if the column is absent.
-  std::optional<std::vector<double>> numbers_opt(std::string_view name, std::string* error,
-                                                 bool* bad) const;
+  /// A numeric column. Fails if it is absent ("FILE: missing column 'NAME'") or a value is not a
+  /// finite number ("FILE: row R column NAME: 'abc' is not a finite number").
+  core::Result<std::vector<double>> numbers(std::string_view name) const;
+  /// An optional numeric column: nullopt if the column is absent (not a failure), its values if
+  /// present; fails only if it is present and a value is not a finite number (as numbers()).
+  core::Result<std::optional<std::vector<double>>> numbers_opt(std::string_view name) const;
   /// A text column; nullopt if absent.
   std::optional<std::vector<std::string>> strings(std::string_view name) const;
 

@@ -9,13 +9,7 @@
 namespace ofn::render::gl {
 namespace {
 
-struct LoadResult {
-  bool ok = false;
-  std::string error;
-};
-
-LoadResult load_once() {
-  LoadResult r;
+core::Status load_once() {
   std::vector<std::string> names;
   if (const char* env = std::getenv("OFN_OSMESA_LIBRARY"); env && *env)
     names.emplace_back(env);
@@ -30,9 +24,9 @@ LoadResult load_once() {
     tried += (tried.empty() ? "" : "; ") + std::string(e ? e : n);
   }
   if (!handle) {
-    r.error = "cannot load libOSMesa (" + tried +
-              "); install Debian's libosmesa6, or set OFN_OSMESA_LIBRARY to the library's path";
-    return r;
+    return core::failure(
+        "cannot load libOSMesa (" + tried +
+        "); install Debian's libosmesa6, or set OFN_OSMESA_LIBRARY to the library's path");
   }
   // Never dlclose()d: the table stays valid for the life of the process.
   Api& a = detail::table();
@@ -48,20 +42,16 @@ LoadResult load_once() {
 #define OFN_GL_RESOLVE(f) a.f = reinterpret_cast<decltype(a.f)>(resolve(#f));
   OFN_GL_FUNCTIONS(OFN_GL_RESOLVE)
 #undef OFN_GL_RESOLVE
-  if (!missing.empty()) {
-    r.error = "libOSMesa lacks " + missing + " (a Mesa with GL 3.3 core is needed)";
-    return r;
-  }
-  r.ok = true;
-  return r;
+  if (!missing.empty())
+    return core::failure("libOSMesa lacks " + missing + " (a Mesa with GL 3.3 core is needed)");
+  return {};
 }
 
 }  // namespace
 
-bool load(std::string* error) {
-  static const LoadResult result = load_once();
-  if (!result.ok && error) *error = result.error;
-  return result.ok;
+core::Status load() {
+  static const core::Status result = load_once();
+  return result;
 }
 
 }  // namespace ofn::render::gl

@@ -14,6 +14,8 @@
 
 #include <string>
 
+#include "core/error.h"
+
 namespace ofn::render::gl {
 
 // Every GL and OSMesa function the renderer calls; add one here before calling it.
@@ -91,13 +93,13 @@ inline Api& table() {
 }
 }  // namespace detail
 
-/// Loads libOSMesa (once per process; thread-safe) and fills the table. Returns false with
-/// `error` set when the library or one of its functions cannot be found. The library is taken
+/// Loads libOSMesa (once per process; thread-safe) and fills the table. Fails when the library or
+/// one of its functions cannot be found. The library is taken
 /// from the environment variable OFN_OSMESA_LIBRARY if it is set, else libOSMesa.so.8 (Debian's
 /// libosmesa6), else libOSMesa.so.
-bool load(std::string* error);
+core::Status load();
 
-/// The table; its entries are valid once load() has returned true (Renderer::create ensures it).
+/// The table; its entries are valid once load() has succeeded (Renderer::create ensures it).
 inline const Api& fns() {
   return detail::table();
 }

@@ -28,11 +28,10 @@ void Image::blend(int x, int y, Rgba c) {
   rgb[i + 2] = static_cast<std::uint8_t>((c.b * a + rgb[i + 2] * (255 - a) + 127) / 255);
 }
 
-bool write_png(const std::filesystem::path& path, const Image& img, std::string* error,
-               PngSpeed speed, core::Replace replace) {
+core::Status write_png(const std::filesystem::path& path, const Image& img, PngSpeed speed,
+                       core::Replace replace) {
   auto fail = [&](const std::string& m) {
-    if (error) *error = "write_png " + path.string() + ": " + m;
-    return false;
+    return core::failure("write_png " + path.string() + ": " + m);
   };
   if (img.empty() || img.rgb.size() != static_cast<std::size_t>(img.width) * img.height * 3)
     return fail("image is empty or its buffer does not match its size");
@@ -47,18 +46,15 @@ bool write_png(const std::filesystem::path& path, const Image& img, std::string*
   } catch (const core::OutputError& e) {
     return fail(e.what());
   }
-  return true;
+  return {};
 }
 
-Image read_png(const std::filesystem::path& path, std::string* error) {
+core::Result<Image> read_png(const std::filesystem::path& path) {
   // Every PNG flavour (grey, palette, 16-bit, alpha) is decoded to 8-bit RGB.
   core::Result<core::PngPixels> px = core::read_png_file(
       path, 16384,
       [](const core::PngInfo&) -> core::Result<core::PngFormat> { return core::PngFormat::kRgb8; });
-  if (!px) {
-    if (error) *error = "read_png " + path.string() + ": " + px.error();
-    return Image{};
-  }
+  if (!px) return core::failure("read_png " + path.string() + ": " + px.error());
   Image img(px->width, px->height);
   img.rgb = std::move(px->bytes);
   return img;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/atomic_file.h"
+#include "core/error.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -45,13 +46,15 @@ enum class PngSpeed { kFast, kSmall };
 
 /// Writes `img` as an 8-bit RGB PNG (core/png.h), atomically (core::AtomicFile: a fresh
 /// temporary name, then rename). An existing `path` is replaced only with Replace::kAllowed.
-/// Returns false and sets `error` on failure (the temporary file is removed).
-bool write_png(const std::filesystem::path& path, const Image& img, std::string* error,
-               PngSpeed speed = PngSpeed::kFast, core::Replace replace = core::Replace::kNever);
+/// On failure (the temporary file is removed) the Status says what failed
+/// ("write_png PATH: ...").
+core::Status write_png(const std::filesystem::path& path, const Image& img,
+                       PngSpeed speed = PngSpeed::kFast,
+                       core::Replace replace = core::Replace::kNever);
 
 /// Reads any PNG (grey, palette, 16-bit, alpha composited onto black) as 8-bit sRGB RGB
-/// (core/png.h). Returns an empty image and sets `error` on failure.
-Image read_png(const std::filesystem::path& path, std::string* error);
+/// (core/png.h). The image, or what failed ("read_png PATH: ...").
+core::Result<Image> read_png(const std::filesystem::path& path);
 
 /// Differences between two images of equal size: mean absolute channel difference [0..255] and
 /// the fraction of pixels whose largest channel difference exceeds `pixel_tolerance`.

@@ -161,7 +161,8 @@ GLuint compile(GLenum type, const char* src, std::string* log) {
   return s;
 }
 
-GLuint link(const char* vs, const char* gs, const char* fs, std::string* error) {
+// The linked program, or what failed ("shader compilation failed: LOG", "shader link failed: LOG").
+core::Result<GLuint> link(const char* vs, const char* gs, const char* fs) {
   std::string log;
   GLuint v = compile(GL_VERTEX_SHADER, vs, &log);
   GLuint g = (v && gs) ? compile(GL_GEOMETRY_SHADER, gs, &log) : 0;
@@ -169,8 +170,7 @@ GLuint link(const char* vs, const char* gs, const char* fs, std::string* error) 
   if (!v || (gs && !g) || !f) {
     if (v) gl::fns().glDeleteShader(v);
     if (g) gl::fns().glDeleteShader(g);
-    *error = "shader compilation failed: " + log;
-    return 0;
+    return core::failure("shader compilation failed: " + log);
   }
   GLuint p = gl::fns().glCreateProgram();
   gl::fns().glAttachShader(p, v);
@@ -186,9 +186,8 @@ GLuint link(const char* vs, const char* gs, const char* fs, std::string* error) 
     char buf[2048];
     GLsizei n = 0;
     gl::fns().glGetProgramInfoLog(p, sizeof(buf), &n, buf);
-    *error = "shader link failed: " + std::string(buf, static_cast<std::size_t>(n));
     gl::fns().glDeleteProgram(p);
-    return 0;
+    return core::failure("shader link failed: " + std::string(buf, static_cast<std::size_t>(n)));
   }
   return p;
 }
@@ -355,19 +354,14 @@ Renderer::~Renderer() {
   if (impl_ && impl_->ctx) impl_->make_current(width_, height_);
 }
 
-std::unique_ptr<Renderer> Renderer::create(int width, int height, std::string* error,
-                                           int msaa_samples) {
-  auto fail = [&](const std::string& m) -> std::unique_ptr<Renderer> {
-    if (error) *error = "renderer: " + m;
-    return nullptr;
-  };
+core::Result<std::unique_ptr<Renderer>> Renderer::create(int width, int height, int msaa_samples) {
+  auto fail = [](const std::string& m) { return core::failure("renderer: " + m); };
   if (width < 1 || height < 1 || width > kMaxImageSide || height > kMaxImageSide)
     return fail("image size " + std::to_string(width) + "x" + std::to_string(height) +
                 " out of range (1.." + std::to_string(kMaxImageSide) + " each side)");
   if (msaa_samples < 0 || msaa_samples > 16)
     return fail("msaa_samples " + std::to_string(msaa_samples) + " out of range (0..16)");
-  std::string load_error;
-  if (!gl::load(&load_error)) return fail(load_error);
+  if (const core::Status loaded = gl::load(); !loaded) return fail(loaded.what);
   std::unique_ptr<Renderer> r(new Renderer(width, height));
   Impl& I = *r->impl_;
   const int attribs[] = {OSMESA_FORMAT,
@@ -397,13 +391,15 @@ std::unique_ptr<Renderer> Renderer::create(int width, int height, std::string* e
   if (!renderer_str || !version_str) return fail("glGetString returned NULL");
   r->gl_info_ = std::string(renderer_str) + "; " + version_str;
 
-  std::string err;
-  I.mesh_prog = link(kMeshVs, nullptr, kMeshFs, &err);
-  if (!I.mesh_prog) return fail("mesh " + err);
-  I.line_prog = link(kLineVs, kLineGs, kLineFs, &err);
-  if (!I.line_prog) return fail("line " + err);
-  I.point_prog = link(kPointVs, nullptr, kPointFs, &err);
-  if (!I.point_prog) return fail("point " + err);
+  const core::Result<GLuint> mesh_prog = link(kMeshVs, nullptr, kMeshFs);
+  if (!mesh_prog) return fail("mesh " + mesh_prog.error());
+  I.mesh_prog = *mesh_prog;
+  const core::Result<GLuint> line_prog = link(kLineVs, kLineGs, kLineFs);
+  if (!line_prog) return fail("line " + line_prog.error());
+  I.line_prog = *line_prog;
+  const core::Result<GLuint> point_prog = link(kPointVs, nullptr, kPointFs);
+  if (!point_prog) return fail("point " + point_prog.error());
+  I.point_prog = *point_prog;
   I.m_vp = gl::fns().glGetUniformLocation(I.mesh_prog, "u_vp");
   I.m_model = gl::fns().glGetUniformLocation(I.mesh_prog, "u_model");
   I.m_nrm = gl::fns().glGetUniformLocation(I.mesh_prog, "u_nrm_mat");
@@ -716,12 +712,9 @@ GLenum Renderer::Impl::read_back(int w, int h) {
   return gl::fns().glGetError();
 }
 
-bool Renderer::render(const Frame& frame, const Camera& camera, Image* out, std::string* error) {
+core::Status Renderer::render(const Frame& frame, const Camera& camera, Image* out) {
   Impl& I = *impl_;
-  auto fail = [&](const std::string& m) {
-    if (error) *error = "render: " + m;
-    return false;
-  };
+  auto fail = [](const std::string& m) { return core::failure("render: " + m); };
   if (!I.make_current(width_, height_)) return fail("OSMesaMakeCurrent failed");
   while (gl::fns().glGetError() != GL_NO_ERROR) {
   }
@@ -751,7 +744,7 @@ bool Renderer::render(const Frame& frame, const Camera& camera, Image* out, std:
     draw_text_block(*out, frame.text, scale, Rgba{255, 255, 255, 255}, Rgba{0, 0, 0, 150},
                     std::max(4, height_ / 90));
   }
-  return true;
+  return {};
 }
 
 }  // namespace ofn::render

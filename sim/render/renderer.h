@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "core/error.h"
 #include "sim/render/camera.h"
 #include "sim/render/frame.h"
 #include "sim/render/image.h"
@@ -33,11 +34,11 @@ struct RenderStats {
 class Renderer {
  public:
   /// Creates a renderer for `width` x `height` images (1..kMaxImageSide) with `msaa_samples`
-  /// multisampling (0 = none; 4 is smooth and about 1.3x slower on llvmpipe). Returns nullptr
-  /// and sets `error` if the size is out of range, or the OSMesa context, shaders or
+  /// multisampling (0 = none; 4 is smooth and about 1.3x slower on llvmpipe). Fails
+  /// ("renderer: ...") if the size is out of range, or the OSMesa context, shaders or
   /// framebuffer cannot be made.
-  static std::unique_ptr<Renderer> create(int width, int height, std::string* error,
-                                          int msaa_samples = 4);
+  static core::Result<std::unique_ptr<Renderer>> create(int width, int height,
+                                                        int msaa_samples = 4);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -54,8 +55,8 @@ class Renderer {
   void clear_meshes();
 
   /// Draws `frame` as seen by `camera` into `out` (width x height RGB). Text is drawn into the
-  /// image after the GL pass. Returns false and sets `error` on a GL error or a bad mesh id.
-  bool render(const Frame& frame, const Camera& camera, Image* out, std::string* error);
+  /// image after the GL pass. Fails ("render: ...") on a GL error or a bad mesh id.
+  core::Status render(const Frame& frame, const Camera& camera, Image* out);
 
   const RenderStats& last_stats() const { return stats_; }
 

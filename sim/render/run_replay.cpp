@@ -41,9 +41,8 @@ std::string fmt(const char* f, double v) {
 bool read_optional(const fs::path& path, CsvTable* t, std::vector<std::string>* notes) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return false;
-  std::string err;
-  if (!t->load(path, &err)) {
-    notes->push_back("skipped " + path.filename().string() + ": " + err);
+  if (const core::Status st = t->load(path); !st) {
+    notes->push_back("skipped " + path.filename().string() + ": " + st.what);
     return false;
   }
   return true;
@@ -55,15 +54,22 @@ bool columns(const CsvTable& t, const std::vector<const char*>& names,
              std::vector<std::string>* notes) {
   out->clear();
   for (const char* n : names) {
-    std::string err;
-    auto c = t.numbers(n, &err);
+    core::Result<std::vector<double>> c = t.numbers(n);
     if (!c) {
-      notes->push_back("skipped " + what + ": " + err);
+      notes->push_back("skipped " + what + ": " + c.error());
       return false;
     }
     out->push_back(std::move(*c));
   }
   return true;
+}
+
+// An optional numeric column: its values, or nullopt if it is absent or malformed (a value that
+// is not a finite number): an optional column that cannot be read is not used.
+std::optional<std::vector<double>> optional_column(const CsvTable& t, std::string_view name) {
+  core::Result<std::optional<std::vector<double>>> c = t.numbers_opt(name);
+  if (!c) return std::nullopt;
+  return std::move(*c);
 }
 
 // Groups rows into polylines by an id column, each with the time of its first row.
@@ -103,8 +109,8 @@ double yaw_from(const Eigen::Quaterniond& q) {
 }
 
 // Loads the scene named by a scenario's `scene:` value (a path or an inline map).
-bool load_scene_node(const core::ConfigNode& node, const fs::path& run_dir,
-                     scenes::SceneDesc* scene, std::string* error) {
+core::Result<scenes::SceneDesc> load_scene_node(const core::ConfigNode& node,
+                                                const fs::path& run_dir) {
   try {
     if (node.is_scalar()) {
       fs::path p = node.text();
@@ -117,19 +123,17 @@ bool load_scene_node(const core::ConfigNode& node, const fs::path& run_dir,
           p = fs::path(node.loc().file).parent_path() / p;
         }
       }
-      *scene = scenes::load_scene_file(p);
-    } else if (node.is_map()) {
-      core::Section s(&node, "scene");
-      *scene = scenes::parse_scene(s);
-    } else {
-      *error = node.loc().str() + ": key 'scene': expected a scene file path or a scene map";
-      return false;
+      return scenes::load_scene_file(p);
     }
+    if (node.is_map()) {
+      core::Section s(&node, "scene");
+      return scenes::parse_scene(s);
+    }
+    return core::failure(node.loc().str() +
+                         ": key 'scene': expected a scene file path or a scene map");
   } catch (const core::ConfigError& e) {
-    *error = std::string("scene: ") + e.what();
-    return false;
+    return core::failure(std::string("scene: ") + e.what());
   }
-  return true;
 }
 
 // Reads `mission: waypoints:` ([[x, y, z], ...], lengths with optional units) if present.
@@ -181,11 +185,9 @@ namespace {
 // Velocities from vx/vy/vz_mps, else finite differences of the positions.
 void read_velocities(const CsvTable& ts, RunTrack* tr) {
   const std::size_t n = tr->t.size();
-  std::string err;
-  bool bad = false;
-  auto vx = ts.numbers_opt("vx_mps", &err, &bad);
-  auto vy = ts.numbers_opt("vy_mps", &err, &bad);
-  auto vz = ts.numbers_opt("vz_mps", &err, &bad);
+  const auto vx = optional_column(ts, "vx_mps");
+  const auto vy = optional_column(ts, "vy_mps");
+  const auto vz = optional_column(ts, "vz_mps");
   tr->v.assign(n, Eigen::Vector3d::Zero());
   if (vx && vy && vz) {
     for (std::size_t i = 0; i < n; ++i) tr->v[i] = Eigen::Vector3d((*vx)[i], (*vy)[i], (*vz)[i]);
@@ -201,12 +203,10 @@ void read_velocities(const CsvTable& ts, RunTrack* tr) {
 // Attitude from qw/qx/qy/qz, else a heading along the horizontal velocity.
 void read_attitude(const CsvTable& ts, RunTrack* tr) {
   const std::size_t n = tr->t.size();
-  std::string err;
-  bool bad = false;
-  auto qw = ts.numbers_opt("qw", &err, &bad);
-  auto qx = ts.numbers_opt("qx", &err, &bad);
-  auto qy = ts.numbers_opt("qy", &err, &bad);
-  auto qz = ts.numbers_opt("qz", &err, &bad);
+  const auto qw = optional_column(ts, "qw");
+  const auto qx = optional_column(ts, "qx");
+  const auto qy = optional_column(ts, "qy");
+  const auto qz = optional_column(ts, "qz");
   tr->q.assign(n, Eigen::Quaterniond::Identity());
   if (qw && qx && qy && qz) {
     tr->has_attitude = true;
@@ -227,9 +227,7 @@ void read_attitude(const CsvTable& ts, RunTrack* tr) {
 // Speed (|v| if no speed_mps column), per-row status, clearance-box flags.
 void read_speed_and_status(const CsvTable& ts, RunTrack* tr) {
   const std::size_t n = tr->t.size();
-  std::string err;
-  bool bad = false;
-  auto sp = ts.numbers_opt("speed_mps", &err, &bad);
+  auto sp = optional_column(ts, "speed_mps");
   if (sp) {
     tr->speed = std::move(*sp);
   } else {
@@ -237,7 +235,7 @@ void read_speed_and_status(const CsvTable& ts, RunTrack* tr) {
     for (std::size_t i = 0; i < n; ++i) tr->speed[i] = tr->v[i].norm();
   }
   if (auto st = ts.strings("status")) tr->status = std::move(*st);
-  if (auto box = ts.numbers_opt("in_clearance_box", &err, &bad)) {
+  if (const auto box = optional_column(ts, "in_clearance_box")) {
     tr->in_clearance_box.resize(n);
     for (std::size_t i = 0; i < n; ++i) tr->in_clearance_box[i] = (*box)[i] != 0.0;
   }
@@ -255,56 +253,51 @@ std::string read_final_status(const fs::path& dir) {
 }
 
 // The track from timeseries.csv (times and positions required) and summary.json.
-bool read_track(const fs::path& dir, RunTrack* tr, std::string* error) {
+core::Result<RunTrack> read_track(const fs::path& dir) {
   CsvTable ts;
-  if (!ts.load(dir / "timeseries.csv", error)) return false;
+  if (core::Status st = ts.load(dir / "timeseries.csv"); !st) return core::failure(st.what);
   std::vector<double> t, x, y, z;
   for (auto [name, dst] : {std::pair{"t_s", &t}, {"x_m", &x}, {"y_m", &y}, {"z_m", &z}}) {
-    auto c = ts.numbers(name, error);
-    if (!c) return false;
+    core::Result<std::vector<double>> c = ts.numbers(name);
+    if (!c) return core::failure(c.error());
     *dst = std::move(*c);
   }
-  if (t.empty()) {
-    *error = (dir / "timeseries.csv").string() + ": no rows";
-    return false;
-  }
-  for (std::size_t i = 1; i < t.size(); ++i) {
-    if (t[i] < t[i - 1]) {
-      *error =
-          (dir / "timeseries.csv").string() + ": t_s decreases at row " + std::to_string(i + 1);
-      return false;
-    }
-  }
+  if (t.empty()) return core::failure((dir / "timeseries.csv").string() + ": no rows");
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i] < t[i - 1])
+      return core::failure((dir / "timeseries.csv").string() + ": t_s decreases at row " +
+                           std::to_string(i + 1));
   const std::size_t n = t.size();
-  tr->t = t;
-  tr->p.resize(n);
-  for (std::size_t i = 0; i < n; ++i) tr->p[i] = Eigen::Vector3d(x[i], y[i], z[i]);
-  read_velocities(ts, tr);
-  read_attitude(ts, tr);
-  read_speed_and_status(ts, tr);
-  if (std::string s = read_final_status(dir); !s.empty()) tr->final_status = std::move(s);
-  return true;
+  RunTrack track;
+  track.t = t;
+  track.p.resize(n);
+  for (std::size_t i = 0; i < n; ++i) track.p[i] = Eigen::Vector3d(x[i], y[i], z[i]);
+  read_velocities(ts, &track);
+  read_attitude(ts, &track);
+  read_speed_and_status(ts, &track);
+  if (std::string s = read_final_status(dir); !s.empty()) track.final_status = std::move(s);
+  return track;
 }
 
 // Scenario: scene and waypoints (both optional, with a note when there is no scene).
-bool read_scenario(const fs::path& dir, RunData* run, std::string* error) {
+core::Status read_scenario(const fs::path& dir, RunData* run) {
   const fs::path scen = dir / "scenario.resolved.yaml";
   std::error_code ec;
   if (!fs::exists(scen, ec)) {
     run->notes.push_back("no scenario.resolved.yaml: no scene drawn");
-    return true;
+    return {};
   }
   core::ConfigNode root;
   try {
     root = core::load_yaml_file(scen);
   } catch (const core::ConfigError& e) {
-    *error = e.what();
-    return false;
+    return core::failure(e.what());
   }
   run->waypoints = read_waypoints(root);
   if (const core::ConfigNode* sn = root.is_map() ? root.find("scene") : nullptr) {
-    scenes::SceneDesc scene;
-    if (!load_scene_node(*sn, dir, &scene, error)) return false;
+    core::Result<scenes::SceneDesc> loaded = load_scene_node(*sn, dir);
+    if (!loaded) return loaded.status();
+    const scenes::SceneDesc& scene = *loaded;
     run->scene = scene_geometry(scene);
     run->scene_name = scene.name;
     run->scene_outline = scene_outline_json(scene);
@@ -312,7 +305,7 @@ bool read_scenario(const fs::path& dir, RunData* run, std::string* error) {
   } else {
     run->notes.push_back("scenario.resolved.yaml has no 'scene' key: no scene drawn");
   }
-  return true;
+  return {};
 }
 
 // LIDAR hits, sorted by time so that windows are contiguous.
@@ -357,10 +350,8 @@ void read_cuboids(const CsvTable& tab, RunData* run) {
 void read_grids(const CsvTable& tab, RunData* run) {
   std::vector<std::vector<double>> c;
   if (!columns(tab, {"t_s", "x_m", "y_m", "h_m"}, &c, "guidance/grid.csv", &run->notes)) return;
-  std::string err;
-  bool bad = false;
-  auto cell = tab.numbers_opt("cell_m", &err, &bad);
-  auto yaw = tab.numbers_opt("yaw_rad", &err, &bad);
+  const auto cell = optional_column(tab, "cell_m");
+  const auto yaw = optional_column(tab, "yaw_rad");
   for (std::size_t r = 0; r < tab.rows(); ++r) {
     if (run->grids.empty() || run->grids.back().t_s != c[0][r])
       run->grids.push_back(
@@ -395,17 +386,16 @@ void read_guidance(const fs::path& dir, RunData* run) {
 
 }  // namespace
 
-bool load_run(const fs::path& dir, RunData* run, std::string* error) {
-  *run = RunData{};
-  run->dir = dir;
-  std::string err;
-  if (!read_track(dir, &run->track, &err) || !read_scenario(dir, run, &err)) {
-    if (error) *error = err;
-    return false;
-  }
-  read_lidar(dir, run);
-  read_guidance(dir, run);
-  return true;
+core::Result<RunData> load_run(const fs::path& dir) {
+  RunData run;
+  run.dir = dir;
+  core::Result<RunTrack> track = read_track(dir);
+  if (!track) return core::failure(track.error());
+  run.track = std::move(*track);
+  if (const core::Status st = read_scenario(dir, &run); !st) return core::failure(st.what);
+  read_lidar(dir, &run);
+  read_guidance(dir, &run);
+  return run;
 }
 
 VehicleView vehicle_at(const RunTrack& tr, double t) {
@@ -597,38 +587,38 @@ std::string time_tag(double t) {
   return buf;
 }
 
-constexpr int kBadInput = 2;  // render_run's exit codes
-constexpr int kFailed = 3;
+constexpr int kBadInput = 2;  // a RenderJob step's result (0: done): RenderFailure::kBadInput
+constexpr int kFailed = 3;    // RenderFailure::kFailed
 
-// What is wrong with the options (the first problem), or empty.
-std::string option_error(const RenderOptions& opt) {
+// Checks the options: fails with the first problem.
+core::Status check_options(const RenderOptions& opt) {
   if (opt.width < 1 || opt.height < 1 || opt.width > kMaxImageSide || opt.height > kMaxImageSide)
-    return "--size " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
-           ": each side must be 1.." + std::to_string(kMaxImageSide);
+    return core::failure("--size " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
+                         ": each side must be 1.." + std::to_string(kMaxImageSide));
   if (opt.frames && !(opt.fps > 0.0 && opt.fps <= 1000.0))
-    return "--fps " + std::to_string(opt.fps) + ": expected 0 < fps <= 1000";
+    return core::failure("--fps " + std::to_string(opt.fps) + ": expected 0 < fps <= 1000");
   if (opt.run_dir.empty() == opt.scene_file.empty())
-    return "give either a run folder or --scene SCENE";
-  if (opt.frames && opt.time_s) return "--time and --frames exclude each other";
+    return core::failure("give either a run folder or --scene SCENE");
+  if (opt.frames && opt.time_s) return core::failure("--time and --frames exclude each other");
   return {};
 }
 
 // The run of `--scene SCENE`: the scene alone, with its waypoints (no track).
-bool load_scene_run(const fs::path& scene_file, RunData* run, std::string* error) {
+core::Result<RunData> load_scene_run(const fs::path& scene_file) {
   scenes::SceneDesc scene;
   try {
     scene = scenes::load_scene_file(scene_file);
   } catch (const core::ConfigError& e) {
-    *error = std::string("scene: ") + e.what();
-    return false;
+    return core::failure(std::string("scene: ") + e.what());
   }
-  run->scene = scene_geometry(scene);
-  run->scene_name = scene.name;
-  run->scene_outline = scene_outline_json(scene);
-  if (scene.benchmark) run->waypoints = scene.benchmark->waypoints();
-  if (scene.benchmark) run->waypoints.insert(run->waypoints.begin(), scene.benchmark->start_W);
-  if (scene.course) run->waypoints = scene.course->waypoints_W;
-  return true;
+  RunData run;
+  run.scene = scene_geometry(scene);
+  run.scene_name = scene.name;
+  run.scene_outline = scene_outline_json(scene);
+  if (scene.benchmark) run.waypoints = scene.benchmark->waypoints();
+  if (scene.benchmark) run.waypoints.insert(run.waypoints.begin(), scene.benchmark->start_W);
+  if (scene.course) run.waypoints = scene.course->waypoints_W;
+  return run;
 }
 
 // The name of frame i inside the frames folder `frames_rel`.
@@ -638,9 +628,9 @@ std::string frame_rel(const std::string& frames_rel, long long i) {
   return frames_rel + "/" + name;
 }
 
-// Encodes the numbered frames of `frames_dir` into `tmp` with ffmpeg; the error, or empty.
-std::string run_ffmpeg(const fs::path& ffmpeg, const fs::path& frames_dir, double fps,
-                       const fs::path& tmp, const fs::path& mp4) {
+// Encodes the numbered frames of `frames_dir` into `tmp` with ffmpeg.
+core::Status run_ffmpeg(const fs::path& ffmpeg, const fs::path& frames_dir, double fps,
+                        const fs::path& tmp, const fs::path& mp4) {
   std::string pattern;
   for (const char c : (fs::absolute(frames_dir) / "frame_").string())
     pattern += c == '%' ? std::string("%%") : std::string(1, c);
@@ -656,9 +646,9 @@ std::string run_ffmpeg(const fs::path& ffmpeg, const fs::path& frames_dir, doubl
     spawn_error = e.what();
   }
   if (rc == 0) return {};
-  return spawn_error.empty()
-             ? "ffmpeg failed (exit code " + std::to_string(rc) + ") making " + mp4.string()
-             : spawn_error;
+  return core::failure(spawn_error.empty() ? "ffmpeg failed (exit code " + std::to_string(rc) +
+                                                 ") making " + mp4.string()
+                                           : spawn_error);
 }
 
 // One render after its options are checked and its run is read: the output folder, the
@@ -684,7 +674,7 @@ struct RenderJob {
   // Frames are encoded on a second thread while the next one renders (at 1280x720, PNG
   // encoding takes about as long as rendering). The bytes written are the same either way.
   Image encoding;
-  std::future<std::string> pending;
+  std::future<core::Status> pending;
 
   int bad(const std::string& m) {
     err = m;
@@ -721,8 +711,9 @@ int RenderJob::open() {
     return failed(e.what());
   }
   const int msaa = opt.msaa_samples >= 0 ? opt.msaa_samples : (opt.frames ? 0 : 4);
-  renderer = Renderer::create(opt.width, opt.height, &err, msaa);
-  if (!renderer) return failed(err);
+  core::Result<std::unique_ptr<Renderer>> created = Renderer::create(opt.width, opt.height, msaa);
+  if (!created) return failed(created.error());
+  renderer = std::move(*created);
   if (run.scene) draws = upload_scene(*renderer, *run.scene);
   if (!run.scene_outline.empty()) {
     sum.outline_json = out_dir / "scene_outline.json";
@@ -743,8 +734,9 @@ int RenderJob::open() {
 
 bool RenderJob::finish_pending() {
   if (!pending.valid()) return true;
-  err = pending.get();
-  return err.empty();
+  const core::Status st = pending.get();
+  err = st.what;
+  return st.ok;
 }
 
 // `rel` is the image's name relative to the output folder.
@@ -774,10 +766,14 @@ bool RenderJob::render_at(double t, const std::string& rel, core::Replace replac
   const VehicleView veh =
       run.track.t.empty() ? VehicleView{bounds.center(), {}, {}} : vehicle_at(run.track, t);
   const Camera cam = fit_camera(opt.view, bounds, aspect, veh);
-  if (!renderer->render(f, cam, &img, &err)) return false;
+  if (const core::Status st = renderer->render(f, cam, &img); !st) {
+    err = st.what;
+    return false;
+  }
   if (!opt.frames) {
     if (!claim({rel})) return false;
-    if (!write_png(path, img, &err, PngSpeed::kSmall, replace)) {
+    if (const core::Status st = write_png(path, img, PngSpeed::kSmall, replace); !st) {
+      err = st.what;
       if (replace == core::Replace::kNever) out->unclaim(rel);
       return false;
     }
@@ -786,8 +782,7 @@ bool RenderJob::render_at(double t, const std::string& rel, core::Replace replac
     if (!finish_pending()) return false;
     std::swap(img, encoding);
     pending = std::async(std::launch::async, [&encoding = encoding, path, replace] {
-      std::string e;
-      return write_png(path, encoding, &e, PngSpeed::kFast, replace) ? std::string() : e;
+      return write_png(path, encoding, PngSpeed::kFast, replace);
     });
   }
   sum.images.push_back(path);
@@ -876,9 +871,9 @@ int RenderJob::make_video(const fs::path& frames_dir) {
     ::unlink(tmp.c_str());
     ::rmdir(tmp_dir.c_str());
   };
-  if (const std::string e = run_ffmpeg(ffmpeg, frames_dir, opt.fps, tmp, mp4); !e.empty()) {
+  if (const core::Status st = run_ffmpeg(ffmpeg, frames_dir, opt.fps, tmp, mp4); !st) {
     cleanup();
-    return failed(e);
+    return failed(st.what);
   }
   const bool mp4_listed = out->listed(mp4_rel);
   if (!claim({mp4_rel})) {
@@ -906,21 +901,19 @@ int RenderJob::make_video(const fs::path& frames_dir) {
 
 }  // namespace
 
-int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summary) {
-  RenderSummary local;
-  RenderSummary& sum = summary ? *summary : local;
-  sum = RenderSummary{};
+core::Result<RenderSummary> render_run(const RenderOptions& opt, RenderFailure* failure) {
   auto fail = [&](int code, const std::string& m) {
-    if (error) *error = m;
-    return code;
+    if (failure) *failure = code == kBadInput ? RenderFailure::kBadInput : RenderFailure::kFailed;
+    return core::failure(m);
   };
-  if (const std::string e = option_error(opt); !e.empty()) return fail(kBadInput, e);
+  if (const core::Status st = check_options(opt); !st) return fail(kBadInput, st.what);
 
-  RunData run;
-  std::string err;
   const bool scene_only = !opt.scene_file.empty();
-  if (scene_only ? !load_scene_run(opt.scene_file, &run, &err) : !load_run(opt.run_dir, &run, &err))
-    return fail(kBadInput, err);
+  core::Result<RunData> loaded =
+      scene_only ? load_scene_run(opt.scene_file) : load_run(opt.run_dir);
+  if (!loaded) return fail(kBadInput, loaded.error());
+  const RunData& run = *loaded;
+  RenderSummary sum;
   sum.notes = run.notes;
   for (const auto& n : run.notes) note(opt, n);
 
@@ -933,7 +926,7 @@ int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summ
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   note(opt, "wrote " + std::to_string(sum.images.size()) + " image(s) to " + job.out_dir.string() +
                 (sum.video.empty() ? "" : " and " + sum.video.string()));
-  return 0;
+  return sum;
 }
 
 }  // namespace ofn::render

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "sim/render/camera.h"
 #include "sim/render/frame.h"
 #include "sim/render/scene_drawables.h"
@@ -58,9 +59,15 @@ struct RenderSummary {
   std::vector<std::string> notes;  ///< optional inputs that were absent or skipped
 };
 
-/// Runs `ofnsim render`. Returns 0 on success; 2 on bad input (missing or malformed run files,
-/// bad options, scene errors) and 3 on a rendering or output failure, with `error` set.
-int render_run(const RenderOptions& opt, std::string* error, RenderSummary* summary = nullptr);
+/// Which kind of failure render_run had (`ofnsim render` exits with 2 on bad input, 1 otherwise).
+enum class RenderFailure {
+  kBadInput,  ///< missing or malformed run files, bad options, scene errors
+  kFailed,    ///< a rendering or output failure
+};
+
+/// Runs `ofnsim render`: what it wrote, or what failed. On failure, `*failure` (if given) says
+/// which kind of failure it was.
+core::Result<RenderSummary> render_run(const RenderOptions& opt, RenderFailure* failure = nullptr);
 
 // ---- The pieces, for tests, benchmarks and other callers. ----
 
@@ -123,10 +130,10 @@ struct RunData {
   std::vector<std::string> notes;
 };
 
-/// Reads a run folder. Returns false and sets `error` if timeseries.csv is missing or lacks a
-/// required column (t_s, x_m, y_m, z_m), if times decrease, or if the scene cannot be loaded.
-/// Optional files that are absent or malformed are skipped with a note.
-bool load_run(const std::filesystem::path& dir, RunData* run, std::string* error);
+/// Reads a run folder. Fails if timeseries.csv is missing or lacks a required column (t_s, x_m,
+/// y_m, z_m), if times decrease, or if the scene cannot be loaded. Optional files that are absent
+/// or malformed are skipped with a note (RunData::notes).
+core::Result<RunData> load_run(const std::filesystem::path& dir);
 
 /// Interpolated vehicle state at time t (clamped to the track's span).
 VehicleView vehicle_at(const RunTrack& track, double t);

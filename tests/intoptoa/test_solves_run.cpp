@@ -2,8 +2,8 @@
 // project's LIDAR, perception and the planner with their defaults) towards a wall; the logged
 // command trajectories must start where the vehicle was when each was solved (nav = truth by
 // default), be in order, climb over the wall, and be read by `ofnsim render`'s run loader.
-#include "tests/test_tmp.h"
 #include <gtest/gtest.h>
+#include "tests/test_tmp.h"
 
 #include <algorithm>
 #include <cmath>
@@ -45,9 +45,8 @@ run: {duration: )" << duration << R"(, stop_on_collision: false, record_wall_tim
 }
 
 std::vector<double> column(const render::CsvTable& t, const char* name) {
-  std::string err;
-  auto c = t.numbers(name, &err);
-  EXPECT_TRUE(c.has_value()) << err;
+  const core::Result<std::vector<double>> c = t.numbers(name);
+  EXPECT_TRUE(c) << c.error();
   return c ? *c : std::vector<double>{};
 }
 
@@ -62,14 +61,15 @@ TEST(IntoptoaSolvesLog, RealRunWritesOrderedTrajectoriesFromTheVehicleThatRender
     EXPECT_EQ(header, "solve,t_solve_s,x_m,y_m,z_m,t_s,t_active_s,status");
   }
   render::CsvTable tab;
-  std::string err;
-  ASSERT_TRUE(tab.load(file, &err)) << err;
+  const core::Status loaded = tab.load(file);
+  ASSERT_TRUE(loaded) << loaded.what;
   const auto id = column(tab, "solve"), ts = column(tab, "t_solve_s"), x = column(tab, "x_m"),
              y = column(tab, "y_m"), z = column(tab, "z_m"), t = column(tab, "t_s"),
              ta = column(tab, "t_active_s");
   ASSERT_GT(tab.rows(), 0u);
   render::CsvTable series;
-  ASSERT_TRUE(series.load(out / "timeseries.csv", &err)) << err;
+  const core::Status series_loaded = series.load(out / "timeseries.csv");
+  ASSERT_TRUE(series_loaded) << series_loaded.what;
   const auto st = column(series, "t_s"), sx = column(series, "x_m"), sy = column(series, "y_m"),
              sz = column(series, "z_m");
   ASSERT_GE(st.size(), 2u);
@@ -109,8 +109,9 @@ TEST(IntoptoaSolvesLog, RealRunWritesOrderedTrajectoriesFromTheVehicleThatRender
   EXPECT_LE(solves, 7);
   EXPECT_GT(z_max, 12.0) << "no planned trajectory climbs over the 12 m wall";
   // `ofnsim render`'s loader reads them as the commands layer.
-  render::RunData run;
-  ASSERT_TRUE(render::load_run(out, &run, &err)) << err;
+  const core::Result<render::RunData> loaded_run = render::load_run(out);
+  ASSERT_TRUE(loaded_run) << loaded_run.error();
+  const render::RunData& run = *loaded_run;
   ASSERT_EQ(run.solves.size(), static_cast<std::size_t>(solves));
   EXPECT_FLOAT_EQ(run.solves.front().points.front().x(), static_cast<float>(x[0]));
   EXPECT_DOUBLE_EQ(run.solves.front().t_s, ts[0]);
@@ -123,8 +124,8 @@ TEST(IntoptoaSolvesLog, SwitchedOffWritesNoFileAndIntervalZeroLogsEverySolve) {
   EXPECT_FALSE(fs::exists(off / "guidance" / "solves.csv"));
   const fs::path all = fly("all", "1 s", ", intoptoa: {log_solves: {interval: 0 s, spacing: 1 s}}");
   render::CsvTable tab;
-  std::string err;
-  ASSERT_TRUE(tab.load(all / "guidance" / "solves.csv", &err)) << err;
+  const core::Status loaded = tab.load(all / "guidance" / "solves.csv");
+  ASSERT_TRUE(loaded) << loaded.what;
   const auto ts = column(tab, "t_solve_s");
   std::vector<double> starts;
   for (std::size_t r = 0; r < ts.size(); ++r)

@@ -12,11 +12,13 @@
 #include <filesystem>
 #include <string>
 
+#include "core/error.h"
 #include "sim/render/renderer.h"
 #include "sim/render/run_replay.h"
 #include "tests/render/synthetic_run.h"
 
 namespace fs = std::filesystem;
+namespace core = ofn::core;
 using namespace ofn::render;
 
 namespace {
@@ -76,16 +78,18 @@ struct Setup {
 };
 
 bool setup(Setup* s, int msaa, benchmark::State& state) {
-  std::string err;
-  if (!load_run(run_dir(), &s->run, &err)) {
-    state.SkipWithError(err.c_str());
+  core::Result<RunData> run = load_run(run_dir());
+  if (!run) {
+    state.SkipWithError(run.error().c_str());
     return false;
   }
-  s->renderer = Renderer::create(1280, 720, &err, msaa);
-  if (!s->renderer) {
-    state.SkipWithError(err.c_str());
+  s->run = std::move(*run);
+  core::Result<std::unique_ptr<Renderer>> renderer = Renderer::create(1280, 720, msaa);
+  if (!renderer) {
+    state.SkipWithError(renderer.error().c_str());
     return false;
   }
+  s->renderer = std::move(*renderer);
   if (s->run.scene) s->draws = upload_scene(*s->renderer, *s->run.scene);
   return true;
 }
@@ -99,14 +103,13 @@ void BM_RenderFrame(benchmark::State& state) {
   style.view = view;
   const Bounds b = run_bounds(s.run);
   Image img;
-  std::string err;
   double t = 0.0;
   const double cpu0 = process_cpu_s();
   for (auto _ : state) {
     const Frame f = build_frame(s.run, s.draws, t, style);
     const Camera cam = fit_camera(view, b, 1280.0 / 720.0, vehicle_at(s.run.track, t));
-    if (!s.renderer->render(f, cam, &img, &err)) {
-      state.SkipWithError(err.c_str());
+    if (const core::Status st = s.renderer->render(f, cam, &img); !st) {
+      state.SkipWithError(st.what.c_str());
       return;
     }
     benchmark::DoNotOptimize(img.rgb.data());
@@ -122,9 +125,11 @@ void BM_RenderFrame(benchmark::State& state) {
   state.SetLabel(std::string(view_name(view)) + (msaa ? " msaa4" : " no-msaa"));
   if (const char* dump = std::getenv("OFN_RENDER_DUMP")) {
     const Frame f = build_frame(s.run, s.draws, 25.0, style);
-    s.renderer->render(f, fit_camera(view, b, 1280.0 / 720.0, vehicle_at(s.run.track, 25.0)), &img,
-                       &err);
-    write_png(fs::path(dump) / (std::string("bench_") + view_name(view) + ".png"), img, &err);
+    core::Status st = s.renderer->render(
+        f, fit_camera(view, b, 1280.0 / 720.0, vehicle_at(s.run.track, 25.0)), &img);
+    if (st)
+      st = write_png(fs::path(dump) / (std::string("bench_") + view_name(view) + ".png"), img);
+    if (!st) std::fprintf(stderr, "OFN_RENDER_DUMP: %s\n", st.what.c_str());
   }
 }
 BENCHMARK(BM_RenderFrame)
@@ -144,15 +149,15 @@ void BM_RenderAndWritePng(benchmark::State& state) {
   FrameStyle style;
   const Bounds b = run_bounds(s.run);
   Image img;
-  std::string err;
   double t = 0.0;
   std::uintmax_t bytes = 0;
   for (auto _ : state) {
     const Frame f = build_frame(s.run, s.draws, t, style);
-    s.renderer->render(f, fit_camera(View::kIso, b, 1280.0 / 720.0), &img, &err);
+    core::Status st = s.renderer->render(f, fit_camera(View::kIso, b, 1280.0 / 720.0), &img);
     const fs::path out = next_png("frame");
-    if (!write_png(out, img, &err, state.range(0) == 0 ? PngSpeed::kFast : PngSpeed::kSmall)) {
-      state.SkipWithError(err.c_str());
+    if (st) st = write_png(out, img, state.range(0) == 0 ? PngSpeed::kFast : PngSpeed::kSmall);
+    if (!st) {
+      state.SkipWithError(st.what.c_str());
       return;
     }
     bytes = fs::file_size(out);
@@ -175,14 +180,20 @@ void BM_EncodePng(benchmark::State& state) {
   Setup s;
   if (!setup(&s, 0, state)) return;
   Image img;
-  std::string err;
-  s.renderer->render(build_frame(s.run, s.draws, 25.0, FrameStyle{}),
-                     fit_camera(View::kIso, run_bounds(s.run), 1280.0 / 720.0), &img, &err);
+  if (const core::Status st =
+          s.renderer->render(build_frame(s.run, s.draws, 25.0, FrameStyle{}),
+                             fit_camera(View::kIso, run_bounds(s.run), 1280.0 / 720.0), &img);
+      !st) {
+    state.SkipWithError(st.what.c_str());
+    return;
+  }
   std::uintmax_t bytes = 0;
   for (auto _ : state) {
     const fs::path out = next_png("encode");
-    if (!write_png(out, img, &err, state.range(0) == 0 ? PngSpeed::kFast : PngSpeed::kSmall)) {
-      state.SkipWithError(err.c_str());
+    if (const core::Status st =
+            write_png(out, img, state.range(0) == 0 ? PngSpeed::kFast : PngSpeed::kSmall);
+        !st) {
+      state.SkipWithError(st.what.c_str());
       return;
     }
     bytes = fs::file_size(out);
@@ -202,15 +213,16 @@ void BM_Replay40sAt10Fps(benchmark::State& state) {
   o.video = state.range(0) != 0;
   o.out_dir = bench_tmp() / ("replay" + std::to_string(state.range(0)));
   RenderSummary sum;
-  std::string err;
   rusage c0{};
   getrusage(RUSAGE_CHILDREN, &c0);
   const double cpu0 = process_cpu_s();
   for (auto _ : state) {
-    if (render_run(o, &err, &sum) != 0) {
-      state.SkipWithError(err.c_str());
+    core::Result<RenderSummary> rendered = render_run(o);
+    if (!rendered) {
+      state.SkipWithError(rendered.error().c_str());
       return;
     }
+    sum = std::move(*rendered);
   }
   rusage c1{};
   getrusage(RUSAGE_CHILDREN, &c1);

@@ -22,8 +22,8 @@ inline bool reddish(Rgba a) {
 /// images by eye); does nothing otherwise.
 inline void maybe_dump(const Image& img, const std::string& name) {
   if (const char* dir = std::getenv("OFN_RENDER_DUMP")) {
-    std::string err;
-    write_png(std::string(dir) + "/" + name + ".png", img, &err);
+    // A dump is for looking at; one that cannot be written does not fail the test.
+    static_cast<void>(write_png(std::string(dir) + "/" + name + ".png", img));
   }
 }
 

@@ -200,28 +200,37 @@ TEST(Image, PngRoundTripIsExactAndAtomic) {
     for (int x = 0; x < 7; ++x)
       img.set(x, y,
               {static_cast<std::uint8_t>(30 * x), static_cast<std::uint8_t>(50 * y), 77, 255});
-  std::string err;
-  ASSERT_TRUE(write_png(dir / "a.png", img, &err)) << err;
+  const core::Status written = write_png(dir / "a.png", img);
+  ASSERT_TRUE(written) << written.what;
   EXPECT_FALSE(fs::exists(dir / "a.png.tmp"));
-  const Image back = read_png(dir / "a.png", &err);
-  ASSERT_EQ(back.width, 7) << err;
-  EXPECT_EQ(back.rgb, img.rgb);
-  const ImageDiff d = compare_images(img, back, 0);
+  const core::Result<Image> back = read_png(dir / "a.png");
+  ASSERT_TRUE(back) << back.error();
+  ASSERT_EQ(back->width, 7);
+  EXPECT_EQ(back->rgb, img.rgb);
+  const ImageDiff d = compare_images(img, *back, 0);
   EXPECT_TRUE(d.same_size);
   EXPECT_EQ(d.max_abs, 0);
   // Errors are reported, not thrown.
-  EXPECT_FALSE(write_png(dir / "no_such_dir" / "b.png", img, &err));
-  EXPECT_NE(err.find("cannot create"), std::string::npos) << err;
+  const core::Status no_dir = write_png(dir / "no_such_dir" / "b.png", img);
+  EXPECT_FALSE(no_dir);
+  EXPECT_NE(no_dir.what.find("cannot create"), std::string::npos) << no_dir.what;
   // An existing file is replaced only when the caller says it wrote it.
-  EXPECT_FALSE(write_png(dir / "a.png", img, &err));
-  EXPECT_NE(err.find("refusing to replace"), std::string::npos) << err;
-  EXPECT_TRUE(write_png(dir / "a.png", img, &err, PngSpeed::kFast, core::Replace::kAllowed)) << err;
+  const core::Status exists = write_png(dir / "a.png", img);
+  EXPECT_FALSE(exists);
+  EXPECT_NE(exists.what.find("refusing to replace"), std::string::npos) << exists.what;
+  const core::Status replaced =
+      write_png(dir / "a.png", img, PngSpeed::kFast, core::Replace::kAllowed);
+  EXPECT_TRUE(replaced) << replaced.what;
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_FALSE(e.path().filename().string().ends_with(".tmp")) << e.path();
   std::ofstream(dir / "junk.png") << "not a png";
-  EXPECT_TRUE(read_png(dir / "junk.png", &err).empty());
-  EXPECT_NE(err.find("not a PNG"), std::string::npos) << err;
-  EXPECT_FALSE(write_png(dir / "c.png", Image{}, &err));
+  const core::Result<Image> junk = read_png(dir / "junk.png");
+  EXPECT_FALSE(junk);
+  EXPECT_EQ(junk.error(), "read_png " + (dir / "junk.png").string() + ": not a PNG file");
+  const core::Status empty = write_png(dir / "c.png", Image{});
+  EXPECT_FALSE(empty);
+  EXPECT_EQ(empty.what, "write_png " + (dir / "c.png").string() +
+                            ": image is empty or its buffer does not match its size");
 }
 
 TEST(Image, CompareCountsPixelsOverTolerance) {

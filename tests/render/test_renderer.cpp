@@ -19,10 +19,15 @@ using testing::reddish;
 constexpr Rgba kBg{205, 220, 235, 255};
 
 std::unique_ptr<Renderer> make(int w, int h, int msaa = 0) {
-  std::string err;
-  auto r = Renderer::create(w, h, &err, msaa);
-  EXPECT_TRUE(r) << err;
-  return r;
+  core::Result<std::unique_ptr<Renderer>> r = Renderer::create(w, h, msaa);
+  EXPECT_TRUE(r) << r.error();
+  return r ? std::move(*r) : nullptr;
+}
+
+// A Status as a test assertion that shows what failed: ASSERT_TRUE(succeeded(st)).
+::testing::AssertionResult succeeded(const core::Status& st) {
+  if (st) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << st.what;
 }
 
 Camera look_from(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
@@ -43,25 +48,28 @@ bool all_background(const Image& img, Rgba bg) {
 }
 
 TEST(Renderer, RejectsBadSizeWithClearMessage) {
-  std::string err;
-  EXPECT_EQ(Renderer::create(0, 100, &err), nullptr);
-  EXPECT_NE(err.find("out of range"), std::string::npos) << err;
-  EXPECT_EQ(Renderer::create(100, kMaxImageSide + 1, &err), nullptr);
-  EXPECT_NE(err.find("100x8193"), std::string::npos) << err;
-  EXPECT_EQ(Renderer::create(64, 64, &err, -1), nullptr);
+  const core::Result<std::unique_ptr<Renderer>> zero = Renderer::create(0, 100);
+  EXPECT_FALSE(zero);
+  EXPECT_EQ(zero.error(), "renderer: image size 0x100 out of range (1..8192 each side)");
+  const core::Result<std::unique_ptr<Renderer>> tall = Renderer::create(100, kMaxImageSide + 1);
+  EXPECT_FALSE(tall);
+  EXPECT_NE(tall.error().find("100x8193"), std::string::npos) << tall.error();
+  const core::Result<std::unique_ptr<Renderer>> msaa = Renderer::create(64, 64, -1);
+  EXPECT_FALSE(msaa);
+  EXPECT_EQ(msaa.error(), "renderer: msaa_samples -1 out of range (0..16)");
 }
 
 TEST(Renderer, WorksWithNoDisplaySet) {
   ::unsetenv("DISPLAY");
   ::unsetenv("WAYLAND_DISPLAY");
-  std::string err;
-  auto r = Renderer::create(32, 24, &err, 0);
-  ASSERT_TRUE(r) << err;
+  core::Result<std::unique_ptr<Renderer>> created = Renderer::create(32, 24, 0);
+  ASSERT_TRUE(created) << created.error();
+  const std::unique_ptr<Renderer>& r = *created;
   EXPECT_FALSE(r->gl_info().empty());
   Frame f;
   f.background = {10, 20, 30, 255};
   Image img;
-  ASSERT_TRUE(r->render(f, Camera{}, &img, &err)) << err;
+  ASSERT_TRUE(succeeded(r->render(f, Camera{}, &img)));
   ASSERT_EQ(img.width, 32);
   ASSERT_EQ(img.height, 24);
   EXPECT_TRUE(all_background(img, f.background));
@@ -78,15 +86,14 @@ TEST(Renderer, ObjectInFrontIsSeenAndBehindIsNot) {
   d.mesh = box;
   d.color = {220, 30, 30, 255};
   f.meshes.push_back(d);
-  std::string err;
   Image img;
   // Box 20 m ahead along +x: the image centre must be red.
-  ASSERT_TRUE(r->render(f, look_from({-20, 0, 0}, {0, 0, 0}), &img, &err)) << err;
+  ASSERT_TRUE(succeeded(r->render(f, look_from({-20, 0, 0}, {0, 0, 0}), &img)));
   maybe_dump(img, "front");
   EXPECT_TRUE(reddish(img.at(48, 36)));
   EXPECT_TRUE(near_color(img.at(2, 2), kBg, 0));
   // Same eye, looking away (+x is now behind): nothing but background.
-  ASSERT_TRUE(r->render(f, look_from({-20, 0, 0}, {-40, 0, 0}), &img, &err)) << err;
+  ASSERT_TRUE(succeeded(r->render(f, look_from({-20, 0, 0}, {-40, 0, 0}), &img)));
   EXPECT_TRUE(all_background(img, kBg));
 }
 
@@ -104,8 +111,7 @@ TEST(Renderer, BoxAppearsWhereTheCameraProjectsIt) {
   f.meshes.push_back(d);
   const Camera cam = look_from({-30, -25, 20}, {0, 0, 0});
   Image img;
-  std::string err;
-  ASSERT_TRUE(r->render(f, cam, &img, &err)) << err;
+  ASSERT_TRUE(succeeded(r->render(f, cam, &img)));
   const auto px = cam.project(where, 160, 120);
   ASSERT_TRUE(px);
   EXPECT_TRUE(reddish(img.at(static_cast<int>(px->x()), static_cast<int>(px->y()))));
@@ -124,12 +130,11 @@ TEST(Renderer, LayerSwitchedOffIsNotDrawn) {
   d.layer = kLayerScene;
   f.meshes.push_back(d);
   Image img;
-  std::string err;
   const Camera cam = look_from({-20, 0, 0}, {0, 0, 0});
-  ASSERT_TRUE(r->render(f, cam, &img, &err)) << err;
+  ASSERT_TRUE(succeeded(r->render(f, cam, &img)));
   EXPECT_TRUE(reddish(img.at(32, 24)));
   f.layers = *parse_layers("-scene");
-  ASSERT_TRUE(r->render(f, cam, &img, &err)) << err;
+  ASSERT_TRUE(succeeded(r->render(f, cam, &img)));
   EXPECT_TRUE(all_background(img, kBg));
 }
 
@@ -155,8 +160,7 @@ TEST(Renderer, TranslucentSurfaceBlendsWithBackground) {
   cam.up = {0, 1, 0};
   cam.ortho_half_height = 10.0;
   Image img;
-  std::string err;
-  ASSERT_TRUE(r->render(f, cam, &img, &err)) << err;
+  ASSERT_TRUE(succeeded(r->render(f, cam, &img)));
   const Rgba c = img.at(20, 15);
   const double shade = 0.45 + 0.60 * kLightDirW.z();
   const double a = 128.0 / 255.0;
@@ -179,8 +183,7 @@ TEST(Renderer, LinePassingBehindCameraIsClippedAtNearPlane) {
   f.lines.push_back(l);
   const Camera cam = look_from({0, 0, 0}, {10, 0, 0});
   Image img;
-  std::string err;
-  ASSERT_TRUE(r->render(f, cam, &img, &err)) << err;
+  ASSERT_TRUE(succeeded(r->render(f, cam, &img)));
   maybe_dump(img, "line_clip");
   const auto far_px = cam.project({30, 2, 0}, 120, 90);
   ASSERT_TRUE(far_px);
@@ -211,8 +214,7 @@ TEST(Renderer, DashedLineHasGaps) {
   cam.target = {0, 0, 0};
   cam.ortho_half_height = 2.0;  // 20 m wide at aspect 5
   Image img;
-  std::string err;
-  ASSERT_TRUE(r->render(f, cam, &img, &err)) << err;
+  ASSERT_TRUE(succeeded(r->render(f, cam, &img)));
   // Walk along the middle row: 10 dashes of 55 % duty, so both dark and background runs.
   int dark = 0, transitions = 0;
   bool prev = false;
@@ -238,8 +240,7 @@ TEST(Renderer, PointsAreDrawnAtTheirProjection) {
   f.points.push_back(pc);
   const Camera cam = look_from({-20, 0, 0}, {0, 0, 0});
   Image img;
-  std::string err;
-  ASSERT_TRUE(r->render(f, cam, &img, &err)) << err;
+  ASSERT_TRUE(succeeded(r->render(f, cam, &img)));
   for (const auto& p : pc.points) {
     const auto px = cam.project(p.cast<double>(), 80, 60);
     ASSERT_TRUE(px);
@@ -259,12 +260,11 @@ TEST(Renderer, VehicleIsDrawnAtItsPose) {
   f.vehicle = v;
   const Camera cam = look_from({40, 10, 14}, {50, 20, 10});
   Image img;
-  std::string err;
-  ASSERT_TRUE(r->render(f, cam, &img, &err)) << err;
+  ASSERT_TRUE(succeeded(r->render(f, cam, &img)));
   maybe_dump(img, "vehicle");
   EXPECT_TRUE(reddish(img.at(60, 45)));
   f.layers = *parse_layers("-vehicle");
-  ASSERT_TRUE(r->render(f, cam, &img, &err)) << err;
+  ASSERT_TRUE(succeeded(r->render(f, cam, &img)));
   EXPECT_TRUE(all_background(img, kBg));
 }
 
@@ -276,9 +276,9 @@ TEST(Renderer, UnknownMeshIdIsAnError) {
   d.mesh = 7;
   f.meshes.push_back(d);
   Image img;
-  std::string err;
-  EXPECT_FALSE(r->render(f, Camera{}, &img, &err));
-  EXPECT_NE(err.find("mesh id 7"), std::string::npos) << err;
+  const core::Status st = r->render(f, Camera{}, &img);
+  EXPECT_FALSE(st);
+  EXPECT_EQ(st.what, "render: mesh id 7 was not added to this renderer");
   Mesh bad = make_box({1, 1, 1});
   bad.normals.pop_back();
   EXPECT_EQ(r->add_mesh(bad), -1);
@@ -294,9 +294,8 @@ TEST(Renderer, SameFrameRendersByteIdentical) {
   f.text = {"T 1.0 s"};
   const Camera cam = look_from({-12, -9, 6}, {0, 0, 0});
   Image a, b;
-  std::string err;
-  ASSERT_TRUE(r->render(f, cam, &a, &err)) << err;
-  ASSERT_TRUE(r->render(f, cam, &b, &err)) << err;
+  ASSERT_TRUE(succeeded(r->render(f, cam, &a)));
+  ASSERT_TRUE(succeeded(r->render(f, cam, &b)));
   EXPECT_EQ(a.rgb, b.rgb);
 }
 
@@ -345,17 +344,18 @@ TEST(Renderer, TinySceneMatchesCommittedReference) {
   const Frame f = reference_frame(*r);
   Camera cam = look_from({-35, -40, 30}, {0, 0, 4});
   Image img;
-  std::string err;
-  ASSERT_TRUE(r->render(f, cam, &img, &err)) << err;
+  ASSERT_TRUE(succeeded(r->render(f, cam, &img)));
   const std::filesystem::path ref =
       std::filesystem::path(OFN_SOURCE_DIR) / "tests/render/data/reference_tiny.png";
   if (std::getenv("OFN_UPDATE_REFERENCE")) {
-    ASSERT_TRUE(write_png(ref, img, &err)) << err;
+    ASSERT_TRUE(succeeded(write_png(ref, img)));
     GTEST_SKIP() << "reference image rewritten: " << ref;
   }
   maybe_dump(img, "reference_now");
-  const Image want = read_png(ref, &err);
-  ASSERT_FALSE(want.empty()) << err;
+  const core::Result<Image> read = read_png(ref);
+  ASSERT_TRUE(read) << read.error();
+  const Image& want = *read;
+  ASSERT_FALSE(want.empty());
   const ImageDiff d = compare_images(img, want, 40);
   ASSERT_TRUE(d.same_size);
   // llvmpipe is deterministic on one machine; the tolerance allows other Mesa versions to

@@ -14,6 +14,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include "core/error.h"
 #include "core/process.h"
 
 namespace fs = std::filesystem;
@@ -50,34 +51,49 @@ std::string straight_timeseries() {
 
 TEST(CsvTable, ReadsColumnsByNameAndIgnoresUnknownOnes) {
   CsvTable t;
-  std::string err;
-  ASSERT_TRUE(t.parse("# comment\nb_m, a_s ,junk\n1, 2, x\n\n3,4,y\n", "mem", &err)) << err;
+  const core::Status parsed = t.parse("# comment\nb_m, a_s ,junk\n1, 2, x\n\n3,4,y\n", "mem");
+  ASSERT_TRUE(parsed) << parsed.what;
   EXPECT_EQ(t.rows(), 2u);
-  auto a = t.numbers("a_s", &err);
-  ASSERT_TRUE(a) << err;
+  const core::Result<std::vector<double>> a = t.numbers("a_s");
+  ASSERT_TRUE(a) << a.error();
   EXPECT_EQ(*a, (std::vector<double>{2, 4}));
   EXPECT_EQ((*t.strings("junk"))[1], "y");
-  EXPECT_FALSE(t.numbers("c_m", &err));
-  EXPECT_NE(err.find("missing column 'c_m'"), std::string::npos) << err;
-  EXPECT_FALSE(t.numbers("junk", &err));
-  EXPECT_NE(err.find("row 1 column junk"), std::string::npos) << err;
+  const core::Result<std::vector<double>> missing = t.numbers("c_m");
+  EXPECT_FALSE(missing);
+  EXPECT_EQ(missing.error(), "mem: missing column 'c_m'");
+  const core::Result<std::vector<double>> text = t.numbers("junk");
+  EXPECT_FALSE(text);
+  EXPECT_EQ(text.error(), "mem: row 1 column junk: 'x' is not a finite number");
+  // An optional column: absent is no failure (nullopt), present is its values, and a value that
+  // is not a number is a failure as in numbers().
+  const core::Result<std::optional<std::vector<double>>> absent = t.numbers_opt("c_m");
+  ASSERT_TRUE(absent) << absent.error();
+  EXPECT_FALSE(*absent);
+  const core::Result<std::optional<std::vector<double>>> present = t.numbers_opt("b_m");
+  ASSERT_TRUE(present) << present.error();
+  ASSERT_TRUE(*present);
+  EXPECT_EQ(**present, (std::vector<double>{1, 3}));
+  const core::Result<std::optional<std::vector<double>>> bad = t.numbers_opt("junk");
+  EXPECT_FALSE(bad);
+  EXPECT_EQ(bad.error(), text.error());
 }
 
 TEST(CsvTable, RowWithWrongFieldCountIsAnErrorWithLine) {
   CsvTable t;
-  std::string err;
-  EXPECT_FALSE(t.parse("a,b\n1,2\n3\n", "f.csv", &err));
-  EXPECT_NE(err.find("f.csv:3"), std::string::npos) << err;
-  EXPECT_FALSE(t.parse("", "empty.csv", &err));
-  EXPECT_NE(err.find("no header"), std::string::npos) << err;
+  const core::Status short_row = t.parse("a,b\n1,2\n3\n", "f.csv");
+  EXPECT_FALSE(short_row);
+  EXPECT_NE(short_row.what.find("f.csv:3"), std::string::npos) << short_row.what;
+  const core::Status empty = t.parse("", "empty.csv");
+  EXPECT_FALSE(empty);
+  EXPECT_NE(empty.what.find("no header"), std::string::npos) << empty.what;
 }
 
 TEST(RunReplay, LoadsTrackAndInterpolates) {
   const fs::path d = temp_dir("load_track");
   write(d / "timeseries.csv", straight_timeseries());
-  RunData run;
-  std::string err;
-  ASSERT_TRUE(load_run(d, &run, &err)) << err;
+  const core::Result<RunData> loaded = load_run(d);
+  ASSERT_TRUE(loaded) << loaded.error();
+  const RunData& run = *loaded;
   ASSERT_EQ(run.track.t.size(), 41u);
   EXPECT_TRUE(run.track.has_attitude);
   EXPECT_EQ(run.track.status.back(), "arrived");
@@ -97,9 +113,9 @@ TEST(RunReplay, StatusFromSummaryAndClearanceBoxColumn) {
   write(d / "timeseries.csv",
         "t_s,x_m,y_m,z_m,in_clearance_box\n0,0,0,5,0\n1,1,0,5,1\n2,2,0,5,0\n");
   write(d / "summary.json", R"({"status": "arrived", "sim_time_s": 2.0})");
-  RunData run;
-  std::string err;
-  ASSERT_TRUE(load_run(d, &run, &err)) << err;
+  const core::Result<RunData> loaded = load_run(d);
+  ASSERT_TRUE(loaded) << loaded.error();
+  const RunData& run = *loaded;
   EXPECT_EQ(run.track.final_status, "arrived");
   auto last_line = [&](double t) { return build_frame(run, {}, t, FrameStyle{}).text.back(); };
   EXPECT_EQ(last_line(0.5), "status flying");
@@ -110,22 +126,21 @@ TEST(RunReplay, StatusFromSummaryAndClearanceBoxColumn) {
 TEST(RunReplay, MissingRequiredColumnIsNamed) {
   const fs::path d = temp_dir("missing_col");
   write(d / "timeseries.csv", "t_s,x_m,y_m\n0,0,0\n");
-  RunData run;
-  std::string err;
-  EXPECT_FALSE(load_run(d, &run, &err));
-  EXPECT_NE(err.find("z_m"), std::string::npos) << err;
-  std::string err2;
-  EXPECT_FALSE(load_run(d / "nope", &run, &err2));
-  EXPECT_NE(err2.find("timeseries.csv"), std::string::npos) << err2;
+  const core::Result<RunData> no_z = load_run(d);
+  EXPECT_FALSE(no_z);
+  EXPECT_NE(no_z.error().find("z_m"), std::string::npos) << no_z.error();
+  const core::Result<RunData> no_folder = load_run(d / "nope");
+  EXPECT_FALSE(no_folder);
+  EXPECT_NE(no_folder.error().find("timeseries.csv"), std::string::npos) << no_folder.error();
 }
 
 TEST(RunReplay, HeadingFollowsVelocityWithoutAttitudeColumns) {
   const fs::path d = temp_dir("heading");
   // Flying along +y: heading +90 deg.
   write(d / "timeseries.csv", "t_s,x_m,y_m,z_m\n0,0,0,5\n1,0,2,5\n2,0,4,5\n");
-  RunData run;
-  std::string err;
-  ASSERT_TRUE(load_run(d, &run, &err)) << err;
+  const core::Result<RunData> loaded = load_run(d);
+  ASSERT_TRUE(loaded) << loaded.error();
+  const RunData& run = *loaded;
   EXPECT_FALSE(run.track.has_attitude);
   const Eigen::Vector3d fwd = run.track.q[1] * Eigen::Vector3d::UnitX();
   EXPECT_NEAR(fwd.y(), 1.0, 1e-12);
@@ -144,9 +159,9 @@ TEST(RunReplay, OptionalGuidanceFilesAreReadOrSkippedWithANote) {
       "2,1,30,5,1,1,0.3,0,4\n");
   write(d / "guidance/grid.csv", "t_s,x_m,y_m,h_m\n1,20,0,8\n1,22,0,7\n1,20,2,8\n");
   write(d / "guidance/global_path.csv", "plan,t_s,x_m\n0,0,1\n");  // malformed: skipped
-  RunData run;
-  std::string err;
-  ASSERT_TRUE(load_run(d, &run, &err)) << err;
+  const core::Result<RunData> loaded = load_run(d);
+  ASSERT_TRUE(loaded) << loaded.error();
+  const RunData& run = *loaded;
   ASSERT_EQ(run.lidar_t.size(), 3u);
   EXPECT_EQ(run.lidar_t[0], 0.2);  // sorted by time
   ASSERT_EQ(run.solves.size(), 2u);
@@ -193,23 +208,25 @@ TEST(RunReplay, StillShowsVehicleInFollowView) {
   o.height = 120;
   o.time_s = 2.0;
   o.layers = *parse_layers("-trajectory,-text,-ground");
-  RenderSummary sum;
-  std::string err;
-  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
-  ASSERT_EQ(sum.images.size(), 1u);
-  EXPECT_EQ(sum.images[0], d / "render" / "still_follow_t2.00.png");
-  const Image img = read_png(sum.images[0], &err);
-  ASSERT_EQ(img.width, 160) << err;
-  testing::maybe_dump(img, "still_follow");
+  core::Result<RenderSummary> sum = render_run(o);
+  ASSERT_TRUE(sum) << sum.error();
+  ASSERT_EQ(sum->images.size(), 1u);
+  EXPECT_EQ(sum->images[0], d / "render" / "still_follow_t2.00.png");
+  const core::Result<Image> img = read_png(sum->images[0]);
+  ASSERT_TRUE(img) << img.error();
+  ASSERT_EQ(img->width, 160);
+  testing::maybe_dump(*img, "still_follow");
   // The follow camera looks at the vehicle: the image centre shows it (body under the
   // translucent rotor disc); without the vehicle layer it is background.
-  const Rgba c = img.at(80, 60);
+  const Rgba c = img->at(80, 60);
   o.layers &= ~kLayerVehicle;
-  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
-  const Image bare = read_png(sum.images[0], &err);
-  ASSERT_EQ(bare.width, 160) << err;
-  EXPECT_FALSE(testing::near_color(c, bare.at(80, 60), 40));
-  EXPECT_TRUE(testing::near_color(img.at(5, 5), bare.at(5, 5), 0));
+  sum = render_run(o);
+  ASSERT_TRUE(sum) << sum.error();
+  const core::Result<Image> bare = read_png(sum->images[0]);
+  ASSERT_TRUE(bare) << bare.error();
+  ASSERT_EQ(bare->width, 160);
+  EXPECT_FALSE(testing::near_color(c, bare->at(80, 60), 40));
+  EXPECT_TRUE(testing::near_color(img->at(5, 5), bare->at(5, 5), 0));
 }
 
 TEST(RunReplay, FramesAreNumberedAndCountMatchesFps) {
@@ -223,32 +240,36 @@ TEST(RunReplay, FramesAreNumberedAndCountMatchesFps) {
   o.frames = true;
   o.fps = 5.0;
   o.video = false;
-  RenderSummary sum;
-  std::string err;
   // A first render at 10 fps writes 41 frames; the 5 fps render after it removes the frames the
   // first one wrote (listed in the folder's manifest) and keeps a file it did not write.
   o.fps = 10.0;
-  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
-  ASSERT_EQ(sum.images.size(), 41u);
+  core::Result<RenderSummary> sum = render_run(o);
+  ASSERT_TRUE(sum) << sum.error();
+  ASSERT_EQ(sum->images.size(), 41u);
   write(d / "render/frames_chase/notes.txt", "mine");
   o.fps = 5.0;
-  sum = RenderSummary{};
-  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
+  sum = render_run(o);
+  ASSERT_TRUE(sum) << sum.error();
   // 4 s at 5 fps: t = 0, 0.2, ..., 4.0 -> 21 frames.
-  ASSERT_EQ(sum.images.size(), 21u);
-  EXPECT_EQ(sum.images.back().filename(), "frame_00020.png");
+  ASSERT_EQ(sum->images.size(), 21u);
+  EXPECT_EQ(sum->images.back().filename(), "frame_00020.png");
   EXPECT_TRUE(fs::exists(d / "render/frames_chase/frame_00020.png"));
   EXPECT_FALSE(fs::exists(d / "render/frames_chase/frame_00021.png"));
   EXPECT_FALSE(fs::exists(d / "render/frames_chase/frame_00040.png"));
   EXPECT_TRUE(fs::exists(d / "render/frames_chase/notes.txt"));
-  EXPECT_TRUE(sum.video.empty());
+  EXPECT_TRUE(sum->video.empty());
   // A frame name taken by a file render did not write is an error, and the file is kept: at 4 fps
   // (17 frames) the manifest forgets frame_00020, which is then planted.
   o.fps = 4.0;
-  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
+  sum = render_run(o);
+  ASSERT_TRUE(sum) << sum.error();
   write(d / "render/frames_chase/frame_00020.png", "old");
   o.fps = 5.0;
-  EXPECT_NE(render_run(o, &err, &sum), 0);
+  RenderFailure failure = RenderFailure::kBadInput;
+  const core::Result<RenderSummary> refused = render_run(o, &failure);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(failure, RenderFailure::kFailed);
+  const std::string& err = refused.error();
   EXPECT_NE(err.find("refusing to replace"), std::string::npos) << err;
   EXPECT_NE(err.find("frame_00020.png"), std::string::npos) << err;  // the name that is taken
   std::ifstream planted(d / "render/frames_chase/frame_00020.png");
@@ -267,38 +288,49 @@ TEST(RunReplay, VideoIsMadeWhenFfmpegIsOnPathAndSkippedWithANoteOtherwise) {
   o.height = 48;
   o.frames = true;
   o.fps = 2.0;
-  RenderSummary sum;
-  std::string err;
   const std::string saved_path = std::getenv("PATH") ? std::getenv("PATH") : "";
   ::setenv("PATH", (d / "empty_bin").c_str(), 1);
-  const int rc = render_run(o, &err, &sum);
+  core::Result<RenderSummary> sum = render_run(o);
   ::setenv("PATH", saved_path.c_str(), 1);
-  ASSERT_EQ(rc, 0) << err;
-  EXPECT_TRUE(sum.video.empty());
-  ASSERT_FALSE(sum.notes.empty());
-  EXPECT_NE(sum.notes.back().find("ffmpeg not on PATH"), std::string::npos) << sum.notes.back();
+  ASSERT_TRUE(sum) << sum.error();
+  EXPECT_TRUE(sum->video.empty());
+  ASSERT_FALSE(sum->notes.empty());
+  EXPECT_NE(sum->notes.back().find("ffmpeg not on PATH"), std::string::npos) << sum->notes.back();
   if (find_on_path("ffmpeg").empty()) GTEST_SKIP() << "ffmpeg not installed";
-  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
-  ASSERT_FALSE(sum.video.empty());
-  EXPECT_EQ(sum.video, d / "render" / "replay_side.mp4");
-  EXPECT_GT(fs::file_size(sum.video), 100u);
+  sum = render_run(o);
+  ASSERT_TRUE(sum) << sum.error();
+  ASSERT_FALSE(sum->video.empty());
+  EXPECT_EQ(sum->video, d / "render" / "replay_side.mp4");
+  EXPECT_GT(fs::file_size(sum->video), 100u);
   EXPECT_FALSE(fs::exists(d / "render" / ".replay_side.tmp.mp4"));
 }
 
 TEST(RunReplay, BadOptionsAreRejected) {
   RenderOptions o;
-  std::string err;
-  EXPECT_EQ(render_run(o, &err), 2);
+  // Each is bad input, with its failure's text.
+  auto rejected = [](const RenderOptions& opt) {
+    RenderFailure failure = RenderFailure::kFailed;
+    const core::Result<RenderSummary> r = render_run(opt, &failure);
+    EXPECT_FALSE(r);
+    EXPECT_EQ(failure, RenderFailure::kBadInput);
+    return r.error();
+  };
+  std::string err = rejected(o);
   EXPECT_NE(err.find("run folder or --scene"), std::string::npos) << err;
   o.run_dir = "x";
   o.width = 0;
-  EXPECT_EQ(render_run(o, &err), 2);
+  err = rejected(o);
   EXPECT_NE(err.find("--size 0x720"), std::string::npos) << err;
   o.width = 64;
   o.frames = true;
   o.fps = 0;
-  EXPECT_EQ(render_run(o, &err), 2);
+  err = rejected(o);
   EXPECT_NE(err.find("--fps"), std::string::npos) << err;
+  // A run folder without its time series.
+  o.frames = false;
+  o.run_dir = temp_dir("bad_input_run");
+  err = rejected(o);
+  EXPECT_NE(err.find("timeseries.csv"), std::string::npos) << err;
 }
 
 TEST(RunReplay, NiceGridSpacing) {
@@ -338,9 +370,9 @@ TEST(SceneDrawables, InlineSceneIsDrawnAndOutlined) {
   const fs::path d = temp_dir("inline_scene");
   write(d / "timeseries.csv", straight_timeseries());
   write(d / "scenario.resolved.yaml", kInlineScenario);
-  RunData run;
-  std::string err;
-  ASSERT_TRUE(load_run(d, &run, &err)) << err;
+  const core::Result<RunData> loaded = load_run(d);
+  ASSERT_TRUE(loaded) << loaded.error();
+  const RunData& run = *loaded;
   ASSERT_TRUE(run.scene);
   // Both boxes are of one class: merged into one mesh of 2 x 12 triangles.
   ASSERT_EQ(run.scene->items.size(), 1u);
@@ -374,11 +406,13 @@ TEST(SceneDrawables, InlineSceneIsDrawnAndOutlined) {
   o.width = 200;
   o.height = 100;
   o.layers = *parse_layers("-text,-vehicle,-trajectory,-waypoints");
-  RenderSummary sum;
-  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
-  EXPECT_TRUE(fs::exists(sum.outline_json));
-  const Image img = read_png(sum.images.at(0), &err);
-  ASSERT_FALSE(img.empty()) << err;
+  const core::Result<RenderSummary> sum = render_run(o);
+  ASSERT_TRUE(sum) << sum.error();
+  EXPECT_TRUE(fs::exists(sum->outline_json));
+  const core::Result<Image> read = read_png(sum->images.at(0));
+  ASSERT_TRUE(read) << read.error();
+  const Image& img = *read;
+  ASSERT_FALSE(img.empty());
   testing::maybe_dump(img, "inline_top");
   const Camera cam = fit_camera(View::kTop, run_bounds(run), 2.0, {});
   const auto px = cam.project({20, 0, 8}, 200, 100);
@@ -395,10 +429,9 @@ TEST(SceneDrawables, BadSceneInScenarioIsAnErrorWithLocation) {
   const fs::path d = temp_dir("bad_scene");
   write(d / "timeseries.csv", straight_timeseries());
   write(d / "scenario.resolved.yaml", "scene:\n  objects:\n    - {shape: blob}\n");
-  RunData run;
-  std::string err;
-  EXPECT_FALSE(load_run(d, &run, &err));
-  EXPECT_NE(err.find("scenario.resolved.yaml:"), std::string::npos) << err;
+  const core::Result<RunData> loaded = load_run(d);
+  EXPECT_FALSE(loaded);
+  EXPECT_NE(loaded.error().find("scenario.resolved.yaml:"), std::string::npos) << loaded.error();
 }
 
 TEST(SceneDrawables, SceneFileRendersAlone) {
@@ -410,11 +443,10 @@ TEST(SceneDrawables, SceneFileRendersAlone) {
   o.out_dir = d;
   o.width = 160;
   o.height = 90;
-  RenderSummary sum;
-  std::string err;
-  ASSERT_EQ(render_run(o, &err, &sum), 0) << err;
-  ASSERT_EQ(sum.images.size(), 1u);
-  EXPECT_EQ(sum.images[0].filename(), "case4_iso.png");
+  const core::Result<RenderSummary> sum = render_run(o);
+  ASSERT_TRUE(sum) << sum.error();
+  ASSERT_EQ(sum->images.size(), 1u);
+  EXPECT_EQ(sum->images[0].filename(), "case4_iso.png");
   EXPECT_TRUE(fs::exists(d / "scene_outline.json"));
 }
 
@@ -451,9 +483,11 @@ TEST(PlotRun, WritesFiguresAndNamesMissingColumns) {
   ASSERT_EQ(python({script, d.string(), "--out", (d / "plots").string()}, d / "log.txt"), 0)
       << "see " << (d / "log.txt");
   for (const char* f : {"top.png", "side.png", "history.png"}) {
-    std::string err;
-    const Image img = read_png(d / "plots" / f, &err);
-    EXPECT_GT(img.width, 500) << f << ": " << err;
+    const core::Result<Image> img = read_png(d / "plots" / f);
+    EXPECT_TRUE(img) << f << ": " << img.error();
+    if (img) {
+      EXPECT_GT(img->width, 500) << f;
+    }
   }
   write(d / "timeseries.csv", "t_s,x_m,y_m\n0,0,0\n");
   EXPECT_EQ(python({script, d.string()}, d / "err.txt"), 2);
