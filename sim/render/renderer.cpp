@@ -144,7 +144,8 @@ void main() {
 }
 )";
 
-GLuint compile(GLenum type, const char* src, std::string* log) {
+// The compiled shader, or what failed: the compiler's log.
+core::Result<GLuint> compile(GLenum type, const char* src) {
   GLuint s = gl::fns().glCreateShader(type);
   gl::fns().glShaderSource(s, 1, &src, nullptr);
   gl::fns().glCompileShader(s);
@@ -154,24 +155,36 @@ GLuint compile(GLenum type, const char* src, std::string* log) {
     char buf[2048];
     GLsizei n = 0;
     gl::fns().glGetShaderInfoLog(s, sizeof(buf), &n, buf);
-    *log = std::string(buf, static_cast<std::size_t>(n));
     gl::fns().glDeleteShader(s);
-    return 0;
+    return core::failure(std::string(buf, static_cast<std::size_t>(n)));
   }
   return s;
 }
 
 // The linked program, or what failed ("shader compilation failed: LOG", "shader link failed: LOG").
 core::Result<GLuint> link(const char* vs, const char* gs, const char* fs) {
-  std::string log;
-  GLuint v = compile(GL_VERTEX_SHADER, vs, &log);
-  GLuint g = (v && gs) ? compile(GL_GEOMETRY_SHADER, gs, &log) : 0;
-  GLuint f = (v && (g || !gs)) ? compile(GL_FRAGMENT_SHADER, fs, &log) : 0;
-  if (!v || (gs && !g) || !f) {
-    if (v) gl::fns().glDeleteShader(v);
-    if (g) gl::fns().glDeleteShader(g);
-    return core::failure("shader compilation failed: " + log);
+  auto not_compiled = [](const core::Result<GLuint>& shader) {
+    return core::failure("shader compilation failed: " + shader.error());
+  };
+  const core::Result<GLuint> vertex = compile(GL_VERTEX_SHADER, vs);
+  if (!vertex) return not_compiled(vertex);
+  const GLuint v = *vertex;
+  GLuint g = 0;
+  if (gs) {
+    const core::Result<GLuint> geometry = compile(GL_GEOMETRY_SHADER, gs);
+    if (!geometry) {
+      gl::fns().glDeleteShader(v);
+      return not_compiled(geometry);
+    }
+    g = *geometry;
   }
+  const core::Result<GLuint> fragment = compile(GL_FRAGMENT_SHADER, fs);
+  if (!fragment) {
+    gl::fns().glDeleteShader(v);
+    if (g) gl::fns().glDeleteShader(g);
+    return not_compiled(fragment);
+  }
+  const GLuint f = *fragment;
   GLuint p = gl::fns().glCreateProgram();
   gl::fns().glAttachShader(p, v);
   if (g) gl::fns().glAttachShader(p, g);

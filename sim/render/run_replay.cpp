@@ -587,9 +587,6 @@ std::string time_tag(double t) {
   return buf;
 }
 
-constexpr int kBadInput = 2;  // a RenderJob step's result (0: done): RenderFailure::kBadInput
-constexpr int kFailed = 3;    // RenderFailure::kFailed
-
 // Checks the options: fails with the first problem.
 core::Status check_options(const RenderOptions& opt) {
   if (opt.width < 1 || opt.height < 1 || opt.width > kMaxImageSide || opt.height > kMaxImageSide)
@@ -653,7 +650,7 @@ core::Status run_ffmpeg(const fs::path& ffmpeg, const fs::path& frames_dir, doub
 
 // One render after its options are checked and its run is read: the output folder, the
 // renderer, and the encoding of a frame on a second thread while the next one renders. Its
-// steps return 0, or kBadInput / kFailed with `err` set.
+// steps return what failed; `failure` says of which kind.
 struct RenderJob {
   RenderJob(const RenderOptions& o, const RunData& r, bool scene, RenderSummary& s)
       : opt(o), run(r), scene_only(scene), sum(s) {}
@@ -662,7 +659,7 @@ struct RenderJob {
   const RunData& run;
   const bool scene_only;
   RenderSummary& sum;
-  std::string err;
+  RenderFailure failure = RenderFailure::kFailed;  // of a failed step: kBadInput if bad() said so
   fs::path out_dir;
   std::optional<core::OutputDir> out;
   std::unique_ptr<Renderer> renderer;
@@ -676,29 +673,25 @@ struct RenderJob {
   Image encoding;
   std::future<core::Status> pending;
 
-  int bad(const std::string& m) {
-    err = m;
-    return kBadInput;
-  }
-  int failed(const std::string& m) {
-    err = m;
-    return kFailed;
+  core::Status bad(const std::string& m) {
+    failure = RenderFailure::kBadInput;
+    return core::failure(m);
   }
   core::Replace replace_for(const std::string& rel) const {
     return out->listed(rel) ? core::Replace::kAllowed : core::Replace::kNever;
   }
 
-  int open();
-  bool finish_pending();
-  bool claim(const std::vector<std::string>& rels);
-  bool render_at(double t, const std::string& rel, core::Replace replace);
-  int render_still();
-  int render_frames();
-  int make_video(const fs::path& frames_dir);
+  core::Status open();
+  core::Status finish_pending();
+  core::Status claim(const std::vector<std::string>& rels);
+  core::Status render_at(double t, const std::string& rel, core::Replace replace);
+  core::Status render_still();
+  core::Status render_frames();
+  core::Status make_video(const fs::path& frames_dir);
 };
 
 // Opens the output folder, creates the renderer, uploads the scene and writes its outline.
-int RenderJob::open() {
+core::Status RenderJob::open() {
   out_dir =
       !opt.out_dir.empty() ? opt.out_dir : (scene_only ? fs::path(".") : opt.run_dir / "render");
   // Render adds images to a folder (which may be the current one): it never removes or replaces
@@ -708,11 +701,11 @@ int RenderJob::open() {
   } catch (const core::ConfigError& e) {
     return bad(e.what());
   } catch (const core::OutputError& e) {
-    return failed(e.what());
+    return core::failure(e.what());
   }
   const int msaa = opt.msaa_samples >= 0 ? opt.msaa_samples : (opt.frames ? 0 : 4);
   core::Result<std::unique_ptr<Renderer>> created = Renderer::create(opt.width, opt.height, msaa);
-  if (!created) return failed(created.error());
+  if (!created) return created.status();
   renderer = std::move(*created);
   if (run.scene) draws = upload_scene(*renderer, *run.scene);
   if (!run.scene_outline.empty()) {
@@ -720,7 +713,7 @@ int RenderJob::open() {
     try {
       out->write("scene_outline.json", run.scene_outline);
     } catch (const core::OutputError& e) {
-      return failed(e.what());
+      return core::failure(e.what());
     }
   }
   style.layers = opt.layers;
@@ -729,34 +722,32 @@ int RenderJob::open() {
   style.lidar_window_s = opt.lidar_window_s;
   aspect = double(opt.width) / double(opt.height);
   bounds = run_bounds(run);
-  return 0;
+  return {};
 }
 
-bool RenderJob::finish_pending() {
-  if (!pending.valid()) return true;
-  const core::Status st = pending.get();
-  err = st.what;
-  return st.ok;
+core::Status RenderJob::finish_pending() {
+  if (!pending.valid()) return {};
+  return pending.get();
 }
 
 // `rel` is the image's name relative to the output folder.
 // A name is claimed (listed in the manifest) before its file is placed, so a render killed
 // mid-way leaves no unlisted image that the next render could not replace. `replace` is
 // whether the name was listed before its claim: only then may an existing file be replaced.
-bool RenderJob::claim(const std::vector<std::string>& rels) {
+core::Status RenderJob::claim(const std::vector<std::string>& rels) {
   try {
     std::string taken;
-    if (out->claim_all(rels, &taken)) return true;
-    err = "refusing to replace " + (out_dir / taken).string() +
-          ": it exists and ofnsim did not write it there (it is not in the folder's "
-          ".ofnsim-manifest.json); move it away or choose another output folder";
+    if (out->claim_all(rels, &taken)) return {};
+    return core::failure("refusing to replace " + (out_dir / taken).string() +
+                         ": it exists and ofnsim did not write it there (it is not in the "
+                         "folder's .ofnsim-manifest.json); move it away or choose another "
+                         "output folder");
   } catch (const core::OutputError& e) {
-    err = e.what();
+    return core::failure(e.what());
   }
-  return false;
 }
 
-bool RenderJob::render_at(double t, const std::string& rel, core::Replace replace) {
+core::Status RenderJob::render_at(double t, const std::string& rel, core::Replace replace) {
   const fs::path path = out_dir / rel;
   Frame f = build_frame(run, draws, t, style);
   if (scene_only) {
@@ -766,39 +757,34 @@ bool RenderJob::render_at(double t, const std::string& rel, core::Replace replac
   const VehicleView veh =
       run.track.t.empty() ? VehicleView{bounds.center(), {}, {}} : vehicle_at(run.track, t);
   const Camera cam = fit_camera(opt.view, bounds, aspect, veh);
-  if (const core::Status st = renderer->render(f, cam, &img); !st) {
-    err = st.what;
-    return false;
-  }
+  if (core::Status st = renderer->render(f, cam, &img); !st) return st;
   if (!opt.frames) {
-    if (!claim({rel})) return false;
-    if (const core::Status st = write_png(path, img, PngSpeed::kSmall, replace); !st) {
-      err = st.what;
+    if (core::Status st = claim({rel}); !st) return st;
+    if (core::Status st = write_png(path, img, PngSpeed::kSmall, replace); !st) {
       if (replace == core::Replace::kNever) out->unclaim(rel);
-      return false;
+      return st;
     }
     out->record(rel);
   } else {
-    if (!finish_pending()) return false;
+    if (core::Status st = finish_pending(); !st) return st;
     std::swap(img, encoding);
     pending = std::async(std::launch::async, [&encoding = encoding, path, replace] {
       return write_png(path, encoding, PngSpeed::kFast, replace);
     });
   }
   sum.images.push_back(path);
-  return true;
+  return {};
 }
 
-int RenderJob::render_still() {
+core::Status RenderJob::render_still() {
   const double t = opt.time_s ? *opt.time_s : (run.track.t.empty() ? 0.0 : run.track.t.back());
   std::string name = scene_only ? opt.scene_file.stem().string() + "_" + view_name(opt.view)
                                 : std::string("still_") + view_name(opt.view);
   if (opt.time_s) name += "_t" + time_tag(t);
-  if (!render_at(t, name + ".png", replace_for(name + ".png"))) return failed(err);
-  return 0;
+  return render_at(t, name + ".png", replace_for(name + ".png"));
 }
 
-int RenderJob::render_frames() {
+core::Status RenderJob::render_frames() {
   if (run.track.t.empty()) return bad("--frames needs a run with a time series");
   const std::string frames_rel = std::string("frames_") + view_name(opt.view);
   const fs::path frames_dir = out_dir / frames_rel;
@@ -808,15 +794,15 @@ int RenderJob::render_frames() {
     out->remove_previous(frames_rel + "/");
     out->make_subdir(frames_rel);
   } catch (const core::OutputError& e) {
-    return failed(e.what());
+    return core::failure(e.what());
   }
   const double t0 = run.track.t.front(), t1 = run.track.t.back();
   const auto n = static_cast<long long>(std::floor((t1 - t0) * opt.fps + 1e-9)) + 1;
   std::string written;  // the frame whose encoding is pending
   // A failure after a frame was written: that frame is recorded once its encoding is done.
-  auto failed_after = [&](const std::string& first) {
-    if (finish_pending() && !written.empty()) out->record(written);
-    return failed(first);
+  auto failed_after = [&](core::Status first) {
+    if (finish_pending().ok && !written.empty()) out->record(written);
+    return first;
   };
   constexpr long long kClaimBatch = 100;  // frames claimed per manifest write
   std::set<std::string> listed_before;    // frame names listed before their claim
@@ -829,31 +815,31 @@ int RenderJob::render_frames() {
         batch.push_back(frame_rel(frames_rel, k));
         if (out->listed(batch.back())) listed_before.insert(batch.back());
       }
-      if (!claim(batch)) return failed_after(std::string(err));
+      if (core::Status st = claim(batch); !st) return failed_after(std::move(st));
     }
     const core::Replace replace =
         listed_before.count(rel) ? core::Replace::kAllowed : core::Replace::kNever;
-    if (!render_at(t, rel, replace)) return failed_after(std::string(err));
+    if (core::Status st = render_at(t, rel, replace); !st) return failed_after(std::move(st));
     // render_at waited for the previous frame's encoding: it is on disk now.
     if (!written.empty()) out->record(written, (i % 100) == 0);
     written = rel;
     if (opt.log && (i + 1) % 100 == 0)
       note(opt, std::to_string(i + 1) + "/" + std::to_string(n) + " frames");
   }
-  if (!finish_pending()) return failed(err);
+  if (core::Status st = finish_pending(); !st) return st;
   if (!written.empty()) out->record(written);
   out->flush();
-  return opt.video ? make_video(frames_dir) : 0;
+  return opt.video ? make_video(frames_dir) : core::Status{};
 }
 
 // Encodes the frames into replay_VIEW.mp4 (a note instead when ffmpeg is not on PATH).
-int RenderJob::make_video(const fs::path& frames_dir) {
+core::Status RenderJob::make_video(const fs::path& frames_dir) {
   const fs::path ffmpeg = find_on_path("ffmpeg");
   if (ffmpeg.empty()) {
     sum.notes.push_back("ffmpeg not on PATH: no MP4 made (frames are in " + frames_dir.string() +
                         ")");
     note(opt, sum.notes.back());
-    return 0;
+    return {};
   }
   const std::string mp4_rel = std::string("replay_") + view_name(opt.view) + ".mp4";
   const fs::path mp4 = out_dir / mp4_rel;
@@ -863,22 +849,22 @@ int RenderJob::make_video(const fs::path& frames_dir) {
   // folder's name is escaped for the image-sequence pattern.
   std::string tmpl = (fs::absolute(out_dir) / ".replay.XXXXXX").string();
   if (!::mkdtemp(tmpl.data()))
-    return failed("cannot create a temporary folder in " + out_dir.string() + ": " +
-                  std::strerror(errno));
+    return core::failure("cannot create a temporary folder in " + out_dir.string() + ": " +
+                         std::strerror(errno));
   const fs::path tmp_dir = tmpl;
   const fs::path tmp = tmp_dir / "replay.mp4";
   auto cleanup = [&] {
     ::unlink(tmp.c_str());
     ::rmdir(tmp_dir.c_str());
   };
-  if (const core::Status st = run_ffmpeg(ffmpeg, frames_dir, opt.fps, tmp, mp4); !st) {
+  if (core::Status st = run_ffmpeg(ffmpeg, frames_dir, opt.fps, tmp, mp4); !st) {
     cleanup();
-    return failed(st.what);
+    return st;
   }
   const bool mp4_listed = out->listed(mp4_rel);
-  if (!claim({mp4_rel})) {
+  if (core::Status st = claim({mp4_rel}); !st) {
     cleanup();
-    return failed(err);
+    return st;
   }
   try {
     if (mp4_listed) {
@@ -892,36 +878,37 @@ int RenderJob::make_video(const fs::path& frames_dir) {
   } catch (const core::OutputError& e) {
     cleanup();
     if (!mp4_listed) out->unclaim(mp4_rel);
-    return failed(e.what());
+    return core::failure(e.what());
   }
   cleanup();
   sum.video = mp4;
-  return 0;
+  return {};
 }
 
 }  // namespace
 
 core::Result<RenderSummary> render_run(const RenderOptions& opt, RenderFailure* failure) {
-  auto fail = [&](int code, const std::string& m) {
-    if (failure) *failure = code == kBadInput ? RenderFailure::kBadInput : RenderFailure::kFailed;
+  auto fail = [&](RenderFailure kind, const std::string& m) {
+    if (failure) *failure = kind;
     return core::failure(m);
   };
-  if (const core::Status st = check_options(opt); !st) return fail(kBadInput, st.what);
+  if (const core::Status st = check_options(opt); !st)
+    return fail(RenderFailure::kBadInput, st.what);
 
   const bool scene_only = !opt.scene_file.empty();
   core::Result<RunData> loaded =
       scene_only ? load_scene_run(opt.scene_file) : load_run(opt.run_dir);
-  if (!loaded) return fail(kBadInput, loaded.error());
+  if (!loaded) return fail(RenderFailure::kBadInput, loaded.error());
   const RunData& run = *loaded;
   RenderSummary sum;
   sum.notes = run.notes;
   for (const auto& n : run.notes) note(opt, n);
 
   RenderJob job(opt, run, scene_only, sum);
-  if (const int rc = job.open(); rc != 0) return fail(rc, job.err);
+  if (const core::Status st = job.open(); !st) return fail(job.failure, st.what);
   const auto t_start = std::chrono::steady_clock::now();
-  if (const int rc = opt.frames ? job.render_frames() : job.render_still(); rc != 0)
-    return fail(rc, job.err);
+  if (const core::Status st = opt.frames ? job.render_frames() : job.render_still(); !st)
+    return fail(job.failure, st.what);
   sum.render_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   note(opt, "wrote " + std::to_string(sum.images.size()) + " image(s) to " + job.out_dir.string() +

@@ -448,6 +448,13 @@ TEST(SceneDrawables, SceneFileRendersAlone) {
   ASSERT_EQ(sum->images.size(), 1u);
   EXPECT_EQ(sum->images[0].filename(), "case4_iso.png");
   EXPECT_TRUE(fs::exists(d / "scene_outline.json"));
+  // Frames need a time series: a scene alone has none, which is bad input.
+  o.frames = true;
+  RenderFailure failure = RenderFailure::kFailed;
+  const core::Result<RenderSummary> frames = render_run(o, &failure);
+  EXPECT_FALSE(frames);
+  EXPECT_EQ(failure, RenderFailure::kBadInput);
+  EXPECT_EQ(frames.error(), "--frames needs a run with a time series");
 }
 
 }  // namespace
