@@ -799,7 +799,9 @@ core::Status RenderJob::render_frames() {
   const double t0 = run.track.t.front(), t1 = run.track.t.back();
   const auto n = static_cast<long long>(std::floor((t1 - t0) * opt.fps + 1e-9)) + 1;
   std::string written;  // the frame whose encoding is pending
-  // A failure after a frame was written: that frame is recorded once its encoding is done.
+  // A frame is recorded in the manifest once its encoding has succeeded, never before and never
+  // when it failed (the file is not there). On a failure elsewhere, the pending frame is
+  // recorded if its encoding succeeds.
   auto failed_after = [&](core::Status first) {
     if (finish_pending().ok && !written.empty()) out->record(written);
     return first;
@@ -819,14 +821,23 @@ core::Status RenderJob::render_frames() {
     }
     const core::Replace replace =
         listed_before.count(rel) ? core::Replace::kAllowed : core::Replace::kNever;
-    if (core::Status st = render_at(t, rel, replace); !st) return failed_after(std::move(st));
-    // render_at waited for the previous frame's encoding: it is on disk now.
+    // The previous frame's encoding: a failure ends the render without recording that frame,
+    // and its claim is taken back as a still's is (the name may be a file ofnsim did not write).
+    if (core::Status st = finish_pending(); !st) {
+      if (!listed_before.count(written)) out->unclaim(written);
+      return st;
+    }
     if (!written.empty()) out->record(written, (i % 100) == 0);
+    written.clear();
+    if (core::Status st = render_at(t, rel, replace); !st) return failed_after(std::move(st));
     written = rel;
     if (opt.log && (i + 1) % 100 == 0)
       note(opt, std::to_string(i + 1) + "/" + std::to_string(n) + " frames");
   }
-  if (core::Status st = finish_pending(); !st) return st;
+  if (core::Status st = finish_pending(); !st) {
+    if (!written.empty() && !listed_before.count(written)) out->unclaim(written);
+    return st;
+  }
   if (!written.empty()) out->record(written);
   out->flush();
   return opt.video ? make_video(frames_dir) : core::Status{};
