@@ -8,7 +8,9 @@
 #      ABI, rendering) and the fuzz corpora (build-asan/, OFN_ASAN_SUBSET=ON, -O1 -g1);
 #   3. ThreadSanitizer over the tests labelled tsan (scripts/tsan.sh).
 # The libFuzzer campaigns are not part of it (scripts/fuzz.sh runs them; CI replays their
-# committed corpora in jobs 1 and 2).
+# committed corpora in jobs 1 and 2). Nor are the Google Benchmark programs, which no test runs:
+# the main job's Release build (scripts/build.sh, warnings as errors) compiles them, and a
+# sanitized copy of them would cost CI about 45 s of its 25 minutes.
 # Environment: OFN_TEST_QUICK=1 runs only job 1; OFN_JOBS sets build parallelism.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -27,7 +29,7 @@ seed_costs() {
 }
 
 step "Release build with UndefinedBehaviorSanitizer, the whole suite"
-"$root/scripts/build.sh" "$root/build-test" -DOFN_SANITIZE=undefined
+"$root/scripts/build.sh" "$root/build-test" -DOFN_SANITIZE=undefined -DOFN_BUILD_BENCH=OFF
 seed_costs "$root/build-test" ubsan
 (cd "$root/build-test" && UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --output-on-failure -j "$jobs" --timeout 900)

@@ -379,7 +379,9 @@ std::vector<PlannerEvent> fly_into_a_map_it_cannot_solve(double max_plan_age) {
   core::NavState nav;
   nav.p_W = {0, 0, 10};
   nav.v_W = {3, 0, 0};
-  for (int k = 0; k <= 10; ++k) {
+  // To tick 7: one step past the fallback's tick (6). Each step's solves all fail, which is
+  // what makes a step slow (every guess to its iteration limit).
+  for (int k = 0; k <= 7; ++k) {
     const double t = 0.5 * k;
     planner.step(k, t, nav, k < 2 ? static_cast<const HeightMap*>(&ground) : &tower, {}, -1.0);
     const core::CommandSample c = planner.command(t + 0.5);

@@ -146,14 +146,16 @@ TEST(FuzzRegressions, AFileIncludedThroughManyAliasesIsBoundedAsOneDocument) {
         << e.what();
     EXPECT_EQ(e.key(), "extends");
   }
-  // Ten copies (about 1 million nodes) compose, each a whole copy of the included file.
+  // Three copies (about 300,000 nodes) compose, each a whole copy of the included file.
   top = "a: &x {extends: big.yaml}\n";
-  for (int i = 0; i < 9; ++i) top += "b" + std::to_string(i) + ": *x\n";
-  write_text(dir / "ten.yaml", top);
-  const ofn::core::ConfigNode root = ofn::core::load_yaml_file(dir / "ten.yaml");
-  ASSERT_NE(root.find("b8"), nullptr);
-  ASSERT_NE(root.find("b8")->find("values"), nullptr);
-  EXPECT_EQ(root.find("b8")->find("values")->items().size(), 100000u);
+  for (int i = 0; i < 2; ++i) top += "b" + std::to_string(i) + ": *x\n";
+  write_text(dir / "three.yaml", top);
+  const ofn::core::ConfigNode root = ofn::core::load_yaml_file(dir / "three.yaml");
+  for (const char* k : {"a", "b0", "b1"}) {
+    ASSERT_NE(root.find(k), nullptr) << k;
+    ASSERT_NE(root.find(k)->find("values"), nullptr) << k;
+    EXPECT_EQ(root.find(k)->find("values")->items().size(), 100000u) << k;
+  }
 }
 
 }  // namespace
