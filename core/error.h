@@ -37,7 +37,6 @@ struct [[nodiscard]] Status {
   Status() = default;
   Status(Failure f) : ok(false), what(std::move(f.what)) {}  // NOLINT: implicit by design
   static Status good() { return {}; }
-  static Status fail(std::string w) { return Failure{std::move(w)}; }
   explicit operator bool() const { return ok; }
 };
 
@@ -53,7 +52,7 @@ class [[nodiscard]] Result {
   /// Empty when ok.
   const std::string& error() const { return what_; }
   /// The failure as a Status (ok when there is a value).
-  Status status() const { return ok() ? Status{} : Status::fail(what_); }
+  Status status() const { return ok() ? Status{} : core::failure(what_); }
 
   /// The value; only when ok().
   T& value() & { return *value_; }

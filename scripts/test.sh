@@ -10,7 +10,8 @@
 # The libFuzzer campaigns are not part of it (scripts/fuzz.sh runs them; CI replays their
 # committed corpora in jobs 1 and 2). Nor are the Google Benchmark programs, which no test runs:
 # the main job's Release build (scripts/build.sh, warnings as errors) compiles them, and a
-# sanitized copy of them would cost CI about 45 s of its 25 minutes.
+# sanitized copy of them cost its first job 56 s of compile CPU and 26 s of build time
+# (the clean-clone builds' .ninja_log, 2026-12-24).
 # Environment: OFN_TEST_QUICK=1 runs only job 1; OFN_JOBS sets build parallelism.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

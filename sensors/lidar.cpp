@@ -323,10 +323,10 @@ void Lidar::finish_scan() {
 core::Status Lidar::advance(double t0, const Pose& pose0, double t1, const Pose& pose1,
                             const scenes::SceneWorld& world) {
   if (!(std::isfinite(t0) && std::isfinite(t1)) || t1 < t0)
-    return core::Status::fail("lidar: bad time interval");
+    return core::failure("lidar: bad time interval");
   if (!pose0.p_W.allFinite() || !pose1.p_W.allFinite() || !pose0.q_WB.coeffs().allFinite() ||
       !pose1.q_WB.coeffs().allFinite())
-    return core::Status::fail("lidar: non-finite pose");
+    return core::failure("lidar: non-finite pose");
   if (!started_) {
     // First call: start with the first scan that begins at or after t0.
     const double period = 1.0 / p_.rate_hz;
@@ -383,11 +383,11 @@ const std::vector<core::RuntimeKey>& lidar_runtime_keys() {
 core::Status Lidar::set_runtime(std::string_view key, double value) {
   if (const std::string want = core::check_runtime_value(lidar_runtime_keys(), key, value);
       !want.empty())
-    return core::Status::fail("lidar: run-time key " + std::string(key) + ": expected " + want);
+    return core::failure("lidar: run-time key " + std::string(key) + ": expected " + want);
   if ((key == "max_range_m" || key == "pollen_max_range_m") && !(value > p_.min_range))
-    return core::Status::fail("lidar: run-time key " + std::string(key) +
-                              ": expected a range above min_range (" +
-                              std::to_string(p_.min_range) + " m)");
+    return core::failure("lidar: run-time key " + std::string(key) +
+                         ": expected a range above min_range (" + std::to_string(p_.min_range) +
+                         " m)");
   if (key == "latency_s") {
     rt_.latency = value;
   } else if (key == "range_noise_sigma_m") {

@@ -123,7 +123,7 @@ const std::vector<core::RuntimeKey>& nav_runtime_keys() {
 core::Status NavSensor::set_runtime(std::string_view key, double value) {
   if (const std::string want = core::check_runtime_value(nav_runtime_keys(), key, value);
       !want.empty())
-    return core::Status::fail("nav: run-time key " + std::string(key) + ": expected " + want);
+    return core::failure("nav: run-time key " + std::string(key) + ": expected " + want);
   if (key == "latency_s") {
     rt_.latency = value;
   } else if (key == "position_noise_sigma_m") {

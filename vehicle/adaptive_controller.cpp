@@ -576,8 +576,8 @@ double AdaptiveController::power_bounded_collective(double collective, const Vec
 core::Status AdaptiveController::check_finite(double t, const core::NavState& nav, const Outputs& o,
                                               const std::array<double, 4>& c) const {
   auto bad = [&](const char* what) {
-    return core::Status::fail(std::string("controller: non-finite ") + what +
-                              " at t=" + std::to_string(t));
+    return core::failure(std::string("controller: non-finite ") + what +
+                         " at t=" + std::to_string(t));
   };
   if (!nav.p_W.allFinite() || !nav.v_W.allFinite() || !nav.w_B.allFinite() ||
       !nav.q_WB.coeffs().allFinite())
@@ -593,8 +593,8 @@ core::Status AdaptiveController::check_finite(double t, const core::NavState& na
   for (double x : c)
     if (!std::isfinite(x)) return bad("actuator command");
   if (std::sqrt(sig_.w_norm * sig_.w_norm + sig_.v_norm * sig_.v_norm) > p_.nn.weight_limit)
-    return core::Status::fail("controller: network weight norm above weight_limit at t=" +
-                              std::to_string(t));
+    return core::failure("controller: network weight norm above weight_limit at t=" +
+                         std::to_string(t));
   return core::Status::good();
 }
 

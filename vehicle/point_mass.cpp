@@ -88,7 +88,7 @@ core::Status PointMassVehicle::control(double, const core::CommandSample& cmd,
   const double n = a_cmd_.norm();
   if (n > rt_.max_accel) a_cmd_ *= rt_.max_accel / n;
   if (debug_nan_controller_) a_cmd_.x() = std::nan("");  // injected fault
-  if (!a_cmd_.allFinite()) return core::Status::fail("non-finite acceleration command");
+  if (!a_cmd_.allFinite()) return core::failure("non-finite acceleration command");
   return core::Status::good();
 }
 
@@ -104,7 +104,7 @@ core::Status PointMassVehicle::integrate(double h) {
   state_.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()));
   state_.w_B = Eigen::Vector3d(0.0, 0.0, dyaw / h);
   if (!state_.p_W.allFinite() || !state_.v_W.allFinite() || !state_.a_W.allFinite())
-    return core::Status::fail("non-finite point-mass state");
+    return core::failure("non-finite point-mass state");
   return core::Status::good();
 }
 
@@ -117,11 +117,11 @@ core::Status PointMassVehicle::check_runtime(const std::string& key, double valu
   using core::Status;
   const auto keys = runtime_keys();
   if (std::find(keys.begin(), keys.end(), key) == keys.end())
-    return Status::fail("expected a run-time key");
-  if (!std::isfinite(value)) return Status::fail("expected a finite number");
+    return core::failure("expected a run-time key");
+  if (!std::isfinite(value)) return core::failure("expected a finite number");
   // The limits have the same range as in the scenario's vehicle section: positive.
   if (key.rfind("max_", 0) == 0 && !(value > 0.0))
-    return Status::fail("expected a limit > 0 (SI: m/s or m/s^2)");
+    return core::failure("expected a limit > 0 (SI: m/s or m/s^2)");
   return Status::good();
 }
 

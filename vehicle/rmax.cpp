@@ -490,7 +490,7 @@ void RmaxModel::update_outputs() const {
 }
 
 core::Status RmaxModel::integrate(double h) {
-  if (!(h > 0.0) || !std::isfinite(h)) return core::Status::fail("rmax: step must be > 0");
+  if (!(h > 0.0) || !std::isfinite(h)) return core::failure("rmax: step must be > 0");
   if (params_.turbulence.enabled) {
     turbulence_.step(h);
     wind_W_ = rt_.steady_wind_W + turbulence_.velocity_W();
@@ -509,9 +509,9 @@ core::Status RmaxModel::integrate(double h) {
   sunrealtype tret = 0.0;
   const int flag = ERKStepEvolve(mem_, h, y, &tret, ARK_ONE_STEP);
   if (flag < 0) {
-    return core::Status::fail(std::string("rmax: non-finite ") +
-                              (failure_ ? failure_ : "state (ARKODE error)") +
-                              " at t=" + std::to_string(t_));
+    return core::failure(std::string("rmax: non-finite ") +
+                         (failure_ ? failure_ : "state (ARKODE error)") +
+                         " at t=" + std::to_string(t_));
   }
   // Blocks of the new state, checked before it is accepted.
   static constexpr struct {
@@ -528,8 +528,8 @@ core::Status RmaxModel::integrate(double h) {
   for (const auto& b : kBlocks) {
     for (int i = 0; i < b.count; ++i) {
       if (!std::isfinite(yd[b.first + i]))
-        return core::Status::fail(std::string("rmax: non-finite ") + b.name +
-                                  " at t=" + std::to_string(t_));
+        return core::failure(std::string("rmax: non-finite ") + b.name +
+                             " at t=" + std::to_string(t_));
     }
   }
   std::copy(yd, yd + st::kN, x_.data());

@@ -65,7 +65,7 @@ core::Status RmaxVehicle::reset(const InitialCondition& ic) {
     model_.reset_on_ground(ic.p_W.head<2>(), ic.yaw, ic.p_W.z(), c);
   } else {
     const TrimResult t = trim_rmax(cfg_.flown, TrimRequest{});
-    if (!t.converged) return core::Status::fail("rmax: the flown vehicle does not trim in hover");
+    if (!t.converged) return core::failure("rmax: the flown vehicle does not trim in hover");
     RmaxStateVector x = place_trim(t, ic.p_W, ic.yaw);
     x.segment<3>(rmax_state::kV) = ic.v_W;
     model_.set_state_vector(x);
@@ -77,7 +77,7 @@ core::Status RmaxVehicle::reset(const InitialCondition& ic) {
   applied_ = model_.controls();
   const core::NavState nav = truth_nav();
   ctrl_.reset(nav, model_.actuator_positions(), ic.on_ground, ic.on_ground ? ic.p_W.z() : -1e9);
-  if (!model_.state().p_W.allFinite()) return core::Status::fail("rmax: non-finite reset state");
+  if (!model_.state().p_W.allFinite()) return core::failure("rmax: non-finite reset state");
   return core::Status::good();
 }
 
@@ -103,7 +103,7 @@ core::Status RmaxVehicle::control(double t_s, const core::CommandSample& cmd,
     applied_ = c;
     model_.set_controls(c);
   } else {
-    if (count_ == delay_.size()) return core::Status::fail("rmax: actuator delay line full");
+    if (count_ == delay_.size()) return core::failure("rmax: actuator delay line full");
     delay_[(head_ + count_) % delay_.size()] = {t_s, c};
     ++count_;
   }
@@ -144,12 +144,12 @@ core::Status RmaxVehicle::check_runtime(const std::string& key, double value) co
   using core::Status;
   const auto keys = runtime_keys();
   if (std::find(keys.begin(), keys.end(), key) == keys.end())
-    return Status::fail("expected a run-time key");
-  if (!std::isfinite(value)) return Status::fail("expected a finite number");
+    return core::failure("expected a run-time key");
+  if (!std::isfinite(value)) return core::failure("expected a finite number");
   // The same range as the scenario's engine.available_power_fraction.
   if (key == "available_power_fraction" && !(value >= 0.0 && value <= 2.0))
-    return Status::fail("expected a fraction of rated power in [0, 2]");
-  if (key == "available_power" && !(value >= 0.0)) return Status::fail("expected a power >= 0 W");
+    return core::failure("expected a fraction of rated power in [0, 2]");
+  if (key == "available_power" && !(value >= 0.0)) return core::failure("expected a power >= 0 W");
   return Status::good();
 }
 

@@ -141,32 +141,35 @@ Camera iso_camera(const Bounds& b, const Eigen::Vector3d& c, double radius, doub
   return cam;
 }
 
-// Orthographic from above (north up) or from the south (z up), the bounds filling 1/1.08 of the
-// image's tighter side.
-Camera top_camera(const Bounds& b, const Eigen::Vector3d& c, const Eigen::Vector3d& size,
-                  double aspect) {
+// Orthographic from `eye` towards the centre with `up` on top, `extent` (the bounds' size on
+// the image's vertical, or its horizontal size over the aspect, whichever is larger) filling
+// 1/1.08 of the image; `far` is the depth of the bounds seen from `eye`.
+Camera ortho_camera(const Eigen::Vector3d& c, const Eigen::Vector3d& eye, const Eigen::Vector3d& up,
+                    double extent, double far) {
   Camera cam;
   cam.orthographic = true;
   cam.target = c;
-  cam.eye = Eigen::Vector3d(c.x(), c.y(), b.hi.z() + size.z() + 10.0);
-  cam.up = Eigen::Vector3d::UnitY();
-  cam.ortho_half_height = 0.54 * std::max(size.y(), size.x() / aspect);
+  cam.eye = eye;
+  cam.up = up;
+  cam.ortho_half_height = 0.54 * extent;
   cam.near_m = 1.0;
-  cam.far_m = (cam.eye.z() - b.lo.z()) + 10.0;
+  cam.far_m = far + 10.0;
   return cam;
+}
+
+// From above (north up) and from the south (z up).
+Camera top_camera(const Bounds& b, const Eigen::Vector3d& c, const Eigen::Vector3d& size,
+                  double aspect) {
+  const Eigen::Vector3d eye(c.x(), c.y(), b.hi.z() + size.z() + 10.0);
+  return ortho_camera(c, eye, Eigen::Vector3d::UnitY(), std::max(size.y(), size.x() / aspect),
+                      eye.z() - b.lo.z());
 }
 
 Camera side_camera(const Bounds& b, const Eigen::Vector3d& c, const Eigen::Vector3d& size,
                    double aspect) {
-  Camera cam;
-  cam.orthographic = true;
-  cam.target = c;
-  cam.eye = Eigen::Vector3d(c.x(), b.lo.y() - size.y() - 10.0, c.z());
-  cam.up = Eigen::Vector3d::UnitZ();
-  cam.ortho_half_height = 0.54 * std::max(size.z(), size.x() / aspect);
-  cam.near_m = 1.0;
-  cam.far_m = (b.hi.y() - cam.eye.y()) + 10.0;
-  return cam;
+  const Eigen::Vector3d eye(c.x(), b.lo.y() - size.y() - 10.0, c.z());
+  return ortho_camera(c, eye, Eigen::Vector3d::UnitZ(), std::max(size.z(), size.x() / aspect),
+                      b.hi.y() - eye.y());
 }
 
 // Behind and above the vehicle, looking along its horizontal velocity (its nose when slow).

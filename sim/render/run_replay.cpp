@@ -798,16 +798,28 @@ core::Status RenderJob::render_frames() {
   }
   const double t0 = run.track.t.front(), t1 = run.track.t.back();
   const auto n = static_cast<long long>(std::floor((t1 - t0) * opt.fps + 1e-9)) + 1;
-  std::string written;  // the frame whose encoding is pending
-  // A frame is recorded in the manifest once its encoding has succeeded, never before and never
-  // when it failed (the file is not there). On a failure elsewhere, the pending frame is
-  // recorded if its encoding succeeds.
-  auto failed_after = [&](core::Status first) {
-    if (finish_pending().ok && !written.empty()) out->record(written);
-    return first;
-  };
   constexpr long long kClaimBatch = 100;  // frames claimed per manifest write
   std::set<std::string> listed_before;    // frame names listed before their claim
+  std::string written;                    // the frame whose encoding is pending
+  // Waits for the pending frame's encoding. A frame is recorded in the manifest once its
+  // encoding has succeeded; when it failed, its claim is taken back as a still's is (the name
+  // may be a file ofnsim did not write) and the failure returned.
+  auto settle = [&](bool flush) {
+    core::Status st = finish_pending();
+    if (!written.empty()) {
+      if (st.ok)
+        out->record(written, flush);
+      else if (!listed_before.count(written))
+        out->unclaim(written);
+      written.clear();
+    }
+    return st;
+  };
+  // A failure elsewhere: the pending frame is settled first.
+  auto failed_after = [&](core::Status first) {
+    (void)settle(true);
+    return first;
+  };
   for (long long i = 0; i < n; ++i) {
     const double t = t0 + static_cast<double>(i) / opt.fps;
     const std::string rel = frame_rel(frames_rel, i);
@@ -821,24 +833,13 @@ core::Status RenderJob::render_frames() {
     }
     const core::Replace replace =
         listed_before.count(rel) ? core::Replace::kAllowed : core::Replace::kNever;
-    // The previous frame's encoding: a failure ends the render without recording that frame,
-    // and its claim is taken back as a still's is (the name may be a file ofnsim did not write).
-    if (core::Status st = finish_pending(); !st) {
-      if (!listed_before.count(written)) out->unclaim(written);
-      return st;
-    }
-    if (!written.empty()) out->record(written, (i % 100) == 0);
-    written.clear();
+    if (core::Status st = settle((i % 100) == 0); !st) return st;
     if (core::Status st = render_at(t, rel, replace); !st) return failed_after(std::move(st));
     written = rel;
     if (opt.log && (i + 1) % 100 == 0)
       note(opt, std::to_string(i + 1) + "/" + std::to_string(n) + " frames");
   }
-  if (core::Status st = finish_pending(); !st) {
-    if (!written.empty() && !listed_before.count(written)) out->unclaim(written);
-    return st;
-  }
-  if (!written.empty()) out->record(written);
+  if (core::Status st = settle(true); !st) return st;
   out->flush();
   return opt.video ? make_video(frames_dir) : core::Status{};
 }

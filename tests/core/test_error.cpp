@@ -34,8 +34,8 @@ TEST(Error, StatusIsOkByDefaultAndCarriesWhatFailed) {
   EXPECT_FALSE(bad.ok);
   EXPECT_FALSE(static_cast<bool>(bad));
   EXPECT_EQ(bad.what, "expected a positive number");
-  EXPECT_EQ(Status::fail("x").what, "x");
-  EXPECT_FALSE(Status::fail("x").ok);
+  EXPECT_EQ(Status(failure("x")).what, "x");
+  EXPECT_FALSE(Status(failure("x")).ok);
 }
 
 TEST(Error, ResultHoldsAValueOrWhatFailed) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
+
 #include <netinet/in.h>
 #include <pwd.h>
 #include <signal.h>
@@ -12,6 +13,8 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <cerrno>
+#include <cstring>
 
 #include <chrono>
 #include <cstdlib>
@@ -81,7 +84,12 @@ std::string output_of(const std::vector<std::string>& argv) {
 // `as_user`; returns its pid, or -1 and sets `why` if it could not start.
 pid_t start_daemon(const std::vector<std::string>& argv, const fs::path& log, const passwd* as_user,
                    std::string& why) {
-  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  // A new file in the test's own folder, never one that was there.
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    why = "cannot create " + log.string() + ": " + std::strerror(errno);
+    return -1;
+  }
   ofn::core::ProcessOptions po;
   po.stdout_fd = po.stderr_fd = fd;
   po.new_session = true;
@@ -92,7 +100,7 @@ pid_t start_daemon(const std::vector<std::string>& argv, const fs::path& log, co
   } catch (const ofn::core::SpawnError& e) {
     why = e.what();
   }
-  if (fd >= 0) ::close(fd);
+  ::close(fd);
   return pid;
 }
 

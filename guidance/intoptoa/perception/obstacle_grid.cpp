@@ -264,7 +264,7 @@ core::Status ObstacleGrid::filter() {
       break;
   }
   for (double v : filtered_) {
-    if (!std::isfinite(v)) return core::Status::fail("non-finite obstacle grid height");
+    if (!std::isfinite(v)) return core::failure("non-finite obstacle grid height");
   }
   return core::Status::good();
 }

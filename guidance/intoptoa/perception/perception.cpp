@@ -66,7 +66,7 @@ core::Status Perception::step(double t_s, const Eigen::Vector3d& p_W, double leg
   PerceptionStepInfo& out = info ? *info : local;
   out = {};
   if (!std::isfinite(t_s) || !p_W.allFinite() || !std::isfinite(leg_angle) || !goal_W.allFinite()) {
-    return core::Status::fail("non-finite perception input");
+    return core::failure("non-finite perception input");
   }
   if (due(t_s, next_grid_, params_.grid.update_period)) {
     // Beam azimuths are kept relative to the leg: a new leg starts a new saturation window.
