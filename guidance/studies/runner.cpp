@@ -74,12 +74,13 @@ Discretisation parse_disc(Section& s, Discretisation d) {
 }
 
 intoptoa::SolverOptions parse_solver(Section& s) {
-  intoptoa::SolverOptions o;
-  o.tol = 1e-8;
-  o.acceptable_tol = 1e-6;
-  o.constr_viol_tol = 1e-6;
-  o.max_iter = 3000;
+  intoptoa::SolverOptions o = chapter3_solver_options();
   o.tol = s.number("tol", o.tol, Dim::kNone, Range::positive(), "Ipopt tol");
+  o.acceptable_tol =
+      s.number("acceptable_tol", o.acceptable_tol, Dim::kNone, Range::positive(),
+               "Ipopt acceptable_tol (with acceptable_iter; the violation stays constr_viol_tol)");
+  o.acceptable_iter = static_cast<int>(
+      s.integer("acceptable_iter", o.acceptable_iter, 0, 1000, "Ipopt acceptable_iter"));
   o.max_iter = static_cast<int>(s.integer("max_iter", o.max_iter, 1, 100000, "Ipopt max_iter"));
   o.mu_strategy = s.choice("mu_strategy", "adaptive", {"monotone", "adaptive"}, "Ipopt");
   o.console = s.boolean("console", false, "debugging: Ipopt prints its iterations");
@@ -286,6 +287,7 @@ void add_reference_checks(json& j, const Common& c, const std::filesystem::path&
     fine.tol = 1e-10;
     fine.acceptable_tol = 1e-8;
     fine.constr_viol_tol = 1e-9;
+    tie_acceptable_violation(fine);
     for (double n : ref_n) {
       const CollocationResult cr = climb_collocation(cp, static_cast<int>(n), fine);
       cross.push_back({{"intervals", cr.intervals},

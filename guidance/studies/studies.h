@@ -142,8 +142,18 @@ TimeOptimalNlp build_time_optimal(const FreeStart& start, const std::vector<EndC
 /// Solves a built NLP from its start point, or from `x0` if given (one attempt).
 Solution solve_built(const TimeOptimalNlp& nlp, const intoptoa::SolverOptions& opt,
                      const std::vector<double>* x0 = nullptr);
-/// solve_built with one retry on failure (bound_push 1e-5), as solve_time_optimal does.
+/// solve_built with retries on failure, as solve_time_optimal does: bound_push 1e-5, then
+/// mu_strategy monotone (`attempts` counts them).
 Solution solve_with_retry(const TimeOptimalNlp& nlp, const intoptoa::SolverOptions& opt);
+/// The Ipopt options of the chapter-3 problems (the studies' and the flight modes' defaults):
+/// tol 1e-8, constraint violation 1e-6, at most 3000 iterations, adaptive mu, and Ipopt's
+/// acceptable termination after 15 iterations within acceptable_tol 1e-4 whose constraint
+/// violation is within constr_viol_tol (`acceptable_constr_viol_tol`). The lagged problems'
+/// dual infeasibility stalls at 1e-5..1e-4 next to their optimum (short phases, large jerk
+/// scales), where the restoration phase then fails (measured, docs/studies.md).
+intoptoa::SolverOptions chapter3_solver_options();
+/// Sets acceptable_constr_viol_tol to o.constr_viol_tol (call after changing it).
+void tie_acceptable_violation(intoptoa::SolverOptions& o);
 /// The 13 quantities of a solution `x` of `nlp` at time t in [0, t_f] (clamped).
 std::array<double, kQ> trajectory_at(const TimeOptimalNlp& nlp, const std::vector<double>& x,
                                      double t);

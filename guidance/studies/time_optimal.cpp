@@ -1,6 +1,7 @@
 // solve_time_optimal: the multi-phase time-optimal problem of Eq. 68-78.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "guidance/studies/studies.h"
 
@@ -461,22 +462,54 @@ std::array<double, kQ> trajectory_at(const TimeOptimalNlp& nlp, const std::vecto
   return {};
 }
 
+intoptoa::SolverOptions chapter3_solver_options() {
+  intoptoa::SolverOptions o;
+  o.tol = 1e-8;
+  o.acceptable_tol = 1e-4;
+  o.acceptable_iter = 15;
+  o.constr_viol_tol = 1e-6;
+  o.max_iter = 3000;
+  o.mu_strategy = "adaptive";
+  tie_acceptable_violation(o);
+  return o;
+}
+
+void tie_acceptable_violation(intoptoa::SolverOptions& o) {
+  const std::string key = "acceptable_constr_viol_tol";
+  std::erase_if(o.extra, [&](const auto& kv) { return kv.first == key; });
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", o.constr_viol_tol);
+  o.extra.emplace_back(key, text);
+}
+
 Solution solve_with_retry(const TimeOptimalNlp& nlp, const intoptoa::SolverOptions& opt) {
-  Solution sol = solve_built(nlp, opt);
-  if (!sol.ok) {
-    // One retry with the start point pushed less far into the bounds (bound_push, bound_frac
-    // 1e-5): measured on the lagged Fig. 12 climbs, it converges where the default does not,
-    // and the other way round.
-    intoptoa::SolverOptions o2 = opt;
-    o2.bound_push = 1e-5;
-    Solution s2 = solve_built(nlp, o2);
-    s2.attempts = 2;
-    s2.iterations += sol.iterations;
-    s2.cpu_s += sol.cpu_s;
-    if (s2.ok) return s2;
-    sol.attempts = 2;
+  // Retries from the same start: with the start pushed less far into the bounds (bound_push,
+  // bound_frac 1e-5), then with the monotone barrier update. Measured on the lagged Fig. 12
+  // climbs (docs/studies.md): each converges on some climbs where the others do not.
+  Solution first = solve_built(nlp, opt);
+  if (first.ok) return first;
+  int iterations = first.iterations;
+  double cpu = first.cpu_s;
+  for (int attempt = 2; attempt <= 3; ++attempt) {
+    intoptoa::SolverOptions o = opt;
+    if (attempt == 2) {
+      o.bound_push = 1e-5;
+    } else {
+      if (opt.mu_strategy == "monotone") break;
+      o.mu_strategy = "monotone";
+    }
+    Solution s = solve_built(nlp, o);
+    iterations += s.iterations;
+    cpu += s.cpu_s;
+    s.attempts = attempt;
+    s.iterations = iterations;
+    s.cpu_s = cpu;
+    if (s.ok) return s;
+    first.attempts = attempt;
   }
-  return sol;
+  first.iterations = iterations;
+  first.cpu_s = cpu;
+  return first;
 }
 
 }  // namespace ofn::studies

@@ -68,15 +68,11 @@ TEST(References, FineCollocationCrossChecksTheClosedFormAndTheShooting) {
 }
 
 // With the lagged command (Eq. 71, Eq. 75 on a_c) the default phases are within 0.1 % of the
-// shooting reference.
+// shooting reference, with the chapter-3 solver options. tau = 0.1 s failed on the z0 = 10 ft
+// climb before their acceptable termination (restoration failed next to the optimum).
 TEST(References, PhasesWithTheLaggedCommandAreWithinOneTenthPercentOfTheShooting) {
-  intoptoa::SolverOptions opt;
-  opt.tol = 1e-8;
-  opt.acceptable_tol = 1e-6;
-  opt.constr_viol_tol = 1e-6;
-  opt.max_iter = 3000;
-  opt.mu_strategy = "adaptive";
-  for (double tau : {0.2, 0.3, 0.5}) {
+  const intoptoa::SolverOptions opt = chapter3_solver_options();
+  for (double tau : {0.1, 0.2, 0.3, 0.5}) {
     for (double z0 : {10.0, 50.0}) {
       FreeStart s;
       s.z = z0 * kFt;

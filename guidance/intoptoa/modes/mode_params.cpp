@@ -49,15 +49,27 @@ void parse_limits(core::Section& parent, studies::Limits& l, bool lateral) {
   s.finish();
 }
 
-intoptoa::SolverOptions parse_solver(core::Section& parent) {
-  core::Section s = parent.section("solver", "Ipopt options of the mode's solves");
+// The terrain-following horizons keep Ipopt's strict stop (acceptable_tol 1e-6 for 5 iterations,
+// Ipopt's own acceptable violation): with the time-optimal problems' acceptable termination
+// (studies::chapter3_solver_options) tf_fig31_10ftps accepted a looser horizon at the 100 ft
+// building and collided with it at 62.9 s, where it arrives otherwise (measured 2026-12-24).
+intoptoa::SolverOptions terrain_solver_options() {
   intoptoa::SolverOptions o;
   o.tol = 1e-8;
   o.acceptable_tol = 1e-6;
   o.constr_viol_tol = 1e-6;
   o.max_iter = 3000;
   o.mu_strategy = "adaptive";
+  return o;
+}
+
+intoptoa::SolverOptions parse_solver(core::Section& parent, intoptoa::SolverOptions o) {
+  core::Section s = parent.section("solver", "Ipopt options of the mode's solves");
   o.tol = s.number("tol", o.tol, Dim::kNone, Range::positive(), "Ipopt tol");
+  o.acceptable_tol = s.number("acceptable_tol", o.acceptable_tol, Dim::kNone, Range::positive(),
+                              "Ipopt acceptable_tol (with acceptable_iter)");
+  o.acceptable_iter = static_cast<int>(
+      s.integer("acceptable_iter", o.acceptable_iter, 0, 1000, "Ipopt acceptable_iter"));
   o.max_iter = static_cast<int>(s.integer("max_iter", o.max_iter, 1, 100000, "Ipopt max_iter"));
   o.mu_strategy = s.choice("mu_strategy", o.mu_strategy, {"monotone", "adaptive"}, "Ipopt");
   s.finish();
@@ -83,7 +95,7 @@ TimeOptimalParams parse_time_optimal(core::Section& a) {
                                   "docs/studies.md: free-duration phases or the thesis's basis");
   p.disc.transcription =
       tr == "phases" ? studies::Transcription::kPhases : studies::Transcription::kThesisBasis;
-  p.solver = parse_solver(s);
+  p.solver = parse_solver(s, studies::chapter3_solver_options());
   p.clearance = s.number("clearance", p.clearance, Dim::kLength, Range::non_negative(),
                          "Delta r_s of Eq. 74 above the top / beside the sides");
   p.lateral_clearance = s.number("lateral_clearance", p.clearance, Dim::kLength,
@@ -155,7 +167,7 @@ TerrainParams parse_terrain(core::Section& a) {
   p.disc.nodes = static_cast<int>(s.integer("nodes", p.disc.nodes, 3, 1000, "collocation nodes"));
   if (!s.schema_mode() && p.disc.spline.smoothness >= p.disc.spline.order)
     s.fail("spline_smoothness", "a value below spline_order");
-  p.solver = parse_solver(s);
+  p.solver = parse_solver(s, terrain_solver_options());
   p.solver.tol = std::max(p.solver.tol, 1e-9);
   p.clearance =
       s.number("clearance", p.clearance, Dim::kLength, Range::non_negative(), "r_s of Eq. 81-82");
