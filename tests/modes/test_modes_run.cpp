@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "guidance/studies/reference.h"
 #include "guidance/studies/studies.h"
 #include "tests/modes/run_util.h"
 
@@ -53,6 +54,32 @@ TEST(ModesRun, TimeOptimalFig26SwitchesArrivesAndHoldsTheClimbLimit) {
   EXPECT_TRUE(fs::exists(out / "guidance/mode_plan.csv"));
   const auto ev = events(out, "mode_switch");
   EXPECT_EQ(ev.size(), 4u);
+  fs::remove_all(out);
+}
+
+// Fig. 26 with the lag of Eq. 71 in the plan (tau 0.15 s, Eq. 75 on the command too): the
+// one-shot solve is within 0.1 % above the lagged optimum (the shooting reference), and the
+// flight arrives within the limits.
+TEST(ModesRun, TimeOptimalFig26WithTheLagInThePlanArrives) {
+  const fs::path out = ofn::test::process_tmp() / "modes_fig26_lag";
+  const auto sum = fly("to_fig26_case0_20ftps_lag", out);
+  EXPECT_EQ(sum["status"], "arrived");
+  EXPECT_EQ(sum["collisions"], 0);
+  const auto& m = sum["guidance"]["mode"];
+  EXPECT_TRUE(m["failures"].empty());
+  ASSERT_EQ(m["avoidances"].size(), 1u);
+  const auto& a = m["avoidances"][0];
+  EXPECT_EQ(a["direction"], "vertical");
+  const studies::ShootingResult ref =
+      studies::lag_climb_shooting({260 * kFt, 0.5 * kG, 20 * kFt, 0.15});
+  ASSERT_TRUE(ref.ok);
+  const double t_f = a["t_f_s"].get<double>();
+  EXPECT_GT(t_f, ref.t_f * (1.0 - 1e-7));  // rows on control points: never below the optimum
+  EXPECT_LT(t_f / ref.t_f - 1.0, 1e-3);    // measured +0.023 %
+  const auto cvz = column(out, "cmd_vz_mps");
+  EXPECT_LE(*std::max_element(cvz.begin(), cvz.end()), 20 * kFt + 1e-6);
+  EXPECT_LT(sum["max_climb_rate_mps"].get<double>(), 22 * kFt);  // measured 20.8 ft/s
+  EXPECT_GT(sum["min_clearance_m"].get<double>(), 8 * kFt);      // measured 11.3 ft
   fs::remove_all(out);
 }
 

@@ -45,6 +45,44 @@ TEST(ModesRunSlow, TerrainFollowingOverTheTreeRow) {
   fs::remove_all(out);
 }
 
+// Fig. 35-38: over one 60 ft tree seen only from 100 ft, at 10 ft/s with a 20 ft clearance
+// (tf_fig35_tree.yaml: the thesis gives neither speed nor clearance for this test).
+TEST(ModesRunSlow, TerrainFollowingOverTheSixtyFootTree) {
+  const fs::path out = ofn::test::process_tmp() / "modes_tree60";
+  const auto sum = fly("tf_fig35_tree", out);
+  EXPECT_EQ(sum["status"], "arrived");
+  EXPECT_EQ(sum["collisions"], 0);
+  const auto& m = sum["guidance"]["mode"];
+  ASSERT_EQ(m["switches"].size(), 2u);
+  EXPECT_EQ(m["switches"][0]["to"], "follow");
+  EXPECT_EQ(m["switches"][1]["to"], "approach");
+  EXPECT_EQ(m["failures"], 0);
+  const auto cvz = column(out, "cmd_vz_mps"), cz = column(out, "cmd_z_m"), x = column(out, "x_m");
+  const auto z = column(out, "z_m"), vz = column(out, "vz_mps");
+  // The horizon's rows hold at its nodes only (Eq. 82 as the thesis writes it, docs/intoptoa.md):
+  // between them the command exceeds the limits slightly (measured 20.03 / 15.01 ft/s).
+  EXPECT_LE(*std::max_element(cvz.begin(), cvz.end()), 20 * kFt * 1.005);
+  EXPECT_GE(*std::min_element(cvz.begin(), cvz.end()), -15 * kFt * 1.005);
+  // Over the crown (385-415 ft) the command is above the top + clearance, and the vehicle above
+  // the top; after it, back down towards the 30 ft of the mission.
+  double over_cmd = 0.0, over = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (x[i] > 385 * kFt && x[i] < 415 * kFt) {
+      over_cmd = std::max(over_cmd, cz[i]);
+      over = std::max(over, z[i]);
+    }
+  }
+  EXPECT_GT(over_cmd, (60 + 20) * kFt);
+  EXPECT_GT(over, 60 * kFt);
+  EXPECT_LT(z.back(), 45 * kFt);
+  // Flown: the descent after the tree follows the command (the thesis's vehicle sank at the
+  // second trial, Fig. 37): within 1 ft/s of the 15 ft/s limit (measured 15.2 ft/s).
+  EXPECT_GE(*std::min_element(vz.begin(), vz.end()), -16 * kFt);
+  // Away from the crown by more than half the clearance (measured 13.7 ft).
+  EXPECT_GT(sum["min_clearance_m"].get<double>(), 10 * kFt);
+  fs::remove_all(out);
+}
+
 // Fig. 32 at 20 ft/s over the hills and buildings: arrives without collision, x_f free.
 TEST(ModesRunSlow, TerrainFollowingFig32Arrives) {
   const fs::path out = ofn::test::process_tmp() / "modes_fig32";
