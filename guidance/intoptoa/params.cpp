@@ -285,6 +285,10 @@ PlannerParams parse_planner_params(core::Section& s) {
       s.number("max_plan_age", p.max_plan_age, Dim::kTime, Range::non_negative(),
                "fallback when every solve has failed for this long since the active trajectory "
                "was planned and the current map puts an obstacle on it (0: never)");
+  p.final_approach = s.boolean(
+      "final_approach", p.final_approach,
+      "when the held last trajectory ends off the goal by more than the mission's arrival "
+      "tolerance, fly a straight rest-to-rest move to the goal if the map is clear");
   return p;
 }
 

@@ -170,14 +170,45 @@ void Planner::start_fallback(core::Tick tick, double t_s, const core::NavState& 
 }
 
 bool Planner::runs_into_map(double t_s, const HeightMap* map) const {
-  if (!map || !active_.valid()) return false;
+  return runs_into_map(active_, t_s, map);
+}
+
+bool Planner::runs_into_map(const Trajectory& traj, double t_s, const HeightMap* map) {
+  if (!map || !traj.valid()) return false;
   // The rest of the trajectory, every 0.1 s, against the map's height (the obstacle grid with
   // its safety margin), without the clearance: a dip into the clearance is not an obstacle.
-  for (double t = t_s; t <= active_.t_end() + 1e-9; t += 0.1) {
-    const TrajectorySample c = active_.sample(t);
+  for (double t = t_s; t <= traj.t_end() + 1e-9; t += 0.1) {
+    const TrajectorySample c = traj.sample(t);
     if (c.p_W.z() < map->sample(c.p_W.x(), c.p_W.y()).h) return true;
   }
   return false;
+}
+
+void Planner::maybe_final_approach(core::Tick tick, double t_s, const HeightMap* map) {
+  if (!params_.final_approach || approach_tried_ || !waypoints_.finished() || !active_.valid() ||
+      has_pending_ || in_flight_ || fallback_ || t_s < active_.t_end())
+    return;
+  const TrajectorySample end = active_.sample(active_.t_end());
+  const Eigen::Vector3d goal = waypoints_.waypoints().back();
+  const double off = (end.p_W - goal).norm();
+  if (!(off > params_.goal_tolerance)) return;
+  approach_tried_ = true;
+  char what[96];
+  std::snprintf(what, sizeof what, "%.2f m off the goal", off);
+  YawPolicy yaw;
+  yaw.along_velocity = false;
+  yaw.hold_yaw = end.yaw;
+  Trajectory line = rest_to_rest_line(params_.horizon, waypoints_.frame(), end.p_W, goal, t_s,
+                                      params_.horizon.t_f_min, yaw);
+  if (!line.valid()) {
+    events_.push_back({tick, "final_approach_failed", std::string(what) + ": no trajectory"});
+  } else if (runs_into_map(line, t_s, map)) {
+    events_.push_back({tick, "final_approach_failed", std::string(what) + ": the map blocks it"});
+  } else {
+    active_ = std::move(line);
+    active_rest_ = true;
+    events_.push_back({tick, "final_approach", what});
+  }
 }
 
 bool Planner::holding_at_rest(const Eigen::Vector3d& p_W) const {
@@ -292,6 +323,7 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
     in_flight_ = false;
     finish_solve(job_, future_.get(), tick);
   }
+  maybe_final_approach(tick, t_s, map);
   // Start a solve unless one is pending or running, the mission is finished, or the vehicle is
   // near a stop whose trajectory (ending at rest there) is active.
   if (!has_pending_ && !in_flight_ && !waypoints_.finished() && !holding_at_rest(nav.p_W)) {

@@ -119,6 +119,13 @@ struct PlannerParams {
   /// since has failed) and the current map puts an obstacle on the rest of it: it was planned on
   /// an older map [s]; 0: never.
   double max_plan_age = 2.0;
+  /// The mission is finished within waypoints.arrival_radius, and the held last trajectory ends
+  /// at rest where the horizon put it: its z is tracked, not fixed, so it may end above or below
+  /// the goal (measured: 7.5 ft above on a generated box scene, which then hovered until the
+  /// timeout). When it has ended farther than goal_tolerance from the goal, one straight
+  /// rest-to-rest move to the goal (rest_to_rest_line) is flown if the map is clear on it.
+  bool final_approach = true;
+  double goal_tolerance = 1.0;  ///< [m]; the plugin sets the mission's arrival tolerance
 };
 
 /// Reads PlannerParams with its sub-sections `horizon`, `solver`, `waypoints`, `climb_limit`;
@@ -132,7 +139,8 @@ sqp::SqpOptions parse_sqp_options(core::Section& s);
 /// Something the planner did that belongs in the event log.
 struct PlannerEvent {
   core::Tick tick = 0;
-  std::string kind;  ///< "solve_failed", "fallback", "fallback_end", "leg_switch", "climb_limit"
+  std::string kind;  ///< "solve_failed", "fallback", "fallback_end", "leg_switch", "climb_limit",
+                     ///< "final_approach", "final_approach_failed"
   std::string detail;
 };
 
@@ -252,6 +260,9 @@ class Planner {
   /// new solve, no fallback when it runs out).
   /// Whether the active trajectory from t_s on passes below the map's height.
   bool runs_into_map(double t_s, const HeightMap* map) const;
+  static bool runs_into_map(const Trajectory& traj, double t_s, const HeightMap* map);
+  /// The final approach (PlannerParams::final_approach), once, after the held trajectory ends.
+  void maybe_final_approach(core::Tick tick, double t_s, const HeightMap* map);
   bool holding_at_rest(const Eigen::Vector3d& p_W) const;
   /// The solve (and a retry from `retry` after a failed first attempt, if given); touches only
   /// problem_, solver_.
@@ -298,6 +309,7 @@ class Planner {
   double climb_cap_ = 0.0;
   double control_period_ = 0.0;
   bool climb_started_ = false;
+  bool approach_tried_ = false;
   std::vector<PlannerEvent> events_;
   bool climb_lowered_logged_ = false;
 };

@@ -192,6 +192,7 @@ void* create(const char* config_json, const ofn_guidance_host* host, char* err, 
       period = cfg.at("run").at("guidance_period_s").get<double>();
     }
     c.planner.period_s = period;
+    c.planner.goal_tolerance = m.value("arrival_tolerance", c.planner.goal_tolerance);
     auto inst = std::make_unique<Instance>(c, std::move(wps), period, host);
     if (cfg.contains("run") && cfg.at("run").contains("control_period_s"))
       inst->planner.set_control_period(cfg.at("run").at("control_period_s").get<double>());
@@ -427,8 +428,8 @@ int plan(Instance* I, const ofn_guidance_inputs* in, const core::NavState& nav) 
   I->planner.step(tick, in->t_s, nav, map, path, I->obstacle_range);
   if (!log_activation(I, in) || !forward_events(I, in)) return OFN_GUIDANCE_ERROR;
   // Finished means within waypoints.arrival_radius (the planner stops solving and holds the
-  // last trajectory, which ends at rest on the goal with stop_at_goal); arrived is the
-  // mission's own criterion.
+  // last trajectory, which ends at rest with stop_at_goal, near the goal; if it ends off the
+  // goal, the final approach follows); arrived is the mission's own criterion.
   if (I->planner.waypoints().finished() &&
       (nav.p_W - I->planner.waypoints().waypoints().back()).norm() <= I->arrival_tolerance &&
       nav.v_W.norm() <= I->arrival_speed)

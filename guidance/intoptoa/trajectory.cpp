@@ -77,6 +77,50 @@ Trajectory make_trajectory(const HorizonProblem& prob, const std::vector<double>
                     yaw);
 }
 
+Trajectory rest_to_rest_line(const HorizonParams& P, const GuidanceFrame& frame,
+                             const Eigen::Vector3d& p0_W, const Eigen::Vector3d& p1_W,
+                             double t_start_s, double t_min, const YawPolicy& yaw) {
+  const BSpline basis(P.spline);
+  const int n = basis.num_coefficients();
+  const Eigen::Vector3d a = frame.to_guidance(p0_W), d = frame.to_guidance(p1_W) - a;
+  if (n < 6 || !(d.norm() > 0.0)) return {};
+  std::vector<double> sigma(n);
+  for (int i = 0; i < n; ++i) {
+    sigma[i] = i < 3 ? 0.0 : i >= n - 3 ? 1.0 : static_cast<double>(i - 2) / (n - 5);
+  }
+  // Peak first and second derivatives of the profile in normalised time.
+  double s1 = 0.0, s2 = 0.0;
+  for (int k = 0; k <= 400; ++k) {
+    const double t = k / 400.0;
+    s1 = std::max(s1, std::abs(basis.eval(sigma.data(), t, 1)));
+    s2 = std::max(s2, std::abs(basis.eval(sigma.data(), t, 2)));
+  }
+  // Velocity d * sigma' / T and acceleration d * sigma'' / T^2 against the bounds.
+  // An axis bound that forbids the direction (u_min = 0 going back) takes the other side's
+  // magnitude: the move is a correction at rest, not flight along the leg.
+  auto rate = [](double dd, double lo, double hi) {
+    double lim = dd >= 0.0 ? hi : -lo;
+    if (!(lim > 0.0)) lim = std::max(std::abs(lo), std::abs(hi));
+    return lim > 0.0 ? std::abs(dd) / lim : (dd == 0.0 ? 0.0 : 1e12);
+  };
+  double T = t_min;
+  T = std::max(T, s1 * rate(d.x(), P.u_min, P.u_max));
+  T = std::max(T, s1 * rate(d.y(), P.v_min, P.v_max));
+  T = std::max(T, s1 * rate(d.z(), P.w_min, P.w_max));
+  if (P.speed_max > 0.0) T = std::max(T, s1 * d.norm() / P.speed_max);
+  if (P.speed_max_horizontal > 0.0)
+    T = std::max(T, s1 * d.head<2>().norm() / P.speed_max_horizontal);
+  const Eigen::Vector3d r = d.cwiseQuotient(P.accel_max);
+  T = std::max(T, std::sqrt(s2 * r.norm()));
+  if (!(T < 1e6)) return {};
+  std::vector<double> x(3 * n + 1);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int i = 0; i < n; ++i) x[axis * n + i] = a[axis] + d[axis] * sigma[i];
+  }
+  x[3 * n] = T;
+  return Trajectory(P.spline, std::move(x), frame, t_start_s, P.lag_tau, yaw);
+}
+
 bool FeasibilityReport::ok(double clearance_tol_m, double rate_tol, double accel_tol,
                            double bc_tol) const {
   return clearance_m <= clearance_tol_m && velocity_mps <= rate_tol && speed_mps <= rate_tol &&

@@ -71,6 +71,18 @@ class Trajectory {
 Trajectory make_trajectory(const HorizonProblem& prob, const std::vector<double>& x,
                            double t_start_s, const YawPolicy& yaw = {});
 
+/// A straight rest-to-rest move from p0_W to p1_W in `frame`: the coefficients of each axis are
+/// p0 + (p1 - p0) sigma_i with sigma_i = 0 for the first three, 1 for the last three and a linear
+/// ramp between (so velocity and acceleration are zero at both ends and the curve is monotone
+/// along the line), and the shortest duration (>= t_min) at which the move holds P's speed
+/// bounds (u, v, w and the total speed, guidance frame; a bound that forbids the direction, as
+/// u_min = 0 going back, takes the other side's magnitude) and its acceleration ellipsoid, measured
+/// on 400 samples of the profile. Invalid (default Trajectory) if the spline has fewer than 6
+/// coefficients or the points are equal.
+Trajectory rest_to_rest_line(const HorizonParams& P, const GuidanceFrame& frame,
+                             const Eigen::Vector3d& p0_W, const Eigen::Vector3d& p1_W,
+                             double t_start_s, double t_min, const YawPolicy& yaw);
+
 /// Worst constraint violations of a trajectory, re-evaluated on a fine time grid from the
 /// trajectory's own world-frame samples (independent of the solver and the collocation).
 /// Every field is >= 0; 0 means satisfied.

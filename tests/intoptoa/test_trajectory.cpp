@@ -104,3 +104,58 @@ TEST(Trajectory, FeasibilityCheckFindsViolationsBetweenNodes) {
 
 }  // namespace
 }  // namespace ofn::intoptoa
+
+namespace ofn::intoptoa {
+namespace {
+
+// The final approach's move (rest_to_rest_line): at rest at both ends, on the straight line,
+// within the speed bounds and the acceleration ellipsoid, and as short as the tightest of them
+// allows (one is reached within 1 %).
+TEST(Trajectory, RestToRestLineEndsAtRestOnTheGoalWithinTheLimits) {
+  HorizonParams P;
+  P.u_min = 0.0;  // going back along x uses the forward bound's magnitude
+  P.u_max = 3.0;
+  P.v_min = -2.0;
+  P.v_max = 2.0;
+  P.w_min = -1.5;
+  P.w_max = 1.0;
+  P.speed_max = 4.0;
+  P.accel_max = {0.8, 0.8, 0.5};
+  const GuidanceFrame F{{10.0, 20.0, 0.0}, 0.4};
+  YawPolicy yaw;
+  yaw.along_velocity = false;
+  yaw.hold_yaw = 0.3;
+  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0.0, 0.0, -2.3), Eigen::Vector3d(-1.0, 2.0, 0.5),
+                                   Eigen::Vector3d(30.0, -4.0, 6.0)}) {
+    const Eigen::Vector3d p0(50.0, 40.0, 12.0), p1 = p0 + F.vec_to_world(d);
+    const Trajectory t = rest_to_rest_line(P, F, p0, p1, 5.0, 0.5, yaw);
+    ASSERT_TRUE(t.valid());
+    EXPECT_DOUBLE_EQ(t.t_start(), 5.0);
+    const TrajectorySample a = t.sample(5.0), b = t.sample(t.t_end());
+    EXPECT_LT((a.p_W - p0).norm(), 1e-9);
+    EXPECT_LT((b.p_W - p1).norm(), 1e-9);
+    EXPECT_LT(a.v_W.norm() + b.v_W.norm() + a.a_W.norm() + b.a_W.norm(), 1e-9);
+    double worst = 0.0;  // largest ratio of a quantity to its bound
+    for (int k = 0; k <= 2000; ++k) {
+      const double ts = 5.0 + t.duration() * k / 2000.0;
+      const TrajectorySample s = t.sample(ts);
+      const Eigen::Vector3d v = F.vec_to_guidance(s.v_W), ac = F.vec_to_guidance(s.a_W);
+      // On the line: the offset from p0 is parallel to d.
+      EXPECT_LT((F.vec_to_guidance(s.p_W - p0)).cross(d).norm(), 1e-9 * (1.0 + d.norm()));
+      EXPECT_NEAR(s.yaw, 0.3, 1e-12);
+      const double r[] = {std::abs(v.x()) / 3.0, v.y() >= 0 ? v.y() / 2.0 : -v.y() / 2.0,
+                          v.z() >= 0 ? v.z() / 1.0 : -v.z() / 1.5, v.norm() / 4.0,
+                          ac.cwiseQuotient(P.accel_max).norm()};
+      for (double q : r) {
+        EXPECT_LE(q, 1.0 + 1e-3) << "d = " << d.transpose() << " t = " << ts;
+        worst = std::max(worst, q);
+      }
+    }
+    EXPECT_GT(worst, 0.99) << "d = " << d.transpose();  // the shortest duration
+  }
+  // Equal points: nothing to fly.
+  EXPECT_FALSE(rest_to_rest_line(P, F, {1, 2, 3}, {1, 2, 3}, 0.0, 0.5, yaw).valid());
+}
+
+}  // namespace
+}  // namespace ofn::intoptoa
