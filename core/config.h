@@ -62,6 +62,14 @@ class ConfigNode {
   enum class Kind { kNull, kScalar, kSequence, kMap };
 
   ConfigNode() = default;
+  ConfigNode(const ConfigNode&) = default;
+  ConfigNode(ConfigNode&&) noexcept = default;
+  /// Assignment is safe from a node inside this one (`n = *n.find("k")`, copy or move): the
+  /// source is taken out first. The member-wise default freed the source's storage while it
+  /// was read (heap use after free, found twice by fuzz_scenario: docs/reliability.md).
+  ConfigNode& operator=(const ConfigNode& other);
+  ConfigNode& operator=(ConfigNode&& other) noexcept;
+  ~ConfigNode() = default;
   static ConfigNode scalar(std::string text, SourceLoc loc, bool quoted = false);
   static ConfigNode map(SourceLoc loc);
   static ConfigNode sequence(SourceLoc loc);
@@ -101,6 +109,7 @@ class ConfigNode {
 
  private:
   void emit(YAML::Emitter& e, bool flow) const;
+  void take(ConfigNode&& from) noexcept;  // member-wise move from a node outside this one
   Kind kind_ = Kind::kNull;
   bool quoted_ = false;
   std::string text_;

@@ -79,6 +79,26 @@ ConfigError::ConfigError(SourceLoc loc, std::string key, std::string message)
 // ---------------------------------------------------------------------------------------------
 // ConfigNode
 
+ConfigNode& ConfigNode::operator=(const ConfigNode& other) {
+  if (this != &other) take(ConfigNode(other));
+  return *this;
+}
+
+ConfigNode& ConfigNode::operator=(ConfigNode&& other) noexcept {
+  if (this != &other) take(ConfigNode(std::move(other)));
+  return *this;
+}
+
+void ConfigNode::take(ConfigNode&& from) noexcept {
+  kind_ = from.kind_;
+  quoted_ = from.quoted_;
+  text_ = std::move(from.text_);
+  loc_ = std::move(from.loc_);
+  resolved_path_ = std::move(from.resolved_path_);
+  entries_ = std::move(from.entries_);
+  items_ = std::move(from.items_);
+}
+
 ConfigNode ConfigNode::scalar(std::string text, SourceLoc loc, bool quoted) {
   ConfigNode n;
   n.kind_ = Kind::kScalar;

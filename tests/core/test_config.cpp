@@ -379,3 +379,54 @@ TEST(Sha256, MatchesFipsTestVectors) {
   EXPECT_EQ(ofn::core::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
 }
+
+namespace {
+
+// Assigning a node from a node inside it (a map value or a sequence item, by copy or by move)
+// keeps the source's value: the member-wise default freed the source while it was copied (heap
+// use after free under ASan, a SEGV under UBSan; fuzz_scenario found it twice: `scene:` and
+// `vehicle.file:` naming a file whose value is nested under the same key).
+TEST(ConfigNode, AssignmentFromANodeInsideItKeepsTheValue) {
+  using ofn::core::ConfigNode;
+  const std::string text =
+      "vehicle:\n  mass: 3 kg\n  rotor: {radius: 1.5 m, blades: [2, 3]}\n  list: [a, b, c]\nx: 1\n";
+  for (int mode = 0; mode < 4; ++mode) {
+    ConfigNode n = ofn::core::parse_yaml(text, "t.yaml");
+    ConfigNode* inner = n.find("vehicle");
+    ASSERT_NE(inner, nullptr);
+    switch (mode) {
+      case 0:
+        n = *inner;
+        break;
+      case 1:
+        n = std::move(*inner);
+        break;
+      case 2:
+        n = *inner->find("list");
+        break;
+      default:
+        n = std::move(inner->find("list")->items()[1]);
+        break;
+    }
+    if (mode < 2) {
+      ASSERT_TRUE(n.is_map()) << mode;
+      EXPECT_EQ(n.find("mass")->text(), "3 kg");
+      EXPECT_EQ(n.find("rotor")->find("blades")->items()[1].text(), "3");
+      EXPECT_EQ(n.find("list")->items().size(), 3u);
+      EXPECT_EQ(n.find("x"), nullptr);
+    } else if (mode == 2) {
+      ASSERT_TRUE(n.is_sequence());
+      EXPECT_EQ(n.items()[2].text(), "c");
+    } else {
+      ASSERT_TRUE(n.is_scalar());
+      EXPECT_EQ(n.text(), "b");
+    }
+  }
+  // Self-assignment is a no-op.
+  ConfigNode s = ofn::core::parse_yaml("a: [1, 2]\n", "s.yaml");
+  const ConfigNode& alias = s;
+  s = alias;
+  EXPECT_EQ(s.find("a")->items().size(), 2u);
+}
+
+}  // namespace

@@ -1,0 +1,4 @@
+vehicle:
+  file: s.yaml
+  class: [1]
+class: {class: [1]}
