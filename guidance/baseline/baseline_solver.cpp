@@ -177,6 +177,12 @@ BaselineSettings parse_baseline_settings(core::Section& s) {
                 "legs with fewer clearance rows than this are solved with every row"));
   b.active_set_rounds = static_cast<int>(s.integer("active_set_rounds", b.active_set_rounds, 1, 100,
                                                    "active-set solves before all rows"));
+  b.active_set_resolve_below =
+      s.number("active_set_resolve_below", b.active_set_resolve_below, Dim::kNone,
+               Range::non_negative(), "repeat a round only if a left-out pair is below this");
+  b.active_set_warm_mu =
+      s.number("active_set_warm_mu", b.active_set_warm_mu, Dim::kNone, Range::non_negative(),
+               "repeated rounds start from the last solution with this mu_init; 0: from the guess");
   b.output_step = s.number("output_step", b.output_step, Dim::kTime, Range::positive(),
                            "sampling step of trajectory.csv [s]");
   s.finish();
@@ -355,13 +361,17 @@ namespace {
 
 // One guess's solve over the active set of clearance rows (BaselineSettings::active_set_*): the
 // rows of the (obstacle, point) pairs below the measure at the guess; after each solve the
-// pairs that came below it at its end are added and the guess is solved again (from the guess:
-// a restart from the last optimum, with its active rows at their bounds, can stall Ipopt for
-// hundreds of slow iterations; measured on a 40-tree forest), until none is missing. Every
-// left-out row then holds with a margin, so the point satisfies the full problem's KKT
-// conditions. Statistics go to `at`; the caller checks x against `full` (every row).
-intoptoa::SolveResult solve_active_set(const BaselineProblem& full, intoptoa::IpoptSolver& solver,
-                                       const std::vector<double>& x0,
+// pairs that came below it at its end are added and the problem is solved again, until no
+// left-out pair is below active_set_resolve_below. Every left-out row then holds with a margin,
+// so the point satisfies the full problem's KKT conditions. A repeated round starts from the
+// previous round's solution with the barrier parameter at active_set_warm_mu (`warm`; most of
+// its rows are already satisfied there); if that solve fails, or without `warm`, it starts from
+// the guess. A cold restart from the guess with more rows ran into max_iter at 0.3 s an
+// iteration on a 40-tree forest (Ipopt's Hessian regularisation reached 1e13 and MUMPS's fronts
+// went dense), and a warm start with the default barrier parameter (0.1) stalled. Statistics go
+// to `at`; the caller checks x against `full` (every row).
+intoptoa::SolveResult solve_active_set(const BaselineProblem& full, intoptoa::IpoptSolver& cold,
+                                       intoptoa::IpoptSolver* warm, const std::vector<double>& x0,
                                        const BaselineSettings& settings, Attempt& at) {
   at.iterations = 0;
   at.cpu_s = 0.0;
@@ -376,36 +386,57 @@ intoptoa::SolveResult solve_active_set(const BaselineProblem& full, intoptoa::Ip
   const int npts = full.num_clearance_points();
   if (!(settings.active_set_measure > 0.0) ||
       full.num_clearance_rows() < settings.active_set_min_rows) {
-    intoptoa::SolveResult r = solver.solve(full, x0);
+    intoptoa::SolveResult r = cold.solve(full, x0);
     account(r, full.num_clearance_rows());
     return r;
   }
   std::vector<std::uint8_t> active(static_cast<std::size_t>(nobs) * npts, 0);
-  const auto mark = [&](const std::vector<double>& x) {
+  // Marks the left-out pairs below the measure at x; returns how many, and in *lowest the lowest
+  // measure among them.
+  const auto mark = [&](const std::vector<double>& x, double* lowest) {
     int added = 0;
+    *lowest = std::numeric_limits<double>::infinity();
     const std::vector<Eigen::Vector3d> pts = full.clearance_points_W(x.data());
     for (int o = 0; o < nobs; ++o)
       for (int i = 0; i < npts; ++i) {
         std::uint8_t& a = active[static_cast<std::size_t>(o) * npts + i];
-        if (!a && full.point_measure(o, pts[i]) < settings.active_set_measure) {
+        if (a) continue;
+        const double m = full.point_measure(o, pts[i]);
+        if (m < settings.active_set_measure) {
           a = 1;
           ++added;
+          *lowest = std::min(*lowest, m);
         }
       }
     return added;
   };
-  mark(x0);
+  // One round: warm from the previous round's solution if it was usable, else (or if the warm
+  // solve fails) from the guess.
   intoptoa::SolveResult r;
+  const auto solve_round = [&](const BaselineProblem& prob) {
+    if (warm && r.usable()) {
+      const std::vector<double> from = r.x;
+      r = warm->solve(prob, from);
+      account(r, prob.num_clearance_rows());
+      if (r.usable()) return;
+    }
+    r = cold.solve(prob, x0);
+    account(r, prob.num_clearance_rows());
+  };
+  double lowest = 0.0;
+  mark(x0, &lowest);
   for (int round = 0; round < settings.active_set_rounds; ++round) {
     const BaselineProblem prob(full.start(), full.goal(), full.obstacles(), full.limits(),
                                full.settings(), &active);
-    r = solver.solve(prob, x0);
-    account(r, prob.num_clearance_rows());
-    if (r.x.empty() || mark(r.x) == 0) return r;
+    solve_round(prob);
+    if (r.x.empty() || mark(r.x, &lowest) == 0) return r;
+    // A left-out row that is violated is always added and solved again.
+    if (r.usable() &&
+        lowest >= std::max(settings.active_set_resolve_below, full.clearance_threshold()))
+      return r;
   }
   // Not settled in the rounds: every row.
-  r = solver.solve(full, x0);
-  account(r, full.num_clearance_rows());
+  solve_round(full);
   return r;
 }
 
@@ -425,6 +456,9 @@ BaselineResult solve_baseline(const scenes::SceneDesc& scene, const BaselineSett
   const std::vector<Obstacle> all = obstacles_from_scene(scene, world);
   res.obstacles = all;
   intoptoa::IpoptSolver solver(settings.solver);
+  // The active set's repeated rounds (mu_init active_set_warm_mu), one per pass; made when first
+  // needed.
+  std::unique_ptr<intoptoa::IpoptSolver> warm[2];
   std::unique_ptr<intoptoa::IpoptSolver> fallback;  // monotone mu, made when first needed
   std::vector<Eigen::Vector3d> points{m.start_W};
   for (const auto& w : m.waypoints()) points.push_back(w);
@@ -461,7 +495,13 @@ BaselineResult solve_baseline(const scenes::SceneDesc& scene, const BaselineSett
         at.leg = static_cast<int>(leg);
         at.guess = g.name + suffix;
         const std::vector<double> x0 = guess_variables(prob, g.path_W);
-        const intoptoa::SolveResult r = solve_active_set(prob, with, x0, settings, at);
+        if (settings.active_set_warm_mu > 0.0 && !warm[pass]) {
+          intoptoa::SolverOptions o = with.options();
+          o.mu_init = settings.active_set_warm_mu;
+          warm[pass] = std::make_unique<intoptoa::IpoptSolver>(o);
+        }
+        const intoptoa::SolveResult r =
+            solve_active_set(prob, with, warm[pass].get(), x0, settings, at);
         at.status = intoptoa::to_string(r.status);
         res.cpu_s += at.cpu_s;
         if (!r.x.empty()) {

@@ -47,9 +47,17 @@ struct BaselineSettings {
   /// the active set can steer Ipopt to another local optimum (benchmark case 6: 39.986 s
   /// against 39.826 s with every row; rows far from the path still shape the barrier path), and
   /// small problems do not need it.
-  int active_set_min_rows = 2000;
+  int active_set_min_rows = 1000;
   int active_set_rounds = 8;  ///< then one solve with every row
-  double output_step = 0.1;   ///< CSV sampling step [s]
+  /// A round is repeated only if a left-out pair's measure at its solution is below this (1 =
+  /// the box; the left-out pairs between it and active_set_measure are added all the same). At
+  /// or above it every left-out row holds with a margin and the solution is the full problem's
+  /// as it is. active_set_measure: repeat whenever a pair below the measure was left out.
+  double active_set_resolve_below = 1.1;
+  /// A repeated round starts from the previous round's solution with Ipopt's mu_init at this
+  /// (from the guess if that solve fails); 0: every round from the guess.
+  double active_set_warm_mu = 1e-4;
+  double output_step = 0.1;  ///< CSV sampling step [s]
   /// Only the guesses with these names (empty: all); for studying one route, not for results.
   std::vector<std::string> guesses;
   BaselineSettings();

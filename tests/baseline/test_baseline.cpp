@@ -159,21 +159,22 @@ TEST(Baseline, SingleWideWallGoesOver) {
 // pass the independent check; the active set carries fewer rows, every kept solution satisfies
 // every row (the attempt's violation is measured on the full problem), and it reaches the same
 // time within 0.5 %.
+const char* kActiveSetObjects =
+    "objects:\n"
+    "  - {name: a, shape: box, class: building, base: [120 ft, 10 ft, 0 ft], size: [30 ft, 30 "
+    "ft, "
+    "50 ft]}\n"
+    "  - {name: b, shape: cylinder, class: pole, base: [220 ft, -15 ft, 0 ft], radius: 3 ft, "
+    "height: 60 ft}\n"
+    "  - {name: far1, shape: box, class: building, base: [100 ft, 150 ft, 0 ft], size: [30 ft, "
+    "30 ft, 40 ft]}\n"
+    "  - {name: far2, shape: box, class: building, base: [250 ft, -170 ft, 0 ft], size: [30 ft, "
+    "30 ft, 40 ft]}\n"
+    "  - {name: far3, shape: cylinder, class: pole, base: [180 ft, 160 ft, 0 ft], radius: 3 ft, "
+    "height: 60 ft}\n";
+
 TEST(Baseline, ActiveSetOfClearanceRowsReachesTheFullProblemsOptimum) {
-  const std::string objects =
-      "objects:\n"
-      "  - {name: a, shape: box, class: building, base: [120 ft, 10 ft, 0 ft], size: [30 ft, 30 "
-      "ft, "
-      "50 ft]}\n"
-      "  - {name: b, shape: cylinder, class: pole, base: [220 ft, -15 ft, 0 ft], radius: 3 ft, "
-      "height: 60 ft}\n"
-      "  - {name: far1, shape: box, class: building, base: [100 ft, 150 ft, 0 ft], size: [30 ft, "
-      "30 ft, 40 ft]}\n"
-      "  - {name: far2, shape: box, class: building, base: [250 ft, -170 ft, 0 ft], size: [30 ft, "
-      "30 ft, 40 ft]}\n"
-      "  - {name: far3, shape: cylinder, class: pole, base: [180 ft, 160 ft, 0 ft], radius: 3 ft, "
-      "height: 60 ft}\n";
-  const scenes::SceneDesc scene = scene_from(scene_text(objects));
+  const scenes::SceneDesc scene = scene_from(scene_text(kActiveSetObjects));
   // The default transcription (80 intervals): with test_settings()'s 50 the independent check
   // finds the path 25 ms inside the box between clearance points, with every row as well.
   BaselineSettings full;
@@ -203,6 +204,58 @@ TEST(Baseline, ActiveSetOfClearanceRowsReachesTheFullProblemsOptimum) {
   std::printf("[active set] every row %.3f s, active set %.3f s, solver CPU %.2f / %.2f s\n",
               rf.time_s, ra.time_s, rf.cpu_s, ra.cpu_s);
   EXPECT_NEAR(ra.time_s, rf.time_s, 0.005 * rf.time_s);
+}
+
+// The active set's repeated rounds (issue 19 item 9): from the previous round's solution with a
+// small barrier parameter, and only while a left-out pair is below active_set_resolve_below.
+// Against the rounds as they were (each from the guess, repeated while any pair below the
+// measure was left out) on the scene above: both pass the independent check, every kept
+// solution satisfies every row, the times agree within 0.5 %, the new rounds repeat no more
+// often, and the result is the same bit for bit when solved again.
+TEST(Baseline, ActiveSetRoundsStartFromTheLastSolutionAndStopWhenTheLeftOutRowsHold) {
+  const scenes::SceneDesc scene = scene_from(scene_text(kActiveSetObjects));
+  BaselineSettings cold;
+  cold.active_set_min_rows = 0;
+  cold.active_set_warm_mu = 0.0;
+  cold.active_set_resolve_below = cold.active_set_measure;
+  BaselineSettings warm;
+  warm.active_set_min_rows = 0;
+  ASSERT_GT(warm.active_set_warm_mu, 0.0);
+  ASSERT_LT(warm.active_set_resolve_below, warm.active_set_measure);
+  const BaselineResult rc = solve_baseline(scene, cold);
+  const BaselineResult rw = solve_baseline(scene, warm);
+  ASSERT_TRUE(rc.ok) << rc.message;
+  ASSERT_TRUE(rw.ok) << rw.message;
+  for (const BaselineResult* r : {&rc, &rw}) {
+    EXPECT_TRUE(r->check.passed);
+    for (const std::string& f : r->check.failures) ADD_FAILURE() << f;
+    for (const Attempt& a : r->attempts) {
+      if (a.kept) {
+        EXPECT_LE(a.violation, 1e-6) << a.guess;
+      }
+    }
+  }
+  ASSERT_EQ(rc.attempts.size(), rw.attempts.size());
+  int rounds_cold = 0, rounds_warm = 0, repeated = 0;
+  for (std::size_t i = 0; i < rw.attempts.size(); ++i) {
+    rounds_cold += rc.attempts[i].rounds;
+    rounds_warm += rw.attempts[i].rounds;
+    if (rw.attempts[i].rounds > 1) ++repeated;
+    std::printf("[rounds] %-14s from the guess %d rounds %4d it, warm %d rounds %4d it\n",
+                rw.attempts[i].guess.c_str(), rc.attempts[i].rounds, rc.attempts[i].iterations,
+                rw.attempts[i].rounds, rw.attempts[i].iterations);
+  }
+  EXPECT_LE(rounds_warm, rounds_cold);
+  EXPECT_GT(repeated, 0);  // the warm start is exercised
+  EXPECT_NEAR(rw.time_s, rc.time_s, 0.005 * rc.time_s);
+  // Deterministic: the same result again.
+  const BaselineResult again = solve_baseline(scene, warm);
+  ASSERT_EQ(again.attempts.size(), rw.attempts.size());
+  EXPECT_EQ(again.time_s, rw.time_s);
+  for (std::size_t i = 0; i < rw.attempts.size(); ++i) {
+    EXPECT_EQ(again.attempts[i].iterations, rw.attempts[i].iterations);
+    EXPECT_EQ(again.attempts[i].time_s, rw.attempts[i].time_s);
+  }
 }
 
 TEST(BaselineCheck, CatchesInfeasibleTrajectories) {
