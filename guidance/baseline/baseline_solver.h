@@ -39,14 +39,15 @@ struct BaselineSettings {
   int max_combination_obstacles = 3;  ///< tall/wide combinations up to this many obstacles
   /// Active set of the clearance rows: a solve carries the rows of the (obstacle, point) pairs
   /// whose clearance measure (1 at the box) was below this at its start or at the end of an
-  /// earlier round, and is repeated from its end with the rows added until no pair below it is
-  /// missing (then every left-out row holds with a margin: the solution is the full problem's).
-  /// 0: every row in one solve.
+  /// earlier round, and is repeated with the rows added while a left-out pair is below
+  /// active_set_resolve_below (then every left-out row holds with a margin: the solution is the
+  /// full problem's). 0: every row in one solve.
   double active_set_measure = 2.0;
   /// Legs with fewer clearance rows (obstacles x points) than this are solved with every row:
   /// the active set can steer Ipopt to another local optimum (benchmark case 6: 39.986 s
   /// against 39.826 s with every row; rows far from the path still shape the barrier path), and
-  /// small problems do not need it.
+  /// small problems do not need it. 1000: legs with 4 or more obstacles (319 points each); the
+  /// six benchmark cases have at most 2 (638 rows).
   int active_set_min_rows = 1000;
   int active_set_rounds = 8;  ///< then one solve with every row
   /// A round is repeated only if a left-out pair's measure at its solution is below this (1 =
