@@ -183,6 +183,9 @@ BaselineSettings parse_baseline_settings(core::Section& s) {
   b.active_set_warm_mu =
       s.number("active_set_warm_mu", b.active_set_warm_mu, Dim::kNone, Range::non_negative(),
                "repeated rounds start from the last solution with this mu_init; 0: from the guess");
+  b.active_set_mumps_pivtol = s.number(
+      "active_set_mumps_pivtol", b.active_set_mumps_pivtol, Dim::kNone, Range::closed(0.0, 1.0),
+      "MUMPS pivot tolerance of the solves over the active set (Ipopt's default 1e-6)");
   b.output_step = s.number("output_step", b.output_step, Dim::kTime, Range::positive(),
                            "sampling step of trajectory.csv [s]");
   s.finish();
@@ -456,9 +459,10 @@ BaselineResult solve_baseline(const scenes::SceneDesc& scene, const BaselineSett
   const std::vector<Obstacle> all = obstacles_from_scene(scene, world);
   res.obstacles = all;
   intoptoa::IpoptSolver solver(settings.solver);
-  // The active set's repeated rounds (mu_init active_set_warm_mu), one per pass; made when first
-  // needed.
-  std::unique_ptr<intoptoa::IpoptSolver> warm[2];
+  // The solvers of the legs over the active set, per pass: [0] from the guess (the pass's
+  // options), [1] the repeated rounds (mu_init active_set_warm_mu, mumps_pivtol
+  // active_set_mumps_pivtol). Made when first needed.
+  std::unique_ptr<intoptoa::IpoptSolver> as_solver[2][2];
   std::unique_ptr<intoptoa::IpoptSolver> fallback;  // monotone mu, made when first needed
   std::vector<Eigen::Vector3d> points{m.start_W};
   for (const auto& w : m.waypoints()) points.push_back(w);
@@ -470,6 +474,8 @@ BaselineResult solve_baseline(const scenes::SceneDesc& scene, const BaselineSett
     for (const Obstacle& o : all)
       if (leg_distance(o, a, b) <= reach) obs.push_back(o);
     const BaselineProblem prob(a, b, obs, limits, settings.problem);
+    const bool uses_active_set = settings.active_set_measure > 0.0 &&
+                                 prob.num_clearance_rows() >= settings.active_set_min_rows;
     const double ground = world.ground_height(a.x(), a.y());
     const std::vector<Guess> guesses = make_guesses(a, b, obs, settings, ground);
     int best = -1;
@@ -495,13 +501,22 @@ BaselineResult solve_baseline(const scenes::SceneDesc& scene, const BaselineSett
         at.leg = static_cast<int>(leg);
         at.guess = g.name + suffix;
         const std::vector<double> x0 = guess_variables(prob, g.path_W);
-        if (settings.active_set_warm_mu > 0.0 && !warm[pass]) {
-          intoptoa::SolverOptions o = with.options();
-          o.mu_init = settings.active_set_warm_mu;
-          warm[pass] = std::make_unique<intoptoa::IpoptSolver>(o);
+        intoptoa::IpoptSolver* cold = &with;
+        intoptoa::IpoptSolver* warm = nullptr;
+        if (uses_active_set) {
+          auto& ss = as_solver[pass];
+          if (!ss[0]) {
+            intoptoa::SolverOptions o = with.options();
+            ss[0] = std::make_unique<intoptoa::IpoptSolver>(o);
+            o.extra.emplace_back("mumps_pivtol", fmt(settings.active_set_mumps_pivtol));
+            o.mu_init = settings.active_set_warm_mu;
+            if (settings.active_set_warm_mu > 0.0)
+              ss[1] = std::make_unique<intoptoa::IpoptSolver>(o);
+          }
+          cold = ss[0].get();
+          warm = ss[1].get();
         }
-        const intoptoa::SolveResult r =
-            solve_active_set(prob, with, warm[pass].get(), x0, settings, at);
+        const intoptoa::SolveResult r = solve_active_set(prob, *cold, warm, x0, settings, at);
         at.status = intoptoa::to_string(r.status);
         res.cpu_s += at.cpu_s;
         if (!r.x.empty()) {

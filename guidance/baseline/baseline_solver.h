@@ -58,6 +58,13 @@ struct BaselineSettings {
   /// A repeated round starts from the previous round's solution with Ipopt's mu_init at this
   /// (from the guess if that solve fails); 0: every round from the guess.
   double active_set_warm_mu = 1e-4;
+  /// MUMPS's pivot tolerance in the repeated rounds over the active set (the solves from the
+  /// guess and the legs solved whole keep Ipopt's default 1e-6). With 1e-6 a warm round on a
+  /// forest delayed so many pivots, under Ipopt's Hessian regularisation of up to 1e13, that the
+  /// fronts went dense (0.15 s an iteration); Ipopt raises it itself when a factorisation is not
+  /// accurate enough. (1e-8 in the solves from the guess too was as fast, but moved some of them
+  /// to other local optima: a 16-obstacle scene 40.789 -> 41.536 s.)
+  double active_set_mumps_pivtol = 1e-8;
   double output_step = 0.1;  ///< CSV sampling step [s]
   /// Only the guesses with these names (empty: all); for studying one route, not for results.
   std::vector<std::string> guesses;

@@ -207,17 +207,19 @@ TEST(Baseline, ActiveSetOfClearanceRowsReachesTheFullProblemsOptimum) {
 }
 
 // The active set's repeated rounds (issue 19 item 9): from the previous round's solution with a
-// small barrier parameter, and only while a left-out pair is below active_set_resolve_below.
-// Against the rounds as they were (each from the guess, repeated while any pair below the
-// measure was left out) on the scene above: both pass the independent check, every kept
-// solution satisfies every row, the times agree within 0.5 %, the new rounds repeat no more
-// often, and the result is the same bit for bit when solved again.
+// small barrier parameter, and only while a left-out pair is below active_set_resolve_below;
+// MUMPS's pivot tolerance 1e-8 there. Against the rounds as they were (each from the guess,
+// repeated while any pair below the measure was left out, pivot tolerance 1e-6) on the scene
+// above: both
+// pass the independent check, every kept solution satisfies every row, the times agree within 0.5
+// %, the new rounds repeat no more often, and the result is the same bit for bit when solved again.
 TEST(Baseline, ActiveSetRoundsStartFromTheLastSolutionAndStopWhenTheLeftOutRowsHold) {
   const scenes::SceneDesc scene = scene_from(scene_text(kActiveSetObjects));
   BaselineSettings cold;
   cold.active_set_min_rows = 0;
   cold.active_set_warm_mu = 0.0;
   cold.active_set_resolve_below = cold.active_set_measure;
+  cold.active_set_mumps_pivtol = 1e-6;  // Ipopt's default, as the legs solved whole
   BaselineSettings warm;
   warm.active_set_min_rows = 0;
   ASSERT_GT(warm.active_set_warm_mu, 0.0);
@@ -290,6 +292,14 @@ TEST(BaselineSettings, BadKeyIsAConfigError) {
   const core::ConfigNode ok = core::parse_yaml("{speed_horizontal: 20 ft/s}", "x.yaml");
   core::Section s2(&ok, "baseline");
   EXPECT_NEAR(parse_baseline_settings(s2).limits.speed_horizontal, 6.096, 1e-12);
+  const core::ConfigNode as = core::parse_yaml(
+      "{active_set_warm_mu: 0, active_set_resolve_below: 2, active_set_mumps_pivtol: 1e-6}",
+      "x.yaml");
+  core::Section s3(&as, "baseline");
+  const BaselineSettings b = parse_baseline_settings(s3);
+  EXPECT_EQ(b.active_set_warm_mu, 0.0);
+  EXPECT_EQ(b.active_set_resolve_below, 2.0);
+  EXPECT_EQ(b.active_set_mumps_pivtol, 1e-6);
 }
 
 }  // namespace
