@@ -379,6 +379,7 @@ intoptoa::SolveResult solve_active_set(const BaselineProblem& full, intoptoa::Ip
   at.iterations = 0;
   at.cpu_s = 0.0;
   at.rounds = 0;
+  at.warm_failed = 0;
   const auto account = [&](const intoptoa::SolveResult& r, int rows) {
     at.iterations += r.iterations;
     at.cpu_s += r.cpu_time_s;
@@ -422,6 +423,7 @@ intoptoa::SolveResult solve_active_set(const BaselineProblem& full, intoptoa::Ip
       r = warm->solve(prob, from);
       account(r, prob.num_clearance_rows());
       if (r.usable()) return;
+      ++at.warm_failed;  // reported in the attempt; the round is solved from the guess
     }
     r = cold.solve(prob, x0);
     account(r, prob.num_clearance_rows());

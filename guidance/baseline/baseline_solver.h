@@ -110,6 +110,8 @@ struct Attempt {
   bool feasible = false;   ///< usable status and violation <= solver constr_viol_tol
   int rounds = 1;          ///< solves of the active-set loop
   int clearance_rows = 0;  ///< clearance rows of the last solve (of obstacles x points)
+  /// Repeated rounds whose warm start failed (that round was then solved from the guess).
+  int warm_failed = 0;
   bool kept = false;
 };
 

@@ -96,6 +96,7 @@ void add_solves_json(nlohmann::json& j, const baseline::BaselineResult& r) {
                              {"kept", a.kept},
                              {"rounds", a.rounds},
                              {"clearance_rows", a.clearance_rows},
+                             {"warm_failed", a.warm_failed},
                              {"cpu_s", a.cpu_s}});
   j["obstacles"] = nlohmann::json::array();
   for (const auto& o : r.obstacles)
