@@ -240,6 +240,8 @@ TEST(Baseline, ActiveSetRoundsStartFromTheLastSolutionAndStopWhenTheLeftOutRowsH
   ASSERT_EQ(rc.attempts.size(), rw.attempts.size());
   int rounds_cold = 0, rounds_warm = 0, repeated = 0;
   for (std::size_t i = 0; i < rw.attempts.size(); ++i) {
+    EXPECT_EQ(rc.attempts[i].warm_failed, 0);  // no warm start without active_set_warm_mu
+    EXPECT_LT(rw.attempts[i].warm_failed, rw.attempts[i].rounds);
     rounds_cold += rc.attempts[i].rounds;
     rounds_warm += rw.attempts[i].rounds;
     if (rw.attempts[i].rounds > 1) ++repeated;
