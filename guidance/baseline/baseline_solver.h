@@ -39,17 +39,33 @@ struct BaselineSettings {
   int max_combination_obstacles = 3;  ///< tall/wide combinations up to this many obstacles
   /// Active set of the clearance rows: a solve carries the rows of the (obstacle, point) pairs
   /// whose clearance measure (1 at the box) was below this at its start or at the end of an
-  /// earlier round, and is repeated from its end with the rows added until no pair below it is
-  /// missing (then every left-out row holds with a margin: the solution is the full problem's).
-  /// 0: every row in one solve.
+  /// earlier round, and is repeated with the rows added while a left-out pair is below
+  /// active_set_resolve_below (then every left-out row holds with a margin: the solution is the
+  /// full problem's). 0: every row in one solve.
   double active_set_measure = 2.0;
   /// Legs with fewer clearance rows (obstacles x points) than this are solved with every row:
   /// the active set can steer Ipopt to another local optimum (benchmark case 6: 39.986 s
   /// against 39.826 s with every row; rows far from the path still shape the barrier path), and
-  /// small problems do not need it.
-  int active_set_min_rows = 2000;
+  /// small problems do not need it. 1000: legs with 4 or more obstacles (319 points each); the
+  /// six benchmark cases have at most 2 (638 rows).
+  int active_set_min_rows = 1000;
   int active_set_rounds = 8;  ///< then one solve with every row
-  double output_step = 0.1;   ///< CSV sampling step [s]
+  /// A round is repeated only if a left-out pair's measure at its solution is below this (1 =
+  /// the box; the left-out pairs between it and active_set_measure are added all the same). At
+  /// or above it every left-out row holds with a margin and the solution is the full problem's
+  /// as it is. active_set_measure: repeat whenever a pair below the measure was left out.
+  double active_set_resolve_below = 1.1;
+  /// A repeated round starts from the previous round's solution with Ipopt's mu_init at this
+  /// (from the guess if that solve fails); 0: every round from the guess.
+  double active_set_warm_mu = 1e-4;
+  /// MUMPS's pivot tolerance in the repeated rounds over the active set (the solves from the
+  /// guess and the legs solved whole keep Ipopt's default 1e-6). With 1e-6 a warm round on a
+  /// forest delayed so many pivots, under Ipopt's Hessian regularisation of up to 1e13, that the
+  /// fronts went dense (0.15 s an iteration); Ipopt raises it itself when a factorisation is not
+  /// accurate enough. (1e-8 in the solves from the guess too was as fast, but moved some of them
+  /// to other local optima: a 16-obstacle scene 40.789 -> 41.536 s.)
+  double active_set_mumps_pivtol = 1e-8;
+  double output_step = 0.1;  ///< CSV sampling step [s]
   /// Only the guesses with these names (empty: all); for studying one route, not for results.
   std::vector<std::string> guesses;
   BaselineSettings();
@@ -94,6 +110,8 @@ struct Attempt {
   bool feasible = false;   ///< usable status and violation <= solver constr_viol_tol
   int rounds = 1;          ///< solves of the active-set loop
   int clearance_rows = 0;  ///< clearance rows of the last solve (of obstacles x points)
+  /// Repeated rounds whose warm start failed (that round was then solved from the guess).
+  int warm_failed = 0;
   bool kept = false;
 };
 
