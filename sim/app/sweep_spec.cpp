@@ -6,6 +6,7 @@
 #include <set>
 #include <string_view>
 #include <tuple>
+#include <utility>
 
 #include "core/rng.h"
 #include "sim/app/sweep.h"
@@ -77,13 +78,57 @@ std::string fmt_number(double v) {
   return b;
 }
 
+// YAML's line breaks beyond ASCII, NEL (U+0085), LS (U+2028) and PS (U+2029), and the escapes
+// that give each back through yaml-cpp. Raw, they end a plain scalar or fold inside a quoted one
+// (found by fuzz_sweep_spec: a quoted key "\N" made every run's override unreadable, "end of map
+// flow not found"). yaml-cpp reads "\N" as the single byte 0x85, not as UTF-8, so a 0x85 that
+// is not part of a UTF-8 sequence is written back as \N, and NEL in UTF-8 (C2 85) as \x85
+// (which yaml-cpp reads as UTF-8).
+std::size_t utf8_length(std::string_view t, std::size_t i) {  // 0: not a valid sequence at i
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(t[k]); };
+  const unsigned char c = b(i);
+  const std::size_t n = c < 0x80         ? 1
+                        : (c >> 5) == 6  ? 2
+                        : (c >> 4) == 14 ? 3
+                        : (c >> 3) == 30 ? 4
+                                         : 0;
+  if (n == 0 || i + n > t.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if ((b(i + k) >> 6) != 2) return 0;
+  return n;
+}
+
+// The escape of a YAML line break at t[i] (its length in *len), or empty.
+std::string_view line_break_escape(std::string_view t, std::size_t i, std::size_t* len) {
+  const std::size_t n = utf8_length(t, i);
+  *len = n ? n : 1;
+  const std::string_view seq = t.substr(i, *len);
+  if (n == 0) return static_cast<unsigned char>(t[i]) == 0x85 ? "\\N" : "";
+  if (seq == "\xC2\x85") return "\\x85";
+  if (seq == "\xE2\x80\xA8") return "\\L";
+  if (seq == "\xE2\x80\xA9") return "\\P";
+  return "";
+}
+
 // A scalar as a YAML double-quoted string. Control characters as \xNN escapes: raw, a NUL
 // made the override unreadable and a newline would be folded into a space (found by
-// fuzz_sweep_spec: a listed "\x00").
+// fuzz_sweep_spec: a listed "\x00"); the line breaks above as their escapes.
 std::string double_quoted(const std::string& text) {
   std::string q = "\"";
-  for (char c : text) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
     const auto u = static_cast<unsigned char>(c);
+    std::size_t len = 1;
+    if (const std::string_view esc = line_break_escape(text, i, &len); !esc.empty()) {
+      q += esc;
+      i += len - 1;
+      continue;
+    }
+    if (len > 1) {  // a whole UTF-8 sequence, so that no continuation byte is read alone
+      q.append(text, i, len);
+      i += len - 1;
+      continue;
+    }
     if (u < 0x20 || u == 0x7f) {
       char esc[5];
       std::snprintf(esc, sizeof esc, "\\x%02x", u);
@@ -105,6 +150,8 @@ bool plain_in_flow(const std::string& t) {
   if (t.empty() || t.front() == ' ' || t.back() == ' ' || t.back() == ':') return false;
   for (const char c : t)
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return false;
+  for (std::size_t i = 0, len = 1; i < t.size(); i += len)
+    if (!line_break_escape(t, i, &len).empty()) return false;
   if (std::string_view("?:,[]{}#&*!|>'\"%@`").find(t.front()) != std::string_view::npos &&
       !(t.size() > 1 && (t.front() == '?' || t.front() == ':') && t[1] != ' '))
     return false;

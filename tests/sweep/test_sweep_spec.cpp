@@ -175,6 +175,38 @@ TEST(SweepSpec, ControlCharactersInAQuotedKeyOfACollectionAreEscapedInTheOverrid
   ASSERT_NE(note->find("t\x1bz"), nullptr);
 }
 
+// YAML's Unicode line breaks (NEL, LS, PS) in a quoted key or value of a collection are written
+// as escapes: raw, NEL ended the flow map (found by fuzz_sweep_spec, minimised to
+// `values: [{"\N"}]`: "end of map flow not found" in every run's override). yaml-cpp reads "\N"
+// as the single byte 0x85 (not UTF-8), so that byte is written back as \N; NEL in UTF-8 (which
+// yaml-cpp makes of "\x85") as \x85.
+TEST(SweepSpec, UnicodeLineBreaksInACollectionAreEscapedInTheOverride) {
+  const std::string nel_byte = "a\x85" + std::string("b"), ls = "c\xE2\x80\xA8" + std::string("d"),
+                    ps = "f\xE2\x80\xA9" + std::string("g"),
+                    nel_utf8 = "u\xC2\x85" + std::string("v");
+  const SweepPlan p = plan_of("unicode_breaks", R"(parameters:
+  - {key: guidance.note, values: [{"a\Nb": "c\Ld", "e": ["f\Pg", "u\x85v"]}]}
+)");
+  ASSERT_EQ(p.runs.size(), 1u);
+  EXPECT_EQ(p.runs[0].sets[0], R"(guidance.note={"a\Nb": "c\Ld", e: ["f\Pg", "u\x85v"]})");
+  ofn::core::ConfigNode tree = ofn::core::ConfigNode::map({});
+  ASSERT_NO_THROW(ofn::core::apply_override(tree, p.runs[0].sets[0])) << p.runs[0].sets[0];
+  const ofn::core::ConfigNode* note = tree.find("guidance")->find("note");
+  ASSERT_NE(note, nullptr);
+  ASSERT_NE(note->find(nel_byte), nullptr);
+  EXPECT_EQ(note->find(nel_byte)->text(), ls);
+  ASSERT_EQ(note->find("e")->items().size(), 2u);
+  EXPECT_EQ(note->find("e")->items()[0].text(), ps);
+  EXPECT_EQ(note->find("e")->items()[1].text(), nel_utf8);
+  // A 0x85 inside a UTF-8 character (U+6170, E6 85 B0) is not a line break: written as it is.
+  const SweepPlan q = plan_of("unicode_continuation",
+                              "parameters:\n"
+                              "  - {key: guidance.note, values: "
+                              "[[\"x\xE6\x85\xB0y\", \"k\"]]}\n");
+  ASSERT_EQ(q.runs.size(), 1u);
+  EXPECT_EQ(q.runs[0].sets[0], "guidance.note=[\"x\xE6\x85\xB0y\", \"k\"]");
+}
+
 // A plain scalar or key of a block collection may hold ',', brackets or braces, which end it in
 // the flow text of the override: those are quoted there (found by fuzz_sweep_spec).
 TEST(SweepSpec, PlainTextWithFlowIndicatorsInACollectionIsQuotedInTheOverride) {

@@ -1,0 +1,2 @@
+base: base.yaml
+parameters: [{key: i,values: [{"\N"}]}]

@@ -1,0 +1,1 @@
+{base: base.yaml,parameters: [{key: 1,values: [{"\N"}]}]}
