@@ -181,9 +181,9 @@ Scenario scenario_from(ConfigNode loaded, const std::filesystem::path& file,
     core::Section root(&sc.root, "");
     const auto path = root.file_path("scene", true, "");
     ConfigNode s = core::load_yaml_file(path);
-    // A copy first: assigning s a node inside itself freed the node while it was read (heap
-    // use after free, found by fuzz_scenario: `scene: base.yaml` naming a scenario file).
-    if (const ConfigNode* inner = s.find("scene"); inner && inner->is_map()) s = ConfigNode(*inner);
+    // Assigning s a node inside itself is safe (ConfigNode's assignment takes the source out
+    // first; fuzz_scenario found this call's use after free: `scene: base.yaml`).
+    if (const ConfigNode* inner = s.find("scene"); inner && inner->is_map()) s = *inner;
     *scene = std::move(s);
   }
   for (const auto& a : sets)
