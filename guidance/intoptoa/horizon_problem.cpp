@@ -130,7 +130,7 @@ HorizonProblem::HorizonProblem(const HorizonParams& params)
   }
   add(RowKind::kFinalX, N - 1, 0);
   add(RowKind::kFinalW, N - 1, 2);
-  if (P.terminal_z_fixed) add(RowKind::kFinalZ, N - 1, 2);
+  if (P.terminal_z_fixed || P.terminal_z_at_goal) add(RowKind::kFinalZ, N - 1, 2);
   // Terminal acceleration (zero if terminal_accel_zero or at rest, else free) and the rest rows.
   for (int d = 0; d < 3; ++d) add(RowKind::kFinalAccel, N - 1, d);
   add(RowKind::kFinalVelocity, N - 1, 0);
@@ -209,6 +209,16 @@ HorizonProblem::HorizonProblem(const HorizonParams& params)
 
 void HorizonProblem::set_input(const HorizonInput& in) {
   in_ = in;
+  start_clearance_ = params_.clearance;
+  horizon_time_lb_ = 0.0;
+  if (in_.map != nullptr && params_.clearance_recovery_rate > 0.0) {
+    double h = 0.0, hx = 0.0, hy = 0.0;
+    height_guidance(in_.p0_G.x(), in_.p0_G.y(), &h, &hx, &hy, nullptr);
+    const double c0 = in_.p0_G.z() + in_.frame.origin_W.z() - h;
+    if (std::isfinite(c0)) start_clearance_ = std::min(c0, params_.clearance);
+    horizon_time_lb_ = std::max(params_.t_f_min, std::max(in_.x_final_G - in_.p0_G.x(), 0.0) /
+                                                     std::max(params_.u_max, 1e-3));
+  }
 }
 
 double HorizonProblem::effective_w_max() const {
@@ -234,6 +244,10 @@ void HorizonProblem::constraint_bounds(double* lo, double* hi) const {
     switch (row.kind) {
       case RowKind::kClearance:
         l = in_.map ? P.clearance : -kInf;
+        if (in_.map && start_clearance_ < P.clearance) {  // climb-out (clearance_recovery_rate)
+          const double t = tau_[static_cast<std::size_t>(row.node)] * horizon_time_lb_;
+          l = std::min(P.clearance, start_clearance_ + P.clearance_recovery_rate * t);
+        }
         h = kInf;
         break;
       case RowKind::kVelocity:
@@ -271,7 +285,12 @@ void HorizonProblem::constraint_bounds(double* lo, double* hi) const {
         l = h = in_.x_final_G;
         break;
       case RowKind::kFinalZ:
-        l = h = in_.z_final_G;
+        if (P.terminal_z_fixed || in_.terminal_rest) {
+          l = h = in_.z_final_G;
+        } else {
+          l = -kInf;
+          h = kInf;
+        }
         break;
       case RowKind::kFinalW:
         l = h = 0.0;

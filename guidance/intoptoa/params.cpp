@@ -41,6 +41,9 @@ HorizonParams parse_horizon_params(core::Section& s) {
   p.clearance_subdivisions = static_cast<int>(
       s.integer("clearance_subdivisions", p.clearance_subdivisions, 0, 20,
                 "clearance rows between the nodes: points per node interval (0: nodes only)"));
+  p.clearance_recovery_rate = s.number(
+      "clearance_recovery_rate", p.clearance_recovery_rate, Dim::kSpeed, Range::non_negative(),
+      "climb-out from a start below the clearance: the rows' bound rises at this rate (0: off)");
   const std::string cost =
       s.choice("cost", "tracking", {"tracking", "time"}, "Eq. 84 tracking cost or Eq. 68 time");
   p.cost = cost == "time" ? CostKind::kTime : CostKind::kTracking;
@@ -79,6 +82,9 @@ HorizonParams parse_horizon_params(core::Section& s) {
                                    "terminal acceleration (Eq. 87)") == "zero";
   p.terminal_z_fixed =
       s.boolean("terminal_z_fixed", p.terminal_z_fixed, "fix z(t_f) (chapter-3 studies, Eq. 73)");
+  p.terminal_z_at_goal = s.boolean("terminal_z_at_goal", p.terminal_z_at_goal,
+                                   "a horizon ending at rest at the goal also ends at the goal's "
+                                   "height (else z(t_f) is tracked)");
   p.t_f_min =
       s.number("t_f_min", p.t_f_min, Dim::kTime, Range::positive(), "final time lower bound");
   p.t_f_max =

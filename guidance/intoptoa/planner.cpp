@@ -347,6 +347,8 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
     in.x_final_G = waypoints_.terminal_x(nav.p_W, detected_obstacle_range);
     in.terminal_rest = waypoints_.terminal_at_goal(in.x_final_G);
     in.y_final_G = F.to_guidance(waypoints_.waypoints().back()).y();
+    if (params_.horizon.terminal_z_at_goal && in.terminal_rest)
+      in.z_final_G = F.to_guidance(waypoints_.waypoints().back()).z();
     in.w_max = climb_cap_ > 0.0 ? std::min(climb_.limit(), climb_cap_) : climb_.limit();
     in.map = map;
     // V_tL (Eq. 86): from the first node the vehicle can reach it at, estimated on the straight

@@ -114,6 +114,45 @@ TEST(HorizonProblem, DerivativesWithHorizontalSpeedAndTerminalRest) {
   EXPECT_EQ(count_rest(), 6);
 }
 
+TEST(HorizonProblem, ClearanceRecoveryRaisesTheBoundFromABelowClearanceStartOnly) {
+  // clearance_recovery_rate: from a start 4 m above a 20 m plateau (clearance 6 m) the clearance
+  // rows' bound is min(6, 4 + rate t_j), t_j = tau_j x 100 m / u_max; from a start that meets
+  // the clearance the bounds are exactly those of rate 0. Without a map the rows stay free.
+  BumpMap plateau(20.0, 0.0, 0.0, 1e4, 1e4);
+  HorizonParams p0;
+  HorizonParams p1 = p0;
+  p1.clearance_recovery_rate = 0.5;
+  HorizonInput in;
+  in.map = &plateau;
+  in.x_final_G = 100.0;
+  const auto bounds = [&](const HorizonParams& p, double z0) {
+    HorizonProblem prob(p);
+    in.p0_G = {0.0, 0.0, z0};
+    prob.set_input(in);
+    std::vector<double> lo(prob.num_constraints()), hi(prob.num_constraints());
+    prob.constraint_bounds(lo.data(), hi.data());
+    std::vector<double> clr;
+    for (std::size_t r = 0; r < prob.rows().size(); ++r) {
+      if (prob.rows()[r].kind == RowKind::kClearance) clr.push_back(lo[r]);
+    }
+    return std::make_pair(lo, clr);
+  };
+  EXPECT_EQ(bounds(p0, 27.0).first, bounds(p1, 27.0).first);
+  EXPECT_EQ(bounds(p0, 24.0).second, bounds(p0, 27.0).second);  // rate 0: the bound holds
+  const std::vector<double> c = bounds(p1, 24.0).second;
+  ASSERT_EQ(c.size(), 29u);  // nodes 1..29 (no clearance points between nodes)
+  const double h = plateau.sample(0.0, 0.0).h;
+  const double t_lb = 100.0 / p1.u_max;
+  for (int j = 1; j <= 29; ++j) {
+    const double tau = j / 29.0;
+    EXPECT_NEAR(c[j - 1], std::min(6.0, (24.0 - h) + 0.5 * tau * t_lb), 1e-9) << "node " << j;
+  }
+  EXPECT_LT(c.front(), 6.0);
+  EXPECT_EQ(c.back(), 6.0);  // reached within the horizon: 4 m + 0.5 m/s x 10 s = 9 m > 6 m
+  in.map = nullptr;
+  for (double l : bounds(p1, 24.0).second) EXPECT_LE(l, -1e19);  // Ipopt's -infinity
+}
+
 TEST(HorizonProblem, TimeCostDerivativesMatchFiniteDifferences) {
   HorizonParams p;
   p.collocation_points = 8;

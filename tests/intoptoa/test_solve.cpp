@@ -130,6 +130,74 @@ TEST_P(HorizonSolve, FinalHorizonEndsAtRestOnTheGoalWithinTheHorizontalSpeedLimi
   EXPECT_NEAR(traj.sample(traj.t_end() + 5.0).p_W.x(), 100.0, 1e-3);
 }
 
+TEST_P(HorizonSolve, TerminalZAtGoalEndsTheLastHorizonOnTheGoalsHeight) {
+  // The last horizon, 3 m above the goal, tracking a target at its own height: z(t_f) is tracked
+  // by the cost, not fixed, so it ends near 13 m; with terminal_z_at_goal it ends on the goal's
+  // height (10 m), at rest, within the limits. Not at rest at the goal, the flag's row is
+  // unbounded and z(t_f) stays where the cost puts it.
+  FlatMap ground(0.0);
+  const auto end_z = [&](bool at_goal, bool rest) {
+    HorizonParams p;
+    p.terminal_z_at_goal = at_goal;
+    HorizonProblem prob(p);
+    HorizonInput in = cruise_input(&ground);
+    in.p0_G = {0.0, 0.0, 13.0};
+    in.v0_G = {2.5, 0.0, 0.0};
+    in.terminal_rest = rest;
+    in.y_final_G = 0.0;
+    in.target_G = {100.0, 0.0, 13.0};
+    in.z_final_G = 10.0;
+    prob.set_input(in);
+    BackendSolver solver(GetParam());
+    const SolveResult res = solver.solve(prob, prob.straight_guess());
+    EXPECT_TRUE(res.usable()) << to_string(res.status);
+    const Trajectory traj = make_trajectory(prob, res.x, 0.0);
+    // The stop rides the acceleration ellipsoid, which holds at the nodes: between them it is
+    // exceeded by up to 3.4 % here (measured), so this check allows 5 %; the terminal error
+    // includes z(t_f) - z_final when the flag applies.
+    const FeasibilityReport r = check_feasibility(traj, p, in, 1000);
+    EXPECT_TRUE(r.ok(0.3, 0.1, 0.05, 1e-3)) << "worst " << r.worst << " accel " << r.accel_ratio;
+    return traj.sample(traj.t_end()).p_W.z();
+  };
+  EXPECT_NEAR(end_z(false, true), 13.0, 0.05);
+  EXPECT_NEAR(end_z(true, true), 10.0, 1e-4);
+  EXPECT_NEAR(end_z(true, false), 13.0, 0.05);
+}
+
+TEST_P(HorizonSolve, ClearanceRecoveryClimbsOutFromBelowTheClearance) {
+  // A start 2 m above a wide 20 m plateau with a 6 m clearance (the vehicle inside the grid's
+  // safety boundary): node 1 cannot be 4 m higher 0.34 s later, so the rows of rate 0 are
+  // infeasible. With clearance_recovery_rate 0.76 m/s (2.5 ft/s) the solve succeeds, holds the
+  // rising bound at every node and ends the horizon at the full clearance.
+  BumpMap plateau(20.0, 0.0, 0.0, 1e4, 1e4);
+  HorizonParams p;
+  const auto solve = [&](double rate, Trajectory* out) {
+    HorizonParams q = p;
+    q.clearance_recovery_rate = rate;
+    HorizonProblem prob(q);
+    HorizonInput in = cruise_input(&plateau);
+    in.p0_G = {0.0, 0.0, 22.0};
+    in.target_G = {100.0, 0.0, 22.0};
+    prob.set_input(in);
+    BackendSolver solver(GetParam());
+    const SolveResult res = solver.solve(prob, prob.straight_guess());
+    if (out && res.usable()) *out = make_trajectory(prob, res.x, 0.0);
+    return res.usable();
+  };
+  EXPECT_FALSE(solve(0.0, nullptr));
+  Trajectory traj;
+  ASSERT_TRUE(solve(0.762, &traj));
+  const double t_lb = 100.0 / p.u_max;
+  for (int i = 1; i <= 100; ++i) {
+    const double t = traj.duration() * i / 100;
+    const double c = traj.sample(t).p_W.z() - 20.0;
+    const double tau = t / traj.duration();
+    // The bound holds at the nodes; between them the check allows the collocation's 0.3 m.
+    EXPECT_GT(c, std::min(6.0, 2.0 + 0.762 * tau * t_lb) - 0.3) << "t = " << t;
+  }
+  EXPECT_GT(traj.sample(traj.t_end()).p_W.z() - 20.0, 6.0 - 1e-3);
+}
+
 TEST_P(HorizonSolve, SingleWallIsCrossedOver) {
   // A 25 m high wall across the leg (long in y), 6 m clearance: the optimum climbs over it.
   BumpMap wall(25.0, 60.0, 0.0, 10.0, 1e4);
