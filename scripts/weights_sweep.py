@@ -20,7 +20,7 @@ OUT_DIR/weights_sweep.md (one row per setting: the six cases' ratios and box tim
 set's median/worst ratio, timeouts and collisions), each through a temporary file created with
 O_EXCL|O_NOFOLLOW and renamed. OUT_DIR must be new or empty: nothing is overwritten. --resume
 goes on in an OUT_DIR this script wrote (it holds weights_sweep.started): a run whose
-summary.json exists is not flown again (settings are named: give a changed setting a new name),
+summary.json exists and does not say "interrupted" is not flown again (settings are named: give a changed setting a new name),
 the others are flown again into their folders, and the report is written anew. Env:
 OFNSIM (default build/ofnsim). Units: times in s, clearances in m, ratios dimensionless.
 """
@@ -62,6 +62,16 @@ def case_baseline(n):
             if m:
                 return float(m.group(1))
     fail("%s: no 'benchmark.offline_baseline: N s' line" % scene)
+
+
+def finished(summary):
+    """A run to keep on --resume: its summary exists and it was not interrupted (a sweep
+    stopped with SIGINT/SIGTERM leaves its runs' summaries with status "interrupted")."""
+    try:
+        with open(summary, encoding="utf-8") as f:
+            return json.load(f).get("status") != "interrupted"
+    except (OSError, ValueError):
+        return False
 
 
 def parse_args(argv):
@@ -129,7 +139,7 @@ def main(argv):
         if not (a.resume and os.path.isdir(sdir) and not os.path.islink(sdir)):
             os.mkdir(sdir)
         for name, run_file, _, _ in scenes:
-            if a.resume and os.path.isfile(os.path.join(sdir, name, "summary.json")):
+            if a.resume and finished(os.path.join(sdir, name, "summary.json")):
                 continue
             cmd = [ofnsim, "run", run_file, "--out", os.path.join(a.out, s[0], name), "-q",
                    "--set", "run.record_wall_time=false"]

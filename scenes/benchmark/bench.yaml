@@ -19,11 +19,19 @@
 # thread), each solve starting from the command trajectory's state (initial_state: command; from
 # the nav state at 10 Hz the controller's tracking lag restarts with every solve and the RMAX
 # flew at ~5 ft/s), the global path as the initial guess (the planner's default) and
-# V_tL = 9 ft/s (Eq. 86). The tracking weights stay R = [30, 10, 10] m and the clearance rows at
-# the nodes: R = [10, 30, 30] m with midpoint rows was faster in cases 1-3 but timed out in
-# case 6 (measured, docs/benchmark.md). The settings before issue 19 are reachable:
+# V_tL = 9 ft/s (Eq. 86). The settings before issue 19 are reachable:
 # --set run.rates.guidance=2 --set guidance.intoptoa.initial_state=nav
 # --set guidance.intoptoa.initial_guess=straight --set guidance.intoptoa.travel_speed_min=0
+#
+# The horizon's tracking weights and the three horizon options below were chosen by the sweep of
+# docs/benchmark.md ("The weights sweep", `scripts/weights_sweep.py`: ten settings over the six
+# cases and a 20-scene generated set, the same setting for every scene): R = [20, 20, 20] m
+# (before [30, 10, 10] m), clearance points at the node midpoints, the last horizon ending on the
+# goal's height, and a climb-out at half the 5 ft/s climb limit when a solve starts below the
+# clearance. The settings before the sweep: --set guidance.intoptoa.horizon.cost_scale=[30,10,10]
+# --set guidance.intoptoa.horizon.clearance_subdivisions=0
+# --set guidance.intoptoa.horizon.terminal_z_at_goal=false
+# --set guidance.intoptoa.horizon.clearance_recovery_rate=0
 run:
   duration: 200 s
   rates: {guidance: 10}
@@ -37,6 +45,10 @@ guidance:
     travel_speed_min: 9 ft/s
     horizon:
       cost: tracking
+      cost_scale: [20 m, 20 m, 20 m]
+      clearance_subdivisions: 1
+      terminal_z_at_goal: true
+      clearance_recovery_rate: 2.5 ft/s
       clearance: 19.8 ft
       u_min: 0 ft/s
       u_max: 10 ft/s
