@@ -159,6 +159,8 @@ bool plain_in_flow(const std::string& t) {
   return t.find(": ") == std::string::npos && t.find(" #") == std::string::npos;
 }
 
+constexpr std::size_t kMaxImplicitKey = 1000;  // bytes; YAML's limit is 1024 characters
+
 // YAML flow text of a node, for passing a collection through `--set KEY=VALUE`.
 std::string to_flow(const ConfigNode& n, bool nested = false) {
   if (n.is_scalar()) {
@@ -176,8 +178,12 @@ std::string to_flow(const ConfigNode& n, bool nested = false) {
     out = "{";
     bool first = true;
     for (const auto& [k, v] : n.entries()) {
-      out +=
-          (first ? "" : ", ") + (plain_in_flow(k) ? k : double_quoted(k)) + ": " + to_flow(v, true);
+      const std::string key = plain_in_flow(k) ? k : double_quoted(k);
+      // YAML limits an implicit key to 1024 characters; a longer one (possible as an explicit
+      // `? KEY` in the spec) is written explicit too: as `"...": v` it made every run's override
+      // unreadable, "end of map flow not found" (found by fuzz_sweep_spec). Bytes >= characters.
+      out += (first ? "" : ", ") + std::string(key.size() > kMaxImplicitKey ? "? " : "") + key +
+             ": " + to_flow(v, true);
       first = false;
     }
     return out + "}";

@@ -207,6 +207,25 @@ TEST(SweepSpec, UnicodeLineBreaksInACollectionAreEscapedInTheOverride) {
   EXPECT_EQ(q.runs[0].sets[0], "guidance.note=[\"x\xE6\x85\xB0y\", \"k\"]");
 }
 
+// YAML limits an implicit key to 1024 characters: a longer key of a collection value (an explicit
+// `? KEY` in the spec) is written as an explicit key in the override (found by fuzz_sweep_spec:
+// a 1,050-character quoted key made every run's override unreadable).
+TEST(SweepSpec, AKeyLongerThanYamlsImplicitKeyLimitIsWrittenExplicitInTheOverride) {
+  const std::string long_key(1100, 'k'), short_key(900, 's');
+  const SweepPlan p = plan_of("long_key", "parameters:\n  - {key: guidance.note, values: [{? \"" +
+                                              long_key + "\": 1, " + short_key + ": 2}]}\n");
+  ASSERT_EQ(p.runs.size(), 1u);
+  EXPECT_EQ(p.runs[0].sets[0], "guidance.note={? " + long_key + ": 1, " + short_key + ": 2}");
+  ofn::core::ConfigNode tree = ofn::core::ConfigNode::map({});
+  ASSERT_NO_THROW(ofn::core::apply_override(tree, p.runs[0].sets[0]));
+  const ofn::core::ConfigNode* note = tree.find("guidance")->find("note");
+  ASSERT_NE(note, nullptr);
+  ASSERT_NE(note->find(long_key), nullptr);
+  EXPECT_EQ(note->find(long_key)->text(), "1");
+  ASSERT_NE(note->find(short_key), nullptr);
+  EXPECT_EQ(note->find(short_key)->text(), "2");
+}
+
 // A plain scalar or key of a block collection may hold ',', brackets or braces, which end it in
 // the flow text of the override: those are quoted there (found by fuzz_sweep_spec).
 TEST(SweepSpec, PlainTextWithFlowIndicatorsInACollectionIsQuotedInTheOverride) {
