@@ -58,27 +58,27 @@ struct HorizonParams {
   CostKind cost = CostKind::kTracking;
   Eigen::Vector3d cost_scale{30.0, 10.0, 10.0};  ///< R_x, R_y, R_z of Eq. 84 [m]
   double clearance = 6.0;                        ///< R_s above the height surface [m]
+  double u_min = 0.0, u_max = 10.0;              ///< longitudinal speed bounds [m/s]
+  double v_min = -5.0, v_max = 5.0;              ///< lateral speed bounds [m/s]
+  double w_min = -2.0, w_max = 3.0;              ///< vertical speed bounds (up +) [m/s]
+  double speed_min = 0.0, speed_max = 12.0;      ///< total speed bounds [m/s]
+  double speed_max_horizontal = 0.0;             ///< bound on sqrt(u^2 + v^2) [m/s]; 0: none
+  Eigen::Vector3d accel_max{2.0, 2.0, 1.5};      ///< semi-axes of the ellipsoid [m/s^2]
+  Eigen::Vector3d lag_tau{0.3, 0.3, 0.3};        ///< first-order lag tau_x,y,z of Eq. 71 [s]
+  bool limit_command_accel = false;       ///< also bound a_c = a + tau da/dt by the ellipsoid
+  bool terminal_accel_zero = false;       ///< Eq. 87: a(t_f) = 0 (true) or free (false)
+  bool terminal_z_fixed = false;          ///< Eq. 73 (chapter-3 studies): z(t_f) = input z_final_G
+  double t_f_min = 0.5, t_f_max = 120.0;  ///< bounds on the final time [s]
+  double height_hessian_step = 0.1;       ///< step of the height map's 2nd differences [m]
+  /// A horizon ending at rest at the goal (HorizonInput::terminal_rest) also ends at the goal's
+  /// height: z(t_f) = input z_final_G there (else z(t_f) is tracked by the cost, not fixed).
+  bool terminal_z_at_goal = false;
   /// Climb-out from below the clearance [m/s]; 0: off. When a solve starts lower than
   /// `clearance` above the surface (inside the grid's safety boundary), the clearance rows hold
   /// min(clearance, c0 + rate * t_j) instead: c0 the start's clearance, t_j = tau_j times the
   /// horizon's shortest time at u_max. A start that already meets the clearance, or one that
   /// reaches it by node 1 at this rate, gets the same bounds as with 0.
   double clearance_recovery_rate = 0.0;
-  double u_min = 0.0, u_max = 10.0;          ///< longitudinal speed bounds [m/s]
-  double v_min = -5.0, v_max = 5.0;          ///< lateral speed bounds [m/s]
-  double w_min = -2.0, w_max = 3.0;          ///< vertical speed bounds (up +) [m/s]
-  double speed_min = 0.0, speed_max = 12.0;  ///< total speed bounds [m/s]
-  double speed_max_horizontal = 0.0;         ///< bound on sqrt(u^2 + v^2) [m/s]; 0: none
-  Eigen::Vector3d accel_max{2.0, 2.0, 1.5};  ///< semi-axes of the ellipsoid [m/s^2]
-  Eigen::Vector3d lag_tau{0.3, 0.3, 0.3};    ///< first-order lag tau_x,y,z of Eq. 71 [s]
-  bool limit_command_accel = false;          ///< also bound a_c = a + tau da/dt by the ellipsoid
-  bool terminal_accel_zero = false;          ///< Eq. 87: a(t_f) = 0 (true) or free (false)
-  bool terminal_z_fixed = false;  ///< Eq. 73 (chapter-3 studies): z(t_f) = input z_final_G
-  /// A horizon ending at rest at the goal (HorizonInput::terminal_rest) also ends at the goal's
-  /// height: z(t_f) = input z_final_G there (else z(t_f) is tracked by the cost, not fixed).
-  bool terminal_z_at_goal = false;
-  double t_f_min = 0.5, t_f_max = 120.0;  ///< bounds on the final time [s]
-  double height_hessian_step = 0.1;       ///< step of the height map's 2nd differences [m]
 };
 
 /// Reads HorizonParams from a section (keys documented in docs/intoptoa.md); `finish()` is left
@@ -93,9 +93,8 @@ struct HorizonInput {
   Eigen::Vector3d a0_G = Eigen::Vector3d::Zero();      ///< current acceleration [m/s^2]
   Eigen::Vector3d target_G = Eigen::Vector3d::Zero();  ///< target at t = 0 [m]
   Eigen::Vector3d target_velocity_G = Eigen::Vector3d::Zero();  ///< target velocity [m/s]
-  double x_final_G = 100.0;  ///< terminal longitudinal position (Eq. 87) [m]
-  double z_final_G =
-      0.0;  ///< terminal height if terminal_z_fixed, or terminal_z_at_goal at rest [m]
+  double x_final_G = 100.0;    ///< terminal longitudinal position (Eq. 87) [m]
+  double z_final_G = 0.0;      ///< terminal height (terminal_z_fixed / _at_goal) [m]
   bool terminal_rest = false;  ///< end at rest at (x_final_G, y_final_G): u = v = 0, a = 0
   double y_final_G = 0.0;      ///< terminal lateral position if terminal_rest [m]
   double w_max = -1.0;         ///< climb-rate limit for this solve [m/s]; < 0: params' w_max
