@@ -115,6 +115,9 @@ def main(argv):
             fail("--resume: %s is not a folder this script wrote (no weights_sweep.started)" % a.out)
     elif os.path.lexists(a.out) and (not os.path.isdir(a.out) or os.listdir(a.out)):
         fail("%s exists and is not an empty folder" % a.out)
+    if not os.path.isdir(os.path.join(a.gen, "scenes")):
+        fail("--gen %s: expected a folder written by scripts/gen_scenes_bench.sh (no scenes/ in it)"
+             % a.gen[:80])
     gen_scenes = sorted(f[len("run_"):-len(".yaml")]
                         for f in os.listdir(os.path.join(a.gen, "scenes"))
                         if f.startswith("run_") and f.endswith(".yaml"))
