@@ -178,7 +178,10 @@ std::string to_flow(const ConfigNode& n, bool nested = false) {
     out = "{";
     bool first = true;
     for (const auto& [k, v] : n.entries()) {
-      const std::string key = plain_in_flow(k) ? k : double_quoted(k);
+      // A key that reads as null when plain ("~", "null", "Null", "NULL") is quoted: plain, the
+      // override was refused, "map keys must be plain strings" (found by fuzz_sweep_spec).
+      const bool null_like = k == "~" || k == "null" || k == "Null" || k == "NULL";
+      const std::string key = plain_in_flow(k) && !null_like ? k : double_quoted(k);
       // YAML limits an implicit key to 1024 characters; a longer one (possible as an explicit
       // `? KEY` in the spec) is written explicit too: as `"...": v` it made every run's override
       // unreadable, "end of map flow not found" (found by fuzz_sweep_spec). Bytes >= characters.

@@ -207,6 +207,22 @@ TEST(SweepSpec, UnicodeLineBreaksInACollectionAreEscapedInTheOverride) {
   EXPECT_EQ(q.runs[0].sets[0], "guidance.note=[\"x\xE6\x85\xB0y\", \"k\"]");
 }
 
+// A quoted key that YAML reads as null when plain ("~", "null", ...) stays quoted in the override
+// (found by fuzz_sweep_spec: a key "~" was written plain and every run's override was refused).
+TEST(SweepSpec, AKeyThatReadsAsNullWhenPlainIsQuotedInTheOverride) {
+  const SweepPlan p = plan_of("null_key", R"(parameters:
+  - {key: guidance.note, values: [{"~": 1, "null": 2, "NULL": 3, "Null": 4, nil: 5}]}
+)");
+  ASSERT_EQ(p.runs.size(), 1u);
+  EXPECT_EQ(p.runs[0].sets[0],
+            R"(guidance.note={"~": 1, "null": 2, "NULL": 3, "Null": 4, nil: 5})");
+  ofn::core::ConfigNode tree = ofn::core::ConfigNode::map({});
+  ASSERT_NO_THROW(ofn::core::apply_override(tree, p.runs[0].sets[0])) << p.runs[0].sets[0];
+  const ofn::core::ConfigNode* note = tree.find("guidance")->find("note");
+  ASSERT_NE(note, nullptr);
+  for (const char* k : {"~", "null", "NULL", "Null", "nil"}) EXPECT_NE(note->find(k), nullptr) << k;
+}
+
 // YAML limits an implicit key to 1024 characters: a longer key of a collection value (an explicit
 // `? KEY` in the spec) is written as an explicit key in the override (found by fuzz_sweep_spec:
 // a 1,050-character quoted key made every run's override unreadable).
