@@ -207,18 +207,12 @@ HorizonProblem::HorizonProblem(const HorizonParams& params)
   }
 }
 
+bool final_z_fixed(const HorizonParams& p, const HorizonInput& in) {
+  return p.terminal_z_fixed || (p.terminal_z_at_goal && in.terminal_rest);
+}
+
 void HorizonProblem::set_input(const HorizonInput& in) {
   in_ = in;
-  start_clearance_ = params_.clearance;
-  horizon_time_lb_ = 0.0;
-  if (in_.map != nullptr && params_.clearance_recovery_rate > 0.0) {
-    double h = 0.0, hx = 0.0, hy = 0.0;
-    height_guidance(in_.p0_G.x(), in_.p0_G.y(), &h, &hx, &hy, nullptr);
-    const double c0 = in_.p0_G.z() + in_.frame.origin_W.z() - h;
-    if (std::isfinite(c0)) start_clearance_ = std::min(c0, params_.clearance);
-    horizon_time_lb_ = std::max(params_.t_f_min, std::max(in_.x_final_G - in_.p0_G.x(), 0.0) /
-                                                     std::max(params_.u_max, 1e-3));
-  }
 }
 
 double HorizonProblem::effective_w_max() const {
@@ -238,15 +232,26 @@ void HorizonProblem::constraint_bounds(double* lo, double* hi) const {
   const HorizonParams& P = params_;
   const double vlo[3] = {P.u_min, P.v_min, P.w_min};
   const double vhi[3] = {P.u_max, P.v_max, effective_w_max()};
+  // Climb-out (clearance_recovery_rate): the start's clearance c0 and the horizon's shortest
+  // time at u_max, when the start is below the clearance.
+  double c0 = P.clearance, t_lb = 0.0;
+  if (in_.map != nullptr && P.clearance_recovery_rate > 0.0) {
+    double h = 0.0, hx = 0.0, hy = 0.0;
+    height_guidance(in_.p0_G.x(), in_.p0_G.y(), &h, &hx, &hy, nullptr);
+    const double c = in_.p0_G.z() + in_.frame.origin_W.z() - h;
+    if (std::isfinite(c)) c0 = std::min(c, P.clearance);
+    t_lb =
+        std::max(P.t_f_min, std::max(in_.x_final_G - in_.p0_G.x(), 0.0) / std::max(P.u_max, 1e-3));
+  }
   for (std::size_t r = 0; r < row_data_.size(); ++r) {
     const Row& row = row_data_[r];
     double l = 0.0, h = 0.0;
     switch (row.kind) {
       case RowKind::kClearance:
         l = in_.map ? P.clearance : -kInf;
-        if (in_.map && start_clearance_ < P.clearance) {  // climb-out (clearance_recovery_rate)
-          const double t = tau_[static_cast<std::size_t>(row.node)] * horizon_time_lb_;
-          l = std::min(P.clearance, start_clearance_ + P.clearance_recovery_rate * t);
+        if (in_.map && c0 < P.clearance) {
+          const double t = tau_[static_cast<std::size_t>(row.node)] * t_lb;
+          l = std::min(P.clearance, c0 + P.clearance_recovery_rate * t);
         }
         h = kInf;
         break;
@@ -285,7 +290,7 @@ void HorizonProblem::constraint_bounds(double* lo, double* hi) const {
         l = h = in_.x_final_G;
         break;
       case RowKind::kFinalZ:
-        if (P.terminal_z_fixed || in_.terminal_rest) {
+        if (final_z_fixed(P, in_)) {
           l = h = in_.z_final_G;
         } else {
           l = -kInf;

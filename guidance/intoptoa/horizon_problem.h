@@ -81,6 +81,11 @@ struct HorizonParams {
   double clearance_recovery_rate = 0.0;
 };
 
+struct HorizonInput;
+/// Whether z(t_f) is held to HorizonInput::z_final_G: terminal_z_fixed, or terminal_z_at_goal on
+/// a horizon ending at rest at the goal. The problem's kFinalZ row and the checker both use it.
+bool final_z_fixed(const HorizonParams& p, const HorizonInput& in);
+
 /// Reads HorizonParams from a section (keys documented in docs/intoptoa.md); `finish()` is left
 /// to the caller. Throws core::ConfigError on bad values.
 HorizonParams parse_horizon_params(core::Section& s);
@@ -229,8 +234,6 @@ class HorizonProblem final : public SparseNlp {
   int p_ = 0, k_ = 0, n_nodes_ = 0;
   int n_all_ = 0;  // nodes and the clearance points between them
   HorizonInput in_;
-  double start_clearance_ = 0.0;  // c0 of clearance_recovery_rate (set_input), if it applies
-  double horizon_time_lb_ = 0.0;  // the horizon's shortest time at u_max [s]
   std::vector<double> tau_, mu_;
   std::vector<int> first_;     // first active coefficient per node
   std::vector<double> basis_;  // per node: 4 x k values (derivatives 0..3 in tau)

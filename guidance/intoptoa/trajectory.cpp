@@ -191,8 +191,7 @@ FeasibilityReport check_feasibility(const Trajectory& traj, const HorizonParams&
   const TrajectorySample sf = traj.sample(traj.t_end());
   const Eigen::Vector3d pf = in.frame.to_guidance(sf.p_W);
   double term = std::max(std::abs(pf.x() - in.x_final_G), std::abs(sf.v_W.z()));
-  if (P.terminal_z_fixed || (P.terminal_z_at_goal && in.terminal_rest))
-    term = std::max(term, std::abs(pf.z() - in.z_final_G));
+  if (final_z_fixed(P, in)) term = std::max(term, std::abs(pf.z() - in.z_final_G));
   if (P.terminal_accel_zero) term = std::max(term, sf.a_W.cwiseAbs().maxCoeff());
   r.terminal = term;
   r.samples = samples + 1;

@@ -148,6 +148,9 @@ std::string double_quoted(const std::string& text) {
 // escape: raw, a NUL in a map key made every run's override unreadable (fuzz_sweep_spec).
 bool plain_in_flow(const std::string& t) {
   if (t.empty() || t.front() == ' ' || t.back() == ' ' || t.back() == ':') return false;
+  // A text that reads as null when plain ("~", "null", "Null", "NULL"): a key written so was
+  // refused, "map keys must be plain strings" (found by fuzz_sweep_spec); a value would change.
+  if (t == "~" || t == "null" || t == "Null" || t == "NULL") return false;
   for (const char c : t)
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return false;
   for (std::size_t i = 0, len = 1; i < t.size(); i += len)
@@ -178,10 +181,7 @@ std::string to_flow(const ConfigNode& n, bool nested = false) {
     out = "{";
     bool first = true;
     for (const auto& [k, v] : n.entries()) {
-      // A key that reads as null when plain ("~", "null", "Null", "NULL") is quoted: plain, the
-      // override was refused, "map keys must be plain strings" (found by fuzz_sweep_spec).
-      const bool null_like = k == "~" || k == "null" || k == "Null" || k == "NULL";
-      const std::string key = plain_in_flow(k) && !null_like ? k : double_quoted(k);
+      const std::string key = plain_in_flow(k) ? k : double_quoted(k);
       // YAML limits an implicit key to 1024 characters; a longer one (possible as an explicit
       // `? KEY` in the spec) is written explicit too: as `"...": v` it made every run's override
       // unreadable, "end of map flow not found" (found by fuzz_sweep_spec). Bytes >= characters.
