@@ -3,6 +3,7 @@
 #include "core/config.h"
 
 #include "core/read_file.h"
+#include "core/text.h"
 
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
@@ -29,6 +30,33 @@ namespace {
 
 constexpr std::size_t kMaxNodes = 2'000'000;
 
+// A scalar or key as yaml-cpp decoded it, as UTF-8. yaml-cpp decodes the escapes "\N" (NEL,
+// U+0085) and "\_" (no-break space, U+00A0) to the single bytes 0x85 and 0xA0, not to UTF-8
+// (every other escape it encodes as UTF-8). The file itself is checked to be UTF-8 before it is
+// parsed, so a byte that starts no UTF-8 character here came from one of those two escapes, and
+// it is re-encoded as the character YAML means (found by fuzz_sweep_spec: a listed "\_" made
+// plan.json unwritable, "invalid UTF-8 byte"). Any other such byte is refused.
+std::string as_utf8(std::string text, const SourceLoc& at) {
+  std::size_t i = 0;
+  while (i < text.size() && utf8_sequence_length(text, i) != 0) i += utf8_sequence_length(text, i);
+  if (i == text.size()) return text;
+  std::string out = text.substr(0, i);
+  for (; i < text.size();) {
+    if (const std::size_t n = utf8_sequence_length(text, i); n != 0) {
+      out.append(text, i, n);
+      i += n;
+      continue;
+    }
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c != 0x85 && c != 0xA0)
+      throw ConfigError(at, "", "not UTF-8 text after decoding its escapes: expected UTF-8");
+    out += static_cast<char>(0xC2);
+    out += static_cast<char>(c);
+    ++i;
+  }
+  return out;
+}
+
 struct Converter {
   std::string file;
   std::size_t nodes = 0;
@@ -47,7 +75,7 @@ struct Converter {
       case YAML::NodeType::Null:
         return ConfigNode();
       case YAML::NodeType::Scalar:
-        return ConfigNode::scalar(y.Scalar(), l, y.Tag() == "!");
+        return ConfigNode::scalar(as_utf8(y.Scalar(), l), l, y.Tag() == "!");
       case YAML::NodeType::Sequence: {
         ConfigNode s = ConfigNode::sequence(l);
         for (const auto& item : y) s.push_back(convert(item, depth + 1));
@@ -60,7 +88,7 @@ struct Converter {
             throw ConfigError(loc(kv.first.Mark()), "",
                               "map keys must be plain strings (null, Null, NULL and ~ read as "
                               "null: quote them)");
-          const std::string key = kv.first.Scalar();
+          const std::string key = as_utf8(kv.first.Scalar(), loc(kv.first.Mark()));
           if (m.find(key))
             throw ConfigError(loc(kv.first.Mark()), key, "duplicate key in the same map");
           ConfigNode v = convert(kv.second, depth + 1);
@@ -110,37 +138,13 @@ void check_flow_depth(std::string_view text, const std::string& file) {
 
 // Whether `s` is well-formed UTF-8 (no overlong forms, no surrogates, at most U+10FFFF).
 bool valid_utf8(std::string_view s, std::size_t* bad_at) {
-  std::size_t i = 0;
-  while (i < s.size()) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    std::size_t n = 0;
-    std::uint32_t cp = 0;
-    if (c < 0x80) {
-      ++i;
-      continue;
-    } else if ((c & 0xE0) == 0xC0) {
-      n = 1, cp = c & 0x1F;
-    } else if ((c & 0xF0) == 0xE0) {
-      n = 2, cp = c & 0x0F;
-    } else if ((c & 0xF8) == 0xF0) {
-      n = 3, cp = c & 0x07;
-    } else {
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t n = utf8_sequence_length(s, i);
+    if (n == 0) {
       *bad_at = i;
       return false;
     }
-    for (std::size_t k = 1; k <= n; ++k) {
-      if (i + k >= s.size() || (static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) {
-        *bad_at = i;
-        return false;
-      }
-      cp = (cp << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
-    }
-    static constexpr std::uint32_t kMin[4] = {0, 0x80, 0x800, 0x10000};
-    if (cp < kMin[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) {
-      *bad_at = i;
-      return false;
-    }
-    i += n + 1;
+    i += n;
   }
   return true;
 }

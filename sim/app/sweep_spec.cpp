@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "core/rng.h"
+#include "core/text.h"
 #include "sim/app/sweep.h"
 
 namespace ofn::app {
@@ -81,29 +82,14 @@ std::string fmt_number(double v) {
 // YAML's line breaks beyond ASCII, NEL (U+0085), LS (U+2028) and PS (U+2029), and the escapes
 // that give each back through yaml-cpp. Raw, they end a plain scalar or fold inside a quoted one
 // (found by fuzz_sweep_spec: a quoted key "\N" made every run's override unreadable, "end of map
-// flow not found"). yaml-cpp reads "\N" as the single byte 0x85, not as UTF-8, so a 0x85 that
-// is not part of a UTF-8 sequence is written back as \N, and NEL in UTF-8 (C2 85) as \x85
-// (which yaml-cpp reads as UTF-8).
-std::size_t utf8_length(std::string_view t, std::size_t i) {  // 0: not a valid sequence at i
-  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(t[k]); };
-  const unsigned char c = b(i);
-  const std::size_t n = c < 0x80         ? 1
-                        : (c >> 5) == 6  ? 2
-                        : (c >> 4) == 14 ? 3
-                        : (c >> 3) == 30 ? 4
-                                         : 0;
-  if (n == 0 || i + n > t.size()) return 0;
-  for (std::size_t k = 1; k < n; ++k)
-    if ((b(i + k) >> 6) != 2) return 0;
-  return n;
-}
-
+// flow not found"). The text is UTF-8 (the YAML reader re-encodes yaml-cpp's single-byte "\N"
+// and "\_", core/config_yaml.cpp), so NEL is written as \x85, which yaml-cpp reads as UTF-8 (its
+// "\N" would not be).
 // The escape of a YAML line break at t[i] (its length in *len), or empty.
 std::string_view line_break_escape(std::string_view t, std::size_t i, std::size_t* len) {
-  const std::size_t n = utf8_length(t, i);
+  const std::size_t n = core::utf8_sequence_length(t, i);
   *len = n ? n : 1;
   const std::string_view seq = t.substr(i, *len);
-  if (n == 0) return static_cast<unsigned char>(t[i]) == 0x85 ? "\\N" : "";
   if (seq == "\xC2\x85") return "\\x85";
   if (seq == "\xE2\x80\xA8") return "\\L";
   if (seq == "\xE2\x80\xA9") return "\\P";

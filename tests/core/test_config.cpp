@@ -7,6 +7,7 @@
 #include "core/atomic_file.h"
 #include "core/config.h"
 #include "core/rng.h"
+#include "core/text.h"
 
 namespace fs = std::filesystem;
 using ofn::core::ConfigError;
@@ -177,6 +178,46 @@ TEST(ConfigYaml, ResolvedTreeRoundTrips) {
   EXPECT_EQ(s.string("b", "", ""), "yes");
   EXPECT_EQ(s.sections("d", "")[1].string("name", "", ""), "a: b");
   EXPECT_EQ(s.string("f", "x", ""), "");
+}
+
+// yaml-cpp decodes the escapes "\N" (NEL) and "\_" (no-break space) to the single bytes 0x85 and
+// 0xA0, not to UTF-8; the tree holds UTF-8, as it does for every other escape (found by
+// fuzz_sweep_spec: a listed "\_" made plan.json unwritable). The resolved scenario reads back the
+// same.
+TEST(ConfigYaml, EscapesDecodeToUtf8InValuesAndKeys) {
+  const std::string text = "a: \"x\\_y\"\nb: \"p\\Nq\"\n\"k\\_\": [\"\\L\", \"\\P\", \"\\xA0\"]\n";
+  const ConfigNode root = ofn::core::parse_yaml(text, "esc.yaml");
+  EXPECT_EQ(root.find("a")->text(), "x\xC2\xA0y");
+  EXPECT_EQ(root.find("b")->text(), "p\xC2\x85q");
+  const ConfigNode* k = root.find("k\xC2\xA0");
+  ASSERT_NE(k, nullptr);
+  ASSERT_EQ(k->items().size(), 3u);
+  EXPECT_EQ(k->items()[0].text(), "\xE2\x80\xA8");
+  EXPECT_EQ(k->items()[1].text(), "\xE2\x80\xA9");
+  EXPECT_EQ(k->items()[2].text(), "\xC2\xA0");  // "\xA0" was UTF-8 already
+  const std::string once = root.to_yaml();
+  const ConfigNode again = ofn::core::parse_yaml(once, "esc2.yaml");
+  EXPECT_EQ(again.find("a")->text(), "x\xC2\xA0y");
+  EXPECT_EQ(again.find("b")->text(), "p\xC2\x85q") << once;
+  ASSERT_NE(again.find("k\xC2\xA0"), nullptr) << once;
+  EXPECT_EQ(again.find("k\xC2\xA0")->items()[0].text(), "\xE2\x80\xA8") << once;
+  EXPECT_EQ(once, again.to_yaml());
+}
+
+TEST(Text, Utf8SequenceLengthAcceptsOnlyWellFormedCharacters) {
+  using ofn::core::utf8_sequence_length;
+  EXPECT_EQ(utf8_sequence_length("a", 0), 1u);
+  EXPECT_EQ(utf8_sequence_length("\xC2\xA0", 0), 2u);
+  EXPECT_EQ(utf8_sequence_length("\xE6\x85\xB0", 0), 3u);
+  EXPECT_EQ(utf8_sequence_length("\xF0\x9F\x98\x80", 0), 4u);
+  EXPECT_EQ(utf8_sequence_length("\xE6\x85\xB0", 1), 0u);      // a continuation byte
+  EXPECT_EQ(utf8_sequence_length("\xE6\x85", 0), 0u);          // truncated
+  EXPECT_EQ(utf8_sequence_length("\xC0\xAF", 0), 0u);          // overlong '/'
+  EXPECT_EQ(utf8_sequence_length("\xE0\x80\xAF", 0), 0u);      // overlong, three bytes
+  EXPECT_EQ(utf8_sequence_length("\xED\xA0\x80", 0), 0u);      // surrogate U+D800
+  EXPECT_EQ(utf8_sequence_length("\xF4\x90\x80\x80", 0), 0u);  // above U+10FFFF
+  EXPECT_EQ(utf8_sequence_length("\xFF", 0), 0u);
+  EXPECT_EQ(utf8_sequence_length("\xA0", 0), 0u);
 }
 
 TEST(ConfigSchema, SchemaModeDocumentsOptionalSections) {

@@ -177,24 +177,25 @@ TEST(SweepSpec, ControlCharactersInAQuotedKeyOfACollectionAreEscapedInTheOverrid
 
 // YAML's Unicode line breaks (NEL, LS, PS) in a quoted key or value of a collection are written
 // as escapes: raw, NEL ended the flow map (found by fuzz_sweep_spec, minimised to
-// `values: [{"\N"}]`: "end of map flow not found" in every run's override). yaml-cpp reads "\N"
-// as the single byte 0x85 (not UTF-8), so that byte is written back as \N; NEL in UTF-8 (which
-// yaml-cpp makes of "\x85") as \x85.
+// `values: [{"\N"}]`: "end of map flow not found" in every run's override). NEL is UTF-8 in the
+// tree whether the spec wrote "\N" or "\x85" (the YAML reader re-encodes yaml-cpp's single byte),
+// and is written back as \x85.
 TEST(SweepSpec, UnicodeLineBreaksInACollectionAreEscapedInTheOverride) {
-  const std::string nel_byte = "a\x85" + std::string("b"), ls = "c\xE2\x80\xA8" + std::string("d"),
+  const std::string nel_key = "a\xC2\x85" + std::string("b"),
+                    ls = "c\xE2\x80\xA8" + std::string("d"),
                     ps = "f\xE2\x80\xA9" + std::string("g"),
                     nel_utf8 = "u\xC2\x85" + std::string("v");
   const SweepPlan p = plan_of("unicode_breaks", R"(parameters:
   - {key: guidance.note, values: [{"a\Nb": "c\Ld", "e": ["f\Pg", "u\x85v"]}]}
 )");
   ASSERT_EQ(p.runs.size(), 1u);
-  EXPECT_EQ(p.runs[0].sets[0], R"(guidance.note={"a\Nb": "c\Ld", e: ["f\Pg", "u\x85v"]})");
+  EXPECT_EQ(p.runs[0].sets[0], R"(guidance.note={"a\x85b": "c\Ld", e: ["f\Pg", "u\x85v"]})");
   ofn::core::ConfigNode tree = ofn::core::ConfigNode::map({});
   ASSERT_NO_THROW(ofn::core::apply_override(tree, p.runs[0].sets[0])) << p.runs[0].sets[0];
   const ofn::core::ConfigNode* note = tree.find("guidance")->find("note");
   ASSERT_NE(note, nullptr);
-  ASSERT_NE(note->find(nel_byte), nullptr);
-  EXPECT_EQ(note->find(nel_byte)->text(), ls);
+  ASSERT_NE(note->find(nel_key), nullptr);
+  EXPECT_EQ(note->find(nel_key)->text(), ls);
   ASSERT_EQ(note->find("e")->items().size(), 2u);
   EXPECT_EQ(note->find("e")->items()[0].text(), ps);
   EXPECT_EQ(note->find("e")->items()[1].text(), nel_utf8);
@@ -205,6 +206,32 @@ TEST(SweepSpec, UnicodeLineBreaksInACollectionAreEscapedInTheOverride) {
                               "[[\"x\xE6\x85\xB0y\", \"k\"]]}\n");
   ASSERT_EQ(q.runs.size(), 1u);
   EXPECT_EQ(q.runs[0].sets[0], "guidance.note=[\"x\xE6\x85\xB0y\", \"k\"]");
+}
+
+// A "\_" (no-break space) in a listed value: yaml-cpp decoded it to the single byte 0xA0, so the
+// spec was accepted and plan.json could not be written, "invalid UTF-8 byte" (found by
+// fuzz_sweep_spec). The tree holds UTF-8; the plan is written, and the override reads back.
+TEST(SweepSpec, ANoBreakSpaceEscapeInAListedValueGivesAWritablePlan) {
+  const SweepPlan p = plan_of("nbsp", R"(parameters:
+  - {key: guidance.note, values: ["a\_b", [{"\_": "\N"}]]}
+)");
+  ASSERT_EQ(p.runs.size(), 2u);
+  std::string dumped;
+  ASSERT_NO_THROW(dumped = ofn::app::plan_to_json(p).dump());
+  EXPECT_NE(dumped.find("a\xC2\xA0"
+                        "b"),
+            std::string::npos)
+      << dumped;
+  for (const auto& run : p.runs) {
+    ofn::core::ConfigNode tree = ofn::core::ConfigNode::map({});
+    ASSERT_NO_THROW(ofn::core::apply_override(tree, run.sets[0])) << run.sets[0];
+  }
+  ofn::core::ConfigNode tree = ofn::core::ConfigNode::map({});
+  ofn::core::apply_override(tree, p.runs[1].sets[0]);
+  const ofn::core::ConfigNode* note = tree.find("guidance")->find("note");
+  ASSERT_EQ(note->items().size(), 1u);
+  ASSERT_NE(note->items()[0].find("\xC2\xA0"), nullptr) << p.runs[1].sets[0];
+  EXPECT_EQ(note->items()[0].find("\xC2\xA0")->text(), "\xC2\x85");
 }
 
 // A quoted key that YAML reads as null when plain ("~", "null", ...) stays quoted in the override

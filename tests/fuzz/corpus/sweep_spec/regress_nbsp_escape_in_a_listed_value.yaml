@@ -1,0 +1,4 @@
+base: base.yaml
+parameters:
+  - key: a
+    values: [1, "\_x"]
