@@ -32,6 +32,13 @@
 # --set guidance.intoptoa.horizon.clearance_subdivisions=0
 # --set guidance.intoptoa.horizon.terminal_z_at_goal=false
 # --set guidance.intoptoa.horizon.clearance_recovery_rate=0
+#
+# The horizon's vertical clearance is the box's 19.8 ft (6.035 m) plus a tracking allowance of
+# 0.13 m: the vehicle follows the command within 0.128 m vertically at the 95th percentile (|z -
+# z_cmd| after 5 s over the six cases with the settings above, 0.131 m with
+# clearance_subdivisions 2; docs/benchmark.md, "The tracking allowance"). A plan on the box's
+# edge put the vehicle inside it by millimetres wherever the clearance was active. Without it:
+# --set guidance.intoptoa.horizon.clearance=19.8ft
 run:
   duration: 200 s
   rates: {guidance: 10}
@@ -49,7 +56,7 @@ guidance:
       clearance_subdivisions: 1
       terminal_z_at_goal: true
       clearance_recovery_rate: 2.5 ft/s
-      clearance: 19.8 ft
+      clearance: 20.23 ft  # 6.035 m + 0.13 m = 6.165 m
       u_min: 0 ft/s
       u_max: 10 ft/s
       v_min: -10 ft/s
