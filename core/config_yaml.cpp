@@ -37,23 +37,23 @@ constexpr std::size_t kMaxNodes = 2'000'000;
 // it is re-encoded as the character YAML means (found by fuzz_sweep_spec: a listed "\_" made
 // plan.json unwritable, "invalid UTF-8 byte"). Any other such byte is refused.
 std::string as_utf8(std::string text, const SourceLoc& at) {
-  std::size_t i = 0;
-  while (i < text.size() && utf8_sequence_length(text, i) != 0) i += utf8_sequence_length(text, i);
-  if (i == text.size()) return text;
-  std::string out = text.substr(0, i);
-  for (; i < text.size();) {
+  std::string out;       // built only once a byte needs re-encoding
+  std::size_t done = 0;  // text[0, done) is in out
+  for (std::size_t i = 0; i < text.size();) {
     if (const std::size_t n = utf8_sequence_length(text, i); n != 0) {
-      out.append(text, i, n);
       i += n;
       continue;
     }
     const auto c = static_cast<unsigned char>(text[i]);
     if (c != 0x85 && c != 0xA0)
       throw ConfigError(at, "", "not UTF-8 text after decoding its escapes: expected UTF-8");
+    out.append(text, done, i - done);
     out += static_cast<char>(0xC2);
     out += static_cast<char>(c);
-    ++i;
+    done = ++i;
   }
+  if (done == 0) return text;
+  out.append(text, done);
   return out;
 }
 
