@@ -3,7 +3,10 @@
 // it passes to host->event (into events.jsonl), its log column names (the timeseries.csv
 // header) and its last_error() text (the error event and summary when step() fails). The
 // plug-in is a builtin ("builtin:fuzz") that returns the input's parts; the scenario is a small
-// valid one (no scene objects, no sensors) flown for 0.3 s.
+// valid one (no scene objects, no sensors) flown for 0.3 s with the point-mass vehicle (the
+// RMAX's trim, controller design and 6-DOF integration took about 55 % of an input's time and
+// are not what this target tests: the host's handling of the plug-in's texts is the same for
+// every vehicle).
 //
 // Input: leading lines "#col NAME" (at most 8) are log column names; a leading line
 // "#error TEXT" makes the second step() fail with last_error() TEXT. The rest is split at lines
@@ -36,6 +39,7 @@ namespace {
 constexpr const char* kScenario =
     "scene: {ground: {height: 0}}\n"
     "mission: {start: [0, 0, 10], waypoints: [[100, 0, 10]]}\n"
+    "vehicle: {model: point_mass}\n"
     "guidance: {plugin: 'builtin:fuzz'}\n"
     "run: {duration: 0.3 s, record_wall_time: false}\n";
 
