@@ -90,13 +90,14 @@ benchmark:
       << "scene: gen06_boxes.yaml\n";
   }
   // bench.yaml's horizon as it was before the weights sweep (R = [30, 10, 10] m, rows at the
-  // nodes, z(t_f) tracked, the box's clearance without the tracking allowance): that last
-  // horizon ended at rest 2.36 m above the goal.
+  // nodes, z(t_f) tracked, the box's clearance without the tracking allowance, no lateral
+  // continuation of unseen faces): that last horizon ended at rest 2.36 m above the goal.
   const std::string h = "guidance.intoptoa.horizon.";
   ASSERT_EQ(ofnsim({"run", run.string(), "--out", (out / "run").string(), "--quiet", "--set",
                     "run.record_wall_time=false", "--set", h + "cost_scale=[30,10,10]", "--set",
                     h + "clearance_subdivisions=0", "--set", h + "terminal_z_at_goal=false",
-                    "--set", h + "clearance_recovery_rate=0", "--set", h + "clearance=19.8ft"}),
+                    "--set", h + "clearance_recovery_rate=0", "--set", h + "clearance=19.8ft",
+                    "--set", "guidance.perception.grid.unseen_lateral_extent=0"}),
             0);
   const auto s = nlohmann::json::parse(read_text(out / "run" / "summary.json"));
   EXPECT_EQ(s["status"], "arrived");
@@ -105,7 +106,8 @@ benchmark:
   EXPECT_NE(ev.find("\"type\":\"final_approach\""), std::string::npos) << ev;
   EXPECT_LT(s["time_to_goal_s"].get<double>(), 60.0);  // measured 49.5 s
   // With bench.yaml as committed (terminal_z_at_goal) the last horizon ends on the goal: no
-  // final approach is needed (measured 44.2 s; 44.0 s before the tracking allowance).
+  // final approach is needed (measured 43.6 s with the lateral continuation of unseen faces, 44.2 s
+  // before it, 44.0 s before the tracking allowance).
   ASSERT_EQ(ofnsim({"run", run.string(), "--out", (out / "run_now").string(), "--quiet", "--set",
                     "run.record_wall_time=false"}),
             0);

@@ -245,6 +245,82 @@ TEST(ObstacleGrid, UnseenTopCellsAreRaisedBeforeFiltering) {
   EXPECT_DOUBLE_EQ(g.filtered(5, 6), 12.0);
 }
 
+// Lateral continuation into never-seen cells (unseen_lateral_extent). Grid of small_params():
+// origin (-2, -5), cell (i, j) centred at x = i - 1.5, y = j - 4.5.
+TEST(ObstacleGrid, AnObstacleContinuesSidewaysIntoUnseenCellsAtItsRunsHighestHeight) {
+  GridParams p = small_params();
+  p.unseen_lateral_extent = 3.0;  // three cells
+  ObstacleGrid g(p);
+  g.follow({0.3, 0.2}, 0.0);
+  // A face seen in row i = 5 at j = 4, 5 (heights 8 and 6); the beam traces of row 5 reach the
+  // cells j = 1, 2 (seen ground) from the vehicle's side, and nothing has looked at j >= 6.
+  paint(g, 5, 4, 8.0);
+  paint(g, 5, 5, 6.0);
+  g.mark_seen({-1.5, -3.5, 10.0}, {3.5, -3.5, 0.0});  // along row j = 1, i = 0..5
+  g.mark_seen({-1.5, -2.5, 10.0}, {3.5, -2.5, 0.0});  // along row j = 2
+  EXPECT_TRUE(g.seen(5, 1));
+  EXPECT_TRUE(g.seen(0, 2));
+  EXPECT_FALSE(g.seen(5, 3));
+  ASSERT_TRUE(g.filter().ok);
+  // To the left (j = 6, 7, 8) the run's highest height 8, not its last cell's 6; j = 9 is past
+  // the three cells.
+  EXPECT_DOUBLE_EQ(g.filtered(5, 6), 8.0);
+  EXPECT_DOUBLE_EQ(g.filtered(5, 8), 8.0);
+  EXPECT_DOUBLE_EQ(g.filtered(5, 9), 0.0);
+  // To the right the unseen j = 3 is filled; the seen j = 2 ends the run.
+  EXPECT_DOUBLE_EQ(g.filtered(5, 3), 8.0);
+  EXPECT_DOUBLE_EQ(g.filtered(5, 2), 0.0);
+  EXPECT_DOUBLE_EQ(g.filtered(5, 1), 0.0);
+  // Only laterally: the row behind the face is not continued into.
+  EXPECT_DOUBLE_EQ(g.filtered(6, 4), 0.0);
+  // The raw grid (what the cuboids read) is unchanged; `continued` is what the filter got.
+  EXPECT_DOUBLE_EQ(g.raw(5, 6), 0.0);
+  EXPECT_DOUBLE_EQ(g.continued(5, 7), 8.0);
+  EXPECT_DOUBLE_EQ(g.effective(5, 7), 0.0);
+  // Once a beam looks at the cells beside the face, the continuation goes.
+  g.mark_seen({3.5, 5.0, 10.0}, {3.5, 1.6, 0.0});  // across j = 9 .. 6 in row 5
+  ASSERT_TRUE(g.filter().ok);
+  EXPECT_DOUBLE_EQ(g.filtered(5, 6), 0.0);
+  EXPECT_DOUBLE_EQ(g.filtered(5, 8), 0.0);
+  EXPECT_DOUBLE_EQ(g.filtered(5, 3), 8.0);
+}
+
+TEST(ObstacleGrid, LowCellsStartNoContinuationAndOffMeansNoSeenTracking) {
+  GridParams p = small_params();
+  p.unseen_lateral_extent = 5.0;
+  p.unseen_obstacle_height = 1.0;
+  ObstacleGrid g(p);
+  g.follow({0.3, 0.2}, 0.0);
+  paint(g, 4, 4, 0.9);  // below ground + 1 m: not an obstacle
+  ASSERT_TRUE(g.filter().ok);
+  EXPECT_DOUBLE_EQ(g.filtered(4, 5), 0.0);
+  EXPECT_DOUBLE_EQ(g.filtered(4, 3), 0.0);
+  // With the continuation off, beams mark nothing and the surface is the effective one.
+  ObstacleGrid off(small_params());
+  off.follow({0.3, 0.2}, 0.0);
+  paint(off, 5, 4, 8.0);
+  EXPECT_EQ(off.mark_seen({-1.5, -3.5, 10.0}, {3.5, -3.5, 0.0}), 0);
+  EXPECT_FALSE(off.seen(0, 1));
+  ASSERT_TRUE(off.filter().ok);
+  EXPECT_DOUBLE_EQ(off.filtered(5, 5), 0.0);
+  EXPECT_DOUBLE_EQ(off.filtered(5, 4), 8.0);
+}
+
+TEST(ObstacleGrid, SeenCellsMoveWithTheGrid) {
+  GridParams p = small_params();
+  p.unseen_lateral_extent = 2.0;
+  ObstacleGrid g(p);
+  g.follow({0.3, 0.2}, 0.0);
+  g.mark_seen({0.5, 0.5, 5.0}, {0.5, 0.5, 0.0});  // one cell: x 0.5 -> i = 2, y 0.5 -> j = 5
+  EXPECT_TRUE(g.seen(2, 5));
+  // One cell forward: the same world cell is now i = 1; the row that enters is unseen.
+  g.follow({1.3, 0.2}, 0.0);
+  EXPECT_TRUE(g.seen(1, 5));
+  EXPECT_FALSE(g.seen(2, 5));
+  g.clear();
+  EXPECT_FALSE(g.seen(1, 5));
+}
+
 // A grid with random heights, rotated leg, average filter.
 ObstacleGrid random_grid(std::uint64_t seed) {
   GridParams p;

@@ -20,6 +20,7 @@ TEST(PerceptionParams, DefaultsMatchTheStructs) {
   EXPECT_EQ(p.grid.cells, GridParams{}.cells);
   EXPECT_DOUBLE_EQ(p.grid.cell_size, GridParams{}.cell_size);
   EXPECT_EQ(p.grid.filter, GridFilter::kAverage);
+  EXPECT_DOUBLE_EQ(p.grid.unseen_lateral_extent, 0.0);  // off unless a scenario asks
   EXPECT_TRUE(p.saturation.enabled);
   EXPECT_DOUBLE_EQ(p.cuboids.merge_overlap_ratio, CuboidParams{}.merge_overlap_ratio);
   EXPECT_DOUBLE_EQ(p.global_path.clearance_horizontal, GlobalPathParams{}.clearance_horizontal);
@@ -35,6 +36,7 @@ grid:
   filter: first_order
   first_order_tau: 15 ft
   ground_height: 3
+  unseen_lateral_extent: 30 ft
 saturation:
   enabled: false
   edge_band: 3 deg
@@ -50,6 +52,7 @@ global_path:
   EXPECT_NEAR(p.grid.cell_size, 0.762, 1e-12);
   EXPECT_EQ(p.grid.filter, GridFilter::kFirstOrder);
   EXPECT_NEAR(p.grid.first_order_tau, 4.572, 1e-12);
+  EXPECT_NEAR(p.grid.unseen_lateral_extent, 9.144, 1e-12);
   EXPECT_FALSE(p.saturation.enabled);
   EXPECT_NEAR(p.saturation.edge_band, 3.0 * 3.14159265358979323846 / 180.0, 1e-12);
   EXPECT_DOUBLE_EQ(p.saturation.ground_height, 3.0);  // passed on from the grid
@@ -74,6 +77,9 @@ TEST(PerceptionParams, RejectsBadValuesAndUnknownKeys) {
   EXPECT_EQ(key_of("grid: {filter: median}"), "grid.filter");
   EXPECT_EQ(key_of("grid: {cells: 10, cell_size: 1, safety_margin: 3}"), "grid.safety_margin");
   EXPECT_EQ(key_of("grid: {cel_size: 1}"), "grid.cel_size");
+  EXPECT_EQ(key_of("grid: {unseen_lateral_extent: -1 m}"), "grid.unseen_lateral_extent");
+  EXPECT_EQ(key_of("grid: {cells: 10, cell_size: 1, unseen_lateral_extent: 11}"),
+            "grid.unseen_lateral_extent");
   EXPECT_EQ(key_of("global_path: {speed: 3 kg}"), "global_path.speed");
   EXPECT_EQ(key_of("global_path: {check_fraction: 0}"), "global_path.check_fraction");
   EXPECT_EQ(key_of("cuboids: {merge_overlap_ratio: 1.5}"), "cuboids.merge_overlap_ratio");

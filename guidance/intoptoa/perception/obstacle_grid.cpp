@@ -44,12 +44,17 @@ ObstacleGrid::ObstacleGrid(const GridParams& params) : params_(params), n_(param
   filtered_.assign(nn, params_.ground_height);
   scratch_.assign(nn, 0.0);
   scratch_flags_.assign(nn, 0);
+  seen_.assign(nn, 0);
+  scratch_seen_.assign(nn, 0);
+  eff_.assign(nn, params_.ground_height);
   sat_.assign(static_cast<std::size_t>(n_ + 1) * (n_ + 1), 0.0);
 }
 
 void ObstacleGrid::clear() {
   std::fill(raw_.begin(), raw_.end(), params_.ground_height);
   std::fill(flags_.begin(), flags_.end(), 0);
+  std::fill(seen_.begin(), seen_.end(), 0);
+  std::fill(eff_.begin(), eff_.end(), params_.ground_height);
   std::fill(filtered_.begin(), filtered_.end(), params_.ground_height);
 }
 
@@ -114,14 +119,17 @@ int ObstacleGrid::follow(const Eigen::Vector2d& p_W, double leg_angle) {
       if (oi >= 0 && oi < n_ && oj >= 0 && oj < n_) {
         scratch_[k] = raw_[idx(oi, oj)];
         scratch_flags_[k] = flags_[idx(oi, oj)];
+        scratch_seen_[k] = seen_[idx(oi, oj)];
       } else {
         scratch_[k] = params_.ground_height;
         scratch_flags_[k] = 0;
+        scratch_seen_[k] = 0;
       }
     }
   }
   raw_.swap(scratch_);
   flags_.swap(scratch_flags_);
+  seen_.swap(scratch_seen_);
   return std::abs(di) + std::abs(dj);
 }
 
@@ -151,6 +159,62 @@ bool ObstacleGrid::map_point(const Eigen::Vector3d& p_W, std::uint8_t flags) {
   return touched;
 }
 
+int ObstacleGrid::mark_seen(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& end_W) {
+  if (!(params_.unseen_lateral_extent > 0.0) || !origin_W.allFinite() || !end_W.allFinite())
+    return 0;
+  const Eigen::Vector2d a = grid_coords(origin_W.head<2>()), b = grid_coords(end_W.head<2>());
+  // Samples at most half a cell apart along the trace, both ends included.
+  const double len = (b - a).norm();
+  const int steps = static_cast<int>(std::ceil(std::min(len, 4.0 * n_) * 2.0)) + 1;
+  int marked = 0;
+  for (int k = 0; k <= steps; ++k) {
+    const Eigen::Vector2d q = a + (b - a) * (static_cast<double>(k) / steps);
+    const int i = static_cast<int>(std::floor(q.x())), j = static_cast<int>(std::floor(q.y()));
+    if (i < 0 || i >= n_ || j < 0 || j >= n_) continue;
+    std::uint8_t& c = seen_[idx(i, j)];
+    if (!c) {
+      c = 1;
+      ++marked;
+    }
+  }
+  return marked;
+}
+
+void ObstacleGrid::continue_laterally() {
+  const int reach =
+      static_cast<int>(std::floor(params_.unseen_lateral_extent / params_.cell_size + 1e-9));
+  if (reach <= 0) return;
+  const double floor_h = params_.ground_height + params_.unseen_obstacle_height;
+  // scratch_ holds the effective heights; eff_ gets their continuation, row by row (along j =
+  // y_G), in both directions: consecutive obstacle cells form a run, and the never-seen cells
+  // after it, up to `reach` of them and until a seen cell, take the run's highest height (the
+  // face is assumed to continue at its seen height, whatever the height of its last cell).
+  for (int i = 0; i < n_; ++i) {
+    for (int pass = 0; pass < 2; ++pass) {
+      double h_run = 0.0;   // highest cell of the obstacle run last crossed
+      bool in_run = false;  // the previous cell was an obstacle cell
+      int left = 0;         // cells the current run may still fill
+      for (int s = 0; s < n_; ++s) {
+        const int j = pass == 0 ? s : n_ - 1 - s;
+        const std::size_t k = idx(i, j);
+        const double h = scratch_[k];
+        if (h > floor_h) {
+          h_run = in_run ? std::max(h_run, h) : h;
+          in_run = true;
+          left = reach;
+        } else if (!seen_[k] && left > 0) {
+          eff_[k] = std::max(eff_[k], h_run);
+          in_run = false;
+          --left;
+        } else {
+          in_run = false;
+          left = 0;
+        }
+      }
+    }
+  }
+}
+
 int ObstacleGrid::map_points(std::span<const core::LidarReturn> returns) {
   int n = 0;
   for (const auto& r : returns) {
@@ -176,7 +240,7 @@ void ObstacleGrid::filter_average() {
   for (int i = 0; i < n_; ++i) {
     for (int j = 0; j < n_; ++j) {
       sat_[static_cast<std::size_t>(i + 1) * m + j + 1] =
-          effective(i, j) + sat_[static_cast<std::size_t>(i) * m + j + 1] +
+          eff_[idx(i, j)] + sat_[static_cast<std::size_t>(i) * m + j + 1] +
           sat_[static_cast<std::size_t>(i + 1) * m + j] - sat_[static_cast<std::size_t>(i) * m + j];
     }
   }
@@ -198,10 +262,10 @@ void ObstacleGrid::filter_first_order() {
   const double alpha = d / (d + params_.first_order_tau);
   // Pass along +x_G (index i) into scratch_, seeded with the first cell of each line.
   for (int j = 0; j < n_; ++j) {
-    double f = effective(0, j);
+    double f = eff_[idx(0, j)];
     scratch_[idx(0, j)] = f;
     for (int i = 1; i < n_; ++i) {
-      f = alpha * effective(i, j) + (1.0 - alpha) * f;
+      f = alpha * eff_[idx(i, j)] + (1.0 - alpha) * f;
       scratch_[idx(i, j)] = f;
     }
     if (params_.first_order_bidirectional) {
@@ -248,13 +312,20 @@ void ObstacleGrid::restore_filtered(double leg_angle, int origin_i, int origin_j
   filtered_ = filtered;
   std::fill(raw_.begin(), raw_.end(), params_.ground_height);
   std::fill(flags_.begin(), flags_.end(), 0);
+  std::fill(seen_.begin(), seen_.end(), 0);
+  eff_ = filtered;
 }
 
 core::Status ObstacleGrid::filter() {
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j) eff_[idx(i, j)] = effective(i, j);
+  if (params_.unseen_lateral_extent > 0.0) {
+    scratch_ = eff_;
+    continue_laterally();
+  }
   switch (params_.filter) {
     case GridFilter::kNone:
-      for (int i = 0; i < n_; ++i)
-        for (int j = 0; j < n_; ++j) filtered_[idx(i, j)] = effective(i, j);
+      filtered_ = eff_;
       break;
     case GridFilter::kAverage:
       filter_average();

@@ -47,8 +47,14 @@ struct GridParams {
   double first_order_tau = 4.572;          ///< tau_r of Eq. 89 [m] (thesis: alpha 0.143 at 2.5 ft)
   bool first_order_bidirectional = false;  ///< also run Eq. 89 backwards (zero phase lag)
   double unseen_top_extra = 10.0;          ///< height added to cells flagged top-unseen [m] (§6.3)
-  double update_period = 0.1;        ///< grid update period for the caller [s] (thesis: 0.1 s)
-  double snapshot_period = 1.0;      ///< snapshot logging period for the caller [s]; 0 = never
+  /// Lateral continuation of an obstacle into cells no beam has looked at [m]: along y_G, an
+  /// obstacle cell's height is carried into up to this distance of consecutive never-seen cells
+  /// beside it (the part of a face the sweep has not reached yet, or beyond the edge of the
+  /// view, is assumed to continue; §6.3's "assume a bigger obstacle"). 0: off.
+  double unseen_lateral_extent = 0.0;
+  double unseen_obstacle_height = 1.0;  ///< a cell is an obstacle above ground + this [m]
+  double update_period = 0.1;           ///< grid update period for the caller [s] (thesis: 0.1 s)
+  double snapshot_period = 1.0;         ///< snapshot logging period for the caller [s]; 0 = never
   bool snapshot_binary = false;      ///< also log whole-grid binary snapshots (grid_snapshots.bin)
   double snapshot_min_height = 2.0;  ///< grid.csv keeps cells above ground + this [m]
 };
@@ -86,6 +92,12 @@ class ObstacleGrid final : public intoptoa::HeightMap {
   /// Maps one hit point (world frame) with the safety boundary; `flags` (CellFlag bits) are
   /// stored in cells whose height the point raises. Returns false if no cell was touched.
   bool map_point(const Eigen::Vector3d& p_W, std::uint8_t flags = 0);
+  /// Marks the cells under the horizontal trace of a beam from origin_W to end_W (its hit point)
+  /// as seen; seen cells are never continued into (unseen_lateral_extent). Only tracked when
+  /// unseen_lateral_extent > 0. Returns the number of cells newly marked.
+  int mark_seen(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& end_W);
+  /// True if a beam has looked at cell (i, j) (always false while the continuation is off).
+  bool seen(int i, int j) const { return seen_[idx(i, j)] != 0; }
   /// Maps every hit of a batch (misses are skipped); returns the number of points mapped.
   int map_points(std::span<const core::LidarReturn> returns);
   int map_points(std::span<const ofn_lidar_point> points);
@@ -109,8 +121,12 @@ class ObstacleGrid final : public intoptoa::HeightMap {
   double raw(int i, int j) const { return raw_[idx(i, j)]; }
   std::uint8_t flags(int i, int j) const { return flags_[idx(i, j)]; }
   double filtered(int i, int j) const { return filtered_[idx(i, j)]; }
-  /// Height fed to the filter: raw plus unseen_top_extra where flagged top-unseen.
+  /// Height of a cell before the lateral continuation: raw plus unseen_top_extra where flagged
+  /// top-unseen.
   double effective(int i, int j) const;
+  /// Height fed to the filter by the last `filter()`: `effective`, raised in never-seen cells
+  /// beside an obstacle by the lateral continuation.
+  double continued(int i, int j) const { return eff_[idx(i, j)]; }
   const std::vector<double>& filtered_data() const { return filtered_; }
 
   /// World position of the centre of cell (i, j).
@@ -128,6 +144,7 @@ class ObstacleGrid final : public intoptoa::HeightMap {
   double node(int i, int j) const;  // filtered value with mirror ghost cells
   void filter_average();
   void filter_first_order();
+  void continue_laterally();
 
   GridParams params_;
   int n_ = 0;
@@ -140,7 +157,10 @@ class ObstacleGrid final : public intoptoa::HeightMap {
   std::vector<double> filtered_;
   std::vector<double> scratch_;  // shift / filter work buffer
   std::vector<std::uint8_t> scratch_flags_;
-  std::vector<double> sat_;  // summed-area table, (N+1)^2
+  std::vector<std::uint8_t> seen_;          // 1: a beam's trace crossed the cell
+  std::vector<std::uint8_t> scratch_seen_;  // shift buffer of seen_
+  std::vector<double> eff_;                 // heights fed to the filter (effective + continuation)
+  std::vector<double> sat_;                 // summed-area table, (N+1)^2
 };
 
 /// Writes a snapshot of the grid as CSV: a comment line "# t_s=..,leg_angle_rad=..,origin_i=..,

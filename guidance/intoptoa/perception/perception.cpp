@@ -102,6 +102,7 @@ core::Status Perception::step(double t_s, const Eigen::Vector3d& p_W, double leg
       const std::uint8_t flags =
           saturation_.classify(vertical(b), saturation_.is_obstacle(b.end_W, true));
       out.points_mapped += grid_.map_point(b.end_W, flags);
+      grid_.mark_seen(b.origin_W, b.end_W);
     }
     pending_.clear();
     const core::Status st = grid_.filter();

@@ -35,6 +35,12 @@ GridParams parse_grid_params(core::Section& s) {
                                           "also run Eq. 89 backwards (no spatial lag)");
   p.unseen_top_extra = s.number("unseen_top_extra", p.unseen_top_extra, Dim::kLength,
                                 Range::non_negative(), "height added where the top is not seen");
+  p.unseen_lateral_extent = s.number(
+      "unseen_lateral_extent", p.unseen_lateral_extent, Dim::kLength, Range::non_negative(),
+      "an obstacle continues this far along y into cells no beam has looked at (0: off)");
+  p.unseen_obstacle_height =
+      s.number("unseen_obstacle_height", p.unseen_obstacle_height, Dim::kLength,
+               Range::non_negative(), "a cell above ground + this starts the continuation");
   p.update_period = s.number("update_period", p.update_period, Dim::kTime, Range::positive(),
                              "grid update period");
   p.snapshot_period = s.number("snapshot_period", p.snapshot_period, Dim::kTime,
@@ -44,6 +50,9 @@ GridParams parse_grid_params(core::Section& s) {
   p.snapshot_min_height =
       s.number("snapshot_min_height", p.snapshot_min_height, Dim::kLength, Range::non_negative(),
                "grid.csv logs the cells whose raw or filtered height is above ground + this");
+  if (p.unseen_lateral_extent > p.cells * p.cell_size) {
+    s.fail("unseen_lateral_extent", "a distance of at most the grid width");
+  }
   if (p.safety_margin > 0.25 * p.cells * p.cell_size) {
     s.fail("safety_margin", "a margin of at most a quarter of the grid width");
   }
