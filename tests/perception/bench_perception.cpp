@@ -69,9 +69,13 @@ void BM_GridFilter(benchmark::State& st) {
 BENCHMARK(BM_GridFilter)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // The whole 0.1 s update: follow (a one-cell shift every iteration), saturation add + evaluate +
-// classify of 300 beams, mapping with the 1.5 m margin, averaging filter.
+// classify of 300 beams, mapping with the 1.5 m margin, averaging filter. Arg 1: with the
+// lateral continuation of unseen faces (10.29 m, bench.yaml's): each hit's trace marked seen,
+// and the continuation pass before the filter.
 void BM_GridUpdateFull(benchmark::State& st) {
-  ObstacleGrid g(GridParams{});
+  GridParams p;
+  if (st.range(0) == 1) p.unseen_lateral_extent = 10.287;
+  ObstacleGrid g(p);
   SaturationDetector det(SaturationParams{});
   std::vector<std::vector<core::LidarReturn>> scans;
   for (int k = 0; k < 16; ++k) scans.push_back(scan(0.0, 0.35 * std::sin(0.4 * k)));
@@ -85,12 +89,15 @@ void BM_GridUpdateFull(benchmark::State& st) {
     for (const auto& r : s) det.add(r.origin_W, r.point_W, r.hit, t, 0.0);
     det.evaluate(t);
     for (const auto& r : s) {
-      if (r.hit) g.map_point(r.point_W, det.classify(r.origin_W, r.point_W, 0.0));
+      if (!r.hit) continue;
+      g.map_point(r.point_W, det.classify(r.origin_W, r.point_W, 0.0));
+      g.mark_seen(r.origin_W, r.point_W);
     }
     benchmark::DoNotOptimize(g.filter().ok);
   }
+  st.SetLabel(st.range(0) == 1 ? "with the lateral continuation" : "continuation off");
 }
-BENCHMARK(BM_GridUpdateFull)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GridUpdateFull)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 std::vector<Cuboid> field(int n, std::uint64_t seed) {
   core::Rng rng(seed, "bench.field");
