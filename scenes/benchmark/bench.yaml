@@ -40,12 +40,13 @@
 # edge put the vehicle inside it by millimetres wherever the clearance was active. Without it:
 # --set guidance.intoptoa.horizon.clearance=19.8ft
 #
-# The part of a face no beam has looked at yet is assumed to continue sideways, by the safety
-# boundary's 33.75 ft, at the seen part's height (grid.unseen_lateral_extent; docs/perception.md,
+# The part of a face no beam has looked at yet is assumed to continue sideways, 16.875 ft past
+# the safety boundary, at the seen part's height (grid.unseen_lateral_extent; docs/perception.md,
 # docs/benchmark.md "The unseen side of a face"): the ±20° yaw sweep shows a wide face in parts,
-# and the plans of the first seconds headed for the edge of what had been seen. Two values were
-# flown over the six cases and the generated set (33.75 ft and 66 ft); 33.75 ft, the boundary's
-# width, missed fewer targets. Without it: --set guidance.perception.grid.unseen_lateral_extent=0
+# and the plans of the first seconds headed for the edge of what had been seen. Three values were
+# flown over the six cases and the generated set (half the boundary's 33.75 ft, the boundary's
+# width, and 66 ft, the tallest obstacle); 16.875 ft missed the fewest targets (the sweep's
+# ranking). Without it: --set guidance.perception.grid.unseen_lateral_extent=0
 run:
   duration: 200 s
   rates: {guidance: 10}
@@ -76,4 +77,4 @@ guidance:
     waypoints: {sensor_range: 200 ft}
     climb_limit: {nominal_limit: 5 ft/s}
   perception:
-    grid: {safety_margin: 33.75 ft, unseen_lateral_extent: 33.75 ft}
+    grid: {safety_margin: 33.75 ft, unseen_lateral_extent: 16.875 ft}
