@@ -57,6 +57,25 @@ std::string as_utf8(std::string text, const SourceLoc& at) {
   return out;
 }
 
+// YAML tags: what ofnsim reads of them. A node without one ("?" from yaml-cpp) and a scalar with
+// the non-specific "!" (every quoted or block scalar) are the YAML of the schema; the core
+// schema's str, map and seq tags say what the node already is (a !!str scalar is text, as if
+// quoted). Any other tag would be dropped: the scalar's text was then taken as plain, so a
+// quoted "'x" under a tag became the plain 'x, which no YAML reader can take back (found by
+// fuzz_sweep_spec: an accepted sweep spec whose override --set could not read). Refused.
+constexpr std::string_view kStrTag = "tag:yaml.org,2002:str";
+void check_tag(const YAML::Node& y, const SourceLoc& l) {
+  const std::string& t = y.Tag();
+  if (t.empty() || t == "?") return;
+  if (y.IsScalar() && (t == "!" || t == kStrTag)) return;
+  if (y.IsMap() && t == "tag:yaml.org,2002:map") return;
+  if (y.IsSequence() && t == "tag:yaml.org,2002:seq") return;
+  throw ConfigError(l, "",
+                    "YAML tag " + quote_value(t) +
+                        " is not read by ofnsim: remove it (quote a value to make it text; "
+                        "!!str, !!map and !!seq on their own kind are accepted)");
+}
+
 struct Converter {
   std::string file;
   std::size_t nodes = 0;
@@ -70,12 +89,13 @@ struct Converter {
     const SourceLoc l = loc(y.Mark());
     if (depth > kMaxNodeDepth)
       throw ConfigError(l, "", "nesting deeper than " + std::to_string(kMaxNodeDepth) + " levels");
+    check_tag(y, l);
     switch (y.Type()) {
       case YAML::NodeType::Undefined:
       case YAML::NodeType::Null:
         return ConfigNode();
       case YAML::NodeType::Scalar:
-        return ConfigNode::scalar(as_utf8(y.Scalar(), l), l, y.Tag() == "!");
+        return ConfigNode::scalar(as_utf8(y.Scalar(), l), l, y.Tag() == "!" || y.Tag() == kStrTag);
       case YAML::NodeType::Sequence: {
         ConfigNode s = ConfigNode::sequence(l);
         for (const auto& item : y) s.push_back(convert(item, depth + 1));
@@ -88,6 +108,7 @@ struct Converter {
             throw ConfigError(loc(kv.first.Mark()), "",
                               "map keys must be plain strings (null, Null, NULL and ~ read as "
                               "null: quote them)");
+          check_tag(kv.first, loc(kv.first.Mark()));
           const std::string key = as_utf8(kv.first.Scalar(), loc(kv.first.Mark()));
           if (m.find(key))
             throw ConfigError(loc(kv.first.Mark()), key, "duplicate key in the same map");

@@ -204,6 +204,41 @@ TEST(ConfigYaml, EscapesDecodeToUtf8InValuesAndKeys) {
   EXPECT_EQ(once, again.to_yaml());
 }
 
+// YAML tags: a tag other than the non-specific "!" and the core schema's str/map/seq on their own
+// kind is refused at load with its place; before, it was dropped and a quoted scalar under it
+// was taken as plain text (found by fuzz_sweep_spec: `!<!#> "'x"` became the plain 'x in a run's
+// override, which --set could not read).
+TEST(ConfigYaml, TagsAreReadOnlyWhereTheyMeanWhatTheNodeIs) {
+  const ConfigNode ok = ofn::core::parse_yaml(
+      "a: !!str 5\nb: ! x\nc: !!map {d: 1}\ne: !!seq [1]\nf: '5'\ng: 5\n", "tags.yaml");
+  EXPECT_TRUE(ok.find("a")->quoted());  // !!str: text, as if quoted
+  EXPECT_EQ(ok.find("a")->text(), "5");
+  EXPECT_TRUE(ok.find("b")->quoted());
+  EXPECT_TRUE(ok.find("c")->is_map());
+  EXPECT_TRUE(ok.find("e")->is_sequence());
+  EXPECT_TRUE(ok.find("f")->quoted());
+  EXPECT_FALSE(ok.find("g")->quoted());
+  // The resolved form reads back the same: "5" stays text.
+  const ConfigNode again = ofn::core::parse_yaml(ok.to_yaml(), "tags2.yaml");
+  EXPECT_TRUE(again.find("a")->quoted()) << ok.to_yaml();
+  auto message_of = [](const std::string& text) -> std::string {
+    try {
+      ofn::core::parse_yaml(text, "t.yaml");
+    } catch (const ofn::core::ConfigError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  for (const char* bad : {"a: !<!#> \"'x\"\n", "a: !!int 5\n", "a: !foo x\n", "a: !!map [1]\n",
+                          "a: !!seq {b: 1}\n", "!!int 1: x\n", "a:\n  - !!float \"'1\"\n"}) {
+    const std::string m = message_of(bad);
+    EXPECT_NE(m.find("t.yaml:"), std::string::npos) << bad << " -> " << m;
+    EXPECT_NE(m.find("YAML tag '"), std::string::npos) << bad << " -> " << m;
+    EXPECT_NE(m.find("is not read by ofnsim"), std::string::npos) << bad << " -> " << m;
+  }
+  EXPECT_NE(message_of("a:\n  - !!float \"'1\"\n").find("t.yaml:2"), std::string::npos);
+}
+
 TEST(Text, Utf8SequenceLengthAcceptsOnlyWellFormedCharacters) {
   using ofn::core::utf8_sequence_length;
   EXPECT_EQ(utf8_sequence_length("a", 0), 1u);

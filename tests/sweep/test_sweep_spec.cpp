@@ -234,6 +234,30 @@ TEST(SweepSpec, ANoBreakSpaceEscapeInAListedValueGivesAWritablePlan) {
   EXPECT_EQ(note->items()[0].find("\xC2\xA0")->text(), "\xC2\x85");
 }
 
+// A tagged quoted value (found by fuzz_sweep_spec, 2026-12-24: `!<!#> "'RMAX ..."` was accepted,
+// its text taken as plain, and the run's override `0='RMAX ...` refused by --set, "illegal EOF
+// in scalar"). The spec is refused at load, naming the file and line; `!!str` is text.
+TEST(SweepSpec, ATaggedValueIsRefusedAtLoadUnlessItIsAStrTag) {
+  try {
+    plan_of("tagged", "parameters:\n  - key: guidance.note\n    values: [1, !<!#> \"'x y\"]\n");
+    FAIL() << "a tagged value was accepted";
+  } catch (const ofn::core::ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("spec.yaml:4:"), std::string::npos) << m;  // write_spec adds a base line
+    EXPECT_NE(m.find("YAML tag '!#'"), std::string::npos) << m;
+  }
+  const SweepPlan p = plan_of(
+      "str_tag", "parameters:\n  - {key: guidance.note, values: [!!str \"'x\", !!str 5]}\n");
+  ASSERT_EQ(p.runs.size(), 2u);
+  for (const auto& run : p.runs) {
+    ofn::core::ConfigNode tree = ofn::core::ConfigNode::map({});
+    ASSERT_NO_THROW(ofn::core::apply_override(tree, run.sets[0])) << run.sets[0];
+  }
+  ofn::core::ConfigNode tree = ofn::core::ConfigNode::map({});
+  ofn::core::apply_override(tree, p.runs[0].sets[0]);
+  EXPECT_EQ(tree.find("guidance")->find("note")->text(), "'x") << p.runs[0].sets[0];
+}
+
 // A quoted key that YAML reads as null when plain ("~", "null", ...) stays quoted in the override
 // (found by fuzz_sweep_spec: a key "~" was written plain and every run's override was refused).
 TEST(SweepSpec, AKeyThatReadsAsNullWhenPlainIsQuotedInTheOverride) {
