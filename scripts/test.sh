@@ -45,10 +45,7 @@ step "AddressSanitizer: the ASAN-marked tests and the fuzz corpora"
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DOFN_SANITIZE=address -DOFN_ASAN_SUBSET=ON -DOFN_BUILD_BENCH=OFF
 seed_costs "$root/build-asan" asan
-# LP_NUM_THREADS=0: Mesa's llvmpipe renders on the calling thread. With its worker threads,
-# LeakSanitizer's exit-time check once crashed in its tracer ("Tracer caught signal 11") after
-# a rendering test had passed (CI of 2026-12-24, under load; not reproduced in 20 runs idle).
-(cd "$root/build-asan" && LP_NUM_THREADS=0 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+(cd "$root/build-asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
   LSAN_OPTIONS=suppressions="$root/tests/lsan.supp":print_suppressions=0 \
   ctest --output-on-failure -j "$jobs" --timeout 1800 -LE "slow|no_asan")
 
