@@ -96,7 +96,8 @@ endfunction()
 # jobs run. ASAN_SKIP Suite.Name ... leaves those tests of an ASAN executable out of that subset
 # (they are not registered there; every other build registers them): whole closed-loop flights
 # whose code the subset's shorter flights already cover, so the ASan job is not spent on them
-# twice (the UBSan job runs them).
+# twice (the UBSan job runs them), and one test after which LeakSanitizer's own tracer crashed
+# (tests/render/CMakeLists.txt).
 function(ofn_test name)
   cmake_parse_arguments(A "ASAN" "TIMEOUT" "SOURCES;LIBS;LABELS;ASAN_SKIP" ${ARGN})
   if(OFN_ASAN_SUBSET AND NOT A_ASAN)
