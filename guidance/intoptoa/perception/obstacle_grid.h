@@ -52,9 +52,11 @@ struct GridParams {
   /// beside it (the part of a face the sweep has not reached yet, or beyond the edge of the
   /// view, is assumed to continue; §6.3's "assume a bigger obstacle"). 0: off.
   double unseen_lateral_extent = 0.0;
-  double unseen_obstacle_height = 1.0;  ///< a cell is an obstacle above ground + this [m]
-  double update_period = 0.1;           ///< grid update period for the caller [s] (thesis: 0.1 s)
-  double snapshot_period = 1.0;         ///< snapshot logging period for the caller [s]; 0 = never
+  /// A cell is an obstacle above ground + this [m]; parse_perception_params sets it to
+  /// saturation.min_obstacle_height (one threshold for both).
+  double unseen_obstacle_height = 1.0;
+  double update_period = 0.1;        ///< grid update period for the caller [s] (thesis: 0.1 s)
+  double snapshot_period = 1.0;      ///< snapshot logging period for the caller [s]; 0 = never
   bool snapshot_binary = false;      ///< also log whole-grid binary snapshots (grid_snapshots.bin)
   double snapshot_min_height = 2.0;  ///< grid.csv keeps cells above ground + this [m]
 };

@@ -38,9 +38,6 @@ GridParams parse_grid_params(core::Section& s) {
   p.unseen_lateral_extent = s.number(
       "unseen_lateral_extent", p.unseen_lateral_extent, Dim::kLength, Range::non_negative(),
       "an obstacle continues this far along y into cells no beam has looked at (0: off)");
-  p.unseen_obstacle_height =
-      s.number("unseen_obstacle_height", p.unseen_obstacle_height, Dim::kLength,
-               Range::non_negative(), "a cell above ground + this starts the continuation");
   p.update_period = s.number("update_period", p.update_period, Dim::kTime, Range::positive(),
                              "grid update period");
   p.snapshot_period = s.number("snapshot_period", p.snapshot_period, Dim::kTime,
@@ -160,6 +157,8 @@ PerceptionParams parse_perception_params(core::Section& s) {
   }
   p.saturation.ground_height = p.grid.ground_height;
   p.global_path.ground_height = p.grid.ground_height;
+  // What counts as an obstacle is the saturation detector's threshold, for the continuation too.
+  p.grid.unseen_obstacle_height = p.saturation.min_obstacle_height;
   p.cuboid_file = s.file_path("cuboid_file", false, "cuboid database JSON loaded before flight");
   return p;
 }
