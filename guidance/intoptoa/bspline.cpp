@@ -3,6 +3,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace ofn::intoptoa {
@@ -24,11 +25,16 @@ BSpline::BSpline(const BSplineSpec& spec) : spec_(spec) {
   if (l < 1)
     throw core::ConfigError(core::in_code("BSplineSpec"), "intervals",
                             "expected at least 1 interval, got " + std::to_string(l));
+  if (!(spec.grading >= 1.0 && spec.grading <= 4.0))
+    throw core::ConfigError(core::in_code("BSplineSpec"), "grading",
+                            "expected a grading in [1, 4], got " + std::to_string(spec.grading));
   n_coeff_ = l * (k - s) + s;
   // Clamped ends (multiplicity k), interior breakpoints with multiplicity k - s.
   knots_.assign(k, 0.0);
   for (int b = 1; b < l; ++b) {
-    for (int m = 0; m < k - s; ++m) knots_.push_back(static_cast<double>(b) / l);
+    const double u = static_cast<double>(b) / l;
+    const double knot = spec.grading == 1.0 ? u : std::pow(u, spec.grading);
+    for (int m = 0; m < k - s; ++m) knots_.push_back(knot);
   }
   for (int m = 0; m < k; ++m) knots_.push_back(1.0);
 }

@@ -1,8 +1,9 @@
 // B-spline basis on the normalised interval [0, 1] (thesis §2.1.7, Eq. 52–57): order k (degree
 // k - 1), smoothness s at the interior breakpoints (the curve is C^(s-1) there, knot multiplicity
-// m = k - s), l uniform intervals. The end knots are clamped (multiplicity k), so the curve starts
-// at the first coefficient and ends at the last. Number of coefficients p = l (k - s) + s (Eq. 53):
-// k = 6, s = 4, l = 5 gives the thesis's 14 coefficients per flat output.
+// m = k - s), l intervals (uniform, or graded towards t = 0). The end knots are clamped
+// (multiplicity k), so the curve starts at the first coefficient and ends at the last. Number of
+// coefficients p = l (k - s) + s (Eq. 53): k = 6, s = 4, l = 5 gives the thesis's 14 coefficients
+// per flat output.
 #pragma once
 
 #include <vector>
@@ -14,6 +15,9 @@ struct BSplineSpec {
   int order = 6;       ///< k: polynomial degree + 1
   int smoothness = 4;  ///< s: the curve is C^(s-1) at interior breakpoints
   int intervals = 5;   ///< l: number of polynomial pieces over [0, 1]
+  /// Interior breakpoints at (b / l)^grading, b = 1..l-1: 1 is the uniform basis; above 1 the
+  /// pieces are shorter near t = 0 and longer near t = 1.
+  double grading = 1.0;
 };
 
 /// An immutable B-spline basis over [0, 1]. Evaluation does not allocate.

@@ -101,16 +101,25 @@ HorizonProblem::HorizonProblem(const HorizonParams& params)
   mu_.assign(NA, 0.0);
   first_.resize(NA);
   basis_.assign(static_cast<std::size_t>(NA) * 4 * k, 0.0);
-  for (int j = 0; j < NA; ++j) {
-    if (j < N) {
-      tau_[j] = static_cast<double>(j) / (N - 1);
-      mu_[j] = (j == 0 || j == N - 1 ? 0.5 : 1.0) / (N - 1);
-    } else {
-      const int e = j - N, interval = e / m, sub = e % m;
-      tau_[j] = (interval + (sub + 1.0) / (m + 1.0)) / (N - 1);
-    }
-    first_[j] = spline_.eval_basis(tau_[j], 3, &basis_[static_cast<std::size_t>(j) * 4 * k]);
+  // Nodes at (j / (N - 1))^grading, the spline's grading (1: uniform, the thesis's); the
+  // trapezoidal weights follow the node spacing.
+  const double g = P.spline.grading;
+  for (int j = 0; j < N; ++j) {
+    const double u = static_cast<double>(j) / (N - 1);
+    tau_[j] = j == N - 1 ? 1.0 : (g == 1.0 ? u : std::pow(u, g));
   }
+  for (int j = 0; j < N; ++j) {
+    const double lo = tau_[std::max(j - 1, 0)], hi = tau_[std::min(j + 1, N - 1)];
+    mu_[j] = g == 1.0 ? (j == 0 || j == N - 1 ? 0.5 : 1.0) / (N - 1) : 0.5 * (hi - lo);
+  }
+  for (int j = N; j < NA; ++j) {
+    const int e = j - N, interval = e / m, sub = e % m;
+    tau_[j] =
+        g == 1.0 ? (interval + (sub + 1.0) / (m + 1.0)) / (N - 1)
+                 : tau_[interval] + (sub + 1.0) / (m + 1.0) * (tau_[interval + 1] - tau_[interval]);
+  }
+  for (int j = 0; j < NA; ++j)
+    first_[j] = spline_.eval_basis(tau_[j], 3, &basis_[static_cast<std::size_t>(j) * 4 * k]);
 
   // Rows.
   auto add = [&](RowKind kind, int node, int axis) {

@@ -3,7 +3,8 @@
 // frame, metres) are B-splines over normalised time tau in [0, 1]; t = tau * t_f with free t_f.
 //
 // Variables: [c_x (p), c_y (p), c_z (p), t_f], p = B-spline coefficients per output.
-// Collocation: N uniform nodes tau_j = j / (N - 1), j = 0..N-1 (both ends included).
+// Collocation: N nodes tau_j = (j / (N - 1))^g, j = 0..N-1 (both ends included), g the spline's
+// grading (1: uniform, the thesis's; the breakpoints are graded the same way).
 // Cost ("tracking", Eq. 84): t_f * sum_j mu_j sum_d ((p_d(t_j) - p_T,d(t_j)) / R_d)^2 with
 //   trapezoidal weights mu_j (sum 1) and a target p_T(t) = p_T0 + v_T t (may move).
 // Cost ("time", Eq. 68): t_f.

@@ -33,6 +33,10 @@ HorizonParams parse_horizon_params(core::Section& s) {
                                                    "smoothness s: C^(s-1) at breakpoints"));
   p.spline.intervals = static_cast<int>(
       s.integer("spline_intervals", p.spline.intervals, 1, 100, "number of intervals l"));
+  p.spline.grading =
+      s.number("grading", p.spline.grading, Dim::kNone, Range::closed(1.0, 4.0),
+               "breakpoints and collocation nodes at (i / n)^grading over the horizon: 1 uniform "
+               "(the thesis), above 1 denser at the start, where the plan is flown");
   if (!s.schema_mode() && p.spline.smoothness >= p.spline.order) {
     s.fail("spline_smoothness", "a value below spline_order");
   }

@@ -35,6 +35,7 @@ json params_json(const HorizonParams& p) {
   return {{"spline_order", p.spline.order},
           {"spline_smoothness", p.spline.smoothness},
           {"spline_intervals", p.spline.intervals},
+          {"grading", p.spline.grading},
           {"collocation_points", p.collocation_points},
           {"cost", cost_name(p.cost)},
           {"cost_scale", vec3(p.cost_scale)},
@@ -66,6 +67,7 @@ HorizonParams params_from(const json& j) {
   p.spline.order = j.at("spline_order").get<int>();
   p.spline.smoothness = j.at("spline_smoothness").get<int>();
   p.spline.intervals = j.at("spline_intervals").get<int>();
+  p.spline.grading = j.value("grading", 1.0);  // recorded before 2026-12-24: uniform
   p.collocation_points = j.at("collocation_points").get<int>();
   p.cost = j.at("cost").get<std::string>() == "time" ? CostKind::kTime : CostKind::kTracking;
   p.cost_scale = vec3(j.at("cost_scale"));

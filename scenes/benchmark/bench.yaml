@@ -47,6 +47,14 @@
 # flown over the six cases and the generated set (half the boundary's 33.75 ft, the boundary's
 # width, and 66 ft, the tallest obstacle); 16.875 ft missed the fewest targets (the sweep's
 # ranking). Without it: --set guidance.perception.grid.unseen_lateral_extent=0
+#
+# Each horizon's B-splines have 7 intervals (18 coefficients per output) instead of the thesis's 5
+# (docs/benchmark.md, "The horizon's intervals"): with 5, a plan's acceleration is a cubic over
+# pieces of 2-4 s and every replan starts from the last one's, so the command took ~2 s to reach
+# the 1.64 ft/s^2 limit from hover. 5, 6, 7 and 8 were flown over the six cases and the
+# generated set; 7 missed the fewest targets with the lowest worst ratio (the sweep's ranking).
+# Solve times stayed as they were (median 36-48 ms). Without it:
+# --set guidance.intoptoa.horizon.spline_intervals=5
 run:
   duration: 200 s
   rates: {guidance: 10}
@@ -59,6 +67,7 @@ guidance:
     initial_state: command
     travel_speed_min: 9 ft/s
     horizon:
+      spline_intervals: 7
       cost: tracking
       cost_scale: [20 m, 20 m, 20 m]
       clearance_subdivisions: 1

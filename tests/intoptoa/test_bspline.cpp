@@ -66,6 +66,50 @@ TEST(BSpline, DerivativesMatchFiniteDifferences) {
   }
 }
 
+TEST(BSpline, GradedBreakpointsArePowersOfTheUniformOnes) {
+  BSplineSpec spec{6, 4, 5};
+  spec.grading = 1.5;
+  const BSpline b(spec);
+  ASSERT_EQ(b.num_coefficients(), 14);
+  // Clamped ends (6 each), interior breakpoints (b/5)^1.5 with multiplicity k - s = 2.
+  const std::vector<double>& U = b.knots();
+  ASSERT_EQ(U.size(), 20u);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(U[i], 0.0);
+    EXPECT_EQ(U[14 + i], 1.0);
+  }
+  for (int br = 1; br < 5; ++br) {
+    EXPECT_DOUBLE_EQ(U[6 + 2 * (br - 1)], std::pow(br / 5.0, 1.5));
+    EXPECT_DOUBLE_EQ(U[7 + 2 * (br - 1)], std::pow(br / 5.0, 1.5));
+  }
+  // Still a partition of unity, and the derivatives are still those of the curve.
+  core::Rng rng(11, "test.bspline.graded");
+  std::vector<double> c(b.num_coefficients());
+  for (double& v : c) v = rng.uniform(-10.0, 10.0);
+  const double h = 1e-5;
+  for (int j = 0; j < 200; ++j) {
+    double t = rng.uniform(2 * h, 1.0 - 2 * h);
+    double sum = 0.0;
+    for (int i = 0; i < b.num_coefficients(); ++i) sum += b.basis(i, t, 0);
+    EXPECT_NEAR(sum, 1.0, 1e-13) << "t=" << t;
+    bool near_break = false;
+    for (int br = 1; br < 5; ++br) near_break |= std::abs(t - std::pow(br / 5.0, 1.5)) < 3 * h;
+    if (near_break) continue;
+    for (int r = 0; r < 5; ++r) {
+      const double fd = (b.eval(c.data(), t + h, r) - b.eval(c.data(), t - h, r)) / (2 * h);
+      const double an = b.eval(c.data(), t, r + 1);
+      EXPECT_NEAR(an, fd, 1e-5 * (1.0 + std::abs(an))) << "r=" << r << " t=" << t;
+    }
+  }
+  // Grading 1 is the uniform basis, bit for bit.
+  spec.grading = 1.0;
+  EXPECT_EQ(BSpline(spec).knots(), BSpline({6, 4, 5}).knots());
+  spec.grading = 0.5;
+  EXPECT_THROW(BSpline{spec}, ofn::core::ConfigError);
+  spec.grading = 4.5;
+  EXPECT_THROW(BSpline{spec}, ofn::core::ConfigError);
+}
+
 TEST(BSpline, DerivativeAboveDegreeIsZero) {
   const BSpline b({4, 3, 6});
   std::vector<double> c = {1, -2, 3, 0.5, 4, -1, 2, 2, 7};

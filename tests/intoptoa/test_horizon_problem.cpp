@@ -160,6 +160,44 @@ TEST(HorizonProblem, TimeCostDerivativesMatchFiniteDifferences) {
   check_derivatives(p, 3);
 }
 
+TEST(HorizonProblem, GradedNodesFollowTheSplinesGradingAndKeepTheCostAnIntegral) {
+  HorizonParams p;
+  p.spline.grading = 1.5;
+  p.clearance_subdivisions = 1;
+  HorizonProblem prob(p);
+  const int N = prob.num_nodes();
+  for (int j = 0; j < N; ++j) {
+    EXPECT_DOUBLE_EQ(prob.node_tau(j), std::pow(j / (N - 1.0), 1.5)) << "node " << j;
+  }
+  // One clearance point halfway between each pair of nodes.
+  for (int j = N; j < prob.num_points(); ++j) {
+    const int i = j - N;
+    EXPECT_DOUBLE_EQ(prob.node_tau(j), 0.5 * (prob.node_tau(i) + prob.node_tau(i + 1)));
+  }
+  // The weights are the trapezoidal rule on the graded nodes: a straight flight whose target
+  // drifts sideways, 4 m + 1 m/s * t off, costs the integral T / R_y^2 (16 + 4 T + T^2 / 3).
+  // (Uniform weights on these nodes would weigh the dense start too much: ~25 % low here.)
+  HorizonInput in;
+  in.p0_G = {0.0, 0.0, 20.0};
+  in.x_final_G = 100.0;
+  in.target_G = {0.0, 4.0, 20.0};
+  in.target_velocity_G = {p.u_max, 1.0, 0.0};
+  prob.set_input(in);
+  const std::vector<double> x = prob.straight_guess();
+  double f = 0.0;
+  ASSERT_TRUE(prob.eval_f(x.data(), &f));
+  const double T = x[prob.tf_index()], Ry = p.cost_scale.y();
+  EXPECT_NEAR(f, T / (Ry * Ry) * (16.0 + 4.0 * T + T * T / 3.0), 5e-3 * f);
+}
+
+TEST(HorizonProblem, GradedDerivativesMatchFiniteDifferences) {
+  HorizonParams p;
+  p.collocation_points = 11;
+  p.spline.grading = 1.7;
+  p.clearance_subdivisions = 1;
+  check_derivatives(p, 5);
+}
+
 TEST(HorizonProblem, JacobianIsSparseAsTheBasisSupport) {
   HorizonParams p;  // thesis: 3 x 14 coefficients + t_f, N = 30
   HorizonProblem prob(p);

@@ -25,6 +25,7 @@ TEST(IntoptoaParams, DefaultsWhenEmpty) {
   EXPECT_DOUBLE_EQ(p.travel_speed_min, 0.0);
   EXPECT_DOUBLE_EQ(p.latency_per_iteration, 0.0);
   EXPECT_EQ(p.horizon.clearance_subdivisions, 0);
+  EXPECT_DOUBLE_EQ(p.horizon.spline.grading, 1.0);  // uniform, the thesis's
 }
 
 TEST(IntoptoaParams, ReadsUnitsAndChoices) {
@@ -66,6 +67,9 @@ TEST(IntoptoaParams, RejectsBadInput) {
   EXPECT_THROW(parse("horizon:\n  clearence: 5\n"), core::ConfigError);  // unknown key
   EXPECT_THROW(parse("solver:\n  hessian: bfgs\n"), core::ConfigError);
   EXPECT_THROW(parse("horizon:\n  clearance: 5 s\n"), core::ConfigError);  // wrong unit
+  EXPECT_THROW(parse("horizon:\n  grading: 0.9\n"), core::ConfigError);    // below uniform
+  EXPECT_THROW(parse("horizon:\n  grading: 5\n"), core::ConfigError);
+  EXPECT_DOUBLE_EQ(parse("horizon:\n  grading: 1.5\n").horizon.spline.grading, 1.5);
 }
 
 }  // namespace
