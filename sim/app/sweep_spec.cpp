@@ -141,8 +141,10 @@ bool plain_in_flow(const std::string& t) {
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return false;
   for (std::size_t i = 0, len = 1; i < t.size(); i += len)
     if (!line_break_escape(t, i, &len).empty()) return false;
-  if (std::string_view("?:,[]{}#&*!|>'\"%@`").find(t.front()) != std::string_view::npos &&
-      !(t.size() > 1 && (t.front() == '?' || t.front() == ':') && t[1] != ' '))
+  // '?', ':' and '-' start a plain scalar only before a non-space ("- x" is a sequence entry:
+  // a quoted key "- x" made every run's override unreadable, found by fuzz_sweep_spec).
+  if (std::string_view("?:-,[]{}#&*!|>'\"%@`").find(t.front()) != std::string_view::npos &&
+      !(t.size() > 1 && (t.front() == '?' || t.front() == ':' || t.front() == '-') && t[1] != ' '))
     return false;
   if (t.find_first_of(",[]{}") != std::string::npos) return false;
   return t.find(": ") == std::string::npos && t.find(" #") == std::string::npos;

@@ -274,6 +274,22 @@ TEST(SweepSpec, AKeyThatReadsAsNullWhenPlainIsQuotedInTheOverride) {
   for (const char* k : {"~", "null", "NULL", "Null", "nil"}) EXPECT_NE(note->find(k), nullptr) << k;
 }
 
+// A key of a collection value that starts with "- " (or is "-") is quoted in the override:
+// plain, `{- x: 1}` is a sequence entry inside a map and every run's override was unreadable
+// (found by fuzz_sweep_spec, session 34). "-y" and "-5" stay plain.
+TEST(SweepSpec, AKeyStartingWithADashAndASpaceIsQuotedInTheOverride) {
+  const SweepPlan p = plan_of("dash_key", R"(parameters:
+  - {key: guidance.note, values: [{"- x": 1, "-": 2, "-y": 3, "-5": 4}]}
+)");
+  ASSERT_EQ(p.runs.size(), 1u);
+  EXPECT_EQ(p.runs[0].sets[0], R"(guidance.note={"- x": 1, "-": 2, -y: 3, -5: 4})");
+  ofn::core::ConfigNode tree = ofn::core::ConfigNode::map({});
+  ASSERT_NO_THROW(ofn::core::apply_override(tree, p.runs[0].sets[0])) << p.runs[0].sets[0];
+  const ofn::core::ConfigNode* note = tree.find("guidance")->find("note");
+  ASSERT_NE(note, nullptr);
+  for (const char* k : {"- x", "-", "-y", "-5"}) EXPECT_NE(note->find(k), nullptr) << k;
+}
+
 // YAML limits an implicit key to 1024 characters: a longer key of a collection value (an explicit
 // `? KEY` in the spec) is written as an explicit key in the override (found by fuzz_sweep_spec:
 // a 1,050-character quoted key made every run's override unreadable).

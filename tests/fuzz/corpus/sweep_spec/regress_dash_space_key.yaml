@@ -1,0 +1,2 @@
+base: base.yaml
+parameters: [{key: guidance.note, values: [{"- x": 1}, {&a "- y": 2}]}]
