@@ -3,7 +3,6 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <cmath>
 #include <string>
 
 namespace ofn::intoptoa {
@@ -32,8 +31,7 @@ BSpline::BSpline(const BSplineSpec& spec) : spec_(spec) {
   // Clamped ends (multiplicity k), interior breakpoints with multiplicity k - s.
   knots_.assign(k, 0.0);
   for (int b = 1; b < l; ++b) {
-    const double u = static_cast<double>(b) / l;
-    const double knot = spec.grading == 1.0 ? u : std::pow(u, spec.grading);
+    const double knot = graded_point(static_cast<double>(b) / l, spec.grading);
     for (int m = 0; m < k - s; ++m) knots_.push_back(knot);
   }
   for (int m = 0; m < k; ++m) knots_.push_back(1.0);

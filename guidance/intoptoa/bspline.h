@@ -6,6 +6,7 @@
 // per flat output.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 namespace ofn::intoptoa {
@@ -19,6 +20,12 @@ struct BSplineSpec {
   /// pieces are shorter near t = 0 and longer near t = 1.
   double grading = 1.0;
 };
+
+/// u in [0, 1] graded towards 0: u^grading (u itself, bit for bit, at grading 1). The interior
+/// breakpoints are graded_point(b / l, grading); HorizonProblem grades its nodes the same way.
+inline double graded_point(double u, double grading) {
+  return grading == 1.0 ? u : std::pow(u, grading);
+}
 
 /// An immutable B-spline basis over [0, 1]. Evaluation does not allocate.
 class BSpline {

@@ -104,10 +104,7 @@ HorizonProblem::HorizonProblem(const HorizonParams& params)
   // Nodes at (j / (N - 1))^grading, the spline's grading (1: uniform, the thesis's); the
   // trapezoidal weights follow the node spacing.
   const double g = P.spline.grading;
-  for (int j = 0; j < N; ++j) {
-    const double u = static_cast<double>(j) / (N - 1);
-    tau_[j] = j == N - 1 ? 1.0 : (g == 1.0 ? u : std::pow(u, g));
-  }
+  for (int j = 0; j < N; ++j) tau_[j] = graded_point(static_cast<double>(j) / (N - 1), g);
   for (int j = 0; j < N; ++j) {
     const double lo = tau_[std::max(j - 1, 0)], hi = tau_[std::min(j + 1, N - 1)];
     mu_[j] = g == 1.0 ? (j == 0 || j == N - 1 ? 0.5 : 1.0) / (N - 1) : 0.5 * (hi - lo);

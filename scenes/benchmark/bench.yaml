@@ -50,10 +50,10 @@
 #
 # Each horizon's B-splines have 7 intervals (18 coefficients per output) instead of the thesis's 5
 # (docs/benchmark.md, "The horizon's intervals"): with 5, a plan's acceleration is a cubic over
-# pieces of 2-4 s and every replan starts from the last one's, so the command took ~2 s to reach
-# the 1.64 ft/s^2 limit from hover. 5, 6, 7 and 8 were flown over the six cases and the
+# pieces of 4-5 s at the start and every replan starts from the last one's, so the command took
+# 2-3 s to reach the 1.64 ft/s^2 limit from hover. 5, 6, 7 and 8 were flown over the six cases and the
 # generated set; 7 missed the fewest targets with the lowest worst ratio (the sweep's ranking).
-# Solve times stayed as they were (median 36-48 ms). Without it:
+# Solve times stayed about as they were (median 25-48 ms per case, 25-45 ms with 5). Without it:
 # --set guidance.intoptoa.horizon.spline_intervals=5
 run:
   duration: 200 s

@@ -176,7 +176,7 @@ TEST(HorizonProblem, GradedNodesFollowTheSplinesGradingAndKeepTheCostAnIntegral)
   }
   // The weights are the trapezoidal rule on the graded nodes: a straight flight whose target
   // drifts sideways, 4 m + 1 m/s * t off, costs the integral T / R_y^2 (16 + 4 T + T^2 / 3).
-  // (Uniform weights on these nodes would weigh the dense start too much: ~25 % low here.)
+  // (Uniform weights on these nodes would weigh the dense start too much: 18 % low at T = 10 s.)
   HorizonInput in;
   in.p0_G = {0.0, 0.0, 20.0};
   in.x_final_G = 100.0;
