@@ -219,6 +219,42 @@ bool final_z_fixed(const HorizonParams& p, const HorizonInput& in) {
 
 void HorizonProblem::set_input(const HorizonInput& in) {
   in_ = in;
+  // Climb-out (clearance_recovery_rate): the start's clearance c0 and the horizon's shortest
+  // time at u_max, when the start is below the clearance.
+  const HorizonParams& P = params_;
+  climb_out_ = ClimbOut{};
+  if (in_.map != nullptr && P.clearance_recovery_rate > 0.0) {
+    double h = 0.0, hx = 0.0, hy = 0.0;
+    height_guidance(in_.p0_G.x(), in_.p0_G.y(), &h, &hx, &hy, nullptr);
+    const double c = in_.p0_G.z() + in_.frame.origin_W.z() - h;
+    if (std::isfinite(c) && c < P.clearance) {
+      climb_out_.active = true;
+      climb_out_.c0 = c;
+      climb_out_.h0 = h;
+      if (P.clearance_recovery_onset) {
+        // The climb the start's vertical state allows: a descent w < 0 is stopped first (the
+        // height it loses, w^2 / a_z at half the vertical acceleration limit), and the climb
+        // at `rate` starts after the time that and the speed-up to `rate` take at half the
+        // limit. From rest: t_d = 2 rate / a_z (3.05 s for 2.5 ft/s and 1.64 ft/s^2).
+        const double az = std::max(P.accel_max.z(), 1e-3);
+        const double w0 = in_.v0_G.z(), w = std::min(w0, 0.0);
+        climb_out_.w_down = w;
+        climb_out_.drop = w * w / az;
+        climb_out_.t_d = 2.0 * std::max(0.0, P.clearance_recovery_rate - w0) / az;
+      }
+    }
+    climb_out_.t_lb =
+        std::max(P.t_f_min, std::max(in_.x_final_G - in_.p0_G.x(), 0.0) / std::max(P.u_max, 1e-3));
+  }
+}
+
+double HorizonProblem::climb_out_bound(double tau) const {
+  const HorizonParams& P = params_;
+  if (!climb_out_.active) return P.clearance;
+  const double t = tau * climb_out_.t_lb;
+  const double psi = P.clearance_recovery_rate * std::max(0.0, t - climb_out_.t_d) +
+                     std::max(climb_out_.w_down * t, -climb_out_.drop);
+  return std::min(P.clearance, climb_out_.c0 + psi);
 }
 
 double HorizonProblem::effective_w_max() const {
@@ -238,27 +274,16 @@ void HorizonProblem::constraint_bounds(double* lo, double* hi) const {
   const HorizonParams& P = params_;
   const double vlo[3] = {P.u_min, P.v_min, P.w_min};
   const double vhi[3] = {P.u_max, P.v_max, effective_w_max()};
-  // Climb-out (clearance_recovery_rate): the start's clearance c0 and the horizon's shortest
-  // time at u_max, when the start is below the clearance.
-  double c0 = P.clearance, t_lb = 0.0;
-  if (in_.map != nullptr && P.clearance_recovery_rate > 0.0) {
-    double h = 0.0, hx = 0.0, hy = 0.0;
-    height_guidance(in_.p0_G.x(), in_.p0_G.y(), &h, &hx, &hy, nullptr);
-    const double c = in_.p0_G.z() + in_.frame.origin_W.z() - h;
-    if (std::isfinite(c)) c0 = std::min(c, P.clearance);
-    t_lb =
-        std::max(P.t_f_min, std::max(in_.x_final_G - in_.p0_G.x(), 0.0) / std::max(P.u_max, 1e-3));
-  }
   for (std::size_t r = 0; r < row_data_.size(); ++r) {
     const Row& row = row_data_[r];
     double l = 0.0, h = 0.0;
     switch (row.kind) {
       case RowKind::kClearance:
         l = in_.map ? P.clearance : -kInf;
-        if (in_.map && c0 < P.clearance) {
-          const double t = tau_[static_cast<std::size_t>(row.node)] * t_lb;
-          l = std::min(P.clearance, c0 + P.clearance_recovery_rate * t);
-        }
+        // The climb-out lowers the bound; with clearance_recovery_level the row itself adds
+        // the allowance back (row_phi), so the bound stays the clearance.
+        if (in_.map && climb_out_.active && !P.clearance_recovery_level)
+          l = climb_out_bound(tau_[static_cast<std::size_t>(row.node)]);
         h = kInf;
         break;
       case RowKind::kVelocity:
@@ -425,11 +450,25 @@ S HorizonProblem::row_phi(const Row& r, const S* v, bool curvature) const {
       if (in_.map == nullptr) return z_W;
       double h, hx, hy, H[3] = {0.0, 0.0, 0.0};
       height_guidance(value(v[0]), value(v[1]), &h, &hx, &hy, curvature ? H : nullptr);
+      S hs;
       if constexpr (std::is_same_v<S, double>) {
-        return z_W - h;
+        hs = h;
       } else {
-        return z_W - compose2(v[0], v[1], h, hx, hy, H[0], H[1], H[2]);
+        hs = compose2(v[0], v[1], h, hx, hy, H[0], H[1], H[2]);
       }
+      if (!climb_out_.active || !params_.clearance_recovery_level) return z_W - hs;
+      // The climb-out's allowance a (clearance minus its bound at this point), withdrawn by a
+      // smoothstep over a rise of the surface above the start's: a s(u), u = (h - h0) / width,
+      // s = 1 for u <= 0, 1 - 3u^2 + 2u^3 on [0, 1], 0 beyond. d/dh of the row stays in
+      // [-2.5, -1]: the allowance falls at most 1.5 times as fast as the surface rises.
+      const double a = params_.clearance - climb_out_bound(tau_[static_cast<std::size_t>(r.node)]);
+      if (!(a > 0.0)) return z_W - hs;
+      const double width = std::max(a, 0.5);
+      const double u0 = (value(hs) - climb_out_.h0) / width;
+      if (u0 <= 0.0) return z_W - hs + a;
+      if (u0 >= 1.0) return z_W - hs;
+      const S u = (hs - climb_out_.h0) * (1.0 / width);
+      return z_W - hs + a * (1.0 - u * u * (3.0 - 2.0 * u));
     }
     case RowKind::kHorizontalSpeedSq:
       return v[0] * v[0] + v[1] * v[1];

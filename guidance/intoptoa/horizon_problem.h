@@ -80,6 +80,20 @@ struct HorizonParams {
   /// horizon's shortest time at u_max. A start that already meets the clearance, or one that
   /// reaches it by node 1 at this rate, gets the same bounds as with 0.
   double clearance_recovery_rate = 0.0;
+  /// The climb-out's allowance holds over the start's surface only: where the surface under a
+  /// clearance point is higher than under the start, the allowance (clearance minus the
+  /// climb-out's bound) shrinks, to none over a rise of max(allowance, 0.5 m), by a smoothstep
+  /// in the rise. So a plan starting inside the safety boundary may climb out in place or move
+  /// away, but not carry its deficit onto higher ground (into the obstacle's clearance box).
+  /// false: the allowance holds over any surface (the bounds alone, as before).
+  bool clearance_recovery_level = false;
+  /// The climb-out starts from the start's vertical state: the bound is c0 + rate * max(0, t -
+  /// t_d) + max(w t, -w^2 / a_z), with w = min(0, start's climb rate) and t_d = 2 (rate - w) /
+  /// a_z (a_z the ellipsoid's vertical semi-axis): a start at rest or descending is not asked
+  /// for `rate` at once (from rest, a cubic spline with zero acceleration at t = 0 cannot follow
+  /// a bound rising linearly from t = 0, so every solve started at rest below the clearance was
+  /// infeasible). false: c0 + rate * t from t = 0.
+  bool clearance_recovery_onset = false;
 };
 
 struct HorizonInput;
@@ -235,6 +249,16 @@ class HorizonProblem final : public SparseNlp {
   int p_ = 0, k_ = 0, n_nodes_ = 0;
   int n_all_ = 0;  // nodes and the clearance points between them
   HorizonInput in_;
+  /// The climb-out of the current input (set_input): the start's clearance c0 [m], the
+  /// horizon's shortest time at u_max [s], the surface height under the start [m]; active when
+  /// c0 < clearance and the rate is > 0.
+  struct ClimbOut {
+    bool active = false;
+    double c0 = 0.0, t_lb = 0.0, h0 = 0.0;
+    double t_d = 0.0, w_down = 0.0, drop = 0.0;  ///< clearance_recovery_onset's terms
+  } climb_out_;
+  /// The climb-out's bound at a point of normalised time tau [m] (the clearance when inactive).
+  double climb_out_bound(double tau) const;
   std::vector<double> tau_, mu_;
   std::vector<int> first_;     // first active coefficient per node
   std::vector<double> basis_;  // per node: 4 x k values (derivatives 0..3 in tau)

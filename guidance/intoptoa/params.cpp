@@ -48,6 +48,12 @@ HorizonParams parse_horizon_params(core::Section& s) {
   p.clearance_recovery_rate = s.number(
       "clearance_recovery_rate", p.clearance_recovery_rate, Dim::kSpeed, Range::non_negative(),
       "climb-out from a start below the clearance: the rows' bound rises at this rate (0: off)");
+  p.clearance_recovery_level = s.boolean(
+      "clearance_recovery_level", p.clearance_recovery_level,
+      "the climb-out's allowance only over the start's surface, withdrawn where it rises");
+  p.clearance_recovery_onset = s.boolean(
+      "clearance_recovery_onset", p.clearance_recovery_onset,
+      "the climb-out starts from the start's climb rate (stop a descent, speed up) at half a_z");
   const std::string cost =
       s.choice("cost", "tracking", {"tracking", "time"}, "Eq. 84 tracking cost or Eq. 68 time");
   p.cost = cost == "time" ? CostKind::kTime : CostKind::kTracking;
@@ -277,6 +283,10 @@ PlannerParams parse_planner_params(core::Section& s) {
                             : GuessKind::kStraight;
   p.retry_cold =
       s.boolean("retry_cold", p.retry_cold, "retry a failed solve once from the next guess source");
+  p.screen_guesses = s.boolean(
+      "screen_guesses", p.screen_guesses,
+      "start a solve from a guess that stays above the obstacle surface on the current map when "
+      "the selection's first one goes under it");
   p.accept_feasible_violation =
       s.number("accept_feasible_violation", p.accept_feasible_violation, Dim::kNone, Range::any(),
                "use an unconverged (max_iter) iterate violating bounds by at most this; < 0 never");

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace ofn::intoptoa {
 namespace {
@@ -215,6 +216,23 @@ bool Planner::holding_at_rest(const Eigen::Vector3d& p_W) const {
   return (waypoints_.finished() || waypoints_.holding(p_W)) && active_.valid() && active_rest_;
 }
 
+double Planner::clearance_deficit(const std::vector<double>& x) const {
+  double worst = -std::numeric_limits<double>::infinity();
+  const int m = problem_.num_constraints();
+  if (static_cast<int>(x.size()) != problem_.num_variables() || m == 0) return worst;
+  std::vector<double> g(static_cast<std::size_t>(m)), lo(g.size()), hi(g.size());
+  if (!problem_.eval_g(x.data(), g.data())) return std::numeric_limits<double>::infinity();
+  problem_.constraint_bounds(lo.data(), hi.data());
+  const std::vector<RowInfo>& rows = problem_.rows();
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    if (rows[r].kind != RowKind::kClearance || !std::isfinite(lo[r])) continue;
+    // A non-finite row (the map's surface at a NaN) counts as the deepest.
+    const double d = std::isfinite(g[r]) ? lo[r] - g[r] : std::numeric_limits<double>::infinity();
+    worst = std::max(worst, d);
+  }
+  return worst;
+}
+
 std::vector<double> Planner::make_guess(GuessSource src, double t_s,
                                         const std::vector<Eigen::Vector3d>& path) const {
   switch (src) {
@@ -389,18 +407,47 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
     }
     std::vector<double> x0, retry;
     GuessSource first = GuessSource::kStraight, second = GuessSource::kStraight;
-    std::size_t k = 0;
-    for (; k < order.size() && x0.empty(); ++k) {
-      x0 = make_guess(order[k], t_s, global_path_W);
-      first = order[k];
+    if (params_.screen_guesses && map != nullptr && order.size() > 1) {
+      // Every source's guess, those under the obstacle surface after the others (stable: the
+      // selection's order among the clear ones; the shallowest first among the others).
+      struct Candidate {
+        GuessSource src;
+        std::vector<double> x;
+        double under;  // > 0: this deep under the surface [m]
+      };
+      std::vector<Candidate> cands;
+      for (GuessSource src : order) {
+        std::vector<double> x = make_guess(src, t_s, global_path_W);
+        if (x.empty()) continue;
+        const double under = clearance_deficit(x) - params_.horizon.clearance;
+        cands.push_back({src, std::move(x), under > 0.0 ? under : 0.0});
+      }
+      if (!cands.empty()) {
+        const GuessSource preferred = cands.front().src;
+        std::stable_sort(cands.begin(), cands.end(),
+                         [](const Candidate& a, const Candidate& b) { return a.under < b.under; });
+        if (cands.front().src != preferred) ++guesses_screened_;
+        x0 = std::move(cands.front().x);
+        first = cands.front().src;
+        if (params_.retry_cold && cands.size() > 1) {
+          retry = std::move(cands[1].x);
+          second = cands[1].src;
+        }
+      }
+    } else {
+      std::size_t k = 0;
+      for (; k < order.size() && x0.empty(); ++k) {
+        x0 = make_guess(order[k], t_s, global_path_W);
+        first = order[k];
+      }
+      for (; params_.retry_cold && k < order.size() && retry.empty(); ++k) {
+        retry = make_guess(order[k], t_s, global_path_W);
+        second = order[k];
+      }
     }
     if (x0.empty()) {  // cannot happen with a lifted or straight source; kept safe
       x0 = problem_.straight_guess();
       first = GuessSource::kStraight;
-    }
-    for (; params_.retry_cold && k < order.size() && retry.empty(); ++k) {
-      retry = make_guess(order[k], t_s, global_path_W);
-      second = order[k];
     }
     if (recorder_) {
       const bool duals = params_.sqp_warm_start && has_sqp_warm_ && sqp_;
@@ -495,6 +542,7 @@ SolverStats Planner::stats() const {
   s.ms_per_iteration = total_it ? total_ms / total_it : 0.0;
   for (int g = 0; g < kGuessSources; ++g) s.accepted_by_guess[g] = accepted_by_guess_[g];
   s.retries = retries_;
+  s.guesses_screened = guesses_screened_;
   return s;
 }
 

@@ -106,6 +106,13 @@ struct PlannerParams {
   bool threaded = false;
   GuessKind guess = GuessKind::kPath;  ///< the global path first (docs/intoptoa.md)
   bool retry_cold = true;  ///< after a failed solve, retry once from the next guess source
+  /// Screen the guesses on the current map before a solve: a guess that passes below the
+  /// obstacle surface (a clearance point more than the clearance under its bound) goes after
+  /// those that do not, so a global path planned before an obstacle was seen, or a previous
+  /// solution into what has since been seen, is not the start of the solve when another source
+  /// is clear. The order among clear guesses (or, if none is clear, by the depth they go in)
+  /// is the selection's. false: the selection's order as it is.
+  bool screen_guesses = true;
   /// Use the final iterate of a solve stopped by max_iter / max_cpu_time if its worst bound
   /// violation is at most this (units of the rows: m, m/s, (m/s)^2, -); < 0: never.
   double accept_feasible_violation = 1e-3;
@@ -156,6 +163,9 @@ struct SolverStats {
   /// attempt that was accepted (index: GuessSource).
   int accepted_by_guess[kGuessSources] = {0, 0, 0, 0};
   int retries = 0;  ///< second attempts after a failed first one
+  /// Solves whose first guess was not the selection's first source because that one went
+  /// under the obstacle surface (screen_guesses).
+  int guesses_screened = 0;
 };
 
 /// The fallback manoeuvre: horizontal deceleration to hover along the current velocity, and a
@@ -254,6 +264,9 @@ class Planner {
     bool retried = false;
   };
   /// A guess for the current input from `src` (empty if that source has none).
+  /// How far a guess goes under its clearance bounds on the current map: the largest (bound -
+  /// clearance) over the clearance points [m]; -inf without a map or clearance rows.
+  double clearance_deficit(const std::vector<double>& x) const;
   std::vector<double> make_guess(GuessSource src, double t_s,
                                  const std::vector<Eigen::Vector3d>& path) const;
   /// Finished, or near a stop, with the active trajectory ending at rest there: it is held (no
@@ -306,6 +319,7 @@ class Planner {
   int accepted_unconverged_ = 0;
   int accepted_by_guess_[kGuessSources] = {0, 0, 0, 0};
   int retries_ = 0;
+  int guesses_screened_ = 0;
   double climb_cap_ = 0.0;
   double control_period_ = 0.0;
   bool climb_started_ = false;

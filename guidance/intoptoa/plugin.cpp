@@ -560,6 +560,7 @@ const char* summary_json(void* self) {
     guesses[to_string(static_cast<GuessSource>(g))] = s.accepted_by_guess[g];
   out["intoptoa"]["accepted_by_guess"] = guesses;
   out["intoptoa"]["retries"] = s.retries;
+  out["intoptoa"]["guesses_screened"] = s.guesses_screened;
   if (I->mode) out["mode"] = I->mode->summary();
   out["solver"]["backend"] = to_string(I->planner.params_backend());
   if (!I->record_problems.empty()) {

@@ -56,6 +56,8 @@ json params_json(const HorizonParams& p) {
           {"terminal_z_fixed", p.terminal_z_fixed},
           {"terminal_z_at_goal", p.terminal_z_at_goal},
           {"clearance_recovery_rate", p.clearance_recovery_rate},
+          {"clearance_recovery_level", p.clearance_recovery_level},
+          {"clearance_recovery_onset", p.clearance_recovery_onset},
           {"t_f_min", p.t_f_min},
           {"t_f_max", p.t_f_max},
           {"height_hessian_step", p.height_hessian_step},
@@ -88,6 +90,8 @@ HorizonParams params_from(const json& j) {
   p.terminal_z_fixed = j.at("terminal_z_fixed").get<bool>();
   p.terminal_z_at_goal = j.value("terminal_z_at_goal", false);  // recorded before 2026-12-24: off
   p.clearance_recovery_rate = j.value("clearance_recovery_rate", 0.0);
+  p.clearance_recovery_level = j.value("clearance_recovery_level", false);  // before 2026-12-25
+  p.clearance_recovery_onset = j.value("clearance_recovery_onset", false);
   p.t_f_min = j.at("t_f_min").get<double>();
   p.t_f_max = j.at("t_f_max").get<double>();
   p.height_hessian_step = j.at("height_hessian_step").get<double>();

@@ -243,44 +243,26 @@ double climb_limit_of(const HorizonProblem& prob) {
   return std::max(0.1, prob.effective_w_max());
 }
 
-}  // namespace
-
-std::vector<double> timed_path_guess(const HorizonProblem& prob,
-                                     const std::vector<Eigen::Vector3d>& path_W, double speed) {
+// Samples of a polyline (guidance frame, starting at the current position) timed at speed V:
+// arc-length samples, a speed cap per sample (V, and the climb or descent rate on its segment),
+// then forward (accelerating from the current speed) and, with terminal_rest, backward (braking
+// to rest) passes at the horizontal acceleration limit. False if the polyline has no length.
+bool time_polyline(const HorizonProblem& prob, const std::vector<Eigen::Vector3d>& cut, double V,
+                   std::vector<double>* t_out, std::vector<Eigen::Vector3d>* p_out) {
   const HorizonInput& in = prob.input();
   const HorizonParams& P = prob.params();
-  if (path_W.empty()) return {};
-  // Polyline in G from the current position through the path points ahead of it.
-  std::vector<Eigen::Vector3d> poly{in.p0_G};
-  for (const Eigen::Vector3d& q : path_W) {
-    const Eigen::Vector3d g = in.frame.to_guidance(q);
-    if (g.x() > poly.back().x() + 1e-6) poly.push_back(g);
-  }
-  if (poly.size() < 2) return {};
-  std::vector<Eigen::Vector3d> cut{poly[0]};
-  bool reached = false;
-  for (std::size_t i = 1; i < poly.size() && !reached; ++i) {
-    if (poly[i].x() >= in.x_final_G) {
-      const double f = (in.x_final_G - poly[i - 1].x()) / (poly[i].x() - poly[i - 1].x());
-      cut.push_back(poly[i - 1] + f * (poly[i] - poly[i - 1]));
-      reached = true;
-    } else {
-      cut.push_back(poly[i]);
-    }
-  }
-  if (!reached) return {};
-  // Arc-length samples, a speed cap per sample (cruise, and the climb/descent rate on the
-  // segment), then forward (accelerate) and backward (brake to rest) passes.
   std::vector<double> s{0.0};
   for (std::size_t i = 1; i < cut.size(); ++i) s.push_back(s.back() + (cut[i] - cut[i - 1]).norm());
   const double len = s.back();
-  if (!(len > 1e-6)) return {};
-  const double V = speed > 0.0 ? speed : cruise_speed(P);
+  if (!(len > 1e-6)) return false;
   const double w_up = climb_limit_of(prob), w_down = std::max(0.1, -P.w_min);
   const double acc = std::max(0.05, 0.8 * std::min(P.accel_max.x(), P.accel_max.y()));
   const int n = 8 * prob.num_coefficients();
-  std::vector<Eigen::Vector3d> p(n + 1);
-  std::vector<double> cap(n + 1), v(n + 1), t(n + 1, 0.0);
+  std::vector<Eigen::Vector3d>& p = *p_out;
+  std::vector<double>& t = *t_out;
+  p.assign(n + 1, Eigen::Vector3d::Zero());
+  t.assign(n + 1, 0.0);
+  std::vector<double> cap(n + 1), v(n + 1);
   std::size_t seg = 0;
   for (int i = 0; i <= n; ++i) {
     const double si = len * i / n;
@@ -310,7 +292,39 @@ std::vector<double> timed_path_guess(const HorizonProblem& prob,
     const double vm = 0.5 * (v[i - 1] + v[i]);
     t[i] = t[i - 1] + step / std::max(vm, 0.05);
   }
-  if (t[n] < P.t_f_min || t[n] > P.t_f_max) return {};
+  return true;
+}
+
+}  // namespace
+
+std::vector<double> timed_path_guess(const HorizonProblem& prob,
+                                     const std::vector<Eigen::Vector3d>& path_W, double speed) {
+  const HorizonInput& in = prob.input();
+  const HorizonParams& P = prob.params();
+  if (path_W.empty()) return {};
+  // Polyline in G from the current position through the path points ahead of it.
+  std::vector<Eigen::Vector3d> poly{in.p0_G};
+  for (const Eigen::Vector3d& q : path_W) {
+    const Eigen::Vector3d g = in.frame.to_guidance(q);
+    if (g.x() > poly.back().x() + 1e-6) poly.push_back(g);
+  }
+  if (poly.size() < 2) return {};
+  std::vector<Eigen::Vector3d> cut{poly[0]};
+  bool reached = false;
+  for (std::size_t i = 1; i < poly.size() && !reached; ++i) {
+    if (poly[i].x() >= in.x_final_G) {
+      const double f = (in.x_final_G - poly[i - 1].x()) / (poly[i].x() - poly[i - 1].x());
+      cut.push_back(poly[i - 1] + f * (poly[i] - poly[i - 1]));
+      reached = true;
+    } else {
+      cut.push_back(poly[i]);
+    }
+  }
+  if (!reached) return {};
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> p;
+  if (!time_polyline(prob, cut, speed > 0.0 ? speed : cruise_speed(P), &t, &p)) return {};
+  if (t.back() < P.t_f_min || t.back() > P.t_f_max) return {};
   return prob.guess_from_samples(t, p);
 }
 
@@ -324,12 +338,10 @@ std::vector<double> lifted_guess(const HorizonProblem& prob, double margin) {
   const int n = 8 * prob.num_coefficients();
   const Eigen::Vector3d end(in.x_final_G, rest ? in.y_final_G : in.p0_G.y(), in.p0_G.z());
   std::vector<Eigen::Vector3d> p(n + 1);
-  std::vector<double> frac(n + 1);
   bool raised = false;
   for (int j = 0; j <= n; ++j) {
     const double s = static_cast<double>(j) / n;
-    frac[j] = rest ? s * (2.0 - s) : s;
-    p[j] = in.p0_G + frac[j] * (end - in.p0_G);
+    p[j] = in.p0_G + s * (end - in.p0_G);
     const double h = in.map->sample(in.frame.to_world(p[j]).x(), in.frame.to_world(p[j]).y()).h;
     if (std::isfinite(h) && j > 0 && h + P.clearance + margin > p[j].z()) {
       p[j].z() = h + P.clearance + margin;
@@ -337,27 +349,22 @@ std::vector<double> lifted_guess(const HorizonProblem& prob, double margin) {
     }
   }
   if (!raised) return prob.straight_guess();
-  // Timing: level flight at the cruise speed (decelerating with rest), stretched so that no
-  // sample climbs or descends faster than the rate limits.
-  double T = (rest ? 2.0 : 1.0) * dist / cruise;
+  // Climbs start early (backward sweep) and descents are gentle (forward sweep) over the nominal
+  // time per sample at the cruise speed; the start stays at the current height. The raised line
+  // is then timed like the global path (time_polyline): where the start is below the raised
+  // height it first climbs at the rate limit with little horizontal progress, instead of
+  // jumping to it between two samples.
+  const double dt0 = dist / cruise / n;
   const double w_up = climb_limit_of(prob), w_down = std::max(0.1, -P.w_min);
-  // Start climbs early (backward sweep) and descend gently (forward sweep) over the nominal
-  // sample spacing; the start stays at the current height.
-  for (int pass = 0; pass < 2; ++pass) {
-    const double dt = T / n;
-    for (int j = n - 1; j >= 1; --j) p[j].z() = std::max(p[j].z(), p[j + 1].z() - w_up * dt);
-    for (int j = 1; j <= n; ++j) p[j].z() = std::max(p[j].z(), p[j - 1].z() - w_down * dt);
-    double need = 0.0;  // the shortest time the height profile allows from the current height
-    for (int j = 1; j <= n; ++j) {
-      const double dz = p[j].z() - p[j - 1].z();
-      need += dz > 0.0 ? dz / w_up : -dz / w_down;
-    }
-    T = std::max(T, need);
-  }
-  T = std::clamp(T, P.t_f_min, P.t_f_max);
-  std::vector<double> t(n + 1);
-  for (int j = 0; j <= n; ++j) t[j] = T * j / n;
-  return prob.guess_from_samples(t, p);
+  for (int j = n - 1; j >= 1; --j) p[j].z() = std::max(p[j].z(), p[j + 1].z() - w_up * dt0);
+  for (int j = 1; j <= n; ++j) p[j].z() = std::max(p[j].z(), p[j - 1].z() - w_down * dt0);
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> q;
+  if (!time_polyline(prob, p, cruise, &t, &q)) return prob.straight_guess();
+  const double T = std::clamp(t.back(), P.t_f_min, P.t_f_max);
+  const double scale = T / t.back();
+  for (double& tj : t) tj *= scale;
+  return prob.guess_from_samples(t, q);
 }
 
 }  // namespace ofn::intoptoa

@@ -76,5 +76,23 @@ TEST(Corpus, SqpMatchesTheTightIpoptReference) {
   EXPECT_GT(compared, 5);
 }
 
+TEST(Corpus, AClimbOutFromRestNeedsTheOnset) {
+  // gen11_boxes (scripts/gen_scenes.py --seed 1, scene 11) at t = 0.1 s, recorded with
+  // clearance_recovery_level and the lifted guess: the vehicle at rest 9.4 m from a box's face,
+  // inside the grid's safety boundary, 3.1 m below the clearance. Climbing out at 2.5 ft/s from
+  // t = 0 is infeasible from rest (the tight reference does not converge; the flight's solves
+  // failed until the fallback had the vehicle climbing); with clearance_recovery_onset the
+  // planner's Ipopt solves it.
+  RecordedProblem p = load_problem(OFN_SOURCE_DIR "/tests/intoptoa/data/gen11_boxes_s00001.json");
+  ASSERT_TRUE(p.params.clearance_recovery_level);
+  ASSERT_FALSE(p.params.clearance_recovery_onset);
+  CorpusRunner tight(CorpusSolver::kIpoptTight), planner(CorpusSolver::kIpopt);
+  EXPECT_FALSE(tight.solve(p).converged);
+  p.params.clearance_recovery_onset = true;
+  const CorpusOutcome r = planner.solve(p);
+  EXPECT_TRUE(r.converged) << r.status;
+  EXPECT_LE(r.violation, 1e-6);
+}
+
 }  // namespace
 }  // namespace ofn::intoptoa

@@ -125,6 +125,39 @@ TEST(LiftedGuess, ClearsTheMapBeneathTheLineAndEqualsTheStraightGuessOverOpenGro
   EXPECT_EQ(lifted_guess(prob), prob.straight_guess());
 }
 
+// A start below the raised line (inside the clearance of an obstacle just ahead, from hover):
+// the guess climbs from the start's height at about the climb limit with little horizontal
+// progress until it is high enough, instead of jumping to the raised height between two samples
+// (the uniform timing before session 36 rose 7.9 m in 0.094 s at gen11_boxes's start). The fit
+// of the samples does not hold the start's zero climb rate, so the first second keeps a
+// transient (measured: w 3.2 m/s and |a| 6.4 m/s^2 at t = 0, gone by 1 s).
+TEST(LiftedGuess, FromAStartBelowTheClearanceClimbsAtTheRateLimitWithoutAJump) {
+  HorizonProblem prob(bench_like());
+  BumpMap hill(15.0, 10.0, 0.0, 8.0, 1e4);  // h(0) = 6.9 m: the start at 10 m is 2.9 m low
+  prob.set_input(input_at(0.0, 0.0, 60.0, &hill));
+  ASSERT_LT(10.0, hill.sample(0, 0).h + 6.0);
+  const Trajectory g = make_trajectory(prob, lifted_guess(prob), 0.0, {});
+  double w_max = 0.0, a_max = 0.0, a_start = 0.0, clear_min = 1e9, z_at_1m = 0.0;
+  for (double t = 0.0; t <= g.duration(); t += 0.05) {
+    const TrajectorySample q = g.sample(t);
+    if (t < 1.0) {
+      a_start = std::max(a_start, q.a_W.norm());
+    } else {
+      w_max = std::max(w_max, q.v_W.z());
+      a_max = std::max(a_max, q.a_W.norm());
+    }
+    if (q.p_W.x() < 1.0) z_at_1m = std::max(z_at_1m, q.p_W.z());
+    if (q.p_W.x() > 5.0) clear_min = std::min(clear_min, q.p_W.z() - hill.sample(q.p_W.x(), 0).h);
+  }
+  EXPECT_LT(a_start, 10.0);
+  EXPECT_LT(w_max, 1.5 * 1.3);  // the climb limit, within the fit's error (measured 1.87 m/s)
+  EXPECT_LT(a_max, 1.5);        // measured 1.25 m/s^2
+  EXPECT_GT(z_at_1m, 16.0);     // 6 m of the climb within the first metre (measured 17.1 m)
+  EXPECT_GT(clear_min, 6.0 - 1.5);
+  // About 11 m of climb to 21 m at 1.5 m/s: the guess takes at least 7 s.
+  EXPECT_GT(g.duration(), 11.0 / 1.5);
+}
+
 // The saturation logic widens a laterally saturated cuboid (extends_lateral); the global path
 // then goes over it and the guess built from that path climbs over it (thesis §6.3: "assume a
 // bigger obstacle" in the initial solution).
@@ -198,6 +231,41 @@ TEST(PlannerGuess, GlobalPathFirstThenShiftedThenLiftedAndTheCountsSaySo) {
   Planner straight(pp, {{0, 0, 10}, {400, 0, 10}});
   straight.step(0, 0.0, nav, &wall, path, -1.0);
   EXPECT_EQ(straight.stats().accepted_by_guess[static_cast<int>(GuessSource::kStraight)], 1);
+}
+
+TEST(PlannerGuess, AGuessUnderTheSurfaceGoesAfterOneThatIsNot) {
+  // A global path planned before the wall was seen runs through it at the start's height. With
+  // screen_guesses (the default) the lifted line, which clears it, starts the solve and no retry
+  // is needed; without, the path's guess starts it.
+  BumpMap wall(20.0, 60.0, 0.0, 10.0, 1e4);
+  const std::vector<Eigen::Vector3d> stale{{0, 0, 10}, {400, 0, 10}};
+  core::NavState nav;
+  nav.p_W = {0, 0, 10};
+  nav.v_W = {5, 0, 0};
+  const auto first_solve = [&](bool screen) {
+    PlannerParams pp;
+    pp.horizon.w_max = 4.0;
+    pp.latency_steps = 0;
+    pp.screen_guesses = screen;
+    Planner planner(pp, {{0, 0, 10}, {400, 0, 10}});
+    planner.step(0, 0.0, nav, &wall, stale, -1.0);
+    return planner.stats();
+  };
+  const SolverStats on = first_solve(true);
+  EXPECT_EQ(on.guesses_screened, 1);
+  EXPECT_EQ(on.accepted_by_guess[static_cast<int>(GuessSource::kLifted)], 1);
+  EXPECT_EQ(on.retries, 0);
+  const SolverStats off = first_solve(false);
+  EXPECT_EQ(off.guesses_screened, 0);
+  EXPECT_EQ(off.accepted_by_guess[static_cast<int>(GuessSource::kPath)] + off.retries, 1);
+  // Over open ground nothing is screened: the path stays first.
+  FlatMap ground(0.0);
+  PlannerParams pp;
+  pp.latency_steps = 0;
+  Planner open(pp, {{0, 0, 10}, {400, 0, 10}});
+  open.step(0, 0.0, nav, &ground, stale, -1.0);
+  EXPECT_EQ(open.stats().guesses_screened, 0);
+  EXPECT_EQ(open.stats().accepted_by_guess[static_cast<int>(GuessSource::kPath)], 1);
 }
 
 TEST(PlannerGuess, FliesOverTheWallFromTheGlobalPathGuess) {

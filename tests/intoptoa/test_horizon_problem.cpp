@@ -8,6 +8,7 @@
 #include "core/config.h"
 #include "core/rng.h"
 #include "guidance/intoptoa/horizon_problem.h"
+#include "guidance/intoptoa/trajectory.h"
 #include "test_maps.h"
 #include "tests/nlp_check.h"
 
@@ -15,6 +16,7 @@ namespace ofn::intoptoa {
 namespace {
 
 using testing::BumpMap;
+using testing::RampMap;
 
 struct Fixture {
   HorizonParams params;
@@ -151,6 +153,116 @@ TEST(HorizonProblem, ClearanceRecoveryRaisesTheBoundFromABelowClearanceStartOnly
   EXPECT_EQ(c.back(), 6.0);  // reached within the horizon: 4 m + 0.5 m/s x 10 s = 9 m > 6 m
   in.map = nullptr;
   for (double l : bounds(p1, 24.0).second) EXPECT_LE(l, -1e19);  // Ipopt's -infinity
+}
+
+TEST(HorizonProblem, ClearanceRecoveryOnsetStartsTheClimbFromTheStartsClimbRate) {
+  // clearance_recovery_onset: 4 m above a 20 m plateau (clearance 6 m), rate 0.5 m/s, a_z = 1.5
+  // m/s^2. From rest the bound stays at 4 m until t_d = 2 x 0.5 / 1.5 s, then rises at the rate;
+  // descending at 1 m/s it first falls by at most 1^2 / 1.5 m and rises from t_d = 2 x 1.5 / 1.5
+  // s; climbing at the rate or faster the bounds are those without the option.
+  BumpMap plateau(20.0, 0.0, 0.0, 1e4, 1e4);
+  HorizonParams p0;
+  p0.clearance_recovery_rate = 0.5;
+  HorizonParams p1 = p0;
+  p1.clearance_recovery_onset = true;
+  HorizonInput in;
+  in.map = &plateau;
+  in.x_final_G = 100.0;
+  in.p0_G = {0.0, 0.0, 24.0};
+  const auto bounds = [&](const HorizonParams& p, double w0) {
+    HorizonProblem prob(p);
+    in.v0_G = {0.0, 0.0, w0};
+    prob.set_input(in);
+    std::vector<double> lo(prob.num_constraints()), hi(prob.num_constraints());
+    prob.constraint_bounds(lo.data(), hi.data());
+    std::vector<std::pair<double, double>> clr;  // (t_j, bound)
+    for (std::size_t r = 0; r < prob.rows().size(); ++r) {
+      if (prob.rows()[r].kind != RowKind::kClearance) continue;
+      clr.emplace_back(prob.node_tau(prob.rows()[r].node) * 100.0 / p.u_max, lo[r]);
+    }
+    return clr;
+  };
+  const double c0 = 24.0 - plateau.sample(0.0, 0.0).h;
+  const auto rest = bounds(p1, 0.0);
+  ASSERT_EQ(rest.size(), 29u);
+  for (const auto& [t, l] : rest) {
+    const double t_d = 2.0 * 0.5 / 1.5;
+    EXPECT_NEAR(l, std::min(6.0, c0 + 0.5 * std::max(0.0, t - t_d)), 1e-9) << "t = " << t;
+  }
+  EXPECT_EQ(rest.front().second, c0);  // node 1 at 0.34 s: before the onset
+  EXPECT_EQ(rest.back().second, 6.0);
+  const auto down = bounds(p1, -1.0);
+  for (const auto& [t, l] : down) {
+    EXPECT_NEAR(l, std::min(6.0, c0 + 0.5 * std::max(0.0, t - 2.0) + std::max(-t, -1.0 / 1.5)),
+                1e-9)
+        << "t = " << t;
+  }
+  EXPECT_LT(down.front().second, c0);
+  EXPECT_EQ(bounds(p1, 0.5), bounds(p0, 0.5));
+  EXPECT_EQ(bounds(p1, 2.0), bounds(p0, 2.0));
+}
+
+TEST(HorizonProblem, ClearanceRecoveryLevelWithdrawsTheAllowanceOverHigherGround) {
+  // clearance_recovery_level: a start 4 m above a 10 m floor (clearance 6 m) that rises to 20 m
+  // between x = 30 and 40 m. Over the floor the row carries the climb-out's allowance (row minus
+  // the clearance equals row minus the climb-out's bound without the option); over the 20 m
+  // ground it carries none (the row is the height above the surface, against the clearance).
+  RampMap ramp(10.0, 20.0, 30.0, 10.0);
+  HorizonParams p0;
+  p0.clearance_recovery_rate = 0.5;
+  HorizonParams p1 = p0;
+  p1.clearance_recovery_level = true;
+  HorizonInput in;
+  in.map = &ramp;
+  in.x_final_G = 100.0;
+  in.p0_G = {0.0, 0.0, 14.0};
+  in.target_G = {100.0, 0.0, 14.0};
+  HorizonProblem a(p0), b(p1);
+  a.set_input(in);
+  b.set_input(in);
+  const std::vector<double> x = a.straight_guess();
+  const int m = a.num_constraints();
+  std::vector<double> ga(m), gb(m), la(m), lb(m), ha(m), hb(m);
+  ASSERT_TRUE(a.eval_g(x.data(), ga.data()));
+  ASSERT_TRUE(b.eval_g(x.data(), gb.data()));
+  a.constraint_bounds(la.data(), ha.data());
+  b.constraint_bounds(lb.data(), hb.data());
+  const Trajectory traj = make_trajectory(a, x, 0.0);
+  int low = 0, high = 0;
+  for (std::size_t r = 0; r < a.rows().size(); ++r) {
+    if (a.rows()[r].kind != RowKind::kClearance) {
+      EXPECT_EQ(ga[r], gb[r]);
+      EXPECT_EQ(la[r], lb[r]);
+      continue;
+    }
+    EXPECT_EQ(lb[r], 6.0);
+    const double tau = a.node_tau(a.rows()[r].node);
+    const Eigen::Vector3d pw = traj.sample(tau * x[a.tf_index()]).p_W;
+    const double h = ramp.sample(pw.x(), pw.y()).h;
+    EXPECT_NEAR(ga[r], pw.z() - h, 1e-6);
+    if (h <= 10.0) {
+      EXPECT_NEAR(gb[r] - lb[r], ga[r] - la[r], 1e-9) << "x = " << pw.x();
+      if (la[r] < 6.0) ++low;
+    } else if (h >= 10.0 + (6.0 - la[r])) {
+      EXPECT_EQ(gb[r], ga[r]) << "x = " << pw.x();
+      if (la[r] < 6.0) ++high;
+    }
+  }
+  EXPECT_GT(low, 0);
+  EXPECT_GT(high, 0);
+}
+
+TEST(HorizonProblem, ClearanceRecoveryDerivativesMatchFiniteDifferences) {
+  // Every start below a 40 m clearance: the climb-out is active, the allowance is withdrawn
+  // over the bump (the smoothstep's interior is met) and the onset holds from the start's
+  // random climb rate.
+  HorizonParams p;
+  p.collocation_points = 10;
+  p.clearance = 40.0;
+  p.clearance_recovery_rate = 0.5;
+  p.clearance_recovery_level = true;
+  p.clearance_recovery_onset = true;
+  check_derivatives(p, 7);
 }
 
 TEST(HorizonProblem, TimeCostDerivativesMatchFiniteDifferences) {

@@ -1,6 +1,7 @@
 // Analytic height maps for the intoptoa tests.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -24,6 +25,22 @@ class BumpMap final : public HeightMap {
 
  private:
   double height_, xc_, yc_, sx_, sy_;
+};
+
+/// h = lo below x0, hi above x0 + width, a smoothstep between (C1), whatever y: a step in the
+/// ground across the leg, world frame.
+class RampMap final : public HeightMap {
+ public:
+  RampMap(double lo, double hi, double x0, double width)
+      : lo_(lo), hi_(hi), x0_(x0), width_(width) {}
+  HeightSample sample(double x, double) const override {
+    const double u = std::clamp((x - x0_) / width_, 0.0, 1.0);
+    return {lo_ + (hi_ - lo_) * u * u * (3.0 - 2.0 * u), (hi_ - lo_) * 6.0 * u * (1.0 - u) / width_,
+            0.0};
+  }
+
+ private:
+  double lo_, hi_, x0_, width_;
 };
 
 /// h = const.

@@ -21,6 +21,7 @@ namespace {
 
 using testing::BumpMap;
 using testing::FlatMap;
+using testing::RampMap;
 
 // Tolerances of the fine-grid check: constraints are enforced at N = 30 nodes only, so between
 // nodes a quintic spline can exceed a bound by a small fraction (measured < 1 %); the checks
@@ -196,6 +197,86 @@ TEST_P(HorizonSolve, ClearanceRecoveryClimbsOutFromBelowTheClearance) {
     EXPECT_GT(c, std::min(6.0, 2.0 + 0.762 * tau * t_lb) - 0.3) << "t = " << t;
   }
   EXPECT_GT(traj.sample(traj.t_end()).p_W.z() - 20.0, 6.0 - 1e-3);
+}
+
+TEST_P(HorizonSolve, ClearanceRecoveryOnsetClimbsOutFromRest) {
+  // The benchmark's limits (a sphere of 0.5 m/s^2, |w| <= 1.524 m/s, u <= 3.05 m/s): from rest
+  // 2 m above a wide plateau (clearance 6 m), rate 0.762 m/s. With clearance_recovery_onset the
+  // climb starts at t_d = 2 x 0.762 / 0.5 s and the solve holds that bound at every node. (On
+  // this analytic plateau the solve from t = 0 succeeds too, by an acceleration over the limit
+  // between the first nodes; the recorded flight problem where it does not is test
+  // Corpus.AClimbOutFromRestNeedsTheOnset.)
+  BumpMap plateau(20.0, 0.0, 0.0, 1e4, 1e4);
+  HorizonParams p;
+  p.accel_max = {0.5, 0.5, 0.5};
+  p.u_max = 3.05;
+  p.v_min = -3.05;
+  p.v_max = 3.05;
+  p.w_min = -1.524;
+  p.w_max = 1.524;
+  p.clearance_recovery_rate = 0.762;
+  const auto solve = [&](bool onset, Trajectory* out) {
+    HorizonParams q = p;
+    q.clearance_recovery_onset = onset;
+    HorizonProblem prob(q);
+    HorizonInput in = cruise_input(&plateau);
+    in.p0_G = {0.0, 0.0, 22.0};
+    in.v0_G = Eigen::Vector3d::Zero();
+    in.target_G = {100.0, 0.0, 22.0};
+    prob.set_input(in);
+    BackendSolver solver(GetParam());
+    const SolveResult res = solver.solve(prob, prob.straight_guess());
+    if (out && res.usable()) *out = make_trajectory(prob, res.x, 0.0);
+    return res.usable();
+  };
+  Trajectory traj;
+  ASSERT_TRUE(solve(true, &traj));
+  const double t_lb = 100.0 / p.u_max, t_d = 2.0 * 0.762 / 0.5;
+  for (int i = 1; i <= 100; ++i) {
+    const double t = traj.duration() * i / 100;
+    const double c = traj.sample(t).p_W.z() - 20.0;
+    const double tn = t / traj.duration() * t_lb;  // the rows' nominal time
+    EXPECT_GT(c, std::min(6.0, 2.0 + 0.762 * std::max(0.0, tn - t_d)) - 0.3) << "t = " << t;
+  }
+  EXPECT_GT(traj.sample(traj.t_end()).p_W.z() - 20.0, 6.0 - 1e-3);
+}
+
+TEST_P(HorizonSolve, ClearanceRecoveryLevelKeepsTheDeficitOffHigherGround) {
+  // From rest 2 m above a 10 m floor that rises to 20 m between x = 3 and 7 m (clearance 6
+  // m): with clearance_recovery_level the plan may be below the clearance over the floor only;
+  // over the 20 m ground it is at least 6 m above it (the checker's 0.3 m between nodes).
+  // Without the option the plan carries the start's 4 m deficit onto the 20 m ground: it is
+  // lower there than the clearance allows (measured: by more than 1 m).
+  RampMap ramp(10.0, 20.0, 3.0, 4.0);
+  const auto lowest_over_the_high_ground = [&](bool level) {
+    HorizonParams p;
+    p.clearance_subdivisions = 1;
+    p.clearance_recovery_rate = 0.762;
+    p.clearance_recovery_level = level;
+    p.clearance_recovery_onset = true;
+    HorizonProblem prob(p);
+    HorizonInput in = cruise_input(&ramp);
+    in.p0_G = {0.0, 0.0, 12.0};
+    in.v0_G = Eigen::Vector3d::Zero();
+    in.target_G = {100.0, 0.0, 12.0};
+    prob.set_input(in);
+    BackendSolver solver(GetParam());
+    const SolveResult res = solver.solve(prob, lifted_guess(prob));
+    EXPECT_TRUE(res.usable()) << to_string(res.status);
+    const Trajectory traj = make_trajectory(prob, res.x, 0.0);
+    double lowest = 1e9;
+    int over = 0;
+    for (int i = 0; i <= 400; ++i) {
+      const TrajectorySample s = traj.sample(traj.duration() * i / 400);
+      if (s.p_W.x() < 7.0) continue;
+      ++over;
+      lowest = std::min(lowest, s.p_W.z() - 20.0);
+    }
+    EXPECT_GT(over, 100);
+    return lowest;
+  };
+  EXPECT_GT(lowest_over_the_high_ground(true), 6.0 - 0.3);
+  EXPECT_LT(lowest_over_the_high_ground(false), 6.0 - 1.0);
 }
 
 TEST_P(HorizonSolve, SingleWallIsCrossedOver) {
