@@ -55,6 +55,13 @@
 # generated set; 7 missed the fewest targets with the lowest worst ratio (the sweep's ranking).
 # Solve times stayed about as they were (median 25-48 ms per case, 25-45 ms with 5). Without it:
 # --set guidance.intoptoa.horizon.spline_intervals=5
+# The climb-out starts from the start's climb rate and holds over the start's own surface only
+# (docs/intoptoa.md, docs/benchmark.md "gen11_boxes: the climb-out from rest", session 36): from
+# rest inside the safety boundary the bound rising from t = 0 made every solve infeasible, and a
+# plan could carry its deficit onto the obstacle's plateau, into the clearance box. Flown over
+# the six cases and the generated set before they went in (gen11_boxes 1.119 -> 1.061). Without:
+# --set guidance.intoptoa.horizon.clearance_recovery_onset=false
+# --set guidance.intoptoa.horizon.clearance_recovery_level=false
 run:
   duration: 200 s
   rates: {guidance: 10}
@@ -73,6 +80,8 @@ guidance:
       clearance_subdivisions: 1
       terminal_z_at_goal: true
       clearance_recovery_rate: 2.5 ft/s
+      clearance_recovery_onset: true
+      clearance_recovery_level: true
       clearance: 20.23 ft  # 6.035 m + 0.13 m = 6.165 m
       u_min: 0 ft/s
       u_max: 10 ft/s
