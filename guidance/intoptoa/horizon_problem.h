@@ -88,11 +88,11 @@ struct HorizonParams {
   /// false: the allowance holds over any surface (the bounds alone, as before).
   bool clearance_recovery_level = false;
   /// The climb-out starts from the start's vertical state: the bound is c0 + rate * max(0, t -
-  /// t_d) + max(w t, -w^2 / a_z), with w = min(0, start's climb rate) and t_d = 2 (rate - w) /
-  /// a_z (a_z the ellipsoid's vertical semi-axis): a start at rest or descending is not asked
-  /// for `rate` at once (from rest, a cubic spline with zero acceleration at t = 0 cannot follow
-  /// a bound rising linearly from t = 0, so every solve started at rest below the clearance was
-  /// infeasible). false: c0 + rate * t from t = 0.
+  /// t_d) + max(w t, -w^2 / a_z), with w0 the start's climb rate, w = min(0, w0), t_d = 2 max(0,
+  /// rate - w0) / a_z and a_z the ellipsoid's vertical semi-axis: a start at rest or descending
+  /// is not asked for `rate` at once. From rest with zero acceleration a plan rises as a cubic
+  /// at first and cannot follow a bound rising linearly from t = 0 within the acceleration
+  /// limit (gen11_boxes: every solve of 0.1-4.9 s failed). false: c0 + rate * t from t = 0.
   bool clearance_recovery_onset = false;
 };
 
