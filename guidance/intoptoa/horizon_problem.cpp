@@ -98,6 +98,7 @@ HorizonProblem::HorizonProblem(const HorizonParams& params)
 
   // Nodes, trapezoidal weights on [0, 1], basis tables.
   tau_.resize(NA);
+  climb_bound_.resize(NA);
   mu_.assign(NA, 0.0);
   first_.resize(NA);
   basis_.assign(static_cast<std::size_t>(NA) * 4 * k, 0.0);
@@ -246,15 +247,15 @@ void HorizonProblem::set_input(const HorizonInput& in) {
     climb_out_.t_lb =
         std::max(P.t_f_min, std::max(in_.x_final_G - in_.p0_G.x(), 0.0) / std::max(P.u_max, 1e-3));
   }
-}
-
-double HorizonProblem::climb_out_bound(double tau) const {
-  const HorizonParams& P = params_;
-  if (!climb_out_.active) return P.clearance;
-  const double t = tau * climb_out_.t_lb;
-  const double psi = P.clearance_recovery_rate * std::max(0.0, t - climb_out_.t_d) +
-                     std::max(climb_out_.w_down * t, -climb_out_.drop);
-  return std::min(P.clearance, climb_out_.c0 + psi);
+  // The bound at each clearance point, once per input (constraint_bounds and row_phi read it).
+  for (std::size_t j = 0; j < climb_bound_.size(); ++j) {
+    climb_bound_[j] = P.clearance;
+    if (!climb_out_.active) continue;
+    const double t = tau_[j] * climb_out_.t_lb;
+    const double psi = P.clearance_recovery_rate * std::max(0.0, t - climb_out_.t_d) +
+                       std::max(climb_out_.w_down * t, -climb_out_.drop);
+    climb_bound_[j] = std::min(P.clearance, climb_out_.c0 + psi);
+  }
 }
 
 double HorizonProblem::effective_w_max() const {
@@ -283,7 +284,7 @@ void HorizonProblem::constraint_bounds(double* lo, double* hi) const {
         // The climb-out lowers the bound; with clearance_recovery_level the row itself adds
         // the allowance back (row_phi), so the bound stays the clearance.
         if (in_.map && climb_out_.active && !P.clearance_recovery_level)
-          l = climb_out_bound(tau_[static_cast<std::size_t>(row.node)]);
+          l = climb_bound_[static_cast<std::size_t>(row.node)];
         h = kInf;
         break;
       case RowKind::kVelocity:
@@ -461,7 +462,7 @@ S HorizonProblem::row_phi(const Row& r, const S* v, bool curvature) const {
       // smoothstep over a rise of the surface above the start's: a s(u), u = (h - h0) / width,
       // s = 1 for u <= 0, 1 - 3u^2 + 2u^3 on [0, 1], 0 beyond. d/dh of the row stays in
       // [-2.5, -1]: the allowance falls at most 1.5 times as fast as the surface rises.
-      const double a = params_.clearance - climb_out_bound(tau_[static_cast<std::size_t>(r.node)]);
+      const double a = params_.clearance - climb_bound_[static_cast<std::size_t>(r.node)];
       if (!(a > 0.0)) return z_W - hs;
       const double width = std::max(a, 0.5);
       const double u0 = (value(hs) - climb_out_.h0) / width;

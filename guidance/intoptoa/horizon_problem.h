@@ -257,8 +257,9 @@ class HorizonProblem final : public SparseNlp {
     double c0 = 0.0, t_lb = 0.0, h0 = 0.0;
     double t_d = 0.0, w_down = 0.0, drop = 0.0;  ///< clearance_recovery_onset's terms
   } climb_out_;
-  /// The climb-out's bound at a point of normalised time tau [m] (the clearance when inactive).
-  double climb_out_bound(double tau) const;
+  /// The climb-out's bound at each clearance point (nodes, then the points between them) [m]:
+  /// the clearance where the climb-out is inactive. Filled by set_input.
+  std::vector<double> climb_bound_;
   std::vector<double> tau_, mu_;
   std::vector<int> first_;     // first active coefficient per node
   std::vector<double> basis_;  // per node: 4 x k values (derivatives 0..3 in tau)

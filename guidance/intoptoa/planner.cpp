@@ -407,42 +407,35 @@ void Planner::step(core::Tick tick, double t_s, const core::NavState& nav, const
     }
     std::vector<double> x0, retry;
     GuessSource first = GuessSource::kStraight, second = GuessSource::kStraight;
-    if (params_.screen_guesses && map != nullptr && order.size() > 1) {
-      // Every source's guess, those under the obstacle surface after the others (stable: the
-      // selection's order among the clear ones; the shallowest first among the others).
-      struct Candidate {
-        GuessSource src;
-        std::vector<double> x;
-        double under;  // > 0: this deep under the surface [m]
-      };
-      std::vector<Candidate> cands;
-      for (GuessSource src : order) {
-        std::vector<double> x = make_guess(src, t_s, global_path_W);
-        if (x.empty()) continue;
-        const double under = clearance_deficit(x) - params_.horizon.clearance;
-        cands.push_back({src, std::move(x), under > 0.0 ? under : 0.0});
-      }
-      if (!cands.empty()) {
-        const GuessSource preferred = cands.front().src;
-        std::stable_sort(cands.begin(), cands.end(),
-                         [](const Candidate& a, const Candidate& b) { return a.under < b.under; });
-        if (cands.front().src != preferred) ++guesses_screened_;
-        x0 = std::move(cands.front().x);
-        first = cands.front().src;
-        if (params_.retry_cold && cands.size() > 1) {
-          retry = std::move(cands[1].x);
-          second = cands[1].src;
-        }
-      }
-    } else {
-      std::size_t k = 0;
-      for (; k < order.size() && x0.empty(); ++k) {
-        x0 = make_guess(order[k], t_s, global_path_W);
-        first = order[k];
-      }
-      for (; params_.retry_cold && k < order.size() && retry.empty(); ++k) {
-        retry = make_guess(order[k], t_s, global_path_W);
-        second = order[k];
+    // The sources' guesses in the selection's order; with screen_guesses those that go under
+    // the obstacle surface on the current map after the others (a stable sort: the selection's
+    // order among the clear ones, the shallowest first among the others). The first starts the
+    // solve, the second (with retry_cold) is the retry. Without screening (or without a map)
+    // only the guesses that are used are made.
+    struct Candidate {
+      GuessSource src;
+      std::vector<double> x;
+      double under;  // > 0: this deep under the surface [m]
+    };
+    std::vector<Candidate> cands;
+    const bool screen = params_.screen_guesses && map != nullptr;
+    const std::size_t needed = screen ? order.size() : params_.retry_cold ? 2 : 1;
+    for (std::size_t k = 0; k < order.size() && cands.size() < needed; ++k) {
+      std::vector<double> x = make_guess(order[k], t_s, global_path_W);
+      if (x.empty()) continue;
+      const double under = screen ? clearance_deficit(x) - params_.horizon.clearance : 0.0;
+      cands.push_back({order[k], std::move(x), under > 0.0 ? under : 0.0});
+    }
+    if (!cands.empty()) {
+      const GuessSource preferred = cands.front().src;
+      std::stable_sort(cands.begin(), cands.end(),
+                       [](const Candidate& a, const Candidate& b) { return a.under < b.under; });
+      if (cands.front().src != preferred) ++guesses_screened_;
+      x0 = std::move(cands.front().x);
+      first = cands.front().src;
+      if (params_.retry_cold && cands.size() > 1) {
+        retry = std::move(cands[1].x);
+        second = cands[1].src;
       }
     }
     if (x0.empty()) {  // cannot happen with a lifted or straight source; kept safe

@@ -263,10 +263,10 @@ class Planner {
     GuessSource source = GuessSource::kStraight;  ///< of the attempt whose result is kept
     bool retried = false;
   };
-  /// A guess for the current input from `src` (empty if that source has none).
   /// How far a guess goes under its clearance bounds on the current map: the largest (bound -
   /// clearance) over the clearance points [m]; -inf without a map or clearance rows.
   double clearance_deficit(const std::vector<double>& x) const;
+  /// A guess for the current input from `src` (empty if that source has none).
   std::vector<double> make_guess(GuessSource src, double t_s,
                                  const std::vector<Eigen::Vector3d>& path) const;
   /// Finished, or near a stop, with the active trajectory ending at rest there: it is held (no

@@ -151,8 +151,8 @@ TEST(LiftedGuess, FromAStartBelowTheClearanceClimbsAtTheRateLimitWithoutAJump) {
   }
   EXPECT_LT(a_start, 10.0);
   EXPECT_LT(w_max, 1.5 * 1.3);  // the climb limit, within the fit's error (measured 1.87 m/s)
-  EXPECT_LT(a_max, 1.5);        // measured 1.25 m/s^2
-  EXPECT_GT(z_at_1m, 16.0);     // 6 m of the climb within the first metre (measured 17.1 m)
+  EXPECT_LT(a_max, 1.5);        // measured 1.49 m/s^2: close to this bound
+  EXPECT_GT(z_at_1m, 16.0);     // 6 m of the climb within the first metre (measured 17.0 m)
   EXPECT_GT(clear_min, 6.0 - 1.5);
   // About 11 m of climb to 21 m at 1.5 m/s: the guess takes at least 7 s.
   EXPECT_GT(g.duration(), 11.0 / 1.5);

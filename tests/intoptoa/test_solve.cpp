@@ -246,7 +246,8 @@ TEST_P(HorizonSolve, ClearanceRecoveryLevelKeepsTheDeficitOffHigherGround) {
   // m): with clearance_recovery_level the plan may be below the clearance over the floor only;
   // over the 20 m ground it is at least 6 m above it (the checker's 0.3 m between nodes).
   // Without the option the plan carries the start's 4 m deficit onto the 20 m ground: it is
-  // lower there than the clearance allows (measured: by more than 1 m).
+  // lower there than the clearance allows (measured: 3.66 m above it, 2.3 m under the clearance;
+  // with the option 5.73 m with Ipopt, 5.80 m with the SQP).
   RampMap ramp(10.0, 20.0, 3.0, 4.0);
   const auto lowest_over_the_high_ground = [&](bool level) {
     HorizonParams p;
